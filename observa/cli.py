@@ -1,0 +1,170 @@
+"""The command line: each command gathers its arguments, calls one analysis
+function and hands the result to one renderer.  Heavy imports (numpy, sympy,
+rich) happen inside the commands so that ``--help`` and ``--version`` stay
+fast.
+
+Exit codes: 0 success, 1 a check or verification did not hold, 2 bad input
+or usage (message on stderr, no traceback unless ``--debug``); anything else
+is a bug.
+"""
+
+from __future__ import annotations
+
+import sys
+
+import click
+
+from observa import __version__
+
+EXIT_BUG = 70  # EX_SOFTWARE: anything we did not mean to raise
+
+VIEWS = ("emission", "local", "dynamic")
+
+view_option = click.option(
+    "--view",
+    type=click.Choice(VIEWS),
+    default="emission",
+    show_default=True,
+    help="emission: the seed page's linear matrix in feature states.",
+)
+centripetal_option = click.option(
+    "--centripetal",
+    type=click.Choice(("full", "diagonal")),
+    default=None,
+    help="Override the layout's [model] centripetal (full physics, or the page's diagonal model).",
+)
+json_option = click.option("--json", "as_json", is_flag=True, help="Machine output on stdout, nothing else.")
+quiet_option = click.option("--quiet", is_flag=True, help="One summary line.")
+layout_argument = click.argument("layout", type=click.Path(dir_okay=True, path_type=str))
+
+
+@click.group(context_settings={"help_option_names": ["-h", "--help"]})
+@click.version_option(__version__, prog_name="observa")
+@click.option("--debug", is_flag=True, help="Show a traceback on errors.")
+def cli(debug: bool) -> None:
+    """What a sensor layout can and cannot know, before you build it.
+
+    \b
+    Example:
+        observa rank layouts/robosub.toml
+    """
+
+
+def _load(path: str, view: str = "emission"):
+    from observa.errors import UsageError
+    from observa.layout import load_layout
+
+    if view != "emission":
+        raise UsageError(f"--view {view}: only the emission view is available in this version")
+    return load_layout(path)
+
+
+@cli.command()
+@layout_argument
+@view_option
+@centripetal_option
+@json_option
+@quiet_option
+def rank(layout: str, view: str, centripetal: str | None, as_json: bool, quiet: bool) -> int:
+    """Rank, a verdict per state, confounded groups and their combinations.
+
+    \b
+    Example:
+        observa rank layouts/robosub.toml
+        observa rank layouts/accelerometers4.toml --centripetal diagonal --json
+    """
+    from observa import render
+    from observa.rank import analyze_rank
+
+    report = analyze_rank(_load(layout, view), centripetal)
+    if as_json:
+        from observa.terminal import print_json
+
+        print_json(render.rank_json(report))
+    else:
+        render.render_rank(report, quiet=quiet)
+    return 0
+
+
+@cli.command()
+@layout_argument
+@centripetal_option
+@click.option("--latex", "fmt", flag_value="latex", help="LaTeX bmatrix times the state vector.")
+@click.option("--markdown", "fmt", flag_value="markdown", help="A Markdown table.")
+@json_option
+def matrix(layout: str, centripetal: str | None, fmt: str | None, as_json: bool) -> int:
+    """The symbolic emission matrix: rows are readings, columns are states.
+
+    \b
+    Example:
+        observa matrix layouts/accelerometers4.toml --markdown
+    """
+    from observa import render
+    from observa.emission import build_emission
+
+    model = build_emission(_load(layout), centripetal)
+    H = model.symbolic()
+    if as_json:
+        from observa.terminal import print_json
+
+        print_json(render.matrix_json(model, H))
+    else:
+        render.render_matrix(model, H, fmt or "table")
+    return 0
+
+
+@cli.command()
+@json_option
+def sensors(as_json: bool) -> int:
+    """The sensor types, their layout keys and the states they bring.
+
+    \b
+    Example:
+        observa sensors
+    """
+    from observa import render
+    from observa.sensors import REGISTRY
+
+    if as_json:
+        from observa.terminal import print_json
+
+        print_json(render.sensors_json(REGISTRY.values()))
+    else:
+        render.render_sensors(REGISTRY.values())
+    return 0
+
+
+def main(argv: list[str] | None = None) -> None:
+    """Entry point: run the CLI and map every outcome to an exit code."""
+    from observa.errors import ObservaError
+
+    args = sys.argv[1:] if argv is None else list(argv)
+    debug = "--debug" in args
+    try:
+        code = cli.main(args=args, prog_name="observa", standalone_mode=False)
+    except click.exceptions.Exit as exc:
+        code = exc.exit_code
+    except click.ClickException as exc:
+        exc.show()
+        code = exc.exit_code
+    except click.exceptions.Abort:
+        sys.stderr.write("observa: aborted\n")
+        code = 1
+    except ObservaError as exc:
+        if debug:
+            raise
+        from observa.terminal import error
+
+        error(str(exc))
+        code = 2
+    except KeyboardInterrupt:
+        code = 130
+    except Exception as exc:  # a bug: say so plainly, keep the traceback for --debug
+        if debug:
+            raise
+        sys.stderr.write(
+            f"observa: internal error ({type(exc).__name__}: {exc}); this is a bug, "
+            "run again with --debug for the traceback\n"
+        )
+        code = EXIT_BUG
+    sys.exit(code or 0)

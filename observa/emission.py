@@ -1,0 +1,234 @@
+"""The emission view: a layout's linear measurement matrix in the feature states.
+
+Each sensor contributes the rows of its kind's derived block
+(:mod:`observa.sensors`), evaluated at its parameters.  Three evaluations of
+the same blocks serve three purposes:
+
+- :meth:`EmissionModel.numeric`: floats at the layout's numbers (position
+  symbols take seeded values), for the rank at these numbers and the
+  verdicts;
+- :meth:`EmissionModel.modular`: integers modulo a prime at random
+  parameters, for the exact generic rank;
+- :meth:`EmissionModel.symbolic`: a sympy Matrix, for display.
+"""
+
+from __future__ import annotations
+
+import zlib
+from dataclasses import dataclass
+from fractions import Fraction
+
+import numpy as np
+
+from observa.kinematics import quaternion_rotation_unnormalized, rotation_zyx
+from observa.layout import Layout, Sensor
+from observa.sensors import REGISTRY, Template, template
+from observa.symbols import AXES, GROUP_ORDER, LOCAL_BIAS, bias_state, group_states
+
+#: Seed of every random draw observa makes; results are deterministic.
+SEED = 20170125
+
+
+@dataclass(frozen=True)
+class Block:
+    """One sensor's rows: which template rows it keeps and where its columns go."""
+
+    sensor: Sensor
+    template: Template
+    rows: tuple  # template row indices kept (the sensor's axes)
+    columns: tuple  # global column of each template state, -1 when dropped
+
+
+@dataclass(frozen=True)
+class EmissionModel:
+    """A layout's emission matrix, ready to evaluate.
+
+    Attributes
+    ----------
+    layout : Layout
+    centripetal : str
+        ``full`` or ``diagonal``.
+    states : tuple of str
+        Column names in canonical order (SPEC section 3).
+    measurements : tuple of str
+        Row names, ``<sensor>.<axis>`` (``<sensor>`` for scalar sensors).
+    blocks : tuple of Block
+    """
+
+    layout: Layout
+    centripetal: str
+    states: tuple
+    measurements: tuple
+    blocks: tuple
+
+    @property
+    def shape(self) -> tuple:
+        return len(self.measurements), len(self.states)
+
+    @property
+    def symbols(self) -> tuple:
+        """Position symbols of the layout, sorted by name."""
+        return tuple(sorted({n for b in self.blocks for n in b.sensor.symbols}))
+
+    # -- evaluation ------------------------------------------------------------
+
+    def _assemble(self, values_of, dtype) -> np.ndarray:
+        """Evaluate every block with ``values_of(block) -> list`` and place it."""
+        H = np.zeros(self.shape, dtype=dtype)
+        groups: dict = {}
+        row = 0
+        for block in self.blocks:
+            groups.setdefault(id(block.template), []).append((row, block))
+            row += len(block.rows)
+        for members in groups.values():
+            tpl = members[0][1].template
+            values = np.array([values_of(b) for _, b in members], dtype=dtype)
+            values = values.reshape(len(members), len(tpl.params))
+            blocks = tpl.evaluate(values)
+            for (start, b), vals in zip(members, blocks):
+                cols = np.array(b.columns)
+                keep = cols >= 0
+                rows = np.arange(start, start + len(b.rows))
+                H[np.ix_(rows, cols[keep])] = vals[np.ix_(b.rows, np.flatnonzero(keep))]
+        return H
+
+    def numeric(self, symbol_values: dict | None = None) -> np.ndarray:
+        """The matrix at the layout's numbers, as floats.
+
+        Position symbols take ``symbol_values[name]`` or else
+        :func:`symbol_value` (seeded, uniform in [-1, 1] m).
+        """
+        symbol_values = symbol_values or {}
+        g = self.layout.gravity_sign * self.layout.gravity
+
+        def values_of(block: Block) -> list:
+            s = block.sensor
+            out = []
+            for group in block.template.param_groups:
+                if group == "position":
+                    out += [
+                        symbol_values.get(c, symbol_value(c)) if isinstance(c, str) else c
+                        for c in s.position
+                    ]
+                elif group == "rotation":
+                    out += list(rotation_zyx(*s.rotation).ravel())
+                elif group == "gravity":
+                    out.append(g)
+                elif group == "field":
+                    out += list(s.field)
+            return out
+
+        return self._assemble(values_of, float)
+
+    def modular(self, prime: int, rng: np.random.Generator) -> np.ndarray:
+        """The matrix modulo ``prime`` with every placement parameter random.
+
+        Positions, mounting rotations and field directions are drawn
+        uniformly (rotations as integer quaternions: a rotation times a
+        nonzero scale, which leaves ranks alone).  Gravity keeps the layout's
+        value, read as the exact rational its float is.
+        """
+        g = _mod(Fraction(self.layout.gravity_sign * self.layout.gravity), prime)
+
+        def draw(n: int) -> list:
+            return [int(v) for v in rng.integers(1, prime, size=n)]
+
+        def values_of(block: Block) -> list:
+            out = []
+            for group in block.template.param_groups:
+                if group == "rotation":
+                    rot = quaternion_rotation_unnormalized(draw(4))
+                    out += [v % prime for r in rot for v in r]
+                elif group == "gravity":
+                    out.append(g)
+                else:
+                    out += draw(3)
+            return out
+
+        return (self._assemble(values_of, object) % prime).astype(np.int64)
+
+    def symbolic(self):
+        """The matrix as a sympy Matrix: layout numbers as decimals, symbols as symbols."""
+        import sympy as sp
+
+        g = self.layout.gravity_sign * self.layout.gravity
+        rows = []
+        for block in self.blocks:
+            s = block.sensor
+            subs = {}
+            names = block.template.params
+            values = []
+            for group in block.template.param_groups:
+                if group == "position":
+                    values += [sp.Symbol(c, real=True) if isinstance(c, str) else _decimal(c) for c in s.position]
+                elif group == "rotation":
+                    values += [_decimal(v) for v in rotation_zyx(*s.rotation).ravel()]
+                elif group == "gravity":
+                    values.append(_decimal(g))
+                elif group == "field":
+                    values += [_decimal(v) for v in s.field]
+            subs = {sp.Symbol(n): v for n, v in zip(names, values)}
+            expr = block.template.expressions().xreplace(subs)
+            for r in block.rows:
+                row = [sp.Integer(0)] * len(self.states)
+                for j, col in enumerate(block.columns):
+                    if col >= 0:
+                        row[col] = sp.expand(expr[r, j])
+                rows.append(row)
+        return sp.Matrix(rows)
+
+
+def symbol_value(name: str) -> float:
+    """The value a position symbol takes at "the layout's numbers".
+
+    Seeded by the name alone, so that reordering sensors changes nothing:
+    like the seed page's "4 random locations", but reproducible.
+    """
+    rng = np.random.default_rng([SEED, zlib.crc32(name.encode())])
+    return float(rng.uniform(-1.0, 1.0))
+
+
+def _mod(q: Fraction, prime: int) -> int:
+    return q.numerator * pow(q.denominator, -1, prime) % prime
+
+
+def _decimal(value: float):
+    import sympy as sp
+
+    if float(value).is_integer():
+        return sp.Integer(int(value))
+    return sp.Float(repr(float(value)), 15)
+
+
+def build_emission(layout: Layout, centripetal: str | None = None) -> EmissionModel:
+    """Place every sensor's derived block into the layout's emission matrix.
+
+    >>> from observa.layout import layout_from_dict
+    >>> lay = layout_from_dict({"sensors": [{"type": "depth", "position": [1, 0, 0]}]})
+    >>> model = build_emission(lay)
+    >>> model.states
+    ('R11', 'R12', 'R13', 'R21', 'R22', 'R23', 'R31', 'R32', 'R33', 'p_z')
+    >>> model.numeric().tolist()
+    [[0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 1.0, 0.0, 0.0, 1.0]]
+    """
+    centripetal = centripetal or layout.centripetal
+    brought = {g for s in layout.sensors for g in REGISTRY[s.type].brings}
+    states = [n for g in GROUP_ORDER if g in brought for n in group_states(g, centripetal)]
+    for s in layout.sensors:
+        if s.bias:
+            states += [bias_state(s.name, a) for a in s.axes]
+    index = {n: i for i, n in enumerate(states)}
+    blocks, measurements = [], []
+    for s in layout.sensors:
+        tpl = template(s.type, centripetal, s.bias)
+        rows = tuple(AXES.index(a) for a in s.axes) if s.axes != ("",) else (0,)
+        columns = []
+        for name in tpl.states:
+            if name in LOCAL_BIAS:
+                axis = name[-1]
+                columns.append(index[bias_state(s.name, axis)] if axis in s.axes else -1)
+            else:
+                columns.append(index[name])
+        blocks.append(Block(s, tpl, rows, tuple(columns)))
+        measurements += [f"{s.name}.{a}" if a else s.name for a in s.axes]
+    return EmissionModel(layout, centripetal, tuple(states), tuple(measurements), tuple(blocks))

@@ -1,0 +1,24 @@
+"""One error hierarchy: the CLI turns every ``ObservaError`` into exit code 2."""
+
+from __future__ import annotations
+
+
+class ObservaError(Exception):
+    """Base class of every error observa raises on purpose."""
+
+
+class LayoutError(ObservaError, ValueError):
+    """A layout file that cannot be read or does not make sense.
+
+    Carries every problem found, each already prefixed with the file and the
+    key path (``sub.toml: sensors[2].position: expected 3 numbers, got 2``),
+    so that one run reports them all.
+    """
+
+    def __init__(self, problems: list[str]):
+        self.problems = list(problems)
+        super().__init__("\n".join(self.problems))
+
+
+class UsageError(ObservaError, ValueError):
+    """A command-line argument that does not make sense."""

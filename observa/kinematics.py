@@ -1,0 +1,75 @@
+"""Frames and rotations shared by the sensor models, the layout and the tests.
+
+Conventions (SPEC section 1): attitude ``R`` maps body vectors to world
+vectors; ``roll, pitch, yaw`` are Z-Y-X angles, ``R = Rz(yaw) Ry(pitch)
+Rx(roll)``.  A mounting rotation uses the same convention from the sensor
+frame to the body frame, so a triaxial sensor reads ``M.T @ v_body``.
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+
+#: Sign of the gravity term ``s * g * R.T @ e_z`` in the specific force, per
+#: body frame.  FLU bodies live in an ENU world (z up, gravity -g e_z, so a
+#: level accelerometer at rest reads +g on z); FRD bodies in NED (z down,
+#: gravity +g e_z, reading -g on body z, which again points up).
+GRAVITY_SIGN = {"FLU": 1, "FRD": -1}
+
+#: A mid-latitude Earth field (tesla) in each world frame, for magnetometers
+#: that do not give one: 20 uT north, 45 uT down.
+DEFAULT_FIELD = {"FLU": (0.0, 2.0e-5, -4.5e-5), "FRD": (2.0e-5, 0.0, 4.5e-5)}
+
+
+def _cos_sin_degrees(angle: float) -> tuple[float, float]:
+    """cos and sin of an angle in degrees, exact at multiples of 90 degrees.
+
+    ``math.cos(math.pi / 2)`` is 6e-17, not 0; a mounting rotation of 90
+    degrees must give exact zeros or an unseen state would look "seen".
+    """
+    quarter, rest = divmod(angle, 90.0)
+    if rest == 0.0:
+        return [(1.0, 0.0), (0.0, 1.0), (-1.0, 0.0), (0.0, -1.0)][int(quarter) % 4]
+    rad = math.radians(angle)
+    return math.cos(rad), math.sin(rad)
+
+
+def rotation_zyx(roll: float, pitch: float, yaw: float) -> np.ndarray:
+    """Rotation matrix ``Rz(yaw) @ Ry(pitch) @ Rx(roll)`` from angles in degrees.
+
+    >>> rotation_zyx(0, 0, 90).round(12).tolist()
+    [[0.0, -1.0, 0.0], [1.0, 0.0, 0.0], [0.0, 0.0, 1.0]]
+    """
+    cr, sr = _cos_sin_degrees(roll)
+    cp, sp = _cos_sin_degrees(pitch)
+    cy, sy = _cos_sin_degrees(yaw)
+    return np.array(
+        [
+            [cy * cp, cy * sp * sr - sy * cr, cy * sp * cr + sy * sr],
+            [sy * cp, sy * sp * sr + cy * cr, sy * sp * cr - cy * sr],
+            [-sp, cp * sr, cp * cr],
+        ]
+    ) + 0.0  # "+ 0.0" turns -0.0 into 0.0 for stable printing
+
+
+def rotation_zyx_rad(roll: float, pitch: float, yaw: float) -> np.ndarray:
+    """Same as :func:`rotation_zyx` with angles in radians (for simulators)."""
+    return rotation_zyx(math.degrees(roll), math.degrees(pitch), math.degrees(yaw))
+
+
+def quaternion_rotation_unnormalized(q: tuple) -> list[list]:
+    """``|q|^2 * R(q)``: a rotation scaled by a constant, polynomial in ``q``.
+
+    Works on any ring (Python ints, numpy arrays, sympy), which is what the
+    exact generic rank needs: a random integer quaternion gives a random
+    rotation up to a nonzero scale, and scaling a sensor's rows never changes
+    a rank.
+    """
+    w, x, y, z = q
+    return [
+        [w * w + x * x - y * y - z * z, 2 * (x * y - w * z), 2 * (x * z + w * y)],
+        [2 * (x * y + w * z), w * w - x * x + y * y - z * z, 2 * (y * z - w * x)],
+        [2 * (x * z - w * y), 2 * (y * z + w * x), w * w - x * x - y * y + z * z],
+    ]

@@ -1,0 +1,463 @@
+"""Reading a layout file (SPEC section 2) into frozen, self-checking objects.
+
+Validation collects every problem in the file before it raises, each with
+its location (``sub.toml: sensors[2].position: expected 3 numbers, got 2``),
+and suggests the near miss for a mistyped key or type.  Text from the file
+is never evaluated: a position entry becomes a symbol only if it is a plain
+identifier, and the symbol is made by name, not parsed.
+"""
+
+from __future__ import annotations
+
+import difflib
+import math
+import re
+import tomllib
+from dataclasses import dataclass, field
+from pathlib import Path
+
+from observa.errors import LayoutError
+from observa.sensors import REGISTRY
+
+IDENTIFIER = re.compile(r"[A-Za-z_][A-Za-z0-9_]*\Z")
+FRAMES = ("FLU", "FRD")
+VIEWS = ("emission", "local", "dynamic")
+TOP_KEYS = ("name", "frame", "gravity", "model", "sensors", "requirements", "mounting")
+MODEL_KEYS = ("centripetal",)
+REQUIREMENT_KEYS = ("view", "observable", "redundancy", "max_sigma")
+MOUNTING_KEYS = ("box", "points")
+DEFAULT_GRAVITY = 9.80665
+
+#: A position coordinate: a number (metres) or the name of a symbol.
+Coordinate = float | str
+
+
+@dataclass(frozen=True)
+class Sensor:
+    """One sensor of a layout, validated.
+
+    ``position`` holds floats and symbol names; ``rotation`` is the mounting
+    rotation in degrees (roll, pitch, yaw: sensor frame to body frame);
+    ``axes`` the measured axes of a triaxial kind (``("",)`` for a scalar).
+    """
+
+    type: str
+    name: str
+    position: tuple = (0.0, 0.0, 0.0)
+    rotation: tuple = (0.0, 0.0, 0.0)
+    axes: tuple = ("x", "y", "z")
+    noise: float | None = None
+    bias: bool = False
+    field: tuple | None = None
+
+    def __post_init__(self):
+        kind = REGISTRY.get(self.type)
+        if kind is None:
+            raise ValueError(f"unknown sensor type {self.type!r}")
+        if len(self.position) != 3 or len(self.rotation) != 3:
+            raise ValueError("position and rotation take three values")
+        if not kind.selectable_axes and self.axes != kind.rows:
+            raise ValueError(f"a {self.type} always reads axes {kind.rows}")
+        if self.noise is not None and not self.noise >= 0:
+            raise ValueError("noise must be a non-negative number")
+
+    @property
+    def symbols(self) -> tuple:
+        """Names of the symbols in this sensor's position, in order."""
+        return tuple(c for c in self.position if isinstance(c, str))
+
+
+@dataclass(frozen=True)
+class Requirements:
+    """``[requirements]``: what ``observa check`` holds a layout to."""
+
+    view: str = "local"
+    observable: tuple = ()
+    redundancy: int = 0
+    max_sigma: tuple = ()  # ((state, bound), ...)
+
+
+@dataclass(frozen=True)
+class Mounting:
+    """``[mounting]``: where ``observa suggest`` may place new sensors."""
+
+    box: tuple | None = None  # (min xyz, max xyz)
+    points: tuple = ()
+
+
+@dataclass(frozen=True)
+class Layout:
+    """A whole layout file, validated."""
+
+    sensors: tuple
+    name: str = ""
+    frame: str = "FLU"
+    gravity: float = DEFAULT_GRAVITY
+    centripetal: str = "full"
+    source: str = "<layout>"
+    requirements: Requirements | None = None
+    mounting: Mounting | None = field(default=None)
+
+    def __post_init__(self):
+        if not self.sensors:
+            raise ValueError("a layout needs at least one sensor")
+        if self.frame not in FRAMES:
+            raise ValueError(f"frame must be one of {FRAMES}")
+        names = [s.name for s in self.sensors]
+        if len(set(names)) != len(names):
+            raise ValueError("sensor names must be unique")
+
+    def with_centripetal(self, centripetal: str) -> "Layout":
+        from dataclasses import replace
+
+        return replace(self, centripetal=centripetal)
+
+    @property
+    def gravity_sign(self) -> int:
+        from observa.kinematics import GRAVITY_SIGN
+
+        return GRAVITY_SIGN[self.frame]
+
+
+# --------------------------------------------------------------------------
+# Reading files
+
+
+def load_layout(path: str | Path) -> Layout:
+    """Read and validate a layout file.
+
+    Raises
+    ------
+    LayoutError
+        With every problem found, each prefixed by the file name.
+    """
+    source = str(path)
+    try:
+        raw = Path(path).read_bytes()
+    except IsADirectoryError:
+        raise LayoutError([f"{source}: is a directory, not a layout file"]) from None
+    except FileNotFoundError:
+        raise LayoutError([f"{source}: no such file"]) from None
+    except OSError as exc:
+        raise LayoutError([f"{source}: cannot read: {exc.strerror or exc}"]) from None
+    if b"\x00" in raw:
+        raise LayoutError([f"{source}: not a text file (NUL byte at offset {raw.index(0)})"])
+    try:
+        text = raw.decode("utf-8")
+    except UnicodeDecodeError as exc:
+        raise LayoutError([f"{source}: not UTF-8 text (bad byte at offset {exc.start})"]) from None
+    try:
+        data = tomllib.loads(text)
+    except tomllib.TOMLDecodeError as exc:
+        raise LayoutError([f"{source}: TOML syntax error: {exc}"]) from None
+    return layout_from_dict(data, source)
+
+
+def layout_from_dict(data: dict, source: str = "<layout>") -> Layout:
+    """Validate an already-parsed layout table (as ``tomllib`` returns it)."""
+    checker = _Checker(source)
+    layout = checker.layout(data)
+    if checker.problems:
+        raise LayoutError(checker.problems)
+    return layout
+
+
+class _Checker:
+    """Walks a parsed layout, collecting problems instead of stopping at the first."""
+
+    def __init__(self, source: str):
+        self.source = source
+        self.problems: list[str] = []
+
+    def fail(self, where: str, message: str) -> None:
+        self.problems.append(f"{self.source}: {where}: {message}" if where else f"{self.source}: {message}")
+
+    def unknown_keys(self, table: dict, allowed, where: str, what: str = "key") -> None:
+        for key in table:
+            if key not in allowed:
+                hint = difflib.get_close_matches(key, list(allowed), n=1, cutoff=0.6)
+                extra = f"; did you mean {hint[0]!r}?" if hint else f"; allowed: {', '.join(allowed)}"
+                self.fail(_join(where, key), f"unknown {what}{extra}")
+
+    # -- scalars -------------------------------------------------------------
+
+    def number(self, value, where: str, *, minimum: float | None = None, positive=False):
+        if isinstance(value, bool) or not isinstance(value, (int, float)):
+            self.fail(where, f"expected a number, got {_describe(value)}")
+            return None
+        value = float(value)
+        if not math.isfinite(value):
+            self.fail(where, f"expected a finite number, got {value}")
+            return None
+        if positive and not value > 0:
+            self.fail(where, f"must be positive, got {value:g}")
+            return None
+        if minimum is not None and value < minimum:
+            self.fail(where, f"must be at least {minimum:g}, got {value:g}")
+            return None
+        return value
+
+    def choice(self, value, options, where: str):
+        if not isinstance(value, str):
+            self.fail(where, f"expected one of {', '.join(map(repr, options))}, got {_describe(value)}")
+            return None
+        if value not in options:
+            hint = difflib.get_close_matches(value, list(options), n=1, cutoff=0.5)
+            extra = f"; did you mean {hint[0]!r}?" if hint else ""
+            self.fail(where, f"{value!r} is not one of {', '.join(map(repr, options))}{extra}")
+            return None
+        return value
+
+    def boolean(self, value, where: str):
+        if not isinstance(value, bool):
+            self.fail(where, f"expected true or false, got {_describe(value)}")
+            return None
+        return value
+
+    def triple(self, value, where: str, *, symbols=False):
+        """Three numbers (or identifier strings when ``symbols``)."""
+        what = "3 numbers or symbol names" if symbols else "3 numbers"
+        if not isinstance(value, list):
+            self.fail(where, f"expected {what}, got {_describe(value)}")
+            return None
+        if len(value) != 3:
+            self.fail(where, f"expected {what}, got {len(value)}")
+            return None
+        out = []
+        for i, item in enumerate(value):
+            if symbols and isinstance(item, str):
+                if IDENTIFIER.match(item):
+                    out.append(item)
+                else:
+                    self.fail(
+                        f"{where}[{i}]",
+                        f"{item!r} is not a plain identifier (a symbol is a name such as "
+                        "'px1'; expressions are never evaluated)",
+                    )
+                    out.append(None)
+            else:
+                out.append(self.number(item, f"{where}[{i}]"))
+        return None if None in out else tuple(out)
+
+    # -- tables --------------------------------------------------------------
+
+    def layout(self, data: dict) -> Layout | None:
+        self.unknown_keys(data, TOP_KEYS, "")
+        kwargs = {}
+        if "name" in data:
+            if isinstance(data["name"], str):
+                kwargs["name"] = data["name"]
+            else:
+                self.fail("name", f"expected a string, got {_describe(data['name'])}")
+        frame = self.choice(data["frame"], FRAMES, "frame") if "frame" in data else "FLU"
+        if "gravity" in data:
+            kwargs["gravity"] = self.number(data["gravity"], "gravity", minimum=0.0)
+        if "model" in data:
+            model = data["model"]
+            if not isinstance(model, dict):
+                self.fail("model", f"expected a table, got {_describe(model)}")
+            else:
+                self.unknown_keys(model, MODEL_KEYS, "model")
+                if "centripetal" in model:
+                    from observa.symbols import CENTRIPETAL_MODELS
+
+                    kwargs["centripetal"] = self.choice(
+                        model["centripetal"], CENTRIPETAL_MODELS, "model.centripetal"
+                    )
+        sensors = self.sensors(data.get("sensors"), frame or "FLU")
+        requirements = self.requirements(data["requirements"]) if "requirements" in data else None
+        mounting = self.mounting(data["mounting"]) if "mounting" in data else None
+        if self.problems or frame is None or None in kwargs.values():
+            return None
+        return Layout(
+            sensors=sensors,
+            frame=frame,
+            source=self.source,
+            requirements=requirements,
+            mounting=mounting,
+            **kwargs,
+        )
+
+    def sensors(self, tables, frame: str) -> tuple:
+        if tables is None:
+            self.fail("sensors", "no sensors: add at least one [[sensors]] table")
+            return ()
+        if not isinstance(tables, list) or not all(isinstance(t, dict) for t in tables):
+            self.fail("sensors", f"expected an array of tables ([[sensors]]), got {_describe(tables)}")
+            return ()
+        if not tables:
+            self.fail("sensors", "no sensors: add at least one [[sensors]] table")
+            return ()
+        out, seen, counts = [], {}, {}
+        for i, table in enumerate(tables):
+            sensor = self.sensor(table, f"sensors[{i}]", frame, counts)
+            if sensor is None:
+                continue
+            if sensor.name in seen:
+                self.fail(
+                    f"sensors[{i}].name",
+                    f"duplicate sensor name {sensor.name!r} (also sensors[{seen[sensor.name]}])",
+                )
+            seen.setdefault(sensor.name, i)
+            out.append(sensor)
+        return tuple(out)
+
+    def sensor(self, table: dict, where: str, frame: str, counts: dict) -> Sensor | None:
+        before = len(self.problems)
+        if "type" not in table:
+            self.fail(where, "missing key 'type' (one of: " + ", ".join(REGISTRY) + ")")
+            return None
+        kind_name = table["type"]
+        if not isinstance(kind_name, str) or kind_name not in REGISTRY:
+            hint = (
+                difflib.get_close_matches(kind_name, list(REGISTRY), n=1, cutoff=0.5)
+                if isinstance(kind_name, str)
+                else []
+            )
+            extra = f"; did you mean {hint[0]!r}?" if hint else f"; known types: {', '.join(REGISTRY)}"
+            self.fail(_join(where, "type"), f"unknown sensor type {kind_name!r}{extra}")
+            return None
+        kind = REGISTRY[kind_name]
+        for key in table:
+            if key in kind.allowed_keys:
+                continue
+            if key == "position":
+                self.fail(
+                    _join(where, key),
+                    f"a {kind_name} reads the same anywhere on a rigid body; remove 'position'",
+                )
+            else:
+                self.unknown_keys({key: None}, kind.allowed_keys, where, f"key for a {kind_name}")
+        counts[kind_name] = counts.get(kind_name, 0) + 1
+        kwargs: dict = {"type": kind_name}
+        name = table.get("name", f"{kind_name}{counts[kind_name]}")
+        if not isinstance(name, str) or not IDENTIFIER.match(name):
+            self.fail(
+                _join(where, "name"),
+                f"expected a plain identifier (letters, digits, '_'), got {_describe(name)}",
+            )
+        kwargs["name"] = name
+        if kind.position_required:
+            if "position" not in table:
+                self.fail(where, f"missing key 'position' (a {kind_name}'s reading depends on its point)")
+            elif table["position"] == "generic":
+                kwargs["position"] = tuple(f"p{axis}_{name}" for axis in "xyz")
+            else:
+                kwargs["position"] = self.triple(table["position"], _join(where, "position"), symbols=True)
+        if "rotation" in table:
+            kwargs["rotation"] = self.triple(table["rotation"], _join(where, "rotation"))
+        if kind.selectable_axes:
+            if "axes" in table:
+                kwargs["axes"] = self.axes(table["axes"], _join(where, "axes"))
+        else:
+            kwargs["axes"] = kind.rows
+        if "noise" in table:
+            kwargs["noise"] = self.number(table["noise"], _join(where, "noise"), minimum=0.0)
+        if "bias" in table:
+            kwargs["bias"] = self.boolean(table["bias"], _join(where, "bias"))
+        if "field" in kind.keys:
+            if "field" in table:
+                fld = self.triple(table["field"], _join(where, "field"))
+                if fld is not None and not any(fld):
+                    self.fail(_join(where, "field"), "the field cannot be zero")
+                kwargs["field"] = fld
+            else:
+                from observa.kinematics import DEFAULT_FIELD
+
+                kwargs["field"] = DEFAULT_FIELD[frame]
+        if len(self.problems) > before:
+            return None
+        return Sensor(**kwargs)
+
+    def axes(self, value, where: str):
+        if not isinstance(value, list) or not value or not all(isinstance(a, str) for a in value):
+            self.fail(where, f"expected a non-empty list of 'x', 'y', 'z', got {_describe(value)}")
+            return None
+        bad = [a for a in value if a not in ("x", "y", "z")]
+        if bad:
+            self.fail(where, f"unknown axis {bad[0]!r}; axes are 'x', 'y', 'z'")
+            return None
+        if len(set(value)) != len(value):
+            self.fail(where, "an axis is listed twice")
+            return None
+        return tuple(value)
+
+    def requirements(self, table) -> Requirements | None:
+        if not isinstance(table, dict):
+            self.fail("requirements", f"expected a table, got {_describe(table)}")
+            return None
+        self.unknown_keys(table, REQUIREMENT_KEYS, "requirements")
+        kwargs: dict = {}
+        if "view" in table:
+            kwargs["view"] = self.choice(table["view"], VIEWS, "requirements.view")
+        if "observable" in table:
+            obs = table["observable"]
+            if not isinstance(obs, list) or not all(isinstance(s, str) for s in obs):
+                self.fail("requirements.observable", f"expected a list of state names, got {_describe(obs)}")
+            else:
+                kwargs["observable"] = tuple(obs)
+        if "redundancy" in table:
+            red = table["redundancy"]
+            if isinstance(red, bool) or not isinstance(red, int) or red < 0:
+                self.fail("requirements.redundancy", f"expected a whole number >= 0, got {_describe(red)}")
+            else:
+                kwargs["redundancy"] = red
+        if "max_sigma" in table:
+            bounds = table["max_sigma"]
+            if not isinstance(bounds, dict):
+                self.fail("requirements.max_sigma", f"expected a table of state = bound, got {_describe(bounds)}")
+            else:
+                pairs = [(k, self.number(v, f"requirements.max_sigma.{k}", positive=True)) for k, v in bounds.items()]
+                kwargs["max_sigma"] = tuple(pairs)
+        if None in kwargs.values() or any(v is None for _, v in kwargs.get("max_sigma", ())):
+            return None
+        return Requirements(**kwargs)
+
+    def mounting(self, table) -> Mounting | None:
+        if not isinstance(table, dict):
+            self.fail("mounting", f"expected a table, got {_describe(table)}")
+            return None
+        self.unknown_keys(table, MOUNTING_KEYS, "mounting")
+        if ("box" in table) == ("points" in table):
+            self.fail("mounting", "give exactly one of 'box' or 'points'")
+            return None
+        if "box" in table:
+            box = table["box"]
+            if not isinstance(box, dict):
+                self.fail("mounting.box", f"expected a table with min and max, got {_describe(box)}")
+                return None
+            self.unknown_keys(box, ("min", "max"), "mounting.box")
+            lo = self.triple(box.get("min"), "mounting.box.min")
+            hi = self.triple(box.get("max"), "mounting.box.max")
+            if lo is None or hi is None:
+                return None
+            if not all(a < b for a, b in zip(lo, hi)):
+                self.fail("mounting.box", "each min must be below its max")
+                return None
+            return Mounting(box=(lo, hi))
+        pts = table["points"]
+        if not isinstance(pts, list) or not pts:
+            self.fail("mounting.points", f"expected a list of [x, y, z] points, got {_describe(pts)}")
+            return None
+        out = [self.triple(p, f"mounting.points[{i}]") for i, p in enumerate(pts)]
+        return None if None in out else Mounting(points=tuple(out))
+
+
+def _join(where: str, key: str) -> str:
+    return f"{where}.{key}" if where else key
+
+
+def _describe(value) -> str:
+    if value is None:
+        return "nothing"
+    if isinstance(value, bool):
+        return f"a boolean ({str(value).lower()})"
+    if isinstance(value, str):
+        return f"a string ({value!r})"
+    if isinstance(value, (int, float)):
+        return f"a number ({value!r})"
+    if isinstance(value, list):
+        return f"a list of {len(value)}"
+    if isinstance(value, dict):
+        return "a table"
+    return type(value).__name__

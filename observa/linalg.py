@@ -1,0 +1,194 @@
+"""Pure linear algebra: numerical rank with a stated tolerance, elementary
+null-space directions, column-matroid components, and exact rank modulo a
+prime.  Arrays in, arrays out; nothing here knows about sensors.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+
+#: Singular values below ``RTOL * sigma_max`` of the column-scaled matrix
+#: count as zero.  Float noise of a layout's own numbers (cos 30 degrees and
+#: friends) sits near 1e-16; a real but weak dependence is far above 1e-10.
+RTOL = 1e-10
+#: Entries of orthonormal bases below this are zero when reading supports.
+ZERO = 1e-9
+
+
+@dataclass(frozen=True)
+class Structure:
+    """What a matrix's columns know, found numerically.
+
+    Attributes
+    ----------
+    rank : int
+    rtol : float
+        The relative tolerance the rank was read with.
+    sigma : ndarray
+        Singular values of the column-scaled matrix, descending.
+    zero_columns : tuple of int
+        Columns no row depends on.
+    directions : ndarray ``(k, n)``
+        Elementary null-space directions (fundamental circuits of one column
+        basis), each with a coefficient 1 on its pivot column.
+    pivots : tuple of int
+        Pivot column of each direction.
+    """
+
+    rank: int
+    rtol: float
+    sigma: np.ndarray
+    zero_columns: tuple
+    directions: np.ndarray
+    pivots: tuple
+
+
+def column_scale(H: np.ndarray) -> np.ndarray:
+    """Column norms, with 1 for zero columns (rank is blind to column scale;
+    scaling to unit columns makes the tolerance mean the same for metres,
+    g and tesla)."""
+    norms = np.linalg.norm(H, axis=0)
+    return np.where(norms > 0, norms, 1.0)
+
+
+def structure(H: np.ndarray, rtol: float = RTOL) -> Structure:
+    """Rank, null directions and zero columns of ``H`` at a relative tolerance.
+
+    >>> s = structure(np.array([[1.0, 2.0, 0.0]]))
+    >>> s.rank, s.zero_columns, s.directions.round(6).tolist()
+    (1, (2,), [[1.0, -0.5, 0.0], [0.0, 0.0, 1.0]])
+    """
+    m, n = H.shape
+    scale = column_scale(H)
+    Hs = H / scale
+    col_norm = np.linalg.norm(H, axis=0)
+    zero = tuple(int(j) for j in np.flatnonzero(col_norm <= rtol * max(col_norm.max(initial=0.0), 1e-300)))
+    if m == 0 or n == 0:
+        return Structure(0, rtol, np.zeros(0), tuple(range(n)), np.eye(n), tuple(range(n)))
+    _, sigma, vt = np.linalg.svd(Hs, full_matrices=True)
+    tol = rtol * (sigma[0] if sigma.size else 0.0)
+    rank = int(np.sum(sigma > tol)) if sigma.size and sigma[0] > 0 else 0
+    null = vt[rank:]  # rows span the null space of Hs
+    directions, pivots = rref(null, ZERO)
+    # Back to unscaled coordinates: Hs x' = 0 with x' = scale * x.
+    directions = directions / scale
+    for k, p in enumerate(pivots):
+        directions[k] /= directions[k, p]
+    directions[np.abs(directions) < ZERO * np.abs(directions).max(axis=1, keepdims=True)] = 0.0
+    return Structure(rank, rtol, sigma, zero, directions, pivots)
+
+
+def rref(A: np.ndarray, tol: float) -> tuple[np.ndarray, tuple]:
+    """Reduced row echelon form with partial pivoting; returns ``(R, pivots)``.
+
+    Rows of ``R`` are the nonzero rows only.
+
+    >>> R, piv = rref(np.array([[2.0, 4.0, 2.0], [1.0, 2.0, 3.0]]), 1e-12)
+    >>> R.tolist(), piv
+    ([[1.0, 2.0, 0.0], [0.0, 0.0, 1.0]], (0, 2))
+    """
+    R = np.array(A, dtype=float, copy=True)
+    rows, cols = R.shape
+    pivots = []
+    r = 0
+    for c in range(cols):
+        if r == rows:
+            break
+        k = r + int(np.argmax(np.abs(R[r:, c])))
+        if abs(R[k, c]) <= tol:
+            R[r:, c] = 0.0
+            continue
+        R[[r, k]] = R[[k, r]]
+        R[r] /= R[r, c]
+        others = np.arange(rows) != r
+        R[others] -= np.outer(R[others, c], R[r])
+        pivots.append(c)
+        r += 1
+    R = R[:r]
+    R[np.abs(R) <= tol] = 0.0
+    return R, tuple(pivots)
+
+
+def components(n: int, supports) -> list[list[int]]:
+    """Connected components of the sets in ``supports`` over ``range(n)``.
+
+    The fundamental circuits of any column basis determine the connected
+    components of a column matroid; this is the union-find over them.
+
+    >>> components(5, [{0, 1}, {1, 3}])
+    [[0, 1, 3], [2], [4]]
+    """
+    parent = list(range(n))
+
+    def find(i):
+        while parent[i] != i:
+            parent[i] = parent[parent[i]]
+            i = parent[i]
+        return i
+
+    for support in supports:
+        items = sorted(support)
+        for j in items[1:]:
+            parent[find(j)] = find(items[0])
+    groups: dict = {}
+    for i in range(n):
+        groups.setdefault(find(i), []).append(i)
+    return sorted(groups.values())
+
+
+def row_space_basis(H: np.ndarray, columns, rtol: float = RTOL) -> np.ndarray:
+    """Reduced basis of the row space of ``H[:, columns]`` (leading 1s).
+
+    For a connected component of the column matroid these are the observable
+    combinations of its states: the row space of ``H`` splits into its
+    components' row spaces.
+    """
+    sub = H[:, columns]
+    scale = column_scale(sub)
+    _, sigma, vt = np.linalg.svd(sub / scale, full_matrices=False)
+    rank = int(np.sum(sigma > rtol * sigma[0])) if sigma.size and sigma[0] > 0 else 0
+    basis, pivots = rref(vt[:rank], ZERO)
+    basis = basis * scale  # c'^T x' = c'^T (scale * x)
+    for k, p in enumerate(pivots):
+        basis[k] /= basis[k, p]
+    basis[np.abs(basis) < ZERO * np.abs(basis).max(axis=1, keepdims=True)] = 0.0
+    return basis
+
+
+# --------------------------------------------------------------------------
+# Exact rank over a prime field
+
+
+def rank_mod_p(A: np.ndarray, prime: int) -> int:
+    """Rank of an integer matrix over GF(prime), ``prime < 2**31``.
+
+    Products of two residues stay below 2**62, so int64 never overflows.
+
+    >>> rank_mod_p(np.array([[1, 2], [2, 4]]), 7), rank_mod_p(np.array([[1, 2], [2, 5]]), 7)
+    (1, 2)
+    """
+    if prime >= 2**31:
+        raise ValueError("prime must be below 2**31 for int64 elimination")
+    M = np.array(A, dtype=np.int64) % prime
+    if M.shape[0] < M.shape[1]:
+        M = M.T.copy()  # eliminate along the shorter side
+    rows, cols = M.shape
+    r = 0
+    for c in range(cols):
+        if r == rows:
+            break
+        nz = np.flatnonzero(M[r:, c])
+        if nz.size == 0:
+            continue
+        k = r + int(nz[0])
+        if k != r:
+            M[[r, k]] = M[[k, r]]
+        inv = pow(int(M[r, c]), prime - 2, prime)
+        M[r] = (M[r] * inv) % prime
+        below = r + 1 + np.flatnonzero(M[r + 1 :, c])
+        if below.size:
+            M[below] = (M[below] - (M[below, c, None] * M[r]) % prime) % prime
+        r += 1
+    return r

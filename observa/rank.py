@@ -1,0 +1,187 @@
+"""``observa rank``: rank, per-state verdicts, groups, directions, combinations.
+
+Two ranks are reported, and they answer different questions:
+
+- ``rank``: at the layout's numbers, read from the singular values of the
+  column-scaled matrix with relative tolerance :data:`observa.linalg.RTOL`.
+  Position symbols take seeded values (:func:`observa.emission.symbol_value`).
+  The verdicts are read at these numbers.
+- ``generic_rank``: what the same sensor mix reaches with every placement
+  parameter (positions, mounting rotations, field direction) in general
+  position: exact rank over GF(p) at seeded random integer points, the
+  largest of two draws with two different primes.  By Schwartz-Zippel a
+  draw falls short only if a nonzero minor of degree ``<= r*d`` vanishes
+  there, with probability ``<= r*d/p``; the report carries the bound for
+  both draws.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+
+import numpy as np
+
+from observa.emission import SEED, EmissionModel, build_emission
+from observa.layout import Layout
+from observa.linalg import RTOL, components, rank_mod_p, row_space_basis, structure
+from observa.symbols import CENTRIPETAL_MODELS, PARAMS
+
+PRIMES = (2_147_483_647, 2_147_483_629)  # 2**31 - 1 and the prime below it
+#: Degree of each parameter in the random draw: a rotation entry is
+#: quadratic in its integer quaternion, gravity is fixed.
+_DRAW_DEGREE = {**{p: 1 for p in PARAMS["position"] + PARAMS["field"]},
+                **{p: 2 for p in PARAMS["rotation"]}, "G": 0}  # fmt: skip
+
+
+@dataclass(frozen=True)
+class Group:
+    """Confounded states that only combinations determine."""
+
+    states: tuple
+    directions: tuple  # ({state: coefficient}, ...) unobservable
+    combinations: tuple  # ({state: coefficient}, ...) observable
+
+
+@dataclass(frozen=True)
+class GenericRank:
+    rank: int
+    draws: int
+    failure_bound: float  # probability that every draw fell short
+
+
+@dataclass(frozen=True)
+class RankReport:
+    """The result of :func:`analyze_rank`; render it, do not recompute it."""
+
+    view: str
+    layout: str
+    source: str
+    centripetal: str
+    states: tuple
+    measurements: tuple
+    rank: int
+    rtol: float
+    generic: GenericRank
+    observable: tuple
+    unseen: tuple
+    groups: tuple
+    directions: tuple
+    symbol_values: dict = field(default_factory=dict)
+    other_model: dict | None = None
+
+    @property
+    def generic_rank(self) -> int:
+        return self.generic.rank
+
+    @property
+    def confounded(self) -> tuple:
+        return tuple(g.states for g in self.groups)
+
+    @property
+    def combinations(self) -> tuple:
+        return tuple(c for g in self.groups for c in g.combinations)
+
+    @property
+    def degenerate(self) -> bool:
+        return self.rank < self.generic.rank
+
+
+def generic_rank(model: EmissionModel, draws: int = 2) -> GenericRank:
+    """Exact generic rank of ``model``'s sensor mix (see module docstring)."""
+    m, n = model.shape
+    bound = min(m, n)
+    rng = np.random.default_rng(SEED)
+    best, used = 0, 0
+    for prime in PRIMES[:draws]:
+        used += 1
+        best = max(best, rank_mod_p(model.modular(prime, rng), prime))
+        if best == bound:  # a draw never overshoots: nothing left to find
+            break
+    d = max((_draw_degree(b.template) for b in model.blocks), default=0)
+    failure = 1.0
+    for prime in PRIMES[:used]:
+        failure *= min(1.0, best * d / prime)
+    if best == bound:
+        failure = 0.0
+    return GenericRank(best, used, failure)
+
+
+def _draw_degree(tpl) -> int:
+    exps, _ = tpl._monomials
+    if exps.size == 0:
+        return 0
+    weights = np.array([_DRAW_DEGREE[p] for p in tpl.params])
+    return int((exps @ weights).max())
+
+
+def _coefficients(vector, states) -> dict:
+    return {states[j]: float(f"{vector[j]:.10g}") for j in np.flatnonzero(vector)}
+
+
+def analyze_rank(layout: Layout, centripetal: str | None = None) -> RankReport:
+    """Rank and verdicts of a layout in the emission view.
+
+    >>> from observa.layout import layout_from_dict
+    >>> lay = layout_from_dict({"sensors": [
+    ...     {"type": "gyroscope", "bias": True}, {"type": "zero_rate"}]})
+    >>> r = analyze_rank(lay)
+    >>> r.rank, r.observable
+    (6, ('w_x', 'w_y', 'w_z', 'b_gyroscope1_x', 'b_gyroscope1_y', 'b_gyroscope1_z'))
+    """
+    centripetal = centripetal or layout.centripetal
+    model = build_emission(layout, centripetal)
+    H = model.numeric()
+    st = structure(H)
+    states = model.states
+    n = len(states)
+    zero = set(st.zero_columns)
+    supports = [set(np.flatnonzero(d)) for d in st.directions]
+    in_circuit = set().union(*supports) if supports else set()
+    observable = tuple(states[j] for j in range(n) if j not in in_circuit and j not in zero)
+    unseen = tuple(states[j] for j in sorted(zero))
+    groups = []
+    for comp in components(n, supports):
+        if len(comp) < 2:
+            continue
+        dirs = tuple(
+            _coefficients(d, states) for d, s in zip(st.directions, supports) if s <= set(comp)
+        )
+        combos = tuple(
+            _coefficients(_embed(row, comp, n), states) for row in row_space_basis(H, comp)
+        )
+        groups.append(Group(tuple(states[j] for j in comp), dirs, combos))
+    other = None
+    if any(s.type == "accelerometer" for s in layout.sensors):
+        alt = next(c for c in CENTRIPETAL_MODELS if c != centripetal)
+        alt_model = build_emission(layout, alt)
+        other = {
+            "centripetal": alt,
+            "states": len(alt_model.states),
+            "rank": structure(alt_model.numeric()).rank,
+            "generic_rank": generic_rank(alt_model).rank,
+        }
+    from observa.emission import symbol_value
+
+    return RankReport(
+        view="emission",
+        layout=layout.name or layout.source,
+        source=layout.source,
+        centripetal=centripetal,
+        states=states,
+        measurements=model.measurements,
+        rank=st.rank,
+        rtol=RTOL,
+        generic=generic_rank(model),
+        observable=observable,
+        unseen=unseen,
+        groups=tuple(groups),
+        directions=tuple(_coefficients(d, states) for d in st.directions),
+        symbol_values={name: symbol_value(name) for name in model.symbols},
+        other_model=other,
+    )
+
+
+def _embed(row, columns, n) -> np.ndarray:
+    out = np.zeros(n)
+    out[list(columns)] = row
+    return out

@@ -1,0 +1,205 @@
+"""Turning result objects into rich tables or JSON.  No analysis happens here."""
+
+from __future__ import annotations
+
+from observa.terminal import out
+
+CENTRIPETAL_TEXT = {
+    "full": "full physics: w x (w x p), all six products w_i*w_j",
+    "diagonal": "the seed page's diagonal model: squares w_i^2 only, cross terms dropped",
+}
+
+
+def linear_text(coefficients: dict, digits: int = 4) -> str:
+    """``{a_x: 1, R31: 9.80665}`` -> ``a_x + 9.807·R31``.
+
+    >>> linear_text({"a_x": 1.0, "R31": -0.1019716213})
+    'a_x − 0.102·R31'
+    """
+    parts = []
+    for k, (state, c) in enumerate(coefficients.items()):
+        sign = "−" if c < 0 else "+"
+        mag = abs(c)
+        term = state if abs(mag - 1.0) < 1e-12 else f"{mag:.{digits}g}·{state}"
+        if k == 0:
+            parts.append(term if sign == "+" else f"−{term}")
+        else:
+            parts.append(f"{sign} {term}")
+    return " ".join(parts) or "0"
+
+
+# --------------------------------------------------------------------------
+# rank
+
+
+def rank_json(r) -> dict:
+    return {
+        "view": r.view,
+        "layout": r.layout,
+        "centripetal": r.centripetal,
+        "states": list(r.states),
+        "measurements": list(r.measurements),
+        "rank": r.rank,
+        "rank_tolerance": r.rtol,
+        "generic_rank": r.generic_rank,
+        "generic_draws": r.generic.draws,
+        "generic_failure_bound": r.generic.failure_bound,
+        "degenerate": r.degenerate,
+        "observable": list(r.observable),
+        "confounded": [list(g) for g in r.confounded],
+        "unseen": list(r.unseen),
+        "directions": [dict(d) for d in r.directions],
+        "combinations": [dict(c) for c in r.combinations],
+        "groups": [
+            {
+                "states": list(g.states),
+                "directions": [dict(d) for d in g.directions],
+                "combinations": [dict(c) for c in g.combinations],
+                "combinations_text": [linear_text(c) for c in g.combinations],
+            }
+            for g in r.groups
+        ],
+        "symbol_values": dict(r.symbol_values),
+        "other_model": r.other_model,
+    }
+
+
+def rank_summary(r) -> str:
+    return (
+        f"rank {r.rank} of {len(r.states)} states at the layout's numbers; "
+        f"generic rank {r.generic_rank}"
+    )
+
+
+def render_rank(r, quiet: bool = False) -> None:
+    from rich.table import Table
+
+    con = out()
+    if quiet:
+        con.print(f"{r.layout}: {rank_summary(r)}")
+        return
+    con.print(f"[bold]{r.layout}[/bold] · {r.view} view · {len(r.measurements)} measurements")
+    con.print(f"centripetal model: {r.centripetal} ({CENTRIPETAL_TEXT[r.centripetal]})")
+    con.print(
+        f"[bold]rank {r.rank}[/bold] of {len(r.states)} states at the layout's numbers "
+        f"(SVD of the column-scaled matrix; singular values below {r.rtol:g}·σmax count as zero)"
+    )
+    bound = f"P(wrong) ≤ {r.generic.failure_bound:.1e}" if r.generic.failure_bound else "exact"
+    con.print(
+        f"generic rank {r.generic_rank} (same sensor mix, positions/rotations/field in general "
+        f"position; exact over GF(p), {r.generic.draws} random draw(s), {bound})"
+    )
+    if r.degenerate:
+        con.print(
+            f"[yellow]degenerate placement: the layout's numbers lose "
+            f"{r.generic_rank - r.rank} rank against the generic {r.generic_rank}[/yellow]"
+        )
+    if r.symbol_values:
+        vals = ", ".join(f"{k}={v:.3f}" for k, v in r.symbol_values.items())
+        con.print(f"position symbols evaluated at seeded values: {vals}")
+    if r.other_model:
+        o = r.other_model
+        con.print(
+            f"under the {o['centripetal']} model ({CENTRIPETAL_TEXT[o['centripetal']]}): "
+            f"rank {o['rank']} of {o['states']} (generic {o['generic_rank']})"
+        )
+    table = Table(title="verdict per state", title_justify="left")
+    table.add_column("state")
+    table.add_column("verdict")
+    table.add_column("group")
+    group_of = {s: k + 1 for k, g in enumerate(r.groups) for s in g.states}
+    style = {"observable": "green", "confounded": "yellow", "unseen": "red"}
+    for s in r.states:
+        verdict = "observable" if s in r.observable else "unseen" if s in r.unseen else "confounded"
+        table.add_row(s, f"[{style[verdict]}]{verdict}[/]", str(group_of.get(s, "")))
+    con.print(table)
+    for k, g in enumerate(r.groups, 1):
+        con.print(f"[bold]group {k}[/bold]: {', '.join(g.states)}")
+        for c in g.combinations:
+            con.print(f"  known:   {linear_text(c)}")
+        for d in g.directions:
+            con.print(f"  unknown: direction {linear_text(d)}")
+
+
+# --------------------------------------------------------------------------
+# matrix
+
+
+def matrix_json(model, H) -> dict:
+    import sympy as sp
+
+    return {
+        "layout": model.layout.name or model.layout.source,
+        "centripetal": model.centripetal,
+        "states": list(model.states),
+        "measurements": list(model.measurements),
+        "matrix": [[sp.sstr(e, full_prec=False) for e in H.row(i)] for i in range(H.rows)],
+    }
+
+
+def render_matrix(model, H, fmt: str) -> None:
+    import sympy as sp
+
+    con = out()
+    if fmt == "latex":
+        states = " \\\\ ".join(sp.latex(sp.Symbol(s)) for s in model.states)
+        body = sp.latex(H, full_prec=False, mat_delim="[")
+        con.print(f"{body} \\begin{{bmatrix}} {states} \\end{{bmatrix}}", markup=False, soft_wrap=True)
+        return
+    cells = [[sp.sstr(e, full_prec=False) for e in H.row(i)] for i in range(H.rows)]
+    if fmt == "markdown":
+        lines = ["| measurement | " + " | ".join(model.states) + " |"]
+        lines.append("|---" * (len(model.states) + 1) + "|")
+        lines += [f"| {m} | " + " | ".join(row) + " |" for m, row in zip(model.measurements, cells)]
+        con.print("\n".join(lines), markup=False, soft_wrap=True)
+        return
+    from rich.table import Table
+
+    table = Table(title=f"emission matrix ({model.centripetal} centripetal model)", title_justify="left")
+    table.add_column("")
+    for s in model.states:
+        table.add_column(s, overflow="fold")
+    for m, row in zip(model.measurements, cells):
+        table.add_row(m, *row)
+    con.print(table)
+
+
+# --------------------------------------------------------------------------
+# sensors
+
+
+def sensors_json(kinds) -> dict:
+    from observa.symbols import group_states
+
+    return {
+        "sensors": [
+            {
+                "type": k.name,
+                "measures": k.measures,
+                "position_matters": k.position_required,
+                "parameters": [p for p in k.allowed_keys if p != "type"],
+                "states": {c: [s for g in k.brings for s in group_states(g, c)] for c in ("full", "diagonal")},
+                "bias_states": "bias" in k.keys,
+            }
+            for k in kinds
+        ]
+    }
+
+
+def render_sensors(kinds) -> None:
+    from rich.table import Table
+
+    table = Table(title="sensor types", title_justify="left")
+    for col in ("type", "measures", "position", "parameters", "states it brings"):
+        table.add_column(col, overflow="fold")
+    for item in sensors_json(kinds)["sensors"]:
+        states = ", ".join(item["states"]["full"]) + (", b_<name>_<axis>" if item["bias_states"] else "")
+        table.add_row(
+            item["type"],
+            item["measures"],
+            "matters" if item["position_matters"] else "no",
+            ", ".join(item["parameters"]),
+            states,
+        )
+    out().print(table)
+    out().print("states: the emission view; under centripetal = \"diagonal\" only w_xx w_yy w_zz of the products")

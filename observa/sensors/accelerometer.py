@@ -1,0 +1,55 @@
+"""Accelerometer: specific force at its point, in its own frame.
+
+For a rigid body with origin acceleration ``a`` (body frame), angular rate
+``w`` and angular acceleration ``alpha`` (both body frame), the point ``p``
+accelerates by ``a + alpha x p + w x (w x p)`` (Euler and centripetal terms;
+the Coriolis term vanishes because ``p`` is fixed in the body).  The sensor
+feels that minus gravity: ``- R^T g_world = s g R^T e_z``, with ``s = +1`` in
+ENU (FLU bodies) and ``-1`` in NED (FRD bodies).  The sensor frame is turned
+by its mounting rotation ``M``: ``reading = M^T (...)``.
+"""
+
+from __future__ import annotations
+
+from observa.sensors.base import (
+    SensorKind,
+    add,
+    bias_states,
+    cross,
+    make_template,
+    matvec,
+    rate_products_to_features,
+    scale,
+    transpose,
+)
+from observa.symbols import AXES, Sym, group_states
+
+
+def derive(centripetal: str, bias: bool):
+    s = Sym.get()
+    p, M, G = s["position"], s["rotation"], s["gravity"]
+    a, alpha, w, R = s["a"], s["alpha"], s["w"], s["R"]
+    gravity_term = scale(G, matvec(transpose(R), [0, 0, 1]))  # s g R^T e_z
+    specific_force = add(a, cross(alpha, p), cross(w, cross(w, p)), gravity_term)
+    reading = rate_products_to_features(matvec(transpose(M), specific_force), centripetal)
+    if bias:
+        reading = add(reading, s["bias"])
+    states = (
+        group_states("a", centripetal)
+        + group_states("alpha", centripetal)
+        + group_states("products", centripetal)
+        + group_states("R", centripetal)
+        + bias_states(bias)
+    )
+    return make_template(reading, states, ("position", "rotation", "gravity"), AXES)
+
+
+KIND = SensorKind(
+    name="accelerometer",
+    measures="specific force at its point: a + alpha x p + w x (w x p) + gravity term",
+    keys=("rotation", "axes", "bias"),
+    position_required=True,
+    brings=("a", "alpha", "products", "R"),
+    derive=derive,
+    doc=__doc__,
+)

@@ -1,0 +1,32 @@
+"""Depth sensor: the vertical world coordinate of its own point.
+
+The point ``p`` of the body is at ``r + R p`` in the world, so the sensor
+reads ``p_z + R31 p_x + R32 p_y + R33 p_z``: the seed page's row
+``[p_x p_y p_z 1] [R31 R32 R33 z]^T``.  (In NED this is depth; in ENU it is
+height, the negative of depth: the sign does not change what is observable.)
+"""
+
+from __future__ import annotations
+
+from observa.sensors.base import SensorKind, make_template, matvec
+from observa.symbols import Sym, group_states
+
+
+def derive(centripetal: str, bias: bool):
+    s = Sym.get()
+    world_point = matvec(s["R"], s["position"])
+    reading = [s["p_z"] + world_point[2]]
+    states = group_states("R", centripetal) + group_states("p_z", centripetal)
+    return make_template(reading, states, ("position",), ("",))
+
+
+KIND = SensorKind(
+    name="depth",
+    measures="vertical world position of its point, p_z + (R p)_z",
+    keys=(),
+    position_required=True,
+    brings=("R", "p_z"),
+    rows=("",),
+    derive=derive,
+    doc=__doc__,
+)

@@ -1,0 +1,32 @@
+"""Gyroscope: the body's angular rate in its own frame, plus an optional bias.
+
+The rate is the same at every point of a rigid body, so the position does
+not enter: ``reading = M^T w (+ b)``.  With ``bias = true`` each measured axis
+carries a constant offset state ``b_<sensor>_<axis>``; the seed page shows
+that any number of biased gyroscopes stays three equations short.
+"""
+
+from __future__ import annotations
+
+from observa.sensors.base import SensorKind, add, bias_states, make_template, matvec, transpose
+from observa.symbols import AXES, Sym, group_states
+
+
+def derive(centripetal: str, bias: bool):
+    s = Sym.get()
+    reading = matvec(transpose(s["rotation"]), s["w"])
+    if bias:
+        reading = add(reading, s["bias"])
+    states = group_states("w", centripetal) + bias_states(bias)
+    return make_template(reading, states, ("rotation",), AXES)
+
+
+KIND = SensorKind(
+    name="gyroscope",
+    measures="angular rate w (+ bias when bias = true)",
+    keys=("rotation", "axes", "bias"),
+    position_required=False,
+    brings=("w",),
+    derive=derive,
+    doc=__doc__,
+)

@@ -1,0 +1,27 @@
+"""Zero-rate pseudo-sensor: the seed page's calibration step.
+
+While the vehicle is held still, a "sensor" asserting ``w = 0`` with tiny
+variance pins the rates, so that biased gyroscopes can solve for their
+offsets.  It reads the three rates directly.
+"""
+
+from __future__ import annotations
+
+from observa.sensors.base import SensorKind, make_template
+from observa.symbols import AXES, Sym, group_states
+
+
+def derive(centripetal: str, bias: bool):
+    s = Sym.get()
+    return make_template(s["w"], group_states("w", centripetal), (), AXES)
+
+
+KIND = SensorKind(
+    name="zero_rate",
+    measures="calibration pseudo-sensor: asserts w = 0",
+    keys=(),
+    position_required=False,
+    brings=("w",),
+    derive=derive,
+    doc=__doc__,
+)
