@@ -324,10 +324,10 @@ class _Checker:
             if key == "position":
                 self.fail(
                     _join(where, key),
-                    f"a {kind_name} reads the same anywhere on a rigid body; remove 'position'",
+                    f"{_article(kind_name)} reads the same anywhere on a rigid body; remove 'position'",
                 )
             else:
-                self.unknown_keys({key: None}, kind.allowed_keys, where, f"key for a {kind_name}")
+                self.unknown_keys({key: None}, kind.allowed_keys, where, f"key for {_article(kind_name)}")
         counts[kind_name] = counts.get(kind_name, 0) + 1
         kwargs: dict = {"type": kind_name}
         name = table.get("name", f"{kind_name}{counts[kind_name]}")
@@ -339,7 +339,7 @@ class _Checker:
         kwargs["name"] = name
         if kind.position_required:
             if "position" not in table:
-                self.fail(where, f"missing key 'position' (a {kind_name}'s reading depends on its point)")
+                self.fail(where, f"missing key 'position' ({_article(kind_name)}'s reading depends on its point)")
             elif table["position"] == "generic":
                 kwargs["position"] = tuple(f"p{axis}_{name}" for axis in "xyz")
             else:
@@ -441,6 +441,10 @@ class _Checker:
             return None
         out = [self.triple(p, f"mounting.points[{i}]") for i, p in enumerate(pts)]
         return None if None in out else Mounting(points=tuple(out))
+
+
+def _article(noun: str) -> str:
+    return f"an {noun}" if noun[0] in "aeiou" else f"a {noun}"
 
 
 def _join(where: str, key: str) -> str:

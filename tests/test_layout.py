@@ -1,0 +1,184 @@
+"""Bad input: every mistake is exit code 2 with the file, the key and what is wrong."""
+
+from __future__ import annotations
+
+import os
+import subprocess
+import sys
+from pathlib import Path
+
+import pytest
+
+from observa.errors import LayoutError
+from observa.layout import load_layout
+
+from helpers import layout
+
+BAD = Path(__file__).parent / "bad_layouts"
+
+# file -> the exact problem line(s) after "<file>: "
+EXPECTED = {
+    "unknown_top_key.toml": ["nmae: unknown key; did you mean 'name'?"],
+    "unknown_sensor_key.toml": ["sensors[0].rotaton: unknown key for an accelerometer; did you mean 'rotation'?"],
+    "unknown_type.toml": ["sensors[0].type: unknown sensor type 'accelerometr'; did you mean 'accelerometer'?"],
+    "wrong_type.toml": ["sensors[0].noise: expected a number, got a string ('small')"],
+    "wrong_length.toml": ["sensors[1].position: expected 3 numbers or symbol names, got 2"],
+    "nan.toml": ["sensors[0].position[1]: expected a finite number, got nan"],
+    "inf.toml": ["gravity: expected a finite number, got inf"],
+    "negative_noise.toml": ["sensors[0].noise: must be at least 0, got -0.1"],
+    "duplicate_name.toml": ["sensors[1].name: duplicate sensor name 'imu' (also sensors[0])"],
+    "empty.toml": ["sensors: no sensors: add at least one [[sensors]] table"],
+    "syntax.toml": ["TOML syntax error: Unclosed array (at end of document)"],
+    "syntax_line.toml": [
+        "TOML syntax error: Expected '=' after a key in a key/value pair (at line 2, column 6)"
+    ],
+    "binary.toml": ["not a text file (NUL byte at offset 8)"],
+    "expression.toml": [
+        "sensors[0].position[0]: \"__import__('os').system('echo pwned')\" is not a plain identifier "
+        "(a symbol is a name such as 'px1'; expressions are never evaluated)"
+    ],
+    "bool_number.toml": ["sensors[0].position[0]: expected a number, got a boolean (true)"],
+    "position_on_gyroscope.toml": [
+        "sensors[0].position: a gyroscope reads the same anywhere on a rigid body; remove 'position'"
+    ],
+    "missing_position.toml": [
+        "sensors[0]: missing key 'position' (an accelerometer's reading depends on its point)"
+    ],
+    "bad_axes.toml": ["sensors[0].axes: unknown axis 'w'; axes are 'x', 'y', 'z'"],
+    "bad_frame.toml": ["frame: 'NED' is not one of 'FLU', 'FRD'"],
+    "bad_centripetal.toml": [
+        "model.centripetal: 'diagnal' is not one of 'full', 'diagonal'; did you mean 'diagonal'?"
+    ],
+    "zero_field.toml": ["sensors[0].field: the field cannot be zero"],
+    "sensors_not_array.toml": [
+        "sensors: expected an array of tables ([[sensors]]), got a string ('depth')"
+    ],
+    "many_problems.toml": [
+        "gravty: unknown key; did you mean 'gravity'?",
+        "sensors[0].position: expected 3 numbers or symbol names, got 2",
+        "sensors[1].type: unknown sensor type 'gyroscop'; did you mean 'gyroscope'?",
+        "sensors[2].noise: must be at least 0, got -1",
+    ],
+}
+
+
+def test_every_bad_layout_file_has_an_expectation():
+    assert sorted(p.name for p in BAD.glob("*.toml")) == sorted(EXPECTED)
+
+
+@pytest.mark.parametrize("name", sorted(EXPECTED))
+def test_bad_layout_problems(name):
+    path = BAD / name
+    with pytest.raises(LayoutError) as info:
+        load_layout(path)
+    assert info.value.problems == [f"{path}: {line}" for line in EXPECTED[name]]
+
+
+def run_cli(*args, env=None):
+    return subprocess.run(
+        [sys.executable, "-m", "observa", *args],
+        capture_output=True,
+        text=True,
+        env={**os.environ, **(env or {})},
+    )
+
+
+@pytest.mark.parametrize("name", ["many_problems.toml", "binary.toml", "expression.toml", "syntax_line.toml"])
+def test_cli_exit_2_with_message_and_no_traceback(name):
+    path = str(BAD / name)
+    result = run_cli("rank", path)
+    assert result.returncode == 2
+    assert result.stdout == ""
+    assert "Traceback" not in result.stderr
+    for line in EXPECTED[name]:
+        assert f"{path}: {line}" in result.stderr
+
+
+def test_expression_is_never_evaluated(tmp_path):
+    marker = tmp_path / "pwned"
+    bad = tmp_path / "evil.toml"
+    bad.write_text(
+        '[[sensors]]\ntype = "depth"\n'
+        f'position = ["__import__(\'pathlib\').Path(\'{marker}\').touch()", "y", "z"]\n'
+    )
+    assert run_cli("rank", str(bad)).returncode == 2
+    assert not marker.exists()
+
+
+def test_missing_file_and_directory(tmp_path):
+    missing = run_cli("rank", str(tmp_path / "nope.toml"))
+    assert (missing.returncode, missing.stderr) == (2, f"observa: error: {tmp_path / 'nope.toml'}: no such file\n")
+    folder = run_cli("rank", str(tmp_path))
+    assert folder.returncode == 2
+    assert f"{tmp_path}: is a directory, not a layout file" in folder.stderr
+
+
+def test_unreadable_file(tmp_path):
+    path = tmp_path / "secret.toml"
+    path.write_text('[[sensors]]\ntype = "zero_rate"\n')
+    path.chmod(0)
+    if os.access(path, os.R_OK):  # root reads anything: nothing to test here
+        pytest.skip("running as a user that can read mode-000 files")
+    result = run_cli("rank", str(path))
+    assert result.returncode == 2 and "cannot read" in result.stderr
+
+
+def test_not_utf8(tmp_path):
+    path = tmp_path / "latin1.toml"
+    path.write_bytes('name = "caf\xe9"\n'.encode("latin-1"))
+    with pytest.raises(LayoutError, match=r"latin1.toml: not UTF-8 text \(bad byte at offset 11\)"):
+        load_layout(path)
+
+
+def test_symbols_from_identifiers_and_generic():
+    lay = layout(
+        {"type": "depth", "name": "d1", "position": ["px1", "py1", 0.5]},
+        {"type": "accelerometer", "name": "acc", "position": "generic"},
+    )
+    assert lay.sensors[0].position == ("px1", "py1", 0.5)
+    assert lay.sensors[1].position == ("px_acc", "py_acc", "pz_acc")
+
+
+def test_defaults_names_frame_gravity_field():
+    lay = layout({"type": "gyroscope"}, {"type": "gyroscope"}, {"type": "magnetometer"}, frame="FRD")
+    assert [s.name for s in lay.sensors] == ["gyroscope1", "gyroscope2", "magnetometer1"]
+    assert lay.gravity == 9.80665 and lay.gravity_sign == -1
+    assert lay.sensors[2].field == (2.0e-5, 0.0, 4.5e-5)  # NED: north and down
+
+
+def test_requirements_and_mounting_validated():
+    lay = layout(
+        {"type": "depth", "position": [0, 0, 0]},
+        requirements={"view": "local", "observable": ["p_z"], "redundancy": 1, "max_sigma": {"p_z": 0.01}},
+        mounting={"box": {"min": [-1, -1, -1], "max": [1, 1, 1]}},
+    )
+    assert lay.requirements.max_sigma == (("p_z", 0.01),)
+    assert lay.mounting.box == ((-1.0, -1.0, -1.0), (1.0, 1.0, 1.0))
+    with pytest.raises(LayoutError) as info:
+        layout(
+            {"type": "depth", "position": [0, 0, 0]},
+            requirements={"view": "globl", "redundancy": -1, "max_sigma": {"p_z": 0}},
+            mounting={"box": {"min": [1, 0, 0], "max": [0, 1, 1]}},
+        )
+    assert info.value.problems == [
+        "test.toml: requirements.view: 'globl' is not one of 'emission', 'local', 'dynamic'; did you mean 'local'?",
+        "test.toml: requirements.redundancy: expected a whole number >= 0, got a number (-1)",
+        "test.toml: requirements.max_sigma.p_z: must be positive, got 0",
+        "test.toml: mounting.box: each min must be below its max",
+    ]
+
+
+def test_frozen_objects_check_themselves():
+    from dataclasses import FrozenInstanceError
+
+    from observa.layout import Layout, Sensor
+
+    lay = layout({"type": "depth", "position": [0, 0, 0]})
+    with pytest.raises(FrozenInstanceError):
+        lay.sensors[0].noise = 1.0
+    with pytest.raises(ValueError, match="at least one sensor"):
+        Layout(sensors=())
+    with pytest.raises(ValueError, match="unknown sensor type"):
+        Sensor(type="sonar", name="s")
+    with pytest.raises(ValueError, match="unique"):
+        Layout(sensors=(Sensor(type="gyroscope", name="g"), Sensor(type="gyroscope", name="g")))
