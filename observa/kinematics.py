@@ -73,3 +73,16 @@ def quaternion_rotation_unnormalized(q: tuple) -> list[list]:
         [2 * (x * y + w * z), w * w - x * x + y * y - z * z, 2 * (y * z - w * x)],
         [2 * (x * z - w * y), 2 * (y * z + w * x), w * w - x * x - y * y + z * z],
     ]
+
+
+def zyx_from_matrix(R: np.ndarray) -> tuple[float, float, float]:
+    """``(roll, pitch, yaw)`` in degrees of a rotation matrix (inverse of
+    :func:`rotation_zyx` away from pitch = +-90 degrees).
+
+    >>> [round(v, 9) for v in zyx_from_matrix(rotation_zyx(10, -20, 30))]
+    [10.0, -20.0, 30.0]
+    """
+    pitch = -math.asin(max(-1.0, min(1.0, R[2, 0])))
+    roll = math.atan2(R[2, 1], R[2, 2])
+    yaw = math.atan2(R[1, 0], R[0, 0])
+    return math.degrees(roll), math.degrees(pitch), math.degrees(yaw)

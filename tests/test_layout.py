@@ -113,14 +113,18 @@ def test_missing_file_and_directory(tmp_path):
     assert f"{tmp_path}: is a directory, not a layout file" in folder.stderr
 
 
-def test_unreadable_file(tmp_path):
+def test_unreadable_file(tmp_path, monkeypatch):
+    """Root reads mode-000 files, so the permission error is raised by hand."""
     path = tmp_path / "secret.toml"
     path.write_text('[[sensors]]\ntype = "zero_rate"\n')
-    path.chmod(0)
-    if os.access(path, os.R_OK):  # root reads anything: nothing to test here
-        pytest.skip("running as a user that can read mode-000 files")
-    result = run_cli("rank", str(path))
-    assert result.returncode == 2 and "cannot read" in result.stderr
+
+    def refuse(self):
+        raise PermissionError(13, "Permission denied")
+
+    monkeypatch.setattr(Path, "read_bytes", refuse)
+    with pytest.raises(LayoutError) as info:
+        load_layout(path)
+    assert info.value.problems == [f"{path}: cannot read: Permission denied"]
 
 
 def test_not_utf8(tmp_path):
