@@ -25,7 +25,7 @@ _OFFSETS = np.arange(-4, 5)
 def derivative(f, t: float, h: float = 1e-2, order: int = 1) -> np.ndarray:
     """``d^order f / dt^order`` at ``t`` by an 8th-order central difference.
 
-    >>> float(derivative(np.sin, 0.3)) - np.cos(0.3) < 1e-12
+    >>> bool(abs(derivative(np.sin, 0.3) - np.cos(0.3)) < 1e-12)
     True
     """
     weights = _D1 if order == 1 else _D2
