@@ -14,7 +14,7 @@ the same blocks serve three purposes:
 
 from __future__ import annotations
 
-import zlib
+import random
 from dataclasses import dataclass
 from fractions import Fraction
 
@@ -120,7 +120,7 @@ class EmissionModel:
 
         return self._assemble(values_of, float)
 
-    def modular(self, prime: int, rng: np.random.Generator) -> np.ndarray:
+    def modular(self, prime: int, rng: random.Random) -> np.ndarray:
         """The matrix modulo ``prime`` with every placement parameter random.
 
         Positions, mounting rotations and field directions are drawn
@@ -131,7 +131,7 @@ class EmissionModel:
         g = _mod(Fraction(self.layout.gravity_sign * self.layout.gravity), prime)
 
         def draw(n: int) -> list:
-            return [int(v) for v in rng.integers(1, prime, size=n)]
+            return [rng.randrange(1, prime) for _ in range(n)]
 
         def values_of(block: Block) -> list:
             out = []
@@ -184,8 +184,7 @@ def symbol_value(name: str) -> float:
     Seeded by the name alone, so that reordering sensors changes nothing:
     like the seed page's "4 random locations", but reproducible.
     """
-    rng = np.random.default_rng([SEED, zlib.crc32(name.encode())])
-    return float(rng.uniform(-1.0, 1.0))
+    return random.Random(f"{SEED}:{name}").uniform(-1.0, 1.0)
 
 
 def _mod(q: Fraction, prime: int) -> int:

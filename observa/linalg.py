@@ -102,8 +102,9 @@ def rref(A: np.ndarray, tol: float) -> tuple[np.ndarray, tuple]:
             continue
         R[[r, k]] = R[[k, r]]
         R[r] /= R[r, c]
-        others = np.arange(rows) != r
-        R[others] -= np.outer(R[others, c], R[r])
+        factors = R[:, c].copy()
+        factors[r] = 0.0
+        R -= factors[:, None] * R[r]
         pivots.append(c)
         r += 1
     R = R[:r]
@@ -138,23 +139,34 @@ def components(n: int, supports) -> list[list[int]]:
     return sorted(groups.values())
 
 
-def row_space_basis(H: np.ndarray, columns, rtol: float = RTOL) -> np.ndarray:
-    """Reduced basis of the row space of ``H[:, columns]`` (leading 1s).
+def combinations(directions: np.ndarray, pivots, columns) -> np.ndarray:
+    """Elementary observable combinations of the states in ``columns``.
 
-    For a connected component of the column matroid these are the observable
-    combinations of its states: the row space of ``H`` splits into its
-    components' row spaces.
+    ``directions`` are the reduced null directions of :func:`structure` (row
+    ``k`` has 1 on ``pivots[k]`` and 0 on every other pivot).  The non-pivot
+    columns form a column basis ``B``; for each ``b`` in ``B`` the functional
+    ``e_b - sum_k d_k[b] e_{p_k}`` annihilates every direction, so it lies in
+    the row space: these are the fundamental cocircuits of ``B``, one per
+    rank the group carries.  Each is scaled so that its first nonzero
+    coefficient is 1.  Costs ``O(k |B|)``, no factorization.
+
+    >>> d = np.array([[1.0, -0.5, 0.0]])   # x0 - 0.5 x1 is unobservable
+    >>> combinations(d, (0,), [0, 1]).tolist()
+    [[1.0, 2.0, 0.0]]
     """
-    sub = H[:, columns]
-    scale = column_scale(sub)
-    _, sigma, vt = np.linalg.svd(sub / scale, full_matrices=False)
-    rank = int(np.sum(sigma > rtol * sigma[0])) if sigma.size and sigma[0] > 0 else 0
-    basis, pivots = rref(vt[:rank], ZERO)
-    basis = basis * scale  # c'^T x' = c'^T (scale * x)
-    for k, p in enumerate(pivots):
-        basis[k] /= basis[k, p]
-    basis[np.abs(basis) < ZERO * np.abs(basis).max(axis=1, keepdims=True)] = 0.0
-    return basis
+    columns = set(columns)
+    rows = [k for k, p in enumerate(pivots) if p in columns]
+    inside = {pivots[k] for k in rows}
+    basis = sorted(columns - inside)
+    n = directions.shape[1]
+    out = np.zeros((len(basis), n))
+    for i, b in enumerate(basis):
+        out[i, b] = 1.0
+        for k in rows:
+            out[i, pivots[k]] = -directions[k, b]
+        first = out[i, np.flatnonzero(out[i])[0]]
+        out[i] /= first
+    return out
 
 
 # --------------------------------------------------------------------------

@@ -17,13 +17,14 @@ Two ranks are reported, and they answer different questions:
 
 from __future__ import annotations
 
+import random
 from dataclasses import dataclass, field
 
 import numpy as np
 
 from observa.emission import SEED, EmissionModel, build_emission
 from observa.layout import Layout
-from observa.linalg import RTOL, components, rank_mod_p, row_space_basis, structure
+from observa.linalg import RTOL, combinations, components, rank_mod_p, structure
 from observa.symbols import CENTRIPETAL_MODELS, PARAMS
 
 PRIMES = (2_147_483_647, 2_147_483_629)  # 2**31 - 1 and the prime below it
@@ -90,7 +91,7 @@ def generic_rank(model: EmissionModel, draws: int = 2) -> GenericRank:
     """Exact generic rank of ``model``'s sensor mix (see module docstring)."""
     m, n = model.shape
     bound = min(m, n)
-    rng = np.random.default_rng(SEED)
+    rng = random.Random(SEED)
     best, used = 0, 0
     for prime in PRIMES[:draws]:
         used += 1
@@ -147,7 +148,7 @@ def analyze_rank(layout: Layout, centripetal: str | None = None) -> RankReport:
             _coefficients(d, states) for d, s in zip(st.directions, supports) if s <= set(comp)
         )
         combos = tuple(
-            _coefficients(_embed(row, comp, n), states) for row in row_space_basis(H, comp)
+            _coefficients(row, states) for row in combinations(st.directions, st.pivots, comp)
         )
         groups.append(Group(tuple(states[j] for j in comp), dirs, combos))
     other = None
@@ -179,9 +180,3 @@ def analyze_rank(layout: Layout, centripetal: str | None = None) -> RankReport:
         symbol_values={name: symbol_value(name) for name in model.symbols},
         other_model=other,
     )
-
-
-def _embed(row, columns, n) -> np.ndarray:
-    out = np.zeros(n)
-    out[list(columns)] = row
-    return out

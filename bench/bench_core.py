@@ -1,0 +1,119 @@
+"""Benchmarks of the core issue: start-up, the main job, a large layout.
+
+Run from the repository root after installing:  python bench/bench_core.py
+
+These machines are noisy, so every figure is a ratio against a baseline
+measured in the same run, interleaved with the measured command (median of
+N runs each).  Targets:
+
+- ``observa rank layouts/robosub.toml`` (whole process) <= 1.3x
+  ``python -c "import numpy, sympy"``;
+- ``observa --help`` and ``observa --version`` <= 0.5x ``python -c "import sympy"``;
+- build + rank of a 200-sensor layout (600 rows), in process, < 1 s;
+- peak memory (max RSS) of the robosub run, against the imports alone.
+"""
+
+from __future__ import annotations
+
+import statistics
+import subprocess
+import sys
+import time
+from pathlib import Path
+
+ROOT = Path(__file__).resolve().parent.parent
+N = 5
+
+
+def observa_cmd() -> list[str]:
+    """The console script beside this interpreter (not a pyenv shim, which
+    would add a bash start-up that the baseline does not pay)."""
+    exe = Path(sys.executable).parent / "observa"
+    return [str(exe)] if exe.exists() else [sys.executable, "-m", "observa"]
+
+
+def timed(cmd: list[str]) -> float:
+    start = time.perf_counter()
+    subprocess.run(cmd, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL, check=True, cwd=ROOT)
+    return time.perf_counter() - start
+
+
+def interleaved(a: list[str], b: list[str], n: int = N) -> tuple[float, float]:
+    """Medians of ``a`` and ``b`` run alternately (after one warm-up each)."""
+    timed(a), timed(b)
+    ta, tb = [], []
+    for _ in range(n):
+        ta.append(timed(a))
+        tb.append(timed(b))
+    return statistics.median(ta), statistics.median(tb)
+
+
+def peak_rss_mb(code: str) -> float:
+    probe = f"import resource\n{code}\nprint(resource.getrusage(resource.RUSAGE_SELF).ru_maxrss)"
+    out = subprocess.run([sys.executable, "-c", probe], capture_output=True, text=True, cwd=ROOT, check=True)
+    return int(out.stdout.strip().splitlines()[-1]) / 1024
+
+
+def large_layout(n: int, bias: bool):
+    import numpy as np
+
+    from observa.layout import layout_from_dict
+
+    rng = np.random.default_rng(0)
+    sensors = [
+        {
+            "type": "accelerometer",
+            "name": f"acc{i}",
+            "position": [round(float(v), 4) for v in rng.uniform(-1, 1, 3)],
+            "rotation": [round(float(v), 2) for v in rng.uniform(-180, 180, 3)],
+            "bias": bias,
+        }
+        for i in range(n)
+    ]
+    return layout_from_dict({"sensors": sensors}, "bench-200.toml")
+
+
+def in_process_large(bias: bool) -> tuple[float, int, int]:
+    from observa.rank import analyze_rank
+
+    lay = large_layout(200, bias)
+    times = []
+    for _ in range(N):
+        start = time.perf_counter()
+        r = analyze_rank(lay)
+        times.append(time.perf_counter() - start)
+    return statistics.median(times), len(r.measurements), len(r.states)
+
+
+def main() -> int:
+    obs = observa_cmd()
+    rows = []
+    base, rank = interleaved([sys.executable, "-c", "import numpy, sympy"], obs + ["rank", "layouts/robosub.toml"])
+    rows.append(("observa rank robosub / import numpy,sympy", rank, base, rank / base, 1.3))
+    sym, helpt = interleaved([sys.executable, "-c", "import sympy"], obs + ["--help"])
+    rows.append(("observa --help / import sympy", helpt, sym, helpt / sym, 0.5))
+    sym2, vers = interleaved([sys.executable, "-c", "import sympy"], obs + ["--version"])
+    rows.append(("observa --version / import sympy", vers, sym2, vers / sym2, 0.5))
+
+    # In process: the first call pays the one-time derivation of the templates.
+    large, m, n = in_process_large(bias=False)
+    large_b, mb, nb = in_process_large(bias=True)
+
+    mem_import = peak_rss_mb("import numpy, sympy")
+    mem_rank = peak_rss_mb(
+        "from observa.cli import main\ntry:\n    main(['rank', 'layouts/robosub.toml', '--quiet'])\n"
+        "except SystemExit:\n    pass"
+    )
+
+    print(f"{'measure':45s} {'time s':>8s} {'base s':>8s} {'ratio':>7s} {'target':>7s}")
+    for name, t, b, ratio, target in rows:
+        flag = "ok" if ratio <= target else "MISS"
+        print(f"{name:45s} {t:8.3f} {b:8.3f} {ratio:7.2f} {target:7.2f} {flag}")
+    print(f"{'200 accelerometers: analyze_rank, in process':45s} {large:8.3f}   ({m} rows x {n} states; target < 1 s)")
+    print(f"{'200 biased accelerometers: analyze_rank':45s} {large_b:8.3f}   ({mb} rows x {nb} states)")
+    print(f"{'peak RSS: observa rank robosub':45s} {mem_rank:8.1f} MB (import numpy, sympy alone: {mem_import:.1f} MB)")
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
