@@ -84,7 +84,11 @@ def render_rank(r, quiet: bool = False) -> None:
         f"[bold]rank {r.rank}[/bold] of {len(r.states)} states at the layout's numbers "
         f"(SVD of the column-scaled matrix; singular values below {r.rtol:g}·σmax count as zero)"
     )
-    bound = f"P(wrong) ≤ {r.generic.failure_bound:.1e}" if r.generic.failure_bound else "exact"
+    bound = (
+        f"P(too low) ≤ {r.generic.failure_bound:.1e}"
+        if r.generic.failure_bound
+        else "certain: it reached min(rows, states)"
+    )
     con.print(
         f"generic rank {r.generic_rank} (same sensor mix, positions/rotations/field in general "
         f"position; exact over GF(p), {r.generic.draws} random draw(s), {bound})"
@@ -103,22 +107,21 @@ def render_rank(r, quiet: bool = False) -> None:
             f"under the {o['centripetal']} model ({CENTRIPETAL_TEXT[o['centripetal']]}): "
             f"rank {o['rank']} of {o['states']} (generic {o['generic_rank']})"
         )
-    table = Table(title="verdict per state", title_justify="left")
-    table.add_column("state")
+    table = Table(title="verdicts", title_justify="left", show_lines=True)
     table.add_column("verdict")
-    table.add_column("group")
-    group_of = {s: k + 1 for k, g in enumerate(r.groups) for s in g.states}
-    style = {"observable": "green", "confounded": "yellow", "unseen": "red"}
-    for s in r.states:
-        verdict = "observable" if s in r.observable else "unseen" if s in r.unseen else "confounded"
-        table.add_row(s, f"[{style[verdict]}]{verdict}[/]", str(group_of.get(s, "")))
+    table.add_column("states", overflow="fold")
+    table.add_column("what the layout knows of them", overflow="fold")
+    if r.observable:
+        table.add_row("[green]observable[/]", " ".join(r.observable), "each on its own")
+    for k, g in enumerate(r.groups, 1):
+        known = "\n".join(linear_text(c) for c in g.combinations)
+        table.add_row(f"[yellow]confounded[/] (group {k})", " ".join(g.states), known)
+    if r.unseen:
+        table.add_row("[red]unseen[/]", " ".join(r.unseen), "nothing: no reading depends on them")
     con.print(table)
     for k, g in enumerate(r.groups, 1):
-        con.print(f"[bold]group {k}[/bold]: {', '.join(g.states)}")
-        for c in g.combinations:
-            con.print(f"  known:   {linear_text(c)}")
-        for d in g.directions:
-            con.print(f"  unknown: direction {linear_text(d)}")
+        dirs = "; ".join(linear_text(d) for d in g.directions)
+        con.print(f"group {k} moves unseen along: {dirs}")
 
 
 # --------------------------------------------------------------------------

@@ -49,7 +49,8 @@ def test_rank_human_output_names_the_rank_kind():
     assert result.returncode == 0
     assert "rank 22 of 28 states at the layout's numbers" in result.stdout
     assert "generic rank 22" in result.stdout
-    assert "known:   w_y + b_gyro_x" in result.stdout
+    assert "│ confounded (group 2) │ w_y b_gyro_x" in result.stdout
+    assert "group 2 moves unseen along: w_y − b_gyro_x" in result.stdout
     assert "\x1b[" not in result.stdout  # not a terminal: no colour
 
 

@@ -169,24 +169,31 @@ def rate_products_to_features(readings, centripetal: str):
 
 
 def make_template(readings, states: tuple, param_groups: tuple, axes: tuple) -> Template:
-    """Jacobian of derived readings with respect to ``states``, checked linear."""
+    """The Jacobian of derived readings with respect to ``states``.
+
+    One pass over the terms: every term must hold exactly one state to the
+    first power (the reading is linear in its feature states, with no
+    state-free part) and otherwise only the kind's parameters.
+    """
     s = Sym.get()
-    gens = [s[name] for name in states]
-    coefficients = [[r.diff(g) for g in gens] for r in readings]
-    allowed = {s[p] for g in param_groups for p in PARAMS[g]}
-    for r, row in zip(readings, coefficients):
-        rebuilt = sum((c * g for c, g in zip(row, gens)), s["ring"].zero)
-        if rebuilt != r:
-            raise ValueError("derived reading is not linear in its feature states")
-        for c in row:
-            if not set(s["ring"].gens[i] for i, _ in _used(c)) <= allowed:
-                raise ValueError("emission coefficient depends on a state")
+    names, ring = s["names"], s["ring"]
+    column = {names.index(name): j for j, name in enumerate(states)}
+    allowed = {names.index(p) for g in param_groups for p in PARAMS[g]}
+    coefficients = []
+    for r in readings:
+        row = [{} for _ in states]
+        for monom, coeff in r.terms():
+            used = [i for i, e in enumerate(monom) if e]
+            held = [i for i in used if i in column]
+            if len(held) != 1 or monom[held[0]] != 1:
+                raise ValueError("derived reading is not linear in its feature states")
+            if not set(used) - {held[0]} <= allowed:
+                raise ValueError("emission coefficient depends on something other than parameters")
+            rest = list(monom)
+            rest[held[0]] = 0
+            row[column[held[0]]][tuple(rest)] = coeff
+        coefficients.append([ring.from_dict(terms) if terms else ring.zero for terms in row])
     return Template(list(readings), coefficients, tuple(states), tuple(axes), tuple(param_groups))
-
-
-def _used(poly):
-    """(generator index, exponent) pairs that occur in ``poly``."""
-    return {(i, e) for monom in poly.monoms() for i, e in enumerate(monom) if e}
 
 
 def bias_states(bias: bool) -> tuple:
