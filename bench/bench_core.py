@@ -15,6 +15,7 @@ N runs each).  Targets:
 
 from __future__ import annotations
 
+import os
 import statistics
 import subprocess
 import sys
@@ -22,7 +23,10 @@ import time
 from pathlib import Path
 
 ROOT = Path(__file__).resolve().parent.parent
-N = 5
+N = 11
+# Users' interpreters cache bytecode; this workplace sets PYTHONDONTWRITEBYTECODE,
+# which would make an editable checkout recompile observa on every start.
+ENV = {k: v for k, v in os.environ.items() if k != "PYTHONDONTWRITEBYTECODE"}
 
 
 def observa_cmd() -> list[str]:
@@ -34,7 +38,7 @@ def observa_cmd() -> list[str]:
 
 def timed(cmd: list[str]) -> float:
     start = time.perf_counter()
-    subprocess.run(cmd, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL, check=True, cwd=ROOT)
+    subprocess.run(cmd, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL, check=True, cwd=ROOT, env=ENV)
     return time.perf_counter() - start
 
 
@@ -50,7 +54,7 @@ def interleaved(a: list[str], b: list[str], n: int = N) -> tuple[float, float]:
 
 def peak_rss_mb(code: str) -> float:
     probe = f"import resource\n{code}\nprint(resource.getrusage(resource.RUSAGE_SELF).ru_maxrss)"
-    out = subprocess.run([sys.executable, "-c", probe], capture_output=True, text=True, cwd=ROOT, check=True)
+    out = subprocess.run([sys.executable, "-c", probe], capture_output=True, text=True, cwd=ROOT, check=True, env=ENV)
     return int(out.stdout.strip().splitlines()[-1]) / 1024
 
 
@@ -85,6 +89,26 @@ def in_process_large(bias: bool) -> tuple[float, int, int]:
     return statistics.median(times), len(r.measurements), len(r.states)
 
 
+def in_process_reference() -> tuple[float, float]:
+    import numpy as np
+
+    from observa.layout import load_layout
+    from observa.rank import analyze_rank
+
+    lay = load_layout(ROOT / "layouts" / "robosub.toml")
+    analyze_rank(lay)  # one-time derivation of the templates
+    t_rank, t_svd = [], []
+    H = np.random.default_rng(0).normal(size=(600, 621))
+    for _ in range(N):
+        start = time.perf_counter()
+        analyze_rank(lay)
+        t_rank.append(time.perf_counter() - start)
+        start = time.perf_counter()
+        np.linalg.svd(H)
+        t_svd.append(time.perf_counter() - start)
+    return statistics.median(t_rank), statistics.median(t_svd)
+
+
 def main() -> int:
     obs = observa_cmd()
     rows = []
@@ -96,6 +120,9 @@ def main() -> int:
     rows.append(("observa --version / import sympy", vers, sym2, vers / sym2, 0.5))
 
     # In process: the first call pays the one-time derivation of the templates.
+    # The baselines for the in-process figures: the robosub analysis and one
+    # SVD of the large matrix, in this same process.
+    robosub, svd = in_process_reference()
     large, m, n = in_process_large(bias=False)
     large_b, mb, nb = in_process_large(bias=True)
 
@@ -109,8 +136,11 @@ def main() -> int:
     for name, t, b, ratio, target in rows:
         flag = "ok" if ratio <= target else "MISS"
         print(f"{name:45s} {t:8.3f} {b:8.3f} {ratio:7.2f} {target:7.2f} {flag}")
-    print(f"{'200 accelerometers: analyze_rank, in process':45s} {large:8.3f}   ({m} rows x {n} states; target < 1 s)")
-    print(f"{'200 biased accelerometers: analyze_rank':45s} {large_b:8.3f}   ({mb} rows x {nb} states)")
+    print(f"{'robosub analyze_rank, in process (warm)':45s} {robosub:8.4f}")
+    print(f"{'200 accelerometers: analyze_rank, in process':45s} {large:8.3f}   ({m} rows x {n} states; "
+          f"{large / robosub:.1f}x robosub, {large / svd:.1f}x one 600x621 SVD; target < 1 s)")
+    print(f"{'200 biased accelerometers: analyze_rank':45s} {large_b:8.3f}   ({mb} rows x {nb} states; "
+          f"{large_b / svd:.1f}x one 600x621 SVD)")
     print(f"{'peak RSS: observa rank robosub':45s} {mem_rank:8.1f} MB (import numpy, sympy alone: {mem_import:.1f} MB)")
     return 0
 

@@ -27,6 +27,11 @@ MODEL_KEYS = ("centripetal",)
 REQUIREMENT_KEYS = ("view", "observable", "redundancy", "max_sigma")
 MOUNTING_KEYS = ("box", "points")
 DEFAULT_GRAVITY = 9.80665
+# Magnitudes past these are unit mistakes (millimetres for metres, gauss
+# for tesla), and far enough past them floats overflow into a wrong answer.
+POSITION_LIMIT = (1e4, "m")
+GRAVITY_LIMIT = (1e4, "m/s^2")
+FIELD_LIMIT = (1e2, "T")
 
 #: A position coordinate: a number (metres) or the name of a symbol.
 Coordinate = float | str
@@ -181,7 +186,7 @@ class _Checker:
 
     # -- scalars -------------------------------------------------------------
 
-    def number(self, value, where: str, *, minimum: float | None = None, positive=False):
+    def number(self, value, where: str, *, minimum: float | None = None, positive=False, limit=None):
         if isinstance(value, bool) or not isinstance(value, (int, float)):
             self.fail(where, f"expected a number, got {_describe(value)}")
             return None
@@ -194,6 +199,9 @@ class _Checker:
             return None
         if minimum is not None and value < minimum:
             self.fail(where, f"must be at least {minimum:g}, got {value:g}")
+            return None
+        if limit is not None and abs(value) > limit[0]:
+            self.fail(where, f"{value:g} is beyond {limit[0]:g} {limit[1]}; is the unit right?")
             return None
         return value
 
@@ -214,7 +222,7 @@ class _Checker:
             return None
         return value
 
-    def triple(self, value, where: str, *, symbols=False):
+    def triple(self, value, where: str, *, symbols=False, limit=None):
         """Three numbers (or identifier strings when ``symbols``)."""
         what = "3 numbers or symbol names" if symbols else "3 numbers"
         if not isinstance(value, list):
@@ -236,7 +244,7 @@ class _Checker:
                     )
                     out.append(None)
             else:
-                out.append(self.number(item, f"{where}[{i}]"))
+                out.append(self.number(item, f"{where}[{i}]", limit=limit))
         return None if None in out else tuple(out)
 
     # -- tables --------------------------------------------------------------
@@ -251,7 +259,7 @@ class _Checker:
                 self.fail("name", f"expected a string, got {_describe(data['name'])}")
         frame = self.choice(data["frame"], FRAMES, "frame") if "frame" in data else "FLU"
         if "gravity" in data:
-            kwargs["gravity"] = self.number(data["gravity"], "gravity", minimum=0.0)
+            kwargs["gravity"] = self.number(data["gravity"], "gravity", minimum=0.0, limit=GRAVITY_LIMIT)
         if "model" in data:
             model = data["model"]
             if not isinstance(model, dict):
@@ -343,7 +351,9 @@ class _Checker:
             elif table["position"] == "generic":
                 kwargs["position"] = tuple(f"p{axis}_{name}" for axis in "xyz")
             else:
-                kwargs["position"] = self.triple(table["position"], _join(where, "position"), symbols=True)
+                kwargs["position"] = self.triple(
+                    table["position"], _join(where, "position"), symbols=True, limit=POSITION_LIMIT
+                )
         if "rotation" in table:
             kwargs["rotation"] = self.triple(table["rotation"], _join(where, "rotation"))
         if kind.selectable_axes:
@@ -357,7 +367,7 @@ class _Checker:
             kwargs["bias"] = self.boolean(table["bias"], _join(where, "bias"))
         if "field" in kind.keys:
             if "field" in table:
-                fld = self.triple(table["field"], _join(where, "field"))
+                fld = self.triple(table["field"], _join(where, "field"), limit=FIELD_LIMIT)
                 if fld is not None and not any(fld):
                     self.fail(_join(where, "field"), "the field cannot be zero")
                 kwargs["field"] = fld

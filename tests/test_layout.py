@@ -50,6 +50,7 @@ EXPECTED = {
         "model.centripetal: 'diagnal' is not one of 'full', 'diagonal'; did you mean 'diagonal'?"
     ],
     "zero_field.toml": ["sensors[0].field: the field cannot be zero"],
+    "huge_position.toml": ["sensors[0].position[0]: 1e+300 is beyond 10000 m; is the unit right?"],
     "sensors_not_array.toml": [
         "sensors: expected an array of tables ([[sensors]]), got a string ('depth')"
     ],
