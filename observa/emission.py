@@ -16,6 +16,7 @@ from __future__ import annotations
 
 import random
 from dataclasses import dataclass
+from functools import partial
 from fractions import Fraction
 
 import numpy as np
@@ -100,24 +101,15 @@ class EmissionModel:
         """
         symbol_values = symbol_values or {}
         g = self.layout.gravity_sign * self.layout.gravity
-
-        def values_of(block: Block) -> list:
-            s = block.sensor
-            out = []
-            for group in block.template.param_groups:
-                if group == "position":
-                    out += [
-                        symbol_values.get(c, symbol_value(c)) if isinstance(c, str) else c
-                        for c in s.position
-                    ]
-                elif group == "rotation":
-                    out += list(rotation_zyx(*s.rotation).ravel())
-                elif group == "gravity":
-                    out.append(g)
-                elif group == "field":
-                    out += list(s.field)
-            return out
-
+        providers = {
+            "position": lambda s: [
+                symbol_values.get(c, symbol_value(c)) if isinstance(c, str) else c for c in s.position
+            ],
+            "rotation": lambda s: list(rotation_zyx(*s.rotation).ravel()),
+            "gravity": lambda s: [g],
+            "field": lambda s: list(s.field),
+        }
+        values_of = partial(_parameter_values, providers=providers)
         return self._assemble(values_of, float)
 
     def modular(self, prime: int, rng: random.Random) -> np.ndarray:
@@ -133,18 +125,16 @@ class EmissionModel:
         def draw(n: int) -> list:
             return [rng.randrange(1, prime) for _ in range(n)]
 
-        def values_of(block: Block) -> list:
-            out = []
-            for group in block.template.param_groups:
-                if group == "rotation":
-                    rot = quaternion_rotation_unnormalized(draw(4))
-                    out += [v % prime for r in rot for v in r]
-                elif group == "gravity":
-                    out.append(g)
-                else:
-                    out += draw(3)
-            return out
+        def rotation(_) -> list:
+            return [v % prime for row in quaternion_rotation_unnormalized(draw(4)) for v in row]
 
+        providers = {
+            "position": lambda s: draw(3),
+            "rotation": rotation,
+            "gravity": lambda s: [g],
+            "field": lambda s: draw(3),
+        }
+        values_of = partial(_parameter_values, providers=providers)
         return (self._assemble(values_of, object) % prime).astype(np.int64)
 
     def symbolic(self):
@@ -152,22 +142,18 @@ class EmissionModel:
         import sympy as sp
 
         g = self.layout.gravity_sign * self.layout.gravity
+        providers = {
+            "position": lambda s: [
+                sp.Symbol(c, real=True) if isinstance(c, str) else _decimal(c) for c in s.position
+            ],
+            "rotation": lambda s: [_decimal(v) for v in rotation_zyx(*s.rotation).ravel()],
+            "gravity": lambda s: [_decimal(g)],
+            "field": lambda s: [_decimal(v) for v in s.field],
+        }
         rows = []
         for block in self.blocks:
-            s = block.sensor
-            subs = {}
-            names = block.template.params
-            values = []
-            for group in block.template.param_groups:
-                if group == "position":
-                    values += [sp.Symbol(c, real=True) if isinstance(c, str) else _decimal(c) for c in s.position]
-                elif group == "rotation":
-                    values += [_decimal(v) for v in rotation_zyx(*s.rotation).ravel()]
-                elif group == "gravity":
-                    values.append(_decimal(g))
-                elif group == "field":
-                    values += [_decimal(v) for v in s.field]
-            subs = {sp.Symbol(n): v for n, v in zip(names, values)}
+            values = _parameter_values(block, providers)
+            subs = {sp.Symbol(n): v for n, v in zip(block.template.params, values)}
             expr = block.template.expressions().xreplace(subs)
             for r in block.rows:
                 row = [sp.Integer(0)] * len(self.states)
@@ -176,6 +162,12 @@ class EmissionModel:
                         row[col] = sp.expand(expr[r, j])
                 rows.append(row)
         return sp.Matrix(rows)
+
+
+def _parameter_values(block: Block, providers: dict) -> list:
+    """A block's parameter values in template order; ``providers`` maps each
+    parameter group to ``sensor -> list of values``."""
+    return [v for group in block.template.param_groups for v in providers[group](block.sensor)]
 
 
 def symbol_value(name: str) -> float:

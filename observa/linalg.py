@@ -9,7 +9,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-#: Singular values below ``RTOL * sigma_max`` of the column-scaled matrix
+#: Singular values below ``RTOL * sigma_max`` of the equilibrated matrix (rows, then columns, at unit norm)
 #: count as zero.  Float noise of a layout's own numbers (cos 30 degrees and
 #: friends) sits near 1e-16; a real but weak dependence is far above 1e-10.
 RTOL = 1e-10
@@ -27,7 +27,7 @@ class Structure:
     rtol : float
         The relative tolerance the rank was read with.
     sigma : ndarray
-        Singular values of the column-scaled matrix, descending.
+        Singular values of the equilibrated matrix (rows, then columns, at unit norm), descending.
     zero_columns : tuple of int
         Columns no row depends on.
     directions : ndarray ``(k, n)``
@@ -53,30 +53,50 @@ def column_scale(H: np.ndarray) -> np.ndarray:
     return np.where(norms > 0, norms, 1.0)
 
 
+def equilibrate(H: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """``(Hs, column_scale)``: rows, then columns, scaled to unit norm.
+
+    Neither scaling changes a rank or which columns depend on which; they
+    make the tolerance mean the same for metres, g and tesla, and keep a
+    magnetometer's 1e-5-sized rows from drowning in an accelerometer's.
+    The null space of ``Hs`` is that of ``H`` in the coordinates
+    ``x' = column_scale * x``.
+    """
+    rows = np.linalg.norm(H, axis=1)
+    Hr = H / np.where(rows > 0, rows, 1.0)[:, None]
+    scale = column_scale(Hr)
+    return Hr / scale, scale
+
+
 def structure(H: np.ndarray, rtol: float = RTOL) -> Structure:
     """Rank, null directions and zero columns of ``H`` at a relative tolerance.
+
+    Which entries of a direction count as zero (which states it involves) is
+    decided in the equilibrated coordinates, against the noise level the
+    conditioning allows (``ZERO`` or ``1e3 * eps * cond * size``, whichever
+    is larger).
 
     >>> s = structure(np.array([[1.0, 2.0, 0.0]]))
     >>> s.rank, s.zero_columns, s.directions.round(6).tolist()
     (1, (2,), [[1.0, -0.5, 0.0], [0.0, 0.0, 1.0]])
     """
     m, n = H.shape
-    scale = column_scale(H)
-    Hs = H / scale
-    col_norm = np.linalg.norm(H, axis=0)
-    zero = tuple(int(j) for j in np.flatnonzero(col_norm <= rtol * max(col_norm.max(initial=0.0), 1e-300)))
     if m == 0 or n == 0:
         return Structure(0, rtol, np.zeros(0), tuple(range(n)), np.eye(n), tuple(range(n)))
+    Hs, scale = equilibrate(H)
+    col_norm = np.linalg.norm(Hs * scale, axis=0)
+    zero = tuple(int(j) for j in np.flatnonzero(col_norm <= rtol * max(col_norm.max(initial=0.0), 1e-300)))
     _, sigma, vt = np.linalg.svd(Hs, full_matrices=True)
-    tol = rtol * (sigma[0] if sigma.size else 0.0)
-    rank = int(np.sum(sigma > tol)) if sigma.size and sigma[0] > 0 else 0
-    null = vt[rank:]  # rows span the null space of Hs
-    directions, pivots = rref(null, ZERO)
-    # Back to unscaled coordinates: Hs x' = 0 with x' = scale * x.
+    tol = rtol * sigma[0]
+    rank = int(np.sum(sigma > tol)) if sigma[0] > 0 else 0
+    cond = sigma[0] / sigma[rank - 1] if rank else 1.0
+    zero_tol = max(ZERO, 1e3 * np.finfo(float).eps * cond * max(m, n))
+    directions, pivots = rref(vt[rank:], zero_tol)  # rows of vt[rank:] span the null space
+    directions[np.abs(directions) <= zero_tol * np.abs(directions).max(axis=1, keepdims=True)] = 0.0
+    # Back to the caller's coordinates: x = x' / scale, pivot coefficient 1.
     directions = directions / scale
     for k, p in enumerate(pivots):
         directions[k] /= directions[k, p]
-    directions[np.abs(directions) < ZERO * np.abs(directions).max(axis=1, keepdims=True)] = 0.0
     return Structure(rank, rtol, sigma, zero, directions, pivots)
 
 

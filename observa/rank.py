@@ -3,7 +3,7 @@
 Two ranks are reported, and they answer different questions:
 
 - ``rank``: at the layout's numbers, read from the singular values of the
-  column-scaled matrix with relative tolerance :data:`observa.linalg.RTOL`.
+  equilibrated matrix (rows, then columns, at unit norm) with relative tolerance :data:`observa.linalg.RTOL`.
   Position symbols take seeded values (:func:`observa.emission.symbol_value`).
   The verdicts are read at these numbers.
 - ``generic_rank``: what the same sensor mix reaches with every placement

@@ -82,7 +82,7 @@ def render_rank(r, quiet: bool = False) -> None:
     con.print(f"centripetal model: {r.centripetal} ({CENTRIPETAL_TEXT[r.centripetal]})")
     con.print(
         f"[bold]rank {r.rank}[/bold] of {len(r.states)} states at the layout's numbers "
-        f"(SVD of the column-scaled matrix; singular values below {r.rtol:g}·σmax count as zero)"
+        f"(SVD with rows and columns scaled to unit norm; singular values below {r.rtol:g}·σmax count as zero)"
     )
     bound = (
         f"P(too low) ≤ {r.generic.failure_bound:.1e}"

@@ -10,21 +10,14 @@ from pathlib import Path
 
 import pytest
 
+from helpers import run_cli
+
 ROOT = Path(__file__).parent.parent
 ROBOSUB = str(ROOT / "layouts" / "robosub.toml")
 
 
-def run(*args, env=None):
-    return subprocess.run(
-        [sys.executable, "-m", "observa", *args],
-        capture_output=True,
-        text=True,
-        env={**os.environ, **(env or {})},
-    )
-
-
 def test_rank_json_contract():
-    result = run("rank", ROBOSUB, "--json")
+    result = run_cli("rank", ROBOSUB, "--json")
     assert result.returncode == 0, result.stderr
     data = json.loads(result.stdout)
     for key in ("view", "states", "measurements", "rank", "generic_rank", "observable",
@@ -39,13 +32,13 @@ def test_rank_json_contract():
 
 def test_centripetal_override_and_other_model():
     lay = str(ROOT / "layouts" / "accelerometers3_diagonal.toml")
-    full = json.loads(run("rank", lay, "--json", "--centripetal", "full").stdout)
+    full = json.loads(run_cli("rank", lay, "--json", "--centripetal", "full").stdout)
     assert (full["centripetal"], full["rank"], len(full["states"])) == ("full", 9, 21)
     assert full["other_model"] == {"centripetal": "diagonal", "states": 18, "rank": 9, "generic_rank": 9}
 
 
 def test_rank_human_output_names_the_rank_kind():
-    result = run("rank", ROBOSUB)
+    result = run_cli("rank", ROBOSUB)
     assert result.returncode == 0
     assert "rank 22 of 28 states at the layout's numbers" in result.stdout
     assert "generic rank 22" in result.stdout
@@ -55,27 +48,27 @@ def test_rank_human_output_names_the_rank_kind():
 
 
 def test_quiet_and_degenerate_message():
-    q = run("rank", str(ROOT / "layouts" / "depth4_coplanar.toml"), "--quiet")
+    q = run_cli("rank", str(ROOT / "layouts" / "depth4_coplanar.toml"), "--quiet")
     assert q.stdout == "4 depth sensors, coplanar: rank 3 of 10 states at the layout's numbers; generic rank 4\n"
-    full = run("rank", str(ROOT / "layouts" / "depth4_coplanar.toml"))
+    full = run_cli("rank", str(ROOT / "layouts" / "depth4_coplanar.toml"))
     assert "degenerate placement: the layout's numbers lose 1 rank against the generic 4" in full.stdout
 
 
 def test_colour_follows_no_color():
-    forced = run("rank", ROBOSUB, env={"FORCE_COLOR": "1", "TERM": "xterm-256color"})
+    forced = run_cli("rank", ROBOSUB, env={"FORCE_COLOR": "1", "TERM": "xterm-256color"})
     assert "\x1b[32m" in forced.stdout  # green "observable"
-    plain = run("rank", ROBOSUB, env={"FORCE_COLOR": "1", "NO_COLOR": "1", "TERM": "xterm-256color"})
+    plain = run_cli("rank", ROBOSUB, env={"FORCE_COLOR": "1", "NO_COLOR": "1", "TERM": "xterm-256color"})
     assert "\x1b[32m" not in plain.stdout
 
 
 def test_unavailable_view_is_a_usage_error():
-    result = run("rank", ROBOSUB, "--view", "local")
+    result = run_cli("rank", ROBOSUB, "--view", "local")
     assert result.returncode == 2
     assert result.stderr == "observa: error: --view local: only the emission view is available in this version\n"
 
 
 def test_bad_option_is_exit_2():
-    result = run("rank", ROBOSUB, "--centripetal", "round")
+    result = run_cli("rank", ROBOSUB, "--centripetal", "round")
     assert result.returncode == 2 and "Invalid value for '--centripetal'" in result.stderr
 
 
@@ -93,33 +86,33 @@ def test_help_and_version_do_not_import_sympy():
 def test_version_from_one_place():
     from observa import __version__
 
-    assert run("--version").stdout == f"observa, version {__version__}\n"
+    assert run_cli("--version").stdout == f"observa, version {__version__}\n"
 
 
 def test_matrix_formats():
     lay = str(ROOT / "layouts" / "depth3.toml")
-    md = run("matrix", lay, "--markdown").stdout.splitlines()
+    md = run_cli("matrix", lay, "--markdown").stdout.splitlines()
     assert md[0] == "| measurement | R11 | R12 | R13 | R21 | R22 | R23 | R31 | R32 | R33 | p_z |"
     assert md[2] == "| depth1 | 0 | 0 | 0 | 0 | 0 | 0 | 0.5 | 0.1 | -0.1 | 1 |"
-    latex = run("matrix", lay, "--latex").stdout
+    latex = run_cli("matrix", lay, "--latex").stdout
     assert latex.startswith("\\left[\\begin{matrix}") and "p_{z}" in latex
-    data = json.loads(run("matrix", str(ROOT / "layouts" / "accelerometers4_diagonal.toml"), "--json").stdout)
+    data = json.loads(run_cli("matrix", str(ROOT / "layouts" / "accelerometers4_diagonal.toml"), "--json").stdout)
     assert data["matrix"][0][:9] == ["1", "0", "0", "0", "pz_acc1", "-py_acc1", "0", "-px_acc1", "-px_acc1"]
     assert data["matrix"][0][15:] == ["9.80665", "0", "0"]  # a_x + g R31
 
 
 def test_sensors_lists_every_kind():
-    data = json.loads(run("sensors", "--json").stdout)
+    data = json.loads(run_cli("sensors", "--json").stdout)
     kinds = {s["type"]: s for s in data["sensors"]}
     assert sorted(kinds) == ["accelerometer", "depth", "gyroscope", "magnetometer", "zero_rate"]
     assert kinds["depth"]["states"]["full"][-1] == "p_z" and kinds["depth"]["position_matters"]
     assert "bias" in kinds["gyroscope"]["parameters"] and "position" not in kinds["gyroscope"]["parameters"]
-    assert run("sensors").returncode == 0
+    assert run_cli("sensors").returncode == 0
 
 
 @pytest.mark.parametrize("args", [["rank"], ["nosuchcommand"]])
 def test_usage_errors(args):
-    assert run(*args).returncode == 2
+    assert run_cli(*args).returncode == 2
 
 
 def test_internal_error_is_not_exit_2(monkeypatch):

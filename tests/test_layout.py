@@ -12,7 +12,7 @@ import pytest
 from observa.errors import LayoutError
 from observa.layout import load_layout
 
-from helpers import layout
+from helpers import layout, run_cli
 
 BAD = Path(__file__).parent / "bad_layouts"
 
@@ -73,15 +73,6 @@ def test_bad_layout_problems(name):
     with pytest.raises(LayoutError) as info:
         load_layout(path)
     assert info.value.problems == [f"{path}: {line}" for line in EXPECTED[name]]
-
-
-def run_cli(*args, env=None):
-    return subprocess.run(
-        [sys.executable, "-m", "observa", *args],
-        capture_output=True,
-        text=True,
-        env={**os.environ, **(env or {})},
-    )
 
 
 @pytest.mark.parametrize("name", ["many_problems.toml", "binary.toml", "expression.toml", "syntax_line.toml"])

@@ -3,6 +3,7 @@ invariants of the rank analysis."""
 
 from __future__ import annotations
 
+import os
 from pathlib import Path
 
 import numpy as np
@@ -177,7 +178,8 @@ def named(tables):
 
 
 sensor_lists = st.lists(sensors(), min_size=1, max_size=5).map(named)
-FAST = settings(max_examples=40, deadline=None)
+# OBSERVA_EXAMPLES=400 for a deeper search than the suite's default.
+FAST = settings(max_examples=int(os.environ.get("OBSERVA_EXAMPLES", "40")), deadline=None)
 
 
 @FAST
