@@ -75,6 +75,19 @@ def test_bad_layout_problems(name):
     assert info.value.problems == [f"{path}: {line}" for line in EXPECTED[name]]
 
 
+@pytest.mark.parametrize("name", sorted(EXPECTED))
+def test_cli_exit_2_for_every_bad_layout(name, capsys):
+    from observa.cli import main
+
+    path = str(BAD / name)
+    with pytest.raises(SystemExit) as info:
+        main(["rank", path])
+    err = capsys.readouterr()
+    assert info.value.code == 2 and err.out == ""
+    assert err.err.startswith("observa: error:")
+    assert all(f"{path}: {line}" in err.err for line in EXPECTED[name])
+
+
 @pytest.mark.parametrize("name", ["many_problems.toml", "binary.toml", "expression.toml", "syntax_line.toml"])
 def test_cli_exit_2_with_message_and_no_traceback(name):
     path = str(BAD / name)
