@@ -137,18 +137,59 @@ class EmissionModel:
         values_of = partial(_parameter_values, providers=providers)
         return (self._assemble(values_of, object) % prime).astype(np.int64)
 
-    def symbolic(self):
-        """The matrix as a sympy Matrix: layout numbers as decimals, symbols as symbols."""
-        import sympy as sp
+    def random_numeric(self, seed: int = SEED) -> np.ndarray:
+        """Floats with every placement parameter random (seeded): the verdicts
+        the same sensor mix has in general position."""
+        rng = np.random.default_rng(seed)
+        g = self.layout.gravity_sign * self.layout.gravity
+
+        def rotation(_) -> list:
+            q = rng.normal(size=4)
+            return list((np.array(quaternion_rotation_unnormalized(q)) / (q @ q)).ravel())
+
+        def field(s) -> list:
+            v = rng.normal(size=3)
+            return list(v / np.linalg.norm(v) * np.linalg.norm(s.field))
+
+        providers = {
+            "position": lambda s: list(rng.uniform(-1, 1, 3)),
+            "rotation": rotation,
+            "gravity": lambda s: [g],
+            "field": field,
+        }
+        return self._assemble(partial(_parameter_values, providers=providers), float)
+
+    def modular_at(self, prime: int, symbol_values: dict) -> np.ndarray:
+        """The matrix modulo ``prime`` at the layout's numbers (each float read
+        as the exact rational it is), with position symbols at the given
+        residues."""
+        def exact(v) -> int:
+            return _mod(Fraction(float(v)), prime)
 
         g = self.layout.gravity_sign * self.layout.gravity
         providers = {
+            "position": lambda s: [symbol_values[c] if isinstance(c, str) else exact(c) for c in s.position],
+            "rotation": lambda s: [exact(v) for v in rotation_zyx(*s.rotation).ravel()],
+            "gravity": lambda s: [exact(g)],
+            "field": lambda s: [exact(v) for v in s.field],
+        }
+        values_of = partial(_parameter_values, providers=providers)
+        return (self._assemble(values_of, object) % prime).astype(np.int64)
+
+    def symbolic(self, exact: bool = False):
+        """The matrix as a sympy Matrix, symbols as symbols; layout numbers as
+        short decimals, or with ``exact`` as the rationals their floats are."""
+        import sympy as sp
+
+        number = _rational if exact else _decimal
+        g = self.layout.gravity_sign * self.layout.gravity
+        providers = {
             "position": lambda s: [
-                sp.Symbol(c, real=True) if isinstance(c, str) else _decimal(c) for c in s.position
+                sp.Symbol(c, real=True) if isinstance(c, str) else number(c) for c in s.position
             ],
-            "rotation": lambda s: [_decimal(v) for v in rotation_zyx(*s.rotation).ravel()],
-            "gravity": lambda s: [_decimal(g)],
-            "field": lambda s: [_decimal(v) for v in s.field],
+            "rotation": lambda s: [number(v) for v in rotation_zyx(*s.rotation).ravel()],
+            "gravity": lambda s: [number(g)],
+            "field": lambda s: [number(v) for v in s.field],
         }
         rows = []
         for block in self.blocks:
@@ -181,6 +222,13 @@ def symbol_value(name: str) -> float:
 
 def _mod(q: Fraction, prime: int) -> int:
     return q.numerator * pow(q.denominator, -1, prime) % prime
+
+
+def _rational(value: float):
+    import sympy as sp
+
+    q = Fraction(float(value))
+    return sp.Rational(q.numerator, q.denominator)
 
 
 def _decimal(value: float):

@@ -100,6 +100,62 @@ def structure(H: np.ndarray, rtol: float = RTOL) -> Structure:
     return Structure(rank, rtol, sigma, zero, directions, pivots)
 
 
+def removal_drops(s: Structure) -> tuple[np.ndarray, list]:
+    """Rank drops when removing each column, and each pair of columns that
+    drop nothing alone, from one factorization.
+
+    With ``N`` any basis of the null space, removing a set ``S`` of columns
+    lowers the rank by ``|S| - rank(N[:, S])`` (matroid duality:
+    ``r(E - S) = |E - S| - r*(E) + r*(S)``).  So a single column drops 1
+    exactly when its column of ``N`` is zero (it is observable), and two
+    columns that drop nothing alone drop 1 together exactly when their
+    columns of ``N`` are parallel.  The reduced directions have exact zeros,
+    so "parallel" is: the same support and proportional entries.
+
+    Returns ``(single, pairs)``: ``single[j]`` in {0, 1}; ``pairs`` the list
+    of ``(i, j)``, ``i < j``, whose joint removal drops the rank by 1.
+
+    >>> s = structure(np.array([[1.0, 2.0, 0.0, 0.0], [0.0, 0.0, 1.0, 0.0]]))
+    >>> removal_drops(s)
+    (array([0, 0, 1, 0]), [(0, 1)])
+    """
+    D = s.directions
+    n = D.shape[1]
+    single = np.array([0 if np.any(D[:, j]) else 1 for j in range(n)])
+    by_support: dict = {}
+    for j in np.flatnonzero(single == 0):
+        rows = tuple(np.flatnonzero(D[:, j]))
+        by_support.setdefault(rows, []).append(int(j))
+    pairs = []
+    for rows, cols in by_support.items():
+        if len(cols) < 2:
+            continue
+        shape = D[list(rows)][:, cols]
+        shape = shape / shape[0]  # each column scaled by its first entry
+        for a in range(len(cols)):
+            for b in range(a + 1, len(cols)):
+                if np.allclose(shape[:, a], shape[:, b], rtol=1e-6, atol=0.0):
+                    pairs.append((cols[a], cols[b]))
+    return single, sorted(pairs)
+
+
+def removal_drops_naive(H: np.ndarray, rtol: float = RTOL) -> tuple[np.ndarray, list]:
+    """The seed page's method, literally: re-rank after every removal.
+
+    The reference for :func:`removal_drops` (tests and benchmark): one rank
+    computation per column and per candidate pair.
+    """
+    n = H.shape[1]
+    full = structure(H, rtol).rank
+    rank_without = lambda cols: structure(np.delete(H, cols, axis=1), rtol).rank  # noqa: E731
+    single = np.array([full - rank_without([j]) for j in range(n)])
+    quiet = [j for j in range(n) if single[j] == 0]
+    pairs = [
+        (i, j) for a, i in enumerate(quiet) for j in quiet[a + 1 :] if full - rank_without([i, j]) > 0
+    ]
+    return single, pairs
+
+
 def rref(A: np.ndarray, tol: float) -> tuple[np.ndarray, tuple]:
     """Reduced row echelon form with partial pivoting; returns ``(R, pivots)``.
 
@@ -193,22 +249,22 @@ def combinations(directions: np.ndarray, pivots, columns) -> np.ndarray:
 # Exact rank over a prime field
 
 
-def rank_mod_p(A: np.ndarray, prime: int) -> int:
-    """Rank of an integer matrix over GF(prime), ``prime < 2**31``.
+def pivot_columns_mod_p(A: np.ndarray, prime: int) -> list:
+    """Pivot columns of Gaussian elimination over GF(prime), left to right.
 
-    Products of two residues stay below 2**62, so int64 never overflows.
+    Residues stay below ``prime < 2**31``, so their products stay below
+    2**62 and int64 never overflows.
 
-    >>> rank_mod_p(np.array([[1, 2], [2, 4]]), 7), rank_mod_p(np.array([[1, 2], [2, 5]]), 7)
-    (1, 2)
+    >>> pivot_columns_mod_p(np.array([[0, 1, 2], [0, 2, 4]]), 7)
+    [1]
     """
     if prime >= 2**31:
         raise ValueError("prime must be below 2**31 for int64 elimination")
     M = np.array(A, dtype=np.int64) % prime
-    if M.shape[0] < M.shape[1]:
-        M = M.T.copy()  # eliminate along the shorter side
-    rows, cols = M.shape
+    rows = M.shape[0]
+    pivots: list = []
     r = 0
-    for c in range(cols):
+    for c in range(M.shape[1]):
         if r == rows:
             break
         nz = np.flatnonzero(M[r:, c])
@@ -217,10 +273,20 @@ def rank_mod_p(A: np.ndarray, prime: int) -> int:
         k = r + int(nz[0])
         if k != r:
             M[[r, k]] = M[[k, r]]
-        inv = pow(int(M[r, c]), prime - 2, prime)
-        M[r] = (M[r] * inv) % prime
+        M[r] = (M[r] * pow(int(M[r, c]), prime - 2, prime)) % prime
         below = r + 1 + np.flatnonzero(M[r + 1 :, c])
         if below.size:
             M[below] = (M[below] - (M[below, c, None] * M[r]) % prime) % prime
+        pivots.append(c)
         r += 1
-    return r
+    return pivots
+
+
+def rank_mod_p(A: np.ndarray, prime: int) -> int:
+    """Rank of an integer matrix over GF(prime), eliminating along the shorter side.
+
+    >>> rank_mod_p(np.array([[1, 2], [2, 4]]), 7), rank_mod_p(np.array([[1, 2], [2, 5]]), 7)
+    (1, 2)
+    """
+    A = np.asarray(A)
+    return len(pivot_columns_mod_p(A.T if A.shape[0] < A.shape[1] else A, prime))

@@ -69,6 +69,9 @@ class RankReport:
     directions: tuple
     symbol_values: dict = field(default_factory=dict)
     other_model: dict | None = None
+    lost: tuple = ()  # observable in general position, not at these numbers
+    geometry: tuple = ()  # named geometric causes (when degenerate)
+    condition: object = None  # degeneracy.Condition (when degenerate)
 
     @property
     def generic_rank(self) -> int:
@@ -119,8 +122,22 @@ def _coefficients(vector, states) -> dict:
     return {states[j]: float(f"{vector[j]:.10g}") for j in np.flatnonzero(vector)}
 
 
-def analyze_rank(layout: Layout, centripetal: str | None = None) -> RankReport:
+def emission_structure(layout: Layout, centripetal: str | None = None):
+    """``(model, H, structure)`` of a layout's emission view: the one
+    factorization that ``rank`` and ``deps`` both read."""
+    model = build_emission(layout, centripetal or layout.centripetal)
+    H = model.numeric()
+    return model, H, structure(H)
+
+
+def analyze_rank(
+    layout: Layout, centripetal: str | None = None, condition_seconds: float = 3.0
+) -> RankReport:
     """Rank and verdicts of a layout in the emission view.
+
+    When the rank at the layout's numbers is below the generic rank, the
+    report also names the states lost, the geometric causes found, and (for
+    small layouts, within ``condition_seconds``) the exact condition.
 
     >>> from observa.layout import layout_from_dict
     >>> lay = layout_from_dict({"sensors": [
@@ -129,10 +146,16 @@ def analyze_rank(layout: Layout, centripetal: str | None = None) -> RankReport:
     >>> r.rank, r.observable
     (6, ('w_x', 'w_y', 'w_z', 'b_gyroscope1_x', 'b_gyroscope1_y', 'b_gyroscope1_z'))
     """
-    centripetal = centripetal or layout.centripetal
-    model = build_emission(layout, centripetal)
-    H = model.numeric()
-    st = structure(H)
+    model, H, st = emission_structure(layout, centripetal)
+    return rank_report(layout, model, st, condition_seconds)
+
+
+def rank_report(layout: Layout, model: EmissionModel, st, condition_seconds: float = 3.0) -> RankReport:
+    """Read verdicts, groups and combinations off a computed structure."""
+    from observa import degeneracy
+    from observa.emission import symbol_value
+
+    centripetal = model.centripetal
     states = model.states
     n = len(states)
     zero = set(st.zero_columns)
@@ -161,8 +184,14 @@ def analyze_rank(layout: Layout, centripetal: str | None = None) -> RankReport:
             "rank": structure(alt_model.numeric()).rank,
             "generic_rank": generic_rank(alt_model).rank,
         }
-    from observa.emission import symbol_value
-
+    generic = generic_rank(model)
+    extra = {}
+    if st.rank < generic.rank:
+        extra = {
+            "lost": degeneracy.lost_states(model, observable),
+            "geometry": degeneracy.geometry_findings(layout),
+            "condition": degeneracy.exact_condition(layout, centripetal, condition_seconds),
+        }
     return RankReport(
         view="emission",
         layout=layout.name or layout.source,
@@ -172,11 +201,12 @@ def analyze_rank(layout: Layout, centripetal: str | None = None) -> RankReport:
         measurements=model.measurements,
         rank=st.rank,
         rtol=RTOL,
-        generic=generic_rank(model),
+        generic=generic,
         observable=observable,
         unseen=unseen,
         groups=tuple(groups),
         directions=tuple(_coefficients(d, states) for d in st.directions),
         symbol_values={name: symbol_value(name) for name in model.symbols},
         other_model=other,
+        **extra,
     )

@@ -4,6 +4,13 @@ from __future__ import annotations
 
 from observa.terminal import out
 
+
+def _esc(text: str) -> str:
+    """Dynamic text (layout names, conditions) must not be read as rich markup."""
+    from rich.markup import escape
+
+    return escape(str(text))
+
 CENTRIPETAL_TEXT = {
     "full": "full physics: w x (w x p), all six products w_i*w_j",
     "diagonal": "the seed page's diagonal model: squares w_i^2 only, cross terms dropped",
@@ -61,7 +68,44 @@ def rank_json(r) -> dict:
         ],
         "symbol_values": dict(r.symbol_values),
         "other_model": r.other_model,
+        "lost": list(r.lost),
+        "geometry": list(r.geometry),
+        "condition": condition_json(r.condition),
     }
+
+
+def condition_json(c) -> dict | None:
+    if c is None:
+        return None
+    return {
+        "status": c.status,
+        "factors": list(c.factors),
+        "descriptions": list(c.descriptions),
+        "vanishing": list(c.vanishing),
+        "note": c.note,
+    }
+
+
+def render_degeneracy(r) -> None:
+    con = out()
+    con.print(
+        f"[yellow]degenerate placement: the layout's numbers lose "
+        f"{r.generic_rank - r.rank} rank against the generic {r.generic_rank}[/yellow]"
+    )
+    if r.lost:
+        con.print(f"  observable in general position but not here: {_esc(' '.join(r.lost))}")
+    for finding in r.geometry:
+        con.print(f"  geometry: {_esc(finding)}")
+    c = r.condition
+    if c is None:
+        return
+    if c.status == "found":
+        con.print("  exact condition (the rank drops wherever one of these vanishes):")
+        for d in c.descriptions:
+            mark = "  ← zero at this layout's numbers" if d in c.vanishing else ""
+            con.print(f"    {_esc(d)}{mark}")
+    else:
+        con.print(f"  exact condition: {c.status} ({_esc(c.note)})")
 
 
 def rank_summary(r) -> str:
@@ -76,9 +120,9 @@ def render_rank(r, quiet: bool = False) -> None:
 
     con = out()
     if quiet:
-        con.print(f"{r.layout}: {rank_summary(r)}")
+        con.print(f"{_esc(r.layout)}: {rank_summary(r)}")
         return
-    con.print(f"[bold]{r.layout}[/bold] · {r.view} view · {len(r.measurements)} measurements")
+    con.print(f"[bold]{_esc(r.layout)}[/bold] · {r.view} view · {len(r.measurements)} measurements")
     con.print(f"centripetal model: {r.centripetal} ({CENTRIPETAL_TEXT[r.centripetal]})")
     con.print(
         f"[bold]rank {r.rank}[/bold] of {len(r.states)} states at the layout's numbers "
@@ -94,13 +138,10 @@ def render_rank(r, quiet: bool = False) -> None:
         f"position; exact over GF(p), {r.generic.draws} random draw(s), {bound})"
     )
     if r.degenerate:
-        con.print(
-            f"[yellow]degenerate placement: the layout's numbers lose "
-            f"{r.generic_rank - r.rank} rank against the generic {r.generic_rank}[/yellow]"
-        )
+        render_degeneracy(r)
     if r.symbol_values:
         vals = ", ".join(f"{k}={v:.3f}" for k, v in r.symbol_values.items())
-        con.print(f"position symbols evaluated at seeded values: {vals}")
+        con.print(f"position symbols evaluated at seeded values: {_esc(vals)}")
     if r.other_model:
         o = r.other_model
         con.print(
@@ -112,16 +153,16 @@ def render_rank(r, quiet: bool = False) -> None:
     table.add_column("states", overflow="fold")
     table.add_column("what the layout knows of them", overflow="fold")
     if r.observable:
-        table.add_row("[green]observable[/]", " ".join(r.observable), "each on its own")
+        table.add_row("[green]observable[/]", _esc(" ".join(r.observable)), "each on its own")
     for k, g in enumerate(r.groups, 1):
         known = "\n".join(linear_text(c) for c in g.combinations)
-        table.add_row(f"[yellow]confounded[/] (group {k})", " ".join(g.states), known)
+        table.add_row(f"[yellow]confounded[/] (group {k})", _esc(" ".join(g.states)), _esc(known))
     if r.unseen:
-        table.add_row("[red]unseen[/]", " ".join(r.unseen), "nothing: no reading depends on them")
+        table.add_row("[red]unseen[/]", _esc(" ".join(r.unseen)), "nothing: no reading depends on them")
     con.print(table)
     for k, g in enumerate(r.groups, 1):
         dirs = "; ".join(linear_text(d) for d in g.directions)
-        con.print(f"group {k} moves unseen along: {dirs}")
+        con.print(f"group {k} moves unseen along: {_esc(dirs)}")
 
 
 # --------------------------------------------------------------------------
@@ -163,7 +204,7 @@ def render_matrix(model, H, fmt: str) -> None:
     for s in model.states:
         table.add_column(s, overflow="fold")
     for m, row in zip(model.measurements, cells):
-        table.add_row(m, *row)
+        table.add_row(_esc(m), *(_esc(c) for c in row))
     con.print(table)
 
 

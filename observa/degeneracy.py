@@ -1,0 +1,302 @@
+"""Why a placement loses rank: the states lost, the geometry, the exact condition.
+
+Three answers, from cheap to exact:
+
+- :func:`lost_states`: what the same sensor mix observes in general
+  position but this layout does not;
+- :func:`geometry_findings`: named geometric causes (coincident, collinear
+  or coplanar sensors of a kind, an accelerometer at the origin, a field
+  parallel to gravity, measured axes that mounting rotations made parallel);
+- :func:`exact_condition`: for small layouts, the factored polynomial in the
+  sensor positions whose vanishing drops the rank (for four depth sensors,
+  the coplanarity determinant ``det [p_i 1]``), each factor confirmed by
+  evaluating the rank at a random point where it vanishes, under a time
+  limit after which it says it gave up.
+"""
+
+from __future__ import annotations
+
+import random
+import signal
+import time
+from contextlib import contextmanager
+from dataclasses import dataclass, replace
+
+import numpy as np
+
+from observa.emission import SEED, EmissionModel, build_emission, symbol_value
+from observa.kinematics import rotation_zyx
+from observa.layout import Layout
+from observa.linalg import pivot_columns_mod_p, rank_mod_p, structure
+from observa.sensors import REGISTRY
+
+PRIME = 2_147_483_647
+#: Above these sizes the exact condition is not attempted.
+MAX_CONDITION_SENSORS = 8
+MAX_CONDITION_RANK = 16
+
+
+@dataclass(frozen=True)
+class Condition:
+    """The exact degeneracy condition of a sensor mix in its positions.
+
+    ``status`` is ``found`` (``factors`` hold, each a polynomial whose
+    vanishing drops the rank, printed; ``descriptions`` name them),
+    ``none`` (no single polynomial does: the rank drops only on a smaller
+    set), ``gave up`` (time limit) or ``skipped`` (layout too large).
+    ``vanishing`` holds the descriptions of the factors that vanish at the
+    layout's own numbers.
+    """
+
+    status: str
+    factors: tuple = ()
+    descriptions: tuple = ()
+    vanishing: tuple = ()
+    seconds: float = 0.0
+    note: str = ""
+
+
+def lost_states(model: EmissionModel, observable: tuple) -> tuple:
+    """States observable in general position that these numbers do not observe."""
+    generic = structure(model.random_numeric())
+    D = generic.directions
+    zero = set(generic.zero_columns)
+    general = [s for j, s in enumerate(model.states) if j not in zero and not np.any(D[:, j])]
+    return tuple(s for s in general if s not in observable)
+
+
+def _positions(sensors) -> np.ndarray:
+    return np.array(
+        [[symbol_value(c) if isinstance(c, str) else c for c in s.position] for s in sensors], float
+    )
+
+
+def _affine_rank(points: np.ndarray, tol: float = 1e-9) -> int:
+    if len(points) < 2:
+        return 0
+    spread = points[1:] - points[0]
+    scale = max(np.abs(points).max(), 1e-12)
+    sv = np.linalg.svd(spread, compute_uv=False)
+    return int(np.sum(sv > tol * scale))
+
+
+def geometry_findings(layout: Layout) -> tuple:
+    """Named geometric reasons a placement may lose rank, as sentences."""
+    found = []
+    by_type: dict = {}
+    for s in layout.sensors:
+        by_type.setdefault(s.type, []).append(s)
+    for kind, sensors in by_type.items():
+        names = ", ".join(s.name for s in sensors)
+        if REGISTRY[kind].position_required and len(sensors) >= 2:
+            r = _affine_rank(_positions(sensors))
+            if r == 0:
+                found.append(f"the {kind} sensors {names} sit at one point")
+            elif r == 1 and len(sensors) >= 3:
+                found.append(f"the {kind} sensors {names} are collinear")
+            elif r == 2 and len(sensors) >= 4:
+                found.append(f"the {kind} sensors {names} are coplanar")
+        if kind == "accelerometer":
+            for s in sensors:
+                if np.allclose(_positions([s]), 0.0, atol=1e-12):
+                    found.append(f"{s.name} sits at the body origin: it feels neither α×p nor ω×(ω×p)")
+        if kind == "magnetometer":
+            for s in sensors:
+                f = np.array(s.field)
+                if np.linalg.norm(np.cross(f, [0, 0, 1])) <= 1e-9 * np.linalg.norm(f):
+                    found.append(f"{s.name}'s field is vertical: parallel to gravity, it adds no heading")
+        if REGISTRY[kind].selectable_axes:
+            axes = [rotation_zyx(*s.rotation)[:, "xyz".index(a)] for s in sensors for a in s.axes]
+            span = np.linalg.matrix_rank(np.array(axes), tol=1e-9)
+            if span < min(3, len(axes)):
+                found.append(
+                    f"the measured axes of {names} span {span} direction(s) of the "
+                    f"{min(3, len(axes))} they could: their mounting makes them parallel"
+                )
+    return tuple(found)
+
+
+# --------------------------------------------------------------------------
+# The exact condition
+
+
+class _OutOfTime(Exception):
+    pass
+
+
+@contextmanager
+def _time_limit(seconds: float):
+    """Interrupt pure-Python work (sympy) after ``seconds`` (main thread, Unix)."""
+    usable = hasattr(signal, "setitimer") and _in_main_thread()
+    if not usable:
+        yield
+        return
+
+    def alarm(signum, frame):
+        raise _OutOfTime
+
+    old = signal.signal(signal.SIGALRM, alarm)
+    signal.setitimer(signal.ITIMER_REAL, seconds)
+    try:
+        yield
+    finally:
+        signal.setitimer(signal.ITIMER_REAL, 0)
+        signal.signal(signal.SIGALRM, old)
+
+
+def _in_main_thread() -> bool:
+    import threading
+
+    return threading.current_thread() is threading.main_thread()
+
+
+def symbolize(layout: Layout) -> tuple[Layout, dict]:
+    """The layout with every numeric position coordinate made a symbol
+    (``px_<sensor>`` ...), and the layout's numbers as a point."""
+    point, sensors = {}, []
+    for s in layout.sensors:
+        if not REGISTRY[s.type].position_required:
+            sensors.append(s)
+            continue
+        coords = []
+        for axis, c in zip("xyz", s.position):
+            if isinstance(c, str):
+                coords.append(c)
+                point[c] = symbol_value(c)
+            else:
+                name = f"p{axis}_{s.name}"
+                coords.append(name)
+                point[name] = c
+        sensors.append(replace(s, position=tuple(coords)))
+    return replace(layout, sensors=tuple(sensors)), point
+
+
+def exact_condition(layout: Layout, centripetal: str | None = None, seconds: float = 5.0) -> Condition:
+    """The polynomial in the positions whose vanishing drops the generic rank.
+
+    Positions are made symbols; rotations and fields keep the layout's
+    numbers (as exact rationals).  A nonzero maximal minor is chosen at a
+    random point and the gcd of several such minors (different random column
+    orders) is factored; every factor is then checked by evaluating the rank
+    mod p at a random point on its zero set (solving it for a variable it
+    holds to the first power).  Factors that survive are reported.
+    """
+    import sympy as sp
+    from sympy.polys.matrices import DomainMatrix
+
+    start = time.perf_counter()
+    if len(layout.sensors) > MAX_CONDITION_SENSORS:
+        return Condition("skipped", note=f"more than {MAX_CONDITION_SENSORS} sensors")
+    sym_layout, point = symbolize(layout)
+    model = build_emission(sym_layout, centripetal)
+    names = sorted(point)
+    if not names:
+        return Condition("none", note="no sensor position enters this layout's model")
+    rng = random.Random(SEED)
+
+    def rank_at(values: dict) -> int:
+        return rank_mod_p(model.modular_at(PRIME, values), PRIME)
+
+    generic = {n: rng.randrange(1, PRIME) for n in names}
+    A = model.modular_at(PRIME, generic)
+    r = rank_mod_p(A, PRIME)
+    if r > MAX_CONDITION_RANK:
+        return Condition("skipped", note=f"rank {r} is above {MAX_CONDITION_RANK}")
+    try:
+        with _time_limit(seconds):
+            H = model.symbolic(exact=True)
+            symbols = {n: sp.Symbol(n, real=True) for n in names}
+            gcd = None
+            for attempt in range(3):
+                order = list(range(A.shape[1]))
+                if attempt:
+                    rng.shuffle(order)
+                cols = [order[c] for c in pivot_columns_mod_p(A[:, order], PRIME)]
+                rows = pivot_columns_mod_p(A[:, cols].T, PRIME)
+                sub = H.extract(rows, cols)
+                dm = DomainMatrix.from_Matrix(sub)
+                det = sp.expand(dm.domain.to_sympy(dm.det()))
+                gcd = det if gcd is None else sp.gcd(gcd, det)
+                if gcd.free_symbols == set():
+                    break
+            _, factors = sp.factor_list(gcd)
+            confirmed = []
+            for f, _mult in factors:
+                if not f.free_symbols:
+                    continue
+                if _drops_on(f, symbols, names, r, rank_at, rng):
+                    confirmed.append(f)
+    except _OutOfTime:
+        return Condition("gave up", seconds=seconds, note=f"no exact condition within {seconds:g} s")
+    elapsed = time.perf_counter() - start
+    if not confirmed:
+        return Condition("none", seconds=elapsed, note="no single polynomial in the positions drops the rank")
+    at = {symbols[n]: sp.Rational(*_fraction(point[n])) for n in names}
+    descriptions = tuple(describe_factor(f, sym_layout) for f in confirmed)
+    vanishing = tuple(d for f, d in zip(confirmed, descriptions) if f.xreplace(at) == 0)
+    factors = tuple(sp.sstr(sp.factor(f)) for f in confirmed)
+    return Condition("found", factors, descriptions, vanishing, elapsed)
+
+
+def _fraction(x: float) -> tuple:
+    from fractions import Fraction
+
+    q = Fraction(float(x))
+    return q.numerator, q.denominator
+
+
+def _drops_on(f, symbols: dict, names: list, r: int, rank_at, rng) -> bool:
+    """Does the rank drop at a random point of ``f = 0``?"""
+    import sympy as sp
+
+    for n in names:
+        x = symbols[n]
+        if sp.degree(f, x) != 1:
+            continue
+        others = {m: rng.randrange(1, 1000) for m in names if m != n}
+        lin = sp.Poly(f.xreplace({symbols[m]: v for m, v in others.items()}), x)
+        a, b = lin.all_coeffs()
+        if a == 0:
+            continue
+        root = sp.Rational(-b, a)
+        values = {m: v % PRIME for m, v in others.items()}
+        values[n] = int(root.p) * pow(int(root.q), -1, PRIME) % PRIME
+        return rank_at(values) < r
+    return False
+
+
+def describe_factor(f, sym_layout: Layout) -> str:
+    """A readable name for a condition factor (a sympy expression), when it
+    is a known geometric one.
+
+    Recognizes ``det [p_i 1]`` of four sensor points (zero exactly when they
+    are coplanar) and the components of ``(p_b - p_a) x (p_c - p_a)`` for
+    three points (zero when their plane contains that body axis); anything
+    else is returned factored.
+    """
+    import sympy as sp
+
+    points = {
+        s.name: sp.Matrix([sp.Symbol(c, real=True) for c in s.position])
+        for s in sym_layout.sensors
+        if REGISTRY[s.type].position_required
+    }
+    names = [n for n, v in points.items() if set(v) & f.free_symbols]
+
+    def same(expr) -> bool:
+        return sp.expand(f - expr) == 0 or sp.expand(f + expr) == 0
+
+    if len(names) == 4:
+        M = sp.Matrix([[*points[n], 1] for n in names])
+        if same(M.det()):
+            return f"det[p_i 1] of {', '.join(names)}: zero when they are coplanar"
+    if len(names) == 3:
+        a, b, c = (points[n] for n in names)
+        normal = (b - a).cross(c - a)
+        for k, axis in enumerate("xyz"):
+            if same(sp.expand(normal[k])):
+                return (
+                    f"[(p_{names[1]} − p_{names[0]}) × (p_{names[2]} − p_{names[0]})]_{axis}: "
+                    f"zero when the plane of {', '.join(names)} contains the body {axis} axis"
+                )
+    return sp.sstr(sp.factor(f))
