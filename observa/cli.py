@@ -88,6 +88,95 @@ def rank(layout: str, view: str, centripetal: str | None, as_json: bool, quiet: 
 
 @cli.command()
 @layout_argument
+@view_option
+@centripetal_option
+@json_option
+@quiet_option
+def deps(layout: str, view: str, centripetal: str | None, as_json: bool, quiet: bool) -> int:
+    """The seed page's column removal: the rank drop for each column and pair.
+
+    \b
+    Example:
+        observa deps layouts/accelerometers4_diagonal.toml
+    """
+    from observa import render
+    from observa.deps import analyze_deps
+
+    report = analyze_deps(_load(layout, view), centripetal)
+    if as_json:
+        from observa.terminal import print_json
+
+        print_json(render.deps_json(report))
+    else:
+        render.render_deps(report, quiet=quiet)
+    return 0
+
+
+def _parse_with(pairs: tuple) -> dict:
+    """``KEY=VALUE`` options as layout keys; each VALUE is read as a TOML value
+    (``true``, ``0.1``, ``["x", "y"]``), never evaluated, else as a string."""
+    import tomllib
+
+    from observa.errors import UsageError
+
+    out = {}
+    for pair in pairs:
+        key, sep, value = pair.partition("=")
+        if not sep or not key.strip():
+            raise UsageError(f"--with {pair!r}: expected KEY=VALUE, e.g. --with bias=true")
+        try:
+            out[key.strip()] = tomllib.loads(f"v = {value}")["v"]
+        except tomllib.TOMLDecodeError:
+            out[key.strip()] = value
+    return out
+
+
+@cli.command()
+@click.argument("target")
+@view_option
+@centripetal_option
+@click.option("--with", "with_", multiple=True, metavar="KEY=VALUE", help="A layout key for the sensors of TYPE.")
+@click.option("--max", "max_count", type=click.IntRange(2, 64), default=12, show_default=True,
+              help="Largest count tried for a TYPE.")
+@json_option
+def minimum(target: str, view: str, centripetal: str | None, with_: tuple, max_count: int, as_json: bool) -> int:
+    """Minimum sensor counts: for a sensor TYPE, or which sensors of a LAYOUT are spare.
+
+    \b
+    Examples:
+        observa minimum depth
+        observa minimum accelerometer --centripetal diagonal
+        observa minimum gyroscope --with bias=true
+        observa minimum layouts/robosub.toml
+    """
+    import difflib
+    from pathlib import Path
+
+    from observa import render
+    from observa.errors import UsageError
+    from observa.minimum import minimum_for_layout, minimum_for_type
+    from observa.sensors import REGISTRY
+    from observa.terminal import print_json
+
+    if target in REGISTRY:
+        if view != "emission":
+            raise UsageError(f"--view {view}: only the emission view is available in this version")
+        report = minimum_for_type(target, _parse_with(with_), centripetal or "full", max_count)
+        print_json(render.minimum_json(report)) if as_json else render.render_minimum(report)
+        return 0
+    if not Path(target).exists():
+        hint = difflib.get_close_matches(target, list(REGISTRY), n=1, cutoff=0.5)
+        extra = f"; did you mean {hint[0]!r}?" if hint else f" (types: {', '.join(REGISTRY)})"
+        raise UsageError(f"{target!r} is neither a sensor type nor a layout file{extra}")
+    if with_:
+        raise UsageError("--with applies to a sensor TYPE, not to a layout")
+    report = minimum_for_layout(_load(target, view), centripetal)
+    print_json(render.spare_json(report)) if as_json else render.render_spare(report)
+    return 0
+
+
+@cli.command()
+@layout_argument
 @centripetal_option
 @click.option("--latex", "fmt", flag_value="latex", help="LaTeX bmatrix times the state vector.")
 @click.option("--markdown", "fmt", flag_value="markdown", help="A Markdown table.")

@@ -56,13 +56,19 @@ class Condition:
     note: str = ""
 
 
-def lost_states(model: EmissionModel, observable: tuple) -> tuple:
-    """States observable in general position that these numbers do not observe."""
+def lost_states(model: EmissionModel, observable: tuple, unseen: tuple) -> tuple:
+    """States whose verdict is worse here than in general position
+    (observable > confounded > unseen), in state order."""
     generic = structure(model.random_numeric())
     D = generic.directions
     zero = set(generic.zero_columns)
-    general = [s for j, s in enumerate(model.states) if j not in zero and not np.any(D[:, j])]
-    return tuple(s for s in general if s not in observable)
+
+    def level(j: int, name: str, here: bool) -> int:
+        if here:
+            return 2 if name in observable else 0 if name in unseen else 1
+        return 0 if j in zero else 1 if np.any(D[:, j]) else 2
+
+    return tuple(s for j, s in enumerate(model.states) if level(j, s, True) < level(j, s, False))
 
 
 def _positions(sensors) -> np.ndarray:

@@ -112,13 +112,16 @@ class EmissionModel:
         values_of = partial(_parameter_values, providers=providers)
         return self._assemble(values_of, float)
 
-    def modular(self, prime: int, rng: random.Random) -> np.ndarray:
+    def modular(self, prime: int, rng: random.Random, position_of=None, rotation_of=None) -> np.ndarray:
         """The matrix modulo ``prime`` with every placement parameter random.
 
         Positions, mounting rotations and field directions are drawn
         uniformly (rotations as integer quaternions: a rotation times a
-        nonzero scale, which leaves ranks alone).  Gravity keeps the layout's
-        value, read as the exact rational its float is.
+        nonzero scale, which leaves ranks alone).  Magnetometers that share a
+        field in the layout (one Earth) share its draw.  Gravity keeps the
+        layout's value, read as the exact rational its float is.  ``position_of`` and
+        ``rotation_of`` (``sensor -> residues``) override the draws, to place
+        sensors on a chosen set (a plane, a line, one point, one mounting).
         """
         g = _mod(Fraction(self.layout.gravity_sign * self.layout.gravity), prime)
 
@@ -128,11 +131,18 @@ class EmissionModel:
         def rotation(_) -> list:
             return [v % prime for row in quaternion_rotation_unnormalized(draw(4)) for v in row]
 
+        fields: dict = {}
+
+        def field(s) -> list:
+            if s.field not in fields:
+                fields[s.field] = draw(3)
+            return fields[s.field]
+
         providers = {
-            "position": lambda s: draw(3),
-            "rotation": rotation,
+            "position": position_of or (lambda s: draw(3)),
+            "rotation": rotation_of or rotation,
             "gravity": lambda s: [g],
-            "field": lambda s: draw(3),
+            "field": field,
         }
         values_of = partial(_parameter_values, providers=providers)
         return (self._assemble(values_of, object) % prime).astype(np.int64)
@@ -147,9 +157,13 @@ class EmissionModel:
             q = rng.normal(size=4)
             return list((np.array(quaternion_rotation_unnormalized(q)) / (q @ q)).ravel())
 
+        fields: dict = {}
+
         def field(s) -> list:
-            v = rng.normal(size=3)
-            return list(v / np.linalg.norm(v) * np.linalg.norm(s.field))
+            if s.field not in fields:
+                v = rng.normal(size=3)
+                fields[s.field] = list(v / np.linalg.norm(v) * np.linalg.norm(s.field))
+            return fields[s.field]
 
         providers = {
             "position": lambda s: list(rng.uniform(-1, 1, 3)),

@@ -69,7 +69,7 @@ class RankReport:
     directions: tuple
     symbol_values: dict = field(default_factory=dict)
     other_model: dict | None = None
-    lost: tuple = ()  # observable in general position, not at these numbers
+    lost: tuple = ()  # states with a worse verdict here than in general position
     geometry: tuple = ()  # named geometric causes (when degenerate)
     condition: object = None  # degeneracy.Condition (when degenerate)
 
@@ -188,7 +188,7 @@ def rank_report(layout: Layout, model: EmissionModel, st, condition_seconds: flo
     extra = {}
     if st.rank < generic.rank:
         extra = {
-            "lost": degeneracy.lost_states(model, observable),
+            "lost": degeneracy.lost_states(model, observable, unseen),
             "geometry": degeneracy.geometry_findings(layout),
             "condition": degeneracy.exact_condition(layout, centripetal, condition_seconds),
         }

@@ -93,7 +93,7 @@ def render_degeneracy(r) -> None:
         f"{r.generic_rank - r.rank} rank against the generic {r.generic_rank}[/yellow]"
     )
     if r.lost:
-        con.print(f"  observable in general position but not here: {_esc(' '.join(r.lost))}")
+        con.print(f"  known better in general position: {_esc(' '.join(r.lost))}")
     for finding in r.geometry:
         con.print(f"  geometry: {_esc(finding)}")
     c = r.condition
@@ -163,6 +163,127 @@ def render_rank(r, quiet: bool = False) -> None:
     for k, g in enumerate(r.groups, 1):
         dirs = "; ".join(linear_text(d) for d in g.directions)
         con.print(f"group {k} moves unseen along: {_esc(dirs)}")
+
+
+# --------------------------------------------------------------------------
+# deps
+
+
+def deps_json(d) -> dict:
+    return {
+        "layout": d.ranking.layout,
+        "centripetal": d.ranking.centripetal,
+        "states": list(d.states),
+        "rank": d.rank,
+        "single": dict(d.single),
+        "independent": list(d.independent),
+        "codependent_pairs": [list(p) for p in d.codependent_pairs],
+        "groups": [list(g) for g in d.groups],
+        "unseen": list(d.ranking.unseen),
+    }
+
+
+def render_deps(d, quiet: bool = False) -> None:
+    from rich.table import Table
+
+    con = out()
+    r = d.ranking
+    summary = (
+        f"{len(d.independent)} independent columns, {len(d.codependent_pairs)} co-dependent pairs, "
+        f"rank {d.rank} of {len(d.states)}"
+    )
+    if quiet:
+        con.print(f"{_esc(r.layout)}: {summary}")
+        return
+    con.print(f"[bold]{_esc(r.layout)}[/bold] · column removal · centripetal model: {r.centripetal}")
+    con.print(f"{summary}; every removal read from one factorization")
+    table = Table(title="removing one column", title_justify="left")
+    table.add_column("rank drop")
+    table.add_column("states", overflow="fold")
+    table.add_column("meaning", overflow="fold")
+    table.add_row("1", _esc(" ".join(d.independent)), "independent: tied to no other state")
+    quiet_states = [s for s in d.states if not d.single[s] and s not in r.unseen]
+    if quiet_states:
+        table.add_row("0", _esc(" ".join(quiet_states)), "dependent: another column can stand in")
+    if r.unseen:
+        table.add_row("0", _esc(" ".join(r.unseen)), "unseen: a zero column")
+    con.print(table)
+    if d.codependent_pairs:
+        pairs = Table(title="co-dependent pairs (removing both drops the rank by 1)", title_justify="left")
+        pairs.add_column("pair")
+        pairs.add_column("group")
+        for a, b in d.codependent_pairs:
+            pairs.add_row(_esc(f"{a} – {b}"), str(d.group_of(a)))
+        con.print(pairs)
+    for k, g in enumerate(d.groups, 1):
+        con.print(f"group {k}: {_esc(' '.join(g))}")
+
+
+# --------------------------------------------------------------------------
+# minimum
+
+
+def minimum_json(m) -> dict:
+    return {
+        "sensor": m.sensor,
+        "view": m.view,
+        "centripetal": m.centripetal,
+        "options": m.options,
+        "counts": [dict(c) for c in m.counts],
+        "minimum": m.minimum,
+        "max_rank": m.max_rank,
+        "residual": [dict(d) for d in m.residual],
+        "residual_states": list(m.residual_states),
+        "condition": m.condition,
+    }
+
+
+def render_minimum(m) -> None:
+    from rich.table import Table
+
+    con = out()
+    import json
+
+    opts = ", ".join(f"{k}={json.dumps(v)}" for k, v in m.options.items())
+    con.print(
+        f"[bold]{m.sensor}[/bold]{_esc(' (' + opts + ')') if opts else ''} · {m.view} view · "
+        f"centripetal model: {m.centripetal} · generic placement"
+    )
+    table = Table(title_justify="left")
+    for col in ("sensors", "generic rank", "states", "unresolved"):
+        table.add_column(col, justify="right")
+    for c in m.counts:
+        table.add_row(str(c["n"]), str(c["rank"]), str(c["states"]), str(c["states"] - c["rank"]))
+    con.print(table)
+    con.print(f"[bold]minimum: {m.minimum}[/bold] (rank {m.max_rank}); placement needed: {m.condition}")
+    if m.residual:
+        con.print(
+            f"no number of {m.sensor} sensors resolves {len(m.residual)} direction(s), in: "
+            f"{_esc(' '.join(m.residual_states))}"
+        )
+
+
+def spare_json(s) -> dict:
+    return {
+        "layout": s.layout,
+        "centripetal": s.centripetal,
+        "generic_rank": s.generic_rank,
+        "deficiency": s.deficiency,
+        "types": [dict(t) for t in s.types],
+    }
+
+
+def render_spare(s) -> None:
+    from rich.table import Table
+
+    con = out()
+    con.print(f"[bold]{_esc(s.layout)}[/bold] · generic rank {s.generic_rank} · {s.deficiency} unresolved")
+    table = Table(title="fewest of each type that keep what the layout knows (others kept)", title_justify="left")
+    for col in ("type", "in layout", "needed", "spare"):
+        table.add_column(col)
+    for t in s.types:
+        table.add_row(t["sensor"], str(t["count"]), str(t["minimum"]), _esc(" ".join(t["spare"]) or "none"))
+    con.print(table)
 
 
 # --------------------------------------------------------------------------
