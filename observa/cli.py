@@ -65,7 +65,9 @@ def _load(path: str, view: str = "emission"):
 @centripetal_option
 @json_option
 @quiet_option
-def rank(layout: str, view: str, centripetal: str | None, as_json: bool, quiet: bool) -> int:
+@click.option("--condition-time", type=click.FloatRange(0), default=1.0, show_default=True,
+              metavar="SECONDS", help="Time for the exact degeneracy condition (0: skip it).")
+def rank(layout: str, view: str, centripetal: str | None, as_json: bool, quiet: bool, condition_time: float) -> int:
     """Rank, a verdict per state, confounded groups and their combinations.
 
     \b
@@ -76,7 +78,7 @@ def rank(layout: str, view: str, centripetal: str | None, as_json: bool, quiet: 
     from observa import render
     from observa.rank import analyze_rank
 
-    report = analyze_rank(_load(layout, view), centripetal)
+    report = analyze_rank(_load(layout, view), centripetal, condition_time)
     if as_json:
         from observa.terminal import print_json
 

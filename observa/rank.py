@@ -131,7 +131,7 @@ def emission_structure(layout: Layout, centripetal: str | None = None):
 
 
 def analyze_rank(
-    layout: Layout, centripetal: str | None = None, condition_seconds: float = 3.0
+    layout: Layout, centripetal: str | None = None, condition_seconds: float = 1.0
 ) -> RankReport:
     """Rank and verdicts of a layout in the emission view.
 
@@ -150,7 +150,7 @@ def analyze_rank(
     return rank_report(layout, model, st, condition_seconds)
 
 
-def rank_report(layout: Layout, model: EmissionModel, st, condition_seconds: float = 3.0) -> RankReport:
+def rank_report(layout: Layout, model: EmissionModel, st, condition_seconds: float = 1.0) -> RankReport:
     """Read verdicts, groups and combinations off a computed structure."""
     from observa import degeneracy
     from observa.emission import symbol_value
@@ -190,7 +190,9 @@ def rank_report(layout: Layout, model: EmissionModel, st, condition_seconds: flo
         extra = {
             "lost": degeneracy.lost_states(model, observable, unseen),
             "geometry": degeneracy.geometry_findings(layout),
-            "condition": degeneracy.exact_condition(layout, centripetal, condition_seconds),
+            "condition": degeneracy.exact_condition(layout, centripetal, condition_seconds)
+            if condition_seconds > 0
+            else degeneracy.Condition("skipped", note="not asked for"),
         }
     return RankReport(
         view="emission",
