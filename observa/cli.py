@@ -38,6 +38,24 @@ quiet_option = click.option("--quiet", is_flag=True, help="One summary line.")
 layout_argument = click.argument("layout", type=click.Path(dir_okay=True, path_type=str))
 
 
+def layout_options(command):
+    """LAYOUT plus the options every layout analysis takes."""
+    for option in (quiet_option, json_option, centripetal_option, view_option, layout_argument):
+        command = option(command)
+    return command
+
+
+def _emit(report, as_json: bool, to_json, render, **render_args) -> int:
+    """One result, one renderer: JSON on stdout, or the rich view."""
+    if as_json:
+        from observa.terminal import print_json
+
+        print_json(to_json(report))
+    else:
+        render(report, **render_args)
+    return 0
+
+
 @click.group(context_settings={"help_option_names": ["-h", "--help"]})
 @click.version_option(__version__, prog_name="observa")
 @click.option("--debug", is_flag=True, help="Show a traceback on errors.")
@@ -60,11 +78,7 @@ def _load(path: str, view: str = "emission"):
 
 
 @cli.command()
-@layout_argument
-@view_option
-@centripetal_option
-@json_option
-@quiet_option
+@layout_options
 @click.option("--condition-time", type=click.FloatRange(0), default=1.0, show_default=True,
               metavar="SECONDS", help="Time for the exact degeneracy condition (0: skip it).")
 def rank(layout: str, view: str, centripetal: str | None, as_json: bool, quiet: bool, condition_time: float) -> int:
@@ -79,21 +93,11 @@ def rank(layout: str, view: str, centripetal: str | None, as_json: bool, quiet: 
     from observa.rank import analyze_rank
 
     report = analyze_rank(_load(layout, view), centripetal, condition_time)
-    if as_json:
-        from observa.terminal import print_json
-
-        print_json(render.rank_json(report))
-    else:
-        render.render_rank(report, quiet=quiet)
-    return 0
+    return _emit(report, as_json, render.rank_json, render.render_rank, quiet=quiet)
 
 
 @cli.command()
-@layout_argument
-@view_option
-@centripetal_option
-@json_option
-@quiet_option
+@layout_options
 def deps(layout: str, view: str, centripetal: str | None, as_json: bool, quiet: bool) -> int:
     """The seed page's column removal: the rank drop for each column and pair.
 
@@ -105,13 +109,7 @@ def deps(layout: str, view: str, centripetal: str | None, as_json: bool, quiet: 
     from observa.deps import analyze_deps
 
     report = analyze_deps(_load(layout, view), centripetal)
-    if as_json:
-        from observa.terminal import print_json
-
-        print_json(render.deps_json(report))
-    else:
-        render.render_deps(report, quiet=quiet)
-    return 0
+    return _emit(report, as_json, render.deps_json, render.render_deps, quiet=quiet)
 
 
 def _parse_with(pairs: tuple) -> dict:
@@ -158,14 +156,12 @@ def minimum(target: str, view: str, centripetal: str | None, with_: tuple, max_c
     from observa.errors import UsageError
     from observa.minimum import minimum_for_layout, minimum_for_type
     from observa.sensors import REGISTRY
-    from observa.terminal import print_json
 
     if target in REGISTRY:
         if view != "emission":
             raise UsageError(f"--view {view}: only the emission view is available in this version")
         report = minimum_for_type(target, _parse_with(with_), centripetal or "full", max_count)
-        print_json(render.minimum_json(report)) if as_json else render.render_minimum(report)
-        return 0
+        return _emit(report, as_json, render.minimum_json, render.render_minimum)
     if not Path(target).exists():
         hint = difflib.get_close_matches(target, list(REGISTRY), n=1, cutoff=0.5)
         extra = f"; did you mean {hint[0]!r}?" if hint else f" (types: {', '.join(REGISTRY)})"
@@ -173,8 +169,7 @@ def minimum(target: str, view: str, centripetal: str | None, with_: tuple, max_c
     if with_:
         raise UsageError("--with applies to a sensor TYPE, not to a layout")
     report = minimum_for_layout(_load(target, view), centripetal)
-    print_json(render.spare_json(report)) if as_json else render.render_spare(report)
-    return 0
+    return _emit(report, as_json, render.spare_json, render.render_spare)
 
 
 @cli.command()
@@ -195,13 +190,8 @@ def matrix(layout: str, centripetal: str | None, fmt: str | None, as_json: bool)
 
     model = build_emission(_load(layout), centripetal)
     H = model.symbolic()
-    if as_json:
-        from observa.terminal import print_json
-
-        print_json(render.matrix_json(model, H))
-    else:
-        render.render_matrix(model, H, fmt or "table")
-    return 0
+    return _emit((model, H), as_json, lambda mh: render.matrix_json(*mh),
+                 lambda mh: render.render_matrix(*mh, fmt or "table"))  # fmt: skip
 
 
 @cli.command()
@@ -216,13 +206,7 @@ def sensors(as_json: bool) -> int:
     from observa import render
     from observa.sensors import REGISTRY
 
-    if as_json:
-        from observa.terminal import print_json
-
-        print_json(render.sensors_json(REGISTRY.values()))
-    else:
-        render.render_sensors(REGISTRY.values())
-    return 0
+    return _emit(REGISTRY.values(), as_json, render.sensors_json, render.render_sensors)
 
 
 def main(argv: list[str] | None = None) -> None:
