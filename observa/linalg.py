@@ -83,9 +83,16 @@ def structure(H: np.ndarray, rtol: float = RTOL) -> Structure:
     m, n = H.shape
     if m == 0 or n == 0:
         return Structure(0, rtol, np.zeros(0), tuple(range(n)), np.eye(n), tuple(range(n)))
+    # Columns negligible against the whole matrix are zero: scaling them to
+    # unit norm would blow rounding noise (a 1e-16 residue of an exact
+    # symmetry) up into a column of its own.
+    col_norm = np.linalg.norm(H, axis=0)
+    negligible = col_norm <= rtol * max(col_norm.max(initial=0.0), 1e-300)
+    zero = tuple(int(j) for j in np.flatnonzero(negligible))
+    if zero:
+        H = H.copy()
+        H[:, negligible] = 0.0
     Hs, scale = equilibrate(H)
-    col_norm = np.linalg.norm(Hs * scale, axis=0)
-    zero = tuple(int(j) for j in np.flatnonzero(col_norm <= rtol * max(col_norm.max(initial=0.0), 1e-300)))
     _, sigma, vt = np.linalg.svd(Hs, full_matrices=True)
     tol = rtol * sigma[0]
     rank = int(np.sum(sigma > tol)) if sigma[0] > 0 else 0

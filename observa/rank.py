@@ -122,6 +122,36 @@ def _coefficients(vector, states) -> dict:
     return {states[j]: float(f"{vector[j]:.10g}") for j in np.flatnonzero(vector)}
 
 
+def verdicts(states: tuple, st) -> tuple:
+    """``(observable, unseen, groups, directions)`` read off a structure.
+
+    Observable: no elementary direction involves the state (its unit vector
+    lies in the row space).  Unseen: a zero column.  The rest are grouped
+    by the connected components of the column matroid, each group with its
+    elementary directions and its observable combinations.  Shared by every
+    view: only the matrix differs.
+    """
+    n = len(states)
+    zero = set(st.zero_columns)
+    supports = [set(np.flatnonzero(d)) for d in st.directions]
+    in_circuit = set().union(*supports) if supports else set()
+    observable = tuple(states[j] for j in range(n) if j not in in_circuit and j not in zero)
+    unseen = tuple(states[j] for j in sorted(zero))
+    groups = []
+    for comp in components(n, supports):
+        if len(comp) < 2:
+            continue
+        dirs = tuple(
+            _coefficients(d, states) for d, s in zip(st.directions, supports) if s <= set(comp)
+        )
+        combos = tuple(
+            _coefficients(row, states) for row in combinations(st.directions, st.pivots, comp)
+        )
+        groups.append(Group(tuple(states[j] for j in comp), dirs, combos))
+    directions = tuple(_coefficients(d, states) for d in st.directions)
+    return observable, unseen, tuple(groups), directions
+
+
 def emission_structure(layout: Layout, centripetal: str | None = None):
     """``(model, H, structure)`` of a layout's emission view: the one
     factorization that ``rank`` and ``deps`` both read."""
@@ -157,23 +187,7 @@ def rank_report(layout: Layout, model: EmissionModel, st, condition_seconds: flo
 
     centripetal = model.centripetal
     states = model.states
-    n = len(states)
-    zero = set(st.zero_columns)
-    supports = [set(np.flatnonzero(d)) for d in st.directions]
-    in_circuit = set().union(*supports) if supports else set()
-    observable = tuple(states[j] for j in range(n) if j not in in_circuit and j not in zero)
-    unseen = tuple(states[j] for j in sorted(zero))
-    groups = []
-    for comp in components(n, supports):
-        if len(comp) < 2:
-            continue
-        dirs = tuple(
-            _coefficients(d, states) for d, s in zip(st.directions, supports) if s <= set(comp)
-        )
-        combos = tuple(
-            _coefficients(row, states) for row in combinations(st.directions, st.pivots, comp)
-        )
-        groups.append(Group(tuple(states[j] for j in comp), dirs, combos))
+    observable, unseen, groups, directions = verdicts(states, st)
     other = None
     if any(s.type == "accelerometer" for s in layout.sensors):
         alt = next(c for c in CENTRIPETAL_MODELS if c != centripetal)
@@ -206,8 +220,8 @@ def rank_report(layout: Layout, model: EmissionModel, st, condition_seconds: flo
         generic=generic,
         observable=observable,
         unseen=unseen,
-        groups=tuple(groups),
-        directions=tuple(_coefficients(d, states) for d in st.directions),
+        groups=groups,
+        directions=directions,
         symbol_values={name: symbol_value(name) for name in model.symbols},
         other_model=other,
         **extra,

@@ -1,0 +1,179 @@
+"""The ``local`` and ``dynamic`` views: physical states at an operating point,
+and over time under the motion model.
+
+- ``local``: the Jacobian of the measurement function at one operating point
+  (a seeded generic point by default, or ``--at name=value,...``).
+- ``dynamic``: the linearised discrete-time observability matrix over a
+  window, ``[J_0; J_1 F_0; J_2 F_1 F_0; ...]``, along the noise-free
+  motion from the operating point (``F_k`` the exact step Jacobians of
+  :meth:`observa.physical.PhysicalModel.step`).  A state is observable over
+  time when its unit vector lies in that matrix's row space.
+
+Both report the same verdicts, groups and directions as the emission view,
+read by the same code (:func:`observa.rank.verdicts`), and the special
+operating points at which the rank drops.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+
+import numpy as np
+
+from observa.errors import UsageError
+from observa.layout import Layout
+from observa.linalg import RTOL, structure
+from observa.physical import ANGLES, PhysicalModel, random_state
+from observa.rank import Group, verdicts
+
+#: Operating points tested for a rank drop: name -> states set to zero.
+SPECIAL_POINTS = {
+    "w = 0 (not rotating)": ("w_x", "w_y", "w_z"),
+    "alpha = 0 (constant rates)": ("alpha_x", "alpha_y", "alpha_z"),
+    "a = 0 (no acceleration)": ("a_x", "a_y", "a_z"),
+    "level (roll = pitch = 0)": ("roll", "pitch"),
+}
+WINDOW_STEPS = 30
+WINDOW_DT = 0.1
+
+
+@dataclass(frozen=True)
+class ViewReport:
+    view: str
+    layout: str
+    states: tuple
+    measurements: tuple
+    rank: int
+    generic_rank: int  # at a generic operating point
+    rtol: float
+    observable: tuple
+    unseen: tuple
+    groups: tuple
+    directions: tuple
+    operating_point: dict  # state -> value (angles in degrees)
+    rank_drops: tuple = ()  # ({"at", "rank", "lost"}, ...)
+    local_observable: tuple = ()  # dynamic view: what one instant already gives
+    window: dict = field(default_factory=dict)
+
+    @property
+    def confounded(self) -> tuple:
+        return tuple(g.states for g in self.groups)
+
+    @property
+    def combinations(self) -> tuple:
+        return tuple(c for g in self.groups for c in g.combinations)
+
+    @property
+    def only_over_time(self) -> tuple:
+        return tuple(s for s in self.observable if s not in self.local_observable)
+
+    @property
+    def never(self) -> tuple:
+        return tuple(s for s in self.states if s not in self.observable)
+
+
+def parse_at(text: str | None, states: tuple) -> dict:
+    """``roll=10,w_z=0`` -> ``{"roll": 10.0, "w_z": 0.0}`` (angles in degrees)."""
+    import difflib
+
+    out: dict = {}
+    if not text:
+        return out
+    for item in text.split(","):
+        name, sep, value = item.partition("=")
+        name = name.strip()
+        if not sep:
+            raise UsageError(f"--at {item!r}: expected name=value, e.g. --at roll=10,w_z=0")
+        if name not in states:
+            hint = difflib.get_close_matches(name, list(states), n=1, cutoff=0.6)
+            extra = f"; did you mean {hint[0]!r}?" if hint else f"; states: {' '.join(states)}"
+            raise UsageError(f"--at {name}: not a state of this view{extra}")
+        try:
+            number = float(value)
+        except ValueError:
+            raise UsageError(f"--at {name}={value}: not a number") from None
+        if not np.isfinite(number):
+            raise UsageError(f"--at {name}={value}: not a finite number")
+        if name == "pitch" and abs(number) >= 89.0:
+            raise UsageError("--at pitch: within ±89 degrees (the Z-Y-X chart is singular at ±90)")
+        out[name] = number
+    return out
+
+
+def local_matrix(model: PhysicalModel, x: np.ndarray) -> np.ndarray:
+    return model.jacobian(x)
+
+
+def dynamic_matrix(model: PhysicalModel, x: np.ndarray, steps: int = WINDOW_STEPS, dt: float = WINDOW_DT):
+    """The observability matrix over ``steps`` samples ``dt`` apart."""
+    blocks = []
+    Phi = np.eye(len(x))
+    for _ in range(steps):
+        blocks.append(model.jacobian(x) @ Phi)
+        x, F = model.step(x, dt)
+        Phi = F @ Phi
+    return np.vstack(blocks)
+
+
+def _matrix(view: str, model: PhysicalModel, x: np.ndarray) -> np.ndarray:
+    return local_matrix(model, x) if view == "local" else dynamic_matrix(model, x)
+
+
+def _levels(states, observable, unseen) -> dict:
+    return {s: 2 if s in observable else 0 if s in unseen else 1 for s in states}
+
+
+def analyze_view(layout: Layout, view: str, at: dict | None = None, seed: int = 0) -> ViewReport:
+    """Rank and verdicts of ``layout`` in the ``local`` or ``dynamic`` view.
+
+    >>> from observa.layout import layout_from_dict
+    >>> lay = layout_from_dict({"sensors": [{"type": "gyroscope", "bias": True},
+    ...                                      {"type": "magnetometer"}]})
+    >>> r = analyze_view(lay, "dynamic")
+    >>> "b_gyroscope1_x" in r.observable, "b_gyroscope1_x" in r.local_observable
+    (True, False)
+    """
+    model = PhysicalModel.of(layout)
+    states = model.states
+    generic_x = random_state(model, seed)
+    x = random_state(model, seed, at)
+    st = structure(_matrix(view, model, x))
+    observable, unseen, groups, directions = verdicts(states, st)
+    generic = st.rank if not at else structure(_matrix(view, model, generic_x)).rank
+    here = _levels(states, observable, unseen)
+    drops = []
+    for name, zeroed in SPECIAL_POINTS.items():
+        special = x.copy()
+        for s in zeroed:
+            special[states.index(s)] = 0.0
+        sst = structure(_matrix(view, model, special))
+        if sst.rank < st.rank:
+            obs, uns, _, _ = verdicts(states, sst)
+            there = _levels(states, obs, uns)
+            drops.append({"at": name, "rank": sst.rank, "lost": [s for s in states if there[s] < here[s]]})
+    local_obs = ()
+    window = {}
+    if view == "dynamic":
+        local_obs, _, _, _ = verdicts(states, structure(local_matrix(model, x)))
+        window = {"steps": WINDOW_STEPS, "dt": WINDOW_DT}
+    point = {s: float(np.degrees(v)) if s in ANGLES else float(v) for s, v in zip(states, x)}
+    return ViewReport(
+        view=view,
+        layout=layout.name or layout.source,
+        states=states,
+        measurements=model.measurements,
+        rank=st.rank,
+        generic_rank=generic,
+        rtol=RTOL,
+        observable=observable,
+        unseen=unseen,
+        groups=groups,
+        directions=directions,
+        operating_point=point,
+        rank_drops=tuple(drops),
+        local_observable=local_obs,
+        window=window,
+    )
+
+
+__all__ = ["ViewReport", "analyze_view", "parse_at", "Group"]
