@@ -68,12 +68,12 @@ def cli(debug: bool) -> None:
     """
 
 
-def _load(path: str, view: str = "emission"):
+def _load(path: str, view: str = "emission", allowed=("emission",)):
     from observa.errors import UsageError
     from observa.layout import load_layout
 
-    if view != "emission":
-        raise UsageError(f"--view {view}: only the emission view is available in this version")
+    if view not in allowed:
+        raise UsageError(f"--view {view}: this command takes {' or '.join(allowed)}")
     return load_layout(path)
 
 
@@ -81,19 +81,38 @@ def _load(path: str, view: str = "emission"):
 @layout_options
 @click.option("--condition-time", type=click.FloatRange(0), default=1.0, show_default=True,
               metavar="SECONDS", help="Time for the exact degeneracy condition (0: skip it).")
-def rank(layout: str, view: str, centripetal: str | None, as_json: bool, quiet: bool, condition_time: float) -> int:
+@click.option("--at", "at", default=None, metavar="NAME=VALUE,...",
+              help="local/dynamic: the operating point (angles in degrees), e.g. roll=10,w_z=0.")
+def rank(layout: str, view: str, centripetal: str | None, as_json: bool, quiet: bool,
+         condition_time: float, at: str | None) -> int:  # fmt: skip
     """Rank, a verdict per state, confounded groups and their combinations.
 
     \b
-    Example:
+    Examples:
         observa rank layouts/robosub.toml
-        observa rank layouts/accelerometers4.toml --centripetal diagonal --json
+        observa rank layouts/accelerometers4_full.toml --centripetal diagonal --json
+        observa rank layouts/robosub.toml --view dynamic
+        observa rank layouts/robosub.toml --view local --at w_x=0,w_y=0,w_z=0
     """
     from observa import render
-    from observa.rank import analyze_rank
+    from observa.errors import UsageError
 
-    report = analyze_rank(_load(layout, view), centripetal, condition_time)
-    return _emit(report, as_json, render.rank_json, render.render_rank, quiet=quiet)
+    lay = _load(layout, view, VIEWS)
+    if view == "emission":
+        if at:
+            raise UsageError("--at applies to the local and dynamic views")
+        from observa.rank import analyze_rank
+
+        report = analyze_rank(lay, centripetal, condition_time)
+        return _emit(report, as_json, render.rank_json, render.render_rank, quiet=quiet)
+    if centripetal == "diagonal":
+        raise UsageError(f"--centripetal diagonal: the {view} view is the full physics")
+    from observa.physical import KINEMATIC, PhysicalModel
+    from observa.views import analyze_view, parse_at
+
+    states = KINEMATIC + PhysicalModel.of(lay).biases
+    report = analyze_view(lay, view, parse_at(at, states))
+    return _emit(report, as_json, render.view_json, render.render_view, quiet=quiet)
 
 
 @cli.command()

@@ -148,6 +148,14 @@ def render_rank(r, quiet: bool = False) -> None:
             f"under the {o['centripetal']} model ({CENTRIPETAL_TEXT[o['centripetal']]}): "
             f"rank {o['rank']} of {o['states']} (generic {o['generic_rank']})"
         )
+    render_verdicts(r)
+
+
+def render_verdicts(r) -> None:
+    """The verdict table and the unobservable directions (every view)."""
+    from rich.table import Table
+
+    con = out()
     table = Table(title="verdicts", title_justify="left", show_lines=True)
     table.add_column("verdict")
     table.add_column("states", overflow="fold")
@@ -163,6 +171,60 @@ def render_rank(r, quiet: bool = False) -> None:
     for k, g in enumerate(r.groups, 1):
         dirs = "; ".join(linear_text(d) for d in g.directions)
         con.print(f"group {k} moves unseen along: {_esc(dirs)}")
+
+
+VIEW_TEXT = {
+    "local": "the Jacobian of the readings at one operating point",
+    "dynamic": "the observability matrix over {steps} samples {dt} s apart, under the motion model",
+}
+
+
+def view_json(r) -> dict:
+    return {
+        "view": r.view,
+        "layout": r.layout,
+        "states": list(r.states),
+        "measurements": list(r.measurements),
+        "rank": r.rank,
+        "rank_tolerance": r.rtol,
+        "generic_rank": r.generic_rank,
+        "observable": list(r.observable),
+        "confounded": [list(g) for g in r.confounded],
+        "unseen": list(r.unseen),
+        "directions": [dict(d) for d in r.directions],
+        "combinations": [dict(c) for c in r.combinations],
+        "groups": [
+            {"states": list(g.states), "directions": [dict(d) for d in g.directions],
+             "combinations": [dict(c) for c in g.combinations]}
+            for g in r.groups
+        ],  # fmt: skip
+        "operating_point": dict(r.operating_point),
+        "rank_drops": [dict(d) for d in r.rank_drops],
+        **(
+            {"only_over_time": list(r.only_over_time), "never": list(r.never), "window": dict(r.window)}
+            if r.view == "dynamic"
+            else {}
+        ),
+    }
+
+
+def render_view(r, quiet: bool = False) -> None:
+    con = out()
+    summary = f"rank {r.rank} of {len(r.states)} states ({r.view} view); at a generic operating point {r.generic_rank}"
+    if quiet:
+        con.print(f"{_esc(r.layout)}: {summary}")
+        return
+    text = VIEW_TEXT[r.view].format(**r.window) if r.window else VIEW_TEXT[r.view]
+    con.print(f"[bold]{_esc(r.layout)}[/bold] · {r.view} view: {text}")
+    point = " ".join(f"{k}={v:.3g}" for k, v in r.operating_point.items() if not k.startswith("b_"))
+    con.print(f"operating point (angles in degrees): {_esc(point)}")
+    con.print(f"[bold]{summary}[/bold] (tolerance {r.rtol:g}·σmax after equilibration)")
+    for d in r.rank_drops:
+        con.print(f"[yellow]rank drops to {d['rank']} at {_esc(d['at'])}[/yellow]: loses {_esc(' '.join(d['lost']))}")
+    if r.view == "dynamic":
+        con.print(f"observable only over time: {_esc(' '.join(r.only_over_time)) or 'nothing'}")
+        con.print(f"never observable: {_esc(' '.join(r.never)) or 'nothing'}")
+    render_verdicts(r)
 
 
 # --------------------------------------------------------------------------

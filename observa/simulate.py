@@ -13,7 +13,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from observa.kinematics import rotation_zyx_rad
+from observa.kinematics import rotation_zyx, rotation_zyx_array, rotation_zyx_rad
 
 # Central-difference weights of order 8 (error O(h^8)) for the first and
 # second derivative on the points -4h ... 4h.
@@ -51,6 +51,35 @@ class Motion:
     frequencies: np.ndarray  # (6, K) rad/s
     phases: np.ndarray  # (6, K)
     offsets: np.ndarray  # (6,)
+    drift: np.ndarray = None  # (6,) per second: a constant cruise speed
+
+    @classmethod
+    def named(cls, kind: str, seed: int = 0) -> "Motion":
+        """``excite`` (translation and rotation about every axis), ``still``,
+        ``cruise`` (steady forward speed, gentle sway) or ``tumble`` (large
+        rotations about every axis)."""
+        base = cls.random(seed)
+        if kind == "excite":
+            return base
+        if kind == "still":
+            zero = np.zeros_like(base.amplitudes)
+            return cls(zero, base.frequencies, base.phases, base.offsets)
+        if kind == "cruise":
+            amp = base.amplitudes * np.array([0.2, 0.2, 0.2, 0.08, 0.08, 0.15])[:, None]
+            return cls(amp, base.frequencies, base.phases, base.offsets, np.array([0.8, 0, 0, 0, 0, 0.0]))
+        if kind == "tumble":
+            amp = base.amplitudes * np.array([1, 1, 1, 2.5, 1.2, 3.0])[:, None]
+            return cls(amp, base.frequencies, base.phases, base.offsets)
+        raise ValueError(f"unknown motion {kind!r}")
+
+    def coordinates_many(self, t: np.ndarray) -> np.ndarray:
+        """:meth:`coordinates` for an array of times: shape ``(len(t), 6)``."""
+        t = np.asarray(t, float)
+        waves = self.amplitudes[None] * np.sin(self.frequencies[None] * t[:, None, None] + self.phases[None])
+        out = self.offsets + waves.sum(axis=2)
+        if self.drift is not None:
+            out = out + t[:, None] * self.drift
+        return out
 
     @classmethod
     def random(cls, seed: int = 0, harmonics: int = 3, scale: float = 1.0) -> "Motion":
@@ -65,7 +94,8 @@ class Motion:
         )
 
     def coordinates(self, t: float) -> np.ndarray:
-        return self.offsets + np.sum(self.amplitudes * np.sin(self.frequencies * t + self.phases), axis=1)
+        out = self.offsets + np.sum(self.amplitudes * np.sin(self.frequencies * t + self.phases), axis=1)
+        return out if self.drift is None else out + t * self.drift
 
     def position(self, t: float) -> np.ndarray:
         return self.coordinates(t)[:3]
@@ -96,3 +126,89 @@ class Motion:
 def gravity_world(frame: str, g: float) -> np.ndarray:
     """The gravity vector in the world frame of a body frame (ENU or NED)."""
     return np.array([0.0, 0.0, -g if frame == "FLU" else g])
+
+
+# --------------------------------------------------------------------------
+# A whole run: true states and sensor readings from the trajectory itself
+
+
+@dataclass(frozen=True)
+class Recording:
+    """What the simulator produced: sample times, true physical states (the
+    order of :data:`observa.physical.KINEMATIC` plus biases), readings."""
+
+    times: np.ndarray  # (T,)
+    truth: np.ndarray  # (T, n)
+    readings: np.ndarray  # (T, m)
+    noise: np.ndarray  # (m,) standard deviations used
+    biases: dict  # state name -> constant value
+
+
+DEFAULT_NOISE = {"accelerometer": 0.02, "gyroscope": 1e-3, "magnetometer": 2e-7, "depth": 5e-3, "zero_rate": 1e-4}
+
+
+def record(layout, motion: Motion, duration: float, rate: float, seed: int = 0, h: float = 1e-2) -> Recording:
+    """Simulate ``layout`` along ``motion``: every reading from finite
+    differences of its sensor point's world position and of the attitude,
+    rotated into the sensor frame, plus the layout's noise (or a default
+    per kind) and a constant bias per biased axis.  Never calls a model.
+    """
+    rng = np.random.default_rng(seed)
+    times = np.arange(0.0, duration + 0.5 / rate, 1.0 / rate)
+    offsets = _OFFSETS * h
+    grid = times[None, :] + offsets[:, None]  # (9, T)
+    coords = motion.coordinates_many(grid.ravel()).reshape(9, len(times), 6)
+    pos = coords[..., :3]  # (9, T, 3)
+    R = rotation_zyx_array(coords[..., 3], coords[..., 4], coords[..., 5])  # (9, T, 3, 3)
+    Rdot = np.tensordot(_D1, R, axes=1) / h  # (T, 3, 3)
+    R0 = R[4]
+    w = _vee_many(np.einsum("tji,tjk->tik", R0, Rdot))  # body rates
+    # alpha: differentiate the body rate with the same stencil (nested)
+    w_grid = np.stack([_vee_many(np.einsum("tji,tjk->tik", R[k], _rdot_at(motion, grid[k], h))) for k in range(9)])
+    alpha = np.tensordot(_D1, w_grid, axes=1) / h
+    vel = np.tensordot(_D1, pos, axes=1) / h
+    acc = np.tensordot(_D2, pos, axes=1) / h**2
+    frame, g = layout.frame, layout.gravity
+    gw = gravity_world(frame, g)
+    readings, noise, biases = [], [], {}
+    for s in layout.sensors:
+        sd = s.noise if s.noise is not None else DEFAULT_NOISE[s.type]
+        M = rotation_zyx(*s.rotation)
+        if s.type == "accelerometer":
+            point = pos + np.einsum("ktij,j->kti", R, np.array(s.position, float))
+            specific = np.tensordot(_D2, point, axes=1) / h**2 - gw
+            body = np.einsum("tji,tj->ti", R0, specific) @ M  # M^T R^T f
+        elif s.type == "gyroscope":
+            body = w @ M
+        elif s.type == "magnetometer":
+            body = np.einsum("tji,j->ti", R0, np.array(s.field)) @ M
+        elif s.type == "depth":
+            point = pos[4] + np.einsum("tij,j->ti", R0, np.array(s.position, float))
+            body = point[:, 2:3]
+        elif s.type == "zero_rate":
+            body = np.zeros((len(times), 3))  # the pseudo-sensor asserts w = 0
+        else:  # a new kind must teach the simulator how it reads
+            raise NotImplementedError(f"the simulator has no reading for {s.type!r}")
+        cols = [0] if s.axes == ("",) else ["xyz".index(a) for a in s.axes]
+        body = body[:, cols]
+        if s.bias:
+            b = rng.normal(0.0, 0.05 if s.type == "accelerometer" else 0.01, len(cols))
+            biases.update({f"b_{s.name}_{a}": v for a, v in zip(s.axes, b)})
+            body = body + b
+        readings.append(body + rng.normal(0.0, sd, body.shape))
+        noise += [sd] * body.shape[1]
+    truth = np.hstack([pos[4], vel, acc, coords[4][:, 3:6], w, alpha,
+                       np.tile(list(biases.values()), (len(times), 1))])  # fmt: skip
+    return Recording(times, truth, np.hstack(readings), np.array(noise), biases)
+
+
+def _vee_many(S: np.ndarray) -> np.ndarray:
+    A = 0.5 * (S - np.swapaxes(S, -1, -2))
+    return np.stack([A[..., 2, 1], A[..., 0, 2], A[..., 1, 0]], axis=-1)
+
+
+def _rdot_at(motion: Motion, t: np.ndarray, h: float) -> np.ndarray:
+    grid = t[None, :] + (_OFFSETS * h)[:, None]
+    c = motion.coordinates_many(grid.ravel()).reshape(9, len(t), 6)
+    R = rotation_zyx_array(c[..., 3], c[..., 4], c[..., 5])
+    return np.tensordot(_D1, R, axes=1) / h

@@ -1,0 +1,101 @@
+"""An extended Kalman filter on the physical states, as pure functions.
+
+``ekf_predict`` and ``ekf_update`` take arrays and return arrays; a run is a
+loop over them.  The measurement function and its Jacobian are the derived
+ones of :mod:`observa.physical` (generated once, evaluated fast); the
+motion model is its exact SO(3) step.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+
+from observa.physical import ANGLES, PhysicalModel
+
+#: Random-walk intensities (per second) of the driven states, and a small
+#: model-error floor on the integrated ones.
+PROCESS = {"a": 4.0, "alpha": 4.0, "bias": 1e-8, "floor": 1e-8}
+
+
+def process_noise(states: tuple, dt: float, process: dict = PROCESS) -> np.ndarray:
+    """``Q`` for one step of a white-jerk model.
+
+    Acceleration is a random walk of intensity ``q_a`` driving ``v`` and ``p``;
+    angular acceleration one of ``q_alpha`` driving ``w``.  Integrating the
+    white noise over the step gives the cross terms (``dt^3/3``, ``dt^2/2``
+    ...) that a diagonal ``q dt`` would drop, and with them the velocity
+    error that a changing acceleration leaves within one step.
+    """
+    n = len(states)
+    Q = np.diag(np.full(n, process["floor"] * dt))
+    index = {s: j for j, s in enumerate(states)}
+    chain3 = np.array([[dt**5 / 20, dt**4 / 8, dt**3 / 6], [dt**4 / 8, dt**3 / 3, dt**2 / 2],
+                       [dt**3 / 6, dt**2 / 2, dt]])  # fmt: skip
+    chain2 = np.array([[dt**3 / 3, dt**2 / 2], [dt**2 / 2, dt]])
+    for axis in "xyz":
+        idx = [index[f"p_{axis}"], index[f"v_{axis}"], index[f"a_{axis}"]]
+        Q[np.ix_(idx, idx)] += process["a"] * chain3
+        idx = [index[f"w_{axis}"], index[f"alpha_{axis}"]]
+        Q[np.ix_(idx, idx)] += process["alpha"] * chain2
+    for s in states:
+        if s.startswith("b_"):
+            Q[index[s], index[s]] += process["bias"] * dt
+    return Q
+
+
+def ekf_predict(x: np.ndarray, P: np.ndarray, dt: float, Q: np.ndarray, model: PhysicalModel):
+    """``(x, P)`` one step ahead."""
+    x, F = model.step(x, dt)
+    P = F @ P @ F.T + Q
+    return x, 0.5 * (P + P.T)
+
+
+def ekf_update(x: np.ndarray, P: np.ndarray, z: np.ndarray, Rn: np.ndarray, model: PhysicalModel):
+    """``(x, P, innovation)`` after the readings ``z`` with noise covariance ``Rn``."""
+    H = model.jacobian(x)
+    y = z - model.h(x)
+    PHt = P @ H.T
+    S = H @ PHt + Rn
+    K = np.linalg.solve(S, PHt.T).T  # S is symmetric: K = P H^T S^-1
+    x = x + K @ y
+    # P = (I-KH)P(I-KH)' + KRK' is more numerically stable and works for
+    # non-optimal K (Joseph form).
+    IKH = np.eye(len(x)) - K @ H
+    P = IKH @ P @ IKH.T + K @ Rn @ K.T
+    return x, 0.5 * (P + P.T), y
+
+
+@dataclass(frozen=True)
+class FilterRun:
+    times: np.ndarray
+    estimates: np.ndarray  # (T, n)
+    sigmas: np.ndarray  # (T, n)
+    errors: np.ndarray  # (T, n), angles wrapped
+
+
+def wrap_errors(states: tuple, errors: np.ndarray) -> np.ndarray:
+    out = errors.copy()
+    for j, s in enumerate(states):
+        if s in ANGLES:
+            out[..., j] = (out[..., j] + np.pi) % (2 * np.pi) - np.pi
+    return out
+
+
+def run_filter(model: PhysicalModel, times, readings, noise, truth, x0, P0, process: dict = PROCESS) -> FilterRun:
+    """Filter a recording from ``(x0, P0)``; returns estimates, sigmas, errors."""
+    x, P = np.array(x0, float), np.array(P0, float)
+    Rn = np.diag(np.asarray(noise, float) ** 2)
+    T, n = len(times), len(x)
+    est, sig = np.empty((T, n)), np.empty((T, n))
+    dt_prev, Q = None, None
+    for k in range(T):
+        if k:
+            dt = times[k] - times[k - 1]
+            if dt != dt_prev:
+                Q, dt_prev = process_noise(model.states, dt, process), dt
+            x, P = ekf_predict(x, P, dt, Q, model)
+        x, P, _ = ekf_update(x, P, readings[k], Rn, model)
+        est[k], sig[k] = x, np.sqrt(np.clip(np.diag(P), 0.0, None))
+    return FilterRun(np.asarray(times), est, sig, wrap_errors(model.states, est - truth))
