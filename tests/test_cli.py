@@ -62,9 +62,11 @@ def test_colour_follows_no_color():
 
 
 def test_unavailable_view_is_a_usage_error():
-    result = run_cli("rank", ROBOSUB, "--view", "local")
+    result = run_cli("deps", ROBOSUB, "--view", "local")
     assert result.returncode == 2
-    assert result.stderr == "observa: error: --view local: only the emission view is available in this version\n"
+    assert result.stderr == "observa: error: --view local: this command takes emission\n"
+    at = run_cli("rank", ROBOSUB, "--at", "roll=3")
+    assert (at.returncode, at.stderr) == (2, "observa: error: --at applies to the local and dynamic views\n")
 
 
 def test_bad_option_is_exit_2():
