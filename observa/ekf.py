@@ -45,17 +45,28 @@ def process_noise(states: tuple, dt: float, process: dict = PROCESS) -> np.ndarr
     return Q
 
 
-def ekf_predict(x: np.ndarray, P: np.ndarray, dt: float, Q: np.ndarray, model: PhysicalModel):
-    """``(x, P)`` one step ahead."""
-    x, F = model.step(x, dt)
+def ekf_predict(x: np.ndarray, P: np.ndarray, dt: float, Q: np.ndarray, model: PhysicalModel, at=None):
+    """``(x, P)`` one step ahead; ``F`` is taken at ``at`` (default: ``x``)."""
+    x_new, F = model.step(x, dt)
+    if at is not None:
+        F = model.step(at, dt)[1]
     P = F @ P @ F.T + Q
-    return x, 0.5 * (P + P.T)
+    return x_new, 0.5 * (P + P.T)
 
 
-def ekf_update(x: np.ndarray, P: np.ndarray, z: np.ndarray, Rn: np.ndarray, model: PhysicalModel):
-    """``(x, P, innovation)`` after the readings ``z`` with noise covariance ``Rn``."""
-    H = model.jacobian(x)
-    y = z - model.h(x)
+def ekf_update(x: np.ndarray, P: np.ndarray, z: np.ndarray, Rn: np.ndarray, model: PhysicalModel, at=None):
+    """``(x, P, innovation)`` after the readings ``z`` with noise covariance
+    ``Rn``; the Jacobian is taken at ``at`` (default: ``x``)."""
+    H = model.jacobian(x if at is None else at)
+    return _update(x, P, z - model.h(x), Rn, H)
+
+
+def _linear_update(x, P, z, Rn, H):
+    """The Kalman update of a linear reading ``z = H x + noise``."""
+    return _update(x, P, z - H @ x, Rn, H)
+
+
+def _update(x, P, y, Rn, H):
     PHt = P @ H.T
     S = H @ PHt + Rn
     K = np.linalg.solve(S, PHt.T).T  # S is symmetric: K = P H^T S^-1
@@ -73,6 +84,7 @@ class FilterRun:
     estimates: np.ndarray  # (T, n)
     sigmas: np.ndarray  # (T, n)
     errors: np.ndarray  # (T, n), angles wrapped
+    diverged_at: float | None = None  # time the estimate stopped being finite
 
 
 def wrap_errors(states: tuple, errors: np.ndarray) -> np.ndarray:
@@ -83,19 +95,60 @@ def wrap_errors(states: tuple, errors: np.ndarray) -> np.ndarray:
     return out
 
 
-def run_filter(model: PhysicalModel, times, readings, noise, truth, x0, P0, process: dict = PROCESS) -> FilterRun:
-    """Filter a recording from ``(x0, P0)``; returns estimates, sigmas, errors."""
+def run_filter(model: PhysicalModel, times, readings, noise, truth, x0, P0, process: dict = PROCESS,
+               ideal: bool = False) -> FilterRun:  # fmt: skip
+    """Filter a recording from ``(x0, P0)``; returns estimates, sigmas, errors.
+
+    ``ideal`` runs the filter linearised about the true trajectory (the
+    "ideal" filter of consistency studies): the error evolves by the
+    Jacobians at the true state, and the readings enter through
+    ``z - h(truth) - H (x - truth)``.  A standard EKF, linearised at its own
+    estimates, gains information it does not have along unobservable
+    directions (Jacobians at different estimates do not share the true null
+    space), and a wide prior can throw it off the linear regime; neither
+    should blur a check of what is observable.
+    """
     x, P = np.array(x0, float), np.array(P0, float)
     Rn = np.diag(np.asarray(noise, float) ** 2)
     T, n = len(times), len(x)
     est, sig = np.empty((T, n)), np.empty((T, n))
     dt_prev, Q = None, None
-    for k in range(T):
-        if k:
-            dt = times[k] - times[k - 1]
-            if dt != dt_prev:
-                Q, dt_prev = process_noise(model.states, dt, process), dt
-            x, P = ekf_predict(x, P, dt, Q, model)
-        x, P, _ = ekf_update(x, P, readings[k], Rn, model)
-        est[k], sig[k] = x, np.sqrt(np.clip(np.diag(P), 0.0, None))
-    return FilterRun(np.asarray(times), est, sig, wrap_errors(model.states, est - truth))
+    diverged = None
+    with np.errstate(all="ignore"):
+        for k in range(T):
+            if k:
+                dt = times[k] - times[k - 1]
+                if dt != dt_prev:
+                    Q, dt_prev = process_noise(model.states, dt, process), dt
+                if ideal:
+                    ref, F = model.step(truth[k - 1], dt)
+                    x = ref + F @ (x - truth[k - 1])
+                    P = F @ P @ F.T + Q
+                    P = 0.5 * (P + P.T)
+                else:
+                    x, P = ekf_predict(x, P, dt, Q, model)
+            try:
+                if ideal:
+                    z = readings[k] - model.h(truth[k]) + model.jacobian(truth[k]) @ truth[k]
+                    x, P, _ = _linear_update(x, P, z, Rn, model.jacobian(truth[k]))
+                else:
+                    x, P, _ = ekf_update(x, P, readings[k], Rn, model)
+            except np.linalg.LinAlgError:
+                x = np.full_like(x, np.nan)
+            if not (np.all(np.isfinite(x)) and np.all(np.isfinite(P))):
+                diverged = float(times[k])
+                est[k:], sig[k:] = np.nan, np.inf
+                break
+            est[k], sig[k] = x, np.sqrt(np.clip(np.diag(P), 0.0, None))
+    return FilterRun(np.asarray(times), est, sig, wrap_errors(model.states, est - truth), diverged)
+
+
+def prior_only_sigmas(model: PhysicalModel, times, truth, P0, process: dict = PROCESS) -> np.ndarray:
+    """Final sigmas of a filter that reads nothing: the prior and the process
+    noise alone (the reference a state must beat to have learnt anything)."""
+    P = np.array(P0, float)
+    for k in range(1, len(times)):
+        dt = times[k] - times[k - 1]
+        F = model.step(truth[k - 1], dt)[1]
+        P = F @ P @ F.T + process_noise(model.states, dt, process)
+    return np.sqrt(np.clip(np.diag(P), 0.0, None))

@@ -86,12 +86,17 @@ def structure(H: np.ndarray, rtol: float = RTOL) -> Structure:
     # Columns negligible against the whole matrix are zero: scaling them to
     # unit norm would blow rounding noise (a 1e-16 residue of an exact
     # symmetry) up into a column of its own.
+    # The same for rows: a row that is rounding residue (what is left of a
+    # reading once unknown inputs are projected out) must not be scaled up.
     col_norm = np.linalg.norm(H, axis=0)
     negligible = col_norm <= rtol * max(col_norm.max(initial=0.0), 1e-300)
     zero = tuple(int(j) for j in np.flatnonzero(negligible))
-    if zero:
+    row_norm = np.linalg.norm(H, axis=1)
+    faint = row_norm <= rtol * max(row_norm.max(initial=0.0), 1e-300)
+    if zero or faint.any():
         H = H.copy()
         H[:, negligible] = 0.0
+        H[faint] = 0.0
     Hs, scale = equilibrate(H)
     _, sigma, vt = np.linalg.svd(Hs, full_matrices=True)
     tol = rtol * sigma[0]

@@ -143,7 +143,7 @@ def _skew(v) -> np.ndarray:
 def so3_exp(phi: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
     """``(Exp(phi), J_r(phi))``: the rotation of the vector ``phi`` and its
     right Jacobian, with series near zero."""
-    theta = float(np.linalg.norm(phi))
+    theta = np.float64(np.linalg.norm(phi))  # numpy floats overflow to inf, not an exception
     K = _skew(phi)
     if theta < 1e-5:
         a, b, c = 1.0 - theta**2 / 6, 0.5 - theta**2 / 24, 1 / 6 - theta**2 / 120
@@ -163,8 +163,14 @@ def zyx_angles(R: np.ndarray) -> np.ndarray:
     )
 
 
-def motion_step(x: np.ndarray, dt: float) -> tuple[np.ndarray, np.ndarray]:
+def motion_step(x: np.ndarray, dt: float, scheme: str = "midpoint") -> tuple[np.ndarray, np.ndarray]:
     """The discrete motion model and its Jacobian.
+
+    ``scheme="euler"`` (for the observability analysis) steps every state
+    with the previous one's value only (``p += v dt``, ``v += a dt``,
+    ``R <- R Exp(w dt)``), so that a change of ``a`` or ``alpha`` reaches
+    the readings three steps later, as its third derivative does in
+    continuous time.
 
     ``p`` and ``v`` take the exact constant-acceleration step; the rates
     ``w += alpha dt``; the attitude ``R <- R Exp(w_mid dt)`` with
@@ -181,16 +187,17 @@ def motion_step(x: np.ndarray, dt: float) -> tuple[np.ndarray, np.ndarray]:
     new = x.astype(float).copy()
     p, v, a = x[0:3], x[3:6], x[6:9]
     rpy, w, alpha = x[9:12], x[12:15], x[15:18]
-    new[0:3] = p + dt * v + 0.5 * dt**2 * a
+    euler = scheme == "euler"
+    new[0:3] = p + dt * v + (0.0 if euler else 0.5 * dt**2) * a
     new[3:6] = v + dt * a
     new[12:15] = w + dt * alpha
-    phi_vec = dt * (w + 0.5 * dt * alpha)
+    phi_vec = dt * (w if euler else w + 0.5 * dt * alpha)
     Exp, Jr = so3_exp(phi_vec)
     R_next = rotation_zyx_rad(*rpy) @ Exp
     new[9:12] = zyx_angles(R_next)
     F = np.eye(n)
     F[0:3, 3:6] = dt * np.eye(3)
-    F[0:3, 6:9] = 0.5 * dt**2 * np.eye(3)
+    F[0:3, 6:9] = (0.0 if euler else 0.5 * dt**2) * np.eye(3)
     F[3:6, 6:9] = dt * np.eye(3)
     F[12:15, 15:18] = dt * np.eye(3)
     # Body-frame perturbations: d(theta') = Exp^T E d(rpy) + Jr d(phi);
@@ -198,7 +205,7 @@ def motion_step(x: np.ndarray, dt: float) -> tuple[np.ndarray, np.ndarray]:
     E_inv_next = np.linalg.inv(euler_to_body(new[9], new[10]))
     F[9:12, 9:12] = E_inv_next @ Exp.T @ euler_to_body(rpy[0], rpy[1])
     F[9:12, 12:15] = E_inv_next @ Jr * dt
-    F[9:12, 15:18] = E_inv_next @ Jr * (0.5 * dt**2)
+    F[9:12, 15:18] = 0.0 if euler else E_inv_next @ Jr * (0.5 * dt**2)
     return new, F
 
 

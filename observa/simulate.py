@@ -170,12 +170,15 @@ def record(layout, motion: Motion, duration: float, rate: float, seed: int = 0, 
     acc = np.tensordot(_D2, pos, axes=1) / h**2
     frame, g = layout.frame, layout.gravity
     gw = gravity_world(frame, g)
+    from observa.emission import symbol_value
+
     readings, noise, biases = [], [], {}
     for s in layout.sensors:
+        point_body = np.array([symbol_value(c) if isinstance(c, str) else c for c in s.position], float)
         sd = s.noise if s.noise is not None else DEFAULT_NOISE[s.type]
         M = rotation_zyx(*s.rotation)
         if s.type == "accelerometer":
-            point = pos + np.einsum("ktij,j->kti", R, np.array(s.position, float))
+            point = pos + np.einsum("ktij,j->kti", R, point_body)
             specific = np.tensordot(_D2, point, axes=1) / h**2 - gw
             body = np.einsum("tji,tj->ti", R0, specific) @ M  # M^T R^T f
         elif s.type == "gyroscope":
@@ -183,7 +186,7 @@ def record(layout, motion: Motion, duration: float, rate: float, seed: int = 0, 
         elif s.type == "magnetometer":
             body = np.einsum("tji,j->ti", R0, np.array(s.field)) @ M
         elif s.type == "depth":
-            point = pos[4] + np.einsum("tij,j->ti", R0, np.array(s.position, float))
+            point = pos[4] + np.einsum("tij,j->ti", R0, point_body)
             body = point[:, 2:3]
         elif s.type == "zero_rate":
             body = np.zeros((len(times), 3))  # the pseudo-sensor asserts w = 0

@@ -5,9 +5,16 @@ and over time under the motion model.
   (a seeded generic point by default, or ``--at name=value,...``).
 - ``dynamic``: the linearised discrete-time observability matrix over a
   window, ``[J_0; J_1 F_0; J_2 F_1 F_0; ...]``, along the noise-free
-  motion from the operating point (``F_k`` the exact step Jacobians of
-  :meth:`observa.physical.PhysicalModel.step`).  A state is observable over
-  time when its unit vector lies in that matrix's row space.
+  motion from the operating point (``F_k`` the exact Jacobians of the
+  forward-Euler step of :func:`observa.physical.motion_step`), with the
+  random walks of ``a`` and ``alpha`` as *unknown inputs*: every output
+  direction an arbitrary input sequence can produce is projected out before
+  the rank is read.  Treating them as constants instead would let a
+  layout "know" things only a perfectly constant angular acceleration
+  reveals (three depth sensors would seem to sense the vertical rate);
+  no filter with process noise can use that, and ``verify`` shows it.
+  A state is observable over time when its unit vector lies in the row
+  space of what remains.
 
 Both report the same verdicts, groups and directions as the emission view,
 read by the same code (:func:`observa.rank.verdicts`), and the special
@@ -105,14 +112,36 @@ def local_matrix(model: PhysicalModel, x: np.ndarray) -> np.ndarray:
 
 
 def dynamic_matrix(model: PhysicalModel, x: np.ndarray, steps: int = WINDOW_STEPS, dt: float = WINDOW_DT):
-    """The observability matrix over ``steps`` samples ``dt`` apart."""
-    blocks = []
-    Phi = np.eye(len(x))
+    """The observability matrix over ``steps`` samples ``dt`` apart, with the
+    output directions of unknown ``a``/``alpha`` increments projected out."""
+    from observa.physical import motion_step
+
+    n, m = len(x), len(model.measurements)
+    inputs = [model.states.index(s) for s in ("a_x", "a_y", "a_z", "alpha_x", "alpha_y", "alpha_z")]
+    J, F = [], []
     for _ in range(steps):
-        blocks.append(model.jacobian(x) @ Phi)
-        x, F = model.step(x, dt)
-        Phi = F @ Phi
-    return np.vstack(blocks)
+        J.append(model.jacobian(x))
+        x, Fk = motion_step(x, dt, scheme="euler")
+        F.append(Fk)
+    O = np.zeros((steps * m, n))
+    T = np.zeros((steps * m, len(inputs) * (steps - 1)))
+    Phi = np.eye(n)
+    # carried[j] = F_{k-1} ... F_{j+1} G: how the input entering after step j reaches step k
+    carried = []
+    for k in range(steps):
+        rows = slice(k * m, (k + 1) * m)
+        O[rows] = J[k] @ Phi
+        for j, C in enumerate(carried):
+            T[rows, j * len(inputs) : (j + 1) * len(inputs)] = J[k] @ C
+        Phi = F[k] @ Phi
+        carried = [F[k] @ C for C in carried] + [np.eye(n)[:, inputs]]
+    if T.size:
+        # Project out every direction an input can reach, down to rounding:
+        # a weak input direction left in would look like information.
+        U, sv, _ = np.linalg.svd(T, full_matrices=False)
+        basis = U[:, sv > max(T.shape) * np.finfo(float).eps * max(sv.max(initial=0.0), 1e-300)]
+        O = O - basis @ (basis.T @ O)
+    return O
 
 
 def _matrix(view: str, model: PhysicalModel, x: np.ndarray) -> np.ndarray:
@@ -123,7 +152,9 @@ def _levels(states, observable, unseen) -> dict:
     return {s: 2 if s in observable else 0 if s in unseen else 1 for s in states}
 
 
-def analyze_view(layout: Layout, view: str, at: dict | None = None, seed: int = 0) -> ViewReport:
+def analyze_view(
+    layout: Layout, view: str, at: dict | None = None, seed: int = 0, x: np.ndarray | None = None
+) -> ViewReport:
     """Rank and verdicts of ``layout`` in the ``local`` or ``dynamic`` view.
 
     >>> from observa.layout import layout_from_dict
@@ -136,7 +167,10 @@ def analyze_view(layout: Layout, view: str, at: dict | None = None, seed: int = 
     model = PhysicalModel.of(layout)
     states = model.states
     generic_x = random_state(model, seed)
-    x = random_state(model, seed, at)
+    if x is None:
+        x = random_state(model, seed, at)
+    else:
+        at = {"given": True}  # an explicit operating point: report its own rank
     st = structure(_matrix(view, model, x))
     observable, unseen, groups, directions = verdicts(states, st)
     generic = st.rank if not at else structure(_matrix(view, model, generic_x)).rank

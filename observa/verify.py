@@ -1,0 +1,185 @@
+"""``observa verify``: a real filter on simulated data checks the verdicts.
+
+The independent simulator (:mod:`observa.simulate`) moves the body and
+records every sensor from its own trajectory; the EKF (:mod:`observa.ekf`)
+runs twice from perturbed initial states, once with the default prior and
+once from the same start with a prior ten times wider.
+A state counts as *converged* when both hold:
+
+- the data taught the filter something: its final sigma is well below
+  (``<= 0.3x``) both its prior and the sigma of a filter that reads nothing
+  (prior and process noise alone, which for a random walk keeps growing);
+  and
+- its final sigma does not follow the prior: widening the prior 10x moves
+  it by less than ``sqrt(10)`` (the geometric midpoint between "not at all",
+  for an observable state, and "10x", for a state whose only information is
+  its prior).
+
+No threshold is tuned to a layout: both criteria compare the filter with
+itself.  The judged runs are the *ideal* EKF (Jacobians at the true state);
+a standard EKF, linearised at its own estimates, runs too, and the states it
+grows confident about without being observable are reported as its false
+confidence (the classic EKF inconsistency), not counted as disagreement.
+The prediction is the ``dynamic`` verdict at the run's own initial state;
+they agree when "observable" matches "converged".
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+
+from observa.ekf import prior_only_sigmas, run_filter
+from observa.errors import UsageError
+from observa.layout import Layout
+from observa.physical import PhysicalModel
+from observa.simulate import Motion, record
+from observa.views import analyze_view
+
+MOTIONS = ("excite", "still", "cruise", "tumble")
+WIDEN = 10.0
+SHRINK = 0.3
+PRIOR = {"p": 1.0, "v": 0.5, "a": 3.0, "angle": np.radians(20.0), "w": 0.5, "alpha": 1.0,
+         "bias_accelerometer": 0.2, "bias": 0.05}  # fmt: skip
+
+
+def prior_sigma(model: PhysicalModel) -> np.ndarray:
+    out = []
+    kinds = {s.name: s.type for s in model.layout.sensors}
+    for s in model.states:
+        if s.startswith("b_"):
+            sensor = s[2:].rsplit("_", 1)[0]
+            out.append(PRIOR["bias_accelerometer"] if kinds.get(sensor) == "accelerometer" else PRIOR["bias"])
+        elif s in ("roll", "pitch", "yaw"):
+            out.append(PRIOR["angle"])
+        else:
+            out.append(PRIOR[s.split("_")[0]])
+    return np.array(out)
+
+
+@dataclass(frozen=True)
+class StateCheck:
+    state: str
+    predicted: str  # dynamic verdict
+    emission: str | None  # the emission view's verdict, where the state is one of its states
+    converged: bool
+    agrees: bool
+    initial_error: float
+    final_error: float
+    sigma: float
+    sigma_wide: float
+    prior: float
+    sigma_uninformed: float  # a filter that reads nothing
+    standard_converged: bool  # the standard EKF, linearised at its estimates
+
+    @property
+    def within_3_sigma(self) -> bool:
+        return abs(self.final_error) <= 3 * self.sigma
+
+
+@dataclass(frozen=True)
+class VerifyReport:
+    layout: str
+    motion: str
+    duration: float
+    rate: float
+    seed: int
+    checks: tuple
+    times: np.ndarray
+    errors: np.ndarray  # (T, n), the default-prior run
+    sigmas: np.ndarray
+    view: str = "dynamic"
+
+    @property
+    def agreement(self) -> float:
+        return sum(c.agrees for c in self.checks) / len(self.checks)
+
+    @property
+    def passed(self) -> bool:
+        return all(c.agrees for c in self.checks)
+
+    @property
+    def false_confidence(self) -> tuple:
+        """States the standard EKF settles on although they are not observable."""
+        return tuple(c.state for c in self.checks if c.standard_converged and c.predicted != "observable")
+
+
+def _verdict(state, report) -> str:
+    if state in report.observable:
+        return "observable"
+    return "unseen" if state in report.unseen else "confounded"
+
+
+def verify(layout: Layout, motion: str = "excite", duration: float = 60.0, rate: float = 100.0,
+           seed: int = 0) -> VerifyReport:  # fmt: skip
+    """Simulate, filter twice, and compare with the dynamic verdicts."""
+    if motion not in MOTIONS:
+        raise UsageError(f"--motion {motion}: one of {', '.join(MOTIONS)}")
+    if motion != "still" and any(s.type == "zero_rate" for s in layout.sensors):
+        raise UsageError("a zero_rate sensor asserts w = 0: verify it with --motion still")
+    if duration <= 0 or rate <= 0 or duration * rate < 10:
+        raise UsageError("--duration and --rate must give at least 10 samples")
+    model = PhysicalModel.of(layout)
+    rec = record(layout, Motion.named(motion, seed), duration, rate, seed)
+    predicted = analyze_view(layout, "dynamic", x=rec.truth[0])
+    from observa.rank import analyze_rank
+
+    emission = analyze_rank(layout, "full", condition_seconds=0)
+    sigma0 = prior_sigma(model)
+    rng = np.random.default_rng(seed + 7)
+    unit = rng.normal(0.0, 1.0, len(sigma0))
+    x0 = rec.truth[0] + unit * sigma0  # one start; only the stated prior widens
+
+    def run(scale: float, ideal: bool):
+        P0 = np.diag((sigma0 * scale) ** 2)
+        return run_filter(model, rec.times, rec.readings, rec.noise, rec.truth, x0, P0, ideal=ideal)
+
+    narrow, wide, standard = run(1.0, True), run(WIDEN, True), run(1.0, False)
+    free = prior_only_sigmas(model, rec.times, rec.truth, np.diag(sigma0**2))
+
+    def converged_in(sig_n, sig_w, j) -> bool:
+        learnt = sig_n <= SHRINK * min(free[j], sigma0[j])
+        return bool(learnt and sig_w <= np.sqrt(WIDEN) * sig_n)
+
+    checks = []
+    for j, s in enumerate(model.states):
+        sig_n, sig_w = narrow.sigmas[-1, j], wide.sigmas[-1, j]
+        converged = converged_in(sig_n, sig_w, j)
+        verdict = _verdict(s, predicted)
+        em = _verdict(s, emission) if s in emission.states and not s.startswith("a_") else None
+        standard_ok = bool(standard.sigmas[-1, j] <= SHRINK * min(free[j], sigma0[j]))
+        checks.append(StateCheck(s, verdict, em, converged, converged == (verdict == "observable"),
+                                 float(narrow.errors[0, j]), float(narrow.errors[-1, j]),
+                                 float(sig_n), float(sig_w), float(sigma0[j]), float(free[j]),
+                                 standard_ok))  # fmt: skip
+    return VerifyReport(layout.name or layout.source, motion, duration, rate, seed, tuple(checks),
+                        narrow.times, narrow.errors, narrow.sigmas)  # fmt: skip
+
+
+def plot(report: VerifyReport, states: tuple, path: str) -> None:
+    """Error and +-3 sigma per state over time, one panel each."""
+    try:
+        import matplotlib
+
+        matplotlib.use("Agg")
+        import matplotlib.pyplot as plt
+    except ImportError:
+        raise UsageError("--plot needs matplotlib: pip install 'observa-sensors[plot]'") from None
+    n = len(states)
+    cols = 3
+    rows = (n + cols - 1) // cols
+    fig, axes = plt.subplots(rows, cols, figsize=(12, 2.2 * rows), sharex=True, squeeze=False)
+    for j, (ax, check) in enumerate(zip(axes.ravel(), report.checks)):
+        ax.fill_between(report.times, -3 * report.sigmas[:, j], 3 * report.sigmas[:, j], color="0.85")
+        ax.plot(report.times, report.errors[:, j], lw=0.8)
+        ax.set_title(f"{check.state}: {check.predicted}, {'converged' if check.converged else 'not converged'}",
+                     fontsize=8)  # fmt: skip
+        bound = max(3 * report.sigmas[len(report.times) // 10 :, j].max(), 1e-12)
+        ax.set_ylim(-1.5 * bound, 1.5 * bound)
+    for ax in axes.ravel()[n:]:
+        ax.axis("off")
+    fig.suptitle(f"{report.layout}: error and ±3σ ({report.motion}, {report.duration:g} s at {report.rate:g} Hz)")
+    fig.tight_layout()
+    fig.savefig(path, dpi=90)
+    plt.close(fig)
