@@ -131,6 +131,44 @@ def deps(layout: str, view: str, centripetal: str | None, as_json: bool, quiet: 
     return _emit(report, as_json, render.deps_json, render.render_deps, quiet=quiet)
 
 
+@cli.command()
+@layout_options
+@click.option("--motion", type=click.Choice(("excite", "still", "cruise", "tumble")), default="excite",
+              show_default=True, help="The simulated trajectory.")
+@click.option("--duration", type=click.FloatRange(min=0, min_open=True), default=60.0, show_default=True,
+              help="Seconds of motion.")
+@click.option("--rate", type=click.FloatRange(min=0, min_open=True), default=100.0, show_default=True,
+              help="Samples per second.")
+@click.option("--seed", type=int, default=0, show_default=True, help="Seed of motion, noise and start.")
+@click.option("--plot", "plot_path", default=None, metavar="FILE.png", help="Error and ±3σ per state.")
+def verify(layout: str, view: str, centripetal: str | None, as_json: bool, quiet: bool, motion: str,
+           duration: float, rate: float, seed: int, plot_path: str | None) -> int:  # fmt: skip
+    """Run a filter on simulated data and check every dynamic verdict; exit 1 on a disagreement.
+
+    \b
+    Example:
+        observa verify layouts/robosub.toml
+        observa verify layouts/gyroscope_magnetometer.toml --duration 30 --plot run.png
+    """
+    from observa import render
+    from observa.errors import UsageError
+    from observa.verify import plot, verify as run_verify
+
+    lay = _load(layout, view, ("emission", "dynamic"))
+    if centripetal == "diagonal":
+        raise UsageError("--centripetal diagonal: the simulator and the filter are the full physics")
+    if plot_path:
+        import importlib.util
+
+        if importlib.util.find_spec("matplotlib") is None:
+            raise UsageError("--plot needs matplotlib: pip install 'observa-sensors[plot]'")
+    report = run_verify(lay, motion, duration, rate, seed)
+    if plot_path:
+        plot(report, report.checks, plot_path)
+    _emit(report, as_json, render.verify_json, render.render_verify, quiet=quiet)
+    return 0 if report.passed else 1
+
+
 def _parse_with(pairs: tuple) -> dict:
     """``KEY=VALUE`` options as layout keys; each VALUE is read as a TOML value
     (``true``, ``0.1``, ``["x", "y"]``), never evaluated, else as a string."""

@@ -282,6 +282,62 @@ def render_deps(d, quiet: bool = False) -> None:
 
 
 # --------------------------------------------------------------------------
+# verify
+
+
+def verify_json(v) -> dict:
+    return {
+        "view": v.view,
+        "layout": v.layout,
+        "motion": v.motion,
+        "duration": v.duration,
+        "rate": v.rate,
+        "seed": v.seed,
+        "states": [
+            {"state": c.state, "predicted": c.predicted, "emission": c.emission, "converged": c.converged,
+             "agrees": c.agrees, "initial_error": c.initial_error, "final_error": c.final_error,
+             "sigma": c.sigma, "sigma_wide_prior": c.sigma_wide, "prior": c.prior,
+             "sigma_uninformed": c.sigma_uninformed, "within_3_sigma": c.within_3_sigma}
+            for c in v.checks
+        ],  # fmt: skip
+        "agreement": v.agreement,
+        "passed": v.passed,
+        "false_confidence": list(v.false_confidence),
+    }
+
+
+def render_verify(v, quiet: bool = False) -> None:
+    from rich.table import Table
+
+    con = out()
+    summary = f"{sum(c.agrees for c in v.checks)} of {len(v.checks)} states agree with the dynamic view"
+    if quiet:
+        con.print(f"{_esc(v.layout)}: {summary}")
+        return
+    con.print(
+        f"[bold]{_esc(v.layout)}[/bold] · verify: simulator ({v.motion}, {v.duration:g} s at {v.rate:g} Hz, "
+        f"seed {v.seed}) → filter, judged against the dynamic view"
+    )
+    short = {"observable": "obs", "confounded": "conf", "unseen": "unseen", None: ""}
+    table = Table(title_justify="left", caption="obs/conf: observable/confounded; σ₁₀: σ with a 10× prior")
+    for col in ("state", "dynamic", "emission", "filter", "agrees", "error", "σ", "σ₁₀"):
+        table.add_column(col, no_wrap=True)
+    for c in v.checks:
+        table.add_row(
+            c.state, short[c.predicted], short[c.emission], "converged" if c.converged else "no",
+            "[green]yes[/]" if c.agrees else "[red]NO[/]",
+            f"{c.final_error:.2g}", f"{c.sigma:.2g}", f"{c.sigma_wide:.2g}",
+        )  # fmt: skip
+    con.print(table)
+    con.print(f"[bold]{summary}[/bold] (agreement {v.agreement:.0%})")
+    if v.false_confidence:
+        con.print(
+            f"[yellow]a standard EKF (linearised at its own estimates) grows confident about "
+            f"{_esc(' '.join(v.false_confidence))}, which the layout cannot observe[/yellow]"
+        )
+
+
+# --------------------------------------------------------------------------
 # minimum
 
 

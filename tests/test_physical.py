@@ -1,0 +1,168 @@
+"""Physical states: the feature map, the motion model, the local and dynamic
+views, the simulator's closed forms, the filter and verify."""
+
+from __future__ import annotations
+
+import json
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+from observa.ekf import run_filter
+from observa.kinematics import rotation_zyx_rad
+from observa.layout import load_layout
+from observa.physical import PhysicalModel, motion_step, random_state, zyx_angles
+from observa.simulate import Motion, gravity_world, record
+from observa.verify import prior_sigma, verify
+from observa.views import analyze_view
+
+from helpers import layout, run_cli
+
+LAYOUTS = Path(__file__).parent.parent / "layouts"
+ROBOSUB = load_layout(LAYOUTS / "robosub.toml")
+
+
+def test_measurement_jacobian_matches_finite_differences():
+    model = PhysicalModel.of(ROBOSUB)
+    x = random_state(model, 3)
+    eps = 1e-6
+    fd = np.array([(model.h(x + eps * e) - model.h(x - eps * e)) / (2 * eps) for e in np.eye(len(x))]).T
+    assert np.abs(model.jacobian(x) - fd).max() < 1e-7
+
+
+@pytest.mark.parametrize("scheme", ["midpoint", "euler"])
+def test_motion_jacobian_is_exact(scheme):
+    x = random_state(PhysicalModel.of(ROBOSUB), 5)
+    eps = 1e-6
+    _, F = motion_step(x, 0.1, scheme)
+    fd = np.array([(motion_step(x + eps * e, 0.1, scheme)[0] - motion_step(x - eps * e, 0.1, scheme)[0]) / (2 * eps)
+                   for e in np.eye(len(x))]).T  # fmt: skip
+    assert np.abs(F - fd).max() < 1e-8
+
+
+def test_a_world_rotation_is_an_exact_symmetry_of_the_step():
+    """Turning the whole trajectory by Q commutes with the step: no
+    discretisation error can make heading look observable."""
+    x = random_state(PhysicalModel.of(ROBOSUB), 2)
+    Q = rotation_zyx_rad(0.0, 0.0, 0.7)
+    turned = x.copy()
+    turned[9:12] = zyx_angles(Q @ rotation_zyx_rad(*x[9:12]))
+    a, b = motion_step(x, 0.1)[0], motion_step(turned, 0.1)[0]
+    assert np.allclose(rotation_zyx_rad(*b[9:12]), Q @ rotation_zyx_rad(*a[9:12]), atol=1e-12)
+
+
+def test_simulated_readings_match_the_model_to_the_noise():
+    rec = record(ROBOSUB, Motion.named("excite", 1), 10.0, 50.0, seed=1)
+    model = PhysicalModel.of(ROBOSUB)
+    residual = np.array([rec.readings[k] - model.h(rec.truth[k]) for k in range(len(rec.times))])
+    assert np.all(np.abs(residual.mean(axis=0)) < 0.2 * rec.noise)
+    assert np.all(np.abs(residual.std(axis=0) / rec.noise - 1) < 0.15)
+
+
+def test_simulator_at_rest_and_in_free_fall():
+    acc = layout({"type": "accelerometer", "position": [0.3, -0.2, 0.1]}, {"type": "gyroscope"})
+    still = Motion.named("still", 4)
+    rec = record(acc, still, 1.0, 20.0)
+    R = rotation_zyx_rad(*still.coordinates(0.0)[3:])
+    clean = rec.readings - np.random.default_rng(0).normal(0, rec.noise, rec.readings.shape) * 0  # noise is small
+    assert np.allclose(clean[:, :3].mean(axis=0), R.T @ [0, 0, 9.80665], atol=0.02)  # +g along world up
+    assert np.allclose(clean[:, 3:].mean(axis=0), 0.0, atol=1e-3)
+    # free fall: world acceleration equals gravity, the accelerometer feels nothing
+    fall = Motion(np.zeros((6, 1)), np.zeros((6, 1)), np.zeros((6, 1)), np.zeros(6))
+
+    class Falling(Motion):
+        def coordinates_many(self, t):
+            out = np.zeros((len(t), 6))
+            out[:, 2] = -0.5 * 9.80665 * np.asarray(t) ** 2
+            return out
+
+    rec = record(acc, Falling(fall.amplitudes, fall.frequencies, fall.phases, fall.offsets), 1.0, 20.0)
+    assert np.abs(rec.readings[:, :3]).mean() < 0.03  # only the noise (0.02)
+    assert np.allclose(rec.truth[:, 6:9], gravity_world("FLU", 9.80665), atol=1e-6)
+
+
+def test_local_view_robosub_and_the_w_equals_zero_drop():
+    r = analyze_view(ROBOSUB, "local")
+    assert r.rank == 16 and r.unseen == ("p_x", "p_y", "v_x", "v_y", "v_z")
+    assert [d["at"] for d in r.rank_drops] == ["w = 0 (not rotating)"]
+    assert r.rank_drops[0]["lost"] == ["w_x", "w_y", "w_z", "b_gyro_x", "b_gyro_y", "b_gyro_z"]
+
+
+def test_three_depth_sensors_fix_depth_roll_pitch_locally():
+    r = analyze_view(load_layout(LAYOUTS / "depth3.toml"), "local")
+    assert r.observable == ("p_z", "roll", "pitch")
+
+
+def test_dynamic_view_what_time_adds_and_what_it_never_does():
+    r = analyze_view(ROBOSUB, "dynamic")
+    assert r.rank == 17 and r.never == ("p_x", "p_y", "v_x", "v_y")
+    assert r.only_over_time == ("v_z",)
+    gm = analyze_view(load_layout(LAYOUTS / "gyroscope_magnetometer.toml"), "dynamic")
+    assert set(gm.only_over_time) >= {"b_gyro_x", "b_gyro_y", "b_gyro_z"}
+    assert gm.confounded == (("roll", "pitch", "yaw"),)  # the field alone leaves a turn about itself
+
+
+def test_dynamic_view_accelerometers_cannot_deliver_tilt():
+    r = analyze_view(load_layout(LAYOUTS / "accelerometers4_full.toml"), "dynamic")
+    assert r.confounded == (("a_x", "a_y", "a_z", "roll", "pitch", "yaw"),)
+
+
+def test_depth_sensors_over_time_do_not_see_the_vertical_rate():
+    r = analyze_view(load_layout(LAYOUTS / "depth4.toml"), "dynamic")
+    assert r.observable == ("p_z", "v_z", "a_z", "roll", "pitch")
+    assert r.confounded == (("w_x", "w_y", "w_z", "alpha_x", "alpha_y", "alpha_z"),)
+
+
+def test_filter_covariance_stays_symmetric_positive_definite():
+    model = PhysicalModel.of(ROBOSUB)
+    rec = record(ROBOSUB, Motion.named("excite", 2), 5.0, 50.0, seed=2)
+    sigma0 = prior_sigma(model)
+    run = run_filter(model, rec.times, rec.readings, rec.noise, rec.truth, rec.truth[0] + 0.5 * sigma0,
+                     np.diag(sigma0**2))  # fmt: skip
+    assert run.diverged_at is None and np.all(np.isfinite(run.sigmas)) and np.all(run.sigmas >= 0)
+    # consistent on the observable states: errors mostly inside 3 sigma over the second half
+    late = slice(len(rec.times) // 2, None)
+    j = [model.states.index(s) for s in ("p_z", "roll", "pitch", "yaw", "b_gyro_x")]
+    assert np.mean(np.abs(run.errors[late][:, j]) <= 3 * run.sigmas[late][:, j]) > 0.95
+
+
+@pytest.mark.parametrize("name", ["robosub", "gyroscopes_bias", "gyroscope_magnetometer", "depth3", "depth4"])
+def test_verify_agrees_with_the_dynamic_view(name):
+    r = verify(load_layout(LAYOUTS / f"{name}.toml"), duration=20, rate=50)
+    assert r.passed, [c.state for c in r.checks if not c.agrees]
+
+
+def test_verify_reports_the_standard_ekf_false_confidence():
+    r = verify(load_layout(LAYOUTS / "gyroscope_magnetometer.toml"), duration=20, rate=50)
+    assert r.false_confidence == ("roll", "pitch", "yaw")
+
+
+def test_verify_disagreement_for_accelerometers_and_magnetometer_is_exit_1():
+    """Known limit, kept visible: a filter whose acceleration is a slow random
+    walk learns tilt from a zero-mean motion; the dynamic view refuses that."""
+    result = run_cli("verify", str(LAYOUTS / "accelerometers_magnetometer.toml"), "--duration", "20",
+                     "--rate", "50", "--json")  # fmt: skip
+    assert result.returncode == 1
+    data = json.loads(result.stdout)
+    assert [s["state"] for s in data["states"] if not s["agrees"]] == ["a_x", "a_y", "a_z", "roll", "pitch", "yaw"]
+
+
+def test_verify_cli_contract_and_errors(tmp_path):
+    ok = run_cli("verify", str(LAYOUTS / "depth4.toml"), "--duration", "20", "--rate", "50", "--json")
+    assert ok.returncode == 0
+    data = json.loads(ok.stdout)
+    assert data["view"] == "dynamic" and data["agreement"] == 1.0
+    assert set(data["states"][0]) >= {"state", "predicted", "converged", "agrees", "initial_error",
+                                      "final_error", "sigma"}  # fmt: skip
+    still = run_cli("verify", str(LAYOUTS / "gyroscope_zero_rate.toml"))
+    assert still.returncode == 2 and "verify it with --motion still" in still.stderr
+
+
+def test_rank_views_in_the_cli():
+    data = json.loads(run_cli("rank", str(LAYOUTS / "robosub.toml"), "--view", "dynamic", "--json").stdout)
+    assert (data["view"], data["rank"], data["never"]) == ("dynamic", 17, ["p_x", "p_y", "v_x", "v_y"])
+    drop = run_cli("rank", str(LAYOUTS / "robosub.toml"), "--view", "local", "--at", "w_x=0,w_y=0,w_z=0", "--quiet")
+    assert drop.stdout == "Palouse RoboSub: rank 13 of 21 states (local view); at a generic operating point 16\n"
+    bad = run_cli("rank", str(LAYOUTS / "robosub.toml"), "--view", "local", "--at", "rol=3")
+    assert bad.returncode == 2 and "did you mean 'roll'?" in bad.stderr
