@@ -46,19 +46,22 @@ def process_noise(states: tuple, dt: float, process: dict = PROCESS) -> np.ndarr
 
 
 def ekf_predict(x: np.ndarray, P: np.ndarray, dt: float, Q: np.ndarray, model: PhysicalModel, at=None):
-    """``(x, P)`` one step ahead; ``F`` is taken at ``at`` (default: ``x``)."""
+    """``(x, P)`` one step ahead; ``F`` is taken at ``at`` (default: ``x``).
+    (``F P F^T + Q`` is symmetric up to rounding; the update symmetrises.)"""
     x_new, F = model.step(x, dt)
     if at is not None:
         F = model.step(at, dt)[1]
-    P = F @ P @ F.T + Q
-    return x_new, 0.5 * (P + P.T)
+    return x_new, F @ P @ F.T + Q
 
 
 def ekf_update(x: np.ndarray, P: np.ndarray, z: np.ndarray, Rn: np.ndarray, model: PhysicalModel, at=None):
     """``(x, P, innovation)`` after the readings ``z`` with noise covariance
     ``Rn``; the Jacobian is taken at ``at`` (default: ``x``)."""
-    H = model.jacobian(x if at is None else at)
-    return _update(x, P, z - model.h(x), Rn, H)
+    if at is None:
+        hx, H = model.h_and_jacobian(x)
+    else:
+        hx, H = model.h(x), model.jacobian(at)
+    return _update(x, P, z - hx, Rn, H)
 
 
 def _linear_update(x, P, z, Rn, H):
@@ -66,14 +69,21 @@ def _linear_update(x, P, z, Rn, H):
     return _update(x, P, z - H @ x, Rn, H)
 
 
+_EYE: dict = {}
+
+
 def _update(x, P, y, Rn, H):
     PHt = P @ H.T
     S = H @ PHt + Rn
-    K = np.linalg.solve(S, PHt.T).T  # S is symmetric: K = P H^T S^-1
+    K = PHt @ np.linalg.inv(S)
     x = x + K @ y
     # P = (I-KH)P(I-KH)' + KRK' is more numerically stable and works for
     # non-optimal K (Joseph form).
-    IKH = np.eye(len(x)) - K @ H
+    n = len(x)
+    eye = _EYE.get(n)
+    if eye is None:
+        eye = _EYE[n] = np.eye(n)
+    IKH = eye - K @ H
     P = IKH @ P @ IKH.T + K @ Rn @ K.T
     return x, 0.5 * (P + P.T), y
 
@@ -118,7 +128,7 @@ def run_filter(model: PhysicalModel, times, readings, noise, truth, x0, P0, proc
         for k in range(T):
             if k:
                 dt = times[k] - times[k - 1]
-                if dt != dt_prev:
+                if dt_prev is None or abs(dt - dt_prev) > 1e-9 * dt:  # sample clocks jitter by rounding
                     Q, dt_prev = process_noise(model.states, dt, process), dt
                 if ideal:
                     ref, F = model.step(truth[k - 1], dt)

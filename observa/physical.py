@@ -62,9 +62,12 @@ def _compiled():
     products = [w[0] ** 2, w[1] ** 2, w[2] ** 2, w[0] * w[1], w[0] * w[2], w[1] * w[2]]
     phi = sp.Matrix([*a_body, *alpha, *products, *R, *w, s["p_z"]])
     args = [x]
+    jac = phi.jacobian(x)
     return (
         sp.lambdify(args, phi, modules="numpy", cse=True),
-        sp.lambdify(args, phi.jacobian(x), modules="numpy", cse=True),
+        sp.lambdify(args, jac, modules="numpy", cse=True),
+        # both at once, sharing their common subexpressions (the filter's hot path)
+        sp.lambdify(args, [phi, jac], modules="numpy", cse=True),
     )
 
 
@@ -117,6 +120,13 @@ class PhysicalModel:
         He, Hb = self._split
         return He @ phi(x) + Hb @ x[18:]
 
+    def h_and_jacobian(self, x: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+        """:meth:`h` and :meth:`jacobian` in one evaluation."""
+        He, Hb = self._split
+        f, df = _compiled()[2](x[:18])
+        b = x[18:]
+        return He @ np.asarray(f, float).ravel() + Hb @ b, np.hstack([He @ np.asarray(df, float), Hb])
+
     def jacobian(self, x: np.ndarray) -> np.ndarray:
         """``dh/dx`` at ``x`` (rows: measurements, columns: :attr:`states`)."""
         He, Hb = self._split
@@ -134,6 +144,12 @@ def euler_to_body(roll: float, pitch: float) -> np.ndarray:
     """``E`` with ``w_body = E @ (roll', pitch', yaw')`` for Z-Y-X angles."""
     cr, sr, cp, sp = np.cos(roll), np.sin(roll), np.cos(pitch), np.sin(pitch)
     return np.array([[1.0, 0.0, -sp], [0.0, cr, sr * cp], [0.0, -sr, cr * cp]])
+
+
+def body_to_euler(roll: float, pitch: float) -> np.ndarray:
+    """``E^-1`` in closed form (singular at pitch = +-90 degrees)."""
+    cr, sr, cp, tp = np.cos(roll), np.sin(roll), np.cos(pitch), np.tan(pitch)
+    return np.array([[1.0, sr * tp, cr * tp], [0.0, cr, -sr], [0.0, sr / cp, cr / cp]])
 
 
 def _skew(v) -> np.ndarray:
@@ -184,7 +200,7 @@ def motion_step(x: np.ndarray, dt: float, scheme: str = "midpoint") -> tuple[np.
     from observa.kinematics import rotation_zyx_rad
 
     n = len(x)
-    new = x.astype(float).copy()
+    new = np.array(x, dtype=float)
     p, v, a = x[0:3], x[3:6], x[6:9]
     rpy, w, alpha = x[9:12], x[12:15], x[15:18]
     euler = scheme == "euler"
@@ -196,13 +212,14 @@ def motion_step(x: np.ndarray, dt: float, scheme: str = "midpoint") -> tuple[np.
     R_next = rotation_zyx_rad(*rpy) @ Exp
     new[9:12] = zyx_angles(R_next)
     F = np.eye(n)
-    F[0:3, 3:6] = dt * np.eye(3)
-    F[0:3, 6:9] = (0.0 if euler else 0.5 * dt**2) * np.eye(3)
-    F[3:6, 6:9] = dt * np.eye(3)
-    F[12:15, 15:18] = dt * np.eye(3)
+    diag = np.arange(3)
+    F[diag, diag + 3] = dt
+    F[diag, diag + 6] = 0.0 if euler else 0.5 * dt**2
+    F[diag + 3, diag + 6] = dt
+    F[diag + 12, diag + 15] = dt
     # Body-frame perturbations: d(theta') = Exp^T E d(rpy) + Jr d(phi);
     # back to angles through E(rpy')^-1.
-    E_inv_next = np.linalg.inv(euler_to_body(new[9], new[10]))
+    E_inv_next = body_to_euler(new[9], new[10])
     F[9:12, 9:12] = E_inv_next @ Exp.T @ euler_to_body(rpy[0], rpy[1])
     F[9:12, 12:15] = E_inv_next @ Jr * dt
     F[9:12, 15:18] = 0.0 if euler else E_inv_next @ Jr * (0.5 * dt**2)
