@@ -83,8 +83,10 @@ def _load(path: str, view: str = "emission", allowed=("emission",)):
               metavar="SECONDS", help="Time for the exact degeneracy condition (0: skip it).")
 @click.option("--at", "at", default=None, metavar="NAME=VALUE,...",
               help="local/dynamic: the operating point (angles in degrees), e.g. roll=10,w_z=0.")
+@click.option("--ambiguities", is_flag=True,
+              help="local/dynamic: search for other states that give the same readings.")
 def rank(layout: str, view: str, centripetal: str | None, as_json: bool, quiet: bool,
-         condition_time: float, at: str | None) -> int:  # fmt: skip
+         condition_time: float, at: str | None, ambiguities: bool) -> int:  # fmt: skip
     """Rank, a verdict per state, confounded groups and their combinations.
 
     \b
@@ -99,8 +101,8 @@ def rank(layout: str, view: str, centripetal: str | None, as_json: bool, quiet: 
 
     lay = _load(layout, view, VIEWS)
     if view == "emission":
-        if at:
-            raise UsageError("--at applies to the local and dynamic views")
+        if at or ambiguities:
+            raise UsageError("--at and --ambiguities apply to the local and dynamic views")
         from observa.rank import analyze_rank
 
         report = analyze_rank(lay, centripetal, condition_time)
@@ -111,7 +113,7 @@ def rank(layout: str, view: str, centripetal: str | None, as_json: bool, quiet: 
     from observa.views import analyze_view, parse_at
 
     states = KINEMATIC + PhysicalModel.of(lay).biases
-    report = analyze_view(lay, view, parse_at(at, states))
+    report = analyze_view(lay, view, parse_at(at, states), ambiguities=ambiguities)
     return _emit(report, as_json, render.view_json, render.render_view, quiet=quiet)
 
 

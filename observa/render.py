@@ -205,6 +205,11 @@ def view_json(r) -> dict:
             if r.view == "dynamic"
             else {}
         ),
+        **(
+            {"ambiguities": [{"state": a.state, "differs_in": list(a.differs_in)} for a in r.ambiguities]}
+            if r.ambiguities is not None
+            else {}
+        ),
     }
 
 
@@ -224,6 +229,15 @@ def render_view(r, quiet: bool = False) -> None:
     if r.view == "dynamic":
         con.print(f"observable only over time: {_esc(' '.join(r.only_over_time)) or 'nothing'}")
         con.print(f"never observable: {_esc(' '.join(r.never)) or 'nothing'}")
+    if r.ambiguities is not None:
+        if not r.ambiguities:
+            con.print("global ambiguities: none found (multi-start search from one true state)")
+        for a in r.ambiguities:
+            values = " ".join(f"{k}={v:.3g}" for k, v in a.state.items())
+            con.print(
+                f"[yellow]global ambiguity[/yellow]: the same readings with a different "
+                f"{_esc(', '.join(a.differs_in))}: {_esc(values)}"
+            )
     render_verdicts(r)
 
 

@@ -61,6 +61,7 @@ class ViewReport:
     rank_drops: tuple = ()  # ({"at", "rank", "lost"}, ...)
     local_observable: tuple = ()  # dynamic view: what one instant already gives
     window: dict = field(default_factory=dict)
+    ambiguities: tuple | None = None  # local view, when searched: ambiguity.Ambiguity
 
     @property
     def confounded(self) -> tuple:
@@ -153,7 +154,8 @@ def _levels(states, observable, unseen) -> dict:
 
 
 def analyze_view(
-    layout: Layout, view: str, at: dict | None = None, seed: int = 0, x: np.ndarray | None = None
+    layout: Layout, view: str, at: dict | None = None, seed: int = 0, x: np.ndarray | None = None,
+    ambiguities: bool = False,
 ) -> ViewReport:
     """Rank and verdicts of ``layout`` in the ``local`` or ``dynamic`` view.
 
@@ -190,6 +192,11 @@ def analyze_view(
     if view == "dynamic":
         local_obs, _, _, _ = verdicts(states, structure(local_matrix(model, x)))
         window = {"steps": WINDOW_STEPS, "dt": WINDOW_DT}
+    found = None
+    if ambiguities:
+        from observa.ambiguity import find_ambiguities
+
+        found = find_ambiguities(layout, observable if view == "local" else local_obs, seed)
     point = {s: float(np.degrees(v)) if s in ANGLES else float(v) for s, v in zip(states, x)}
     return ViewReport(
         view=view,
@@ -207,6 +214,7 @@ def analyze_view(
         rank_drops=tuple(drops),
         local_observable=local_obs,
         window=window,
+        ambiguities=found,
     )
 
 

@@ -66,7 +66,7 @@ def test_unavailable_view_is_a_usage_error():
     assert result.returncode == 2
     assert result.stderr == "observa: error: --view local: this command takes emission\n"
     at = run_cli("rank", ROBOSUB, "--at", "roll=3")
-    assert (at.returncode, at.stderr) == (2, "observa: error: --at applies to the local and dynamic views\n")
+    assert (at.returncode, at.stderr) == (2, "observa: error: --at and --ambiguities apply to the local and dynamic views\n")
 
 
 def test_bad_option_is_exit_2():

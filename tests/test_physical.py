@@ -166,3 +166,32 @@ def test_rank_views_in_the_cli():
     assert drop.stdout == "Palouse RoboSub: rank 13 of 21 states (local view); at a generic operating point 16\n"
     bad = run_cli("rank", str(LAYOUTS / "robosub.toml"), "--view", "local", "--at", "rol=3")
     assert bad.returncode == 2 and "did you mean 'roll'?" in bad.stderr
+
+
+def test_mirror_attitude_of_three_depth_sensors_and_not_of_four():
+    from observa.ambiguity import find_ambiguities
+
+    three = load_layout(LAYOUTS / "depth3.toml")
+    found = find_ambiguities(three, analyze_view(three, "local").observable)
+    assert len(found) == 1 and found[0].differs_in == ("p_z", "attitude")
+    four = load_layout(LAYOUTS / "depth4.toml")
+    assert find_ambiguities(four, analyze_view(four, "local").observable) == ()
+
+
+def test_accelerometers_cannot_tell_the_sign_of_the_rates():
+    from observa.ambiguity import find_ambiguities
+
+    lay = load_layout(LAYOUTS / "accelerometers4_full.toml")
+    r = analyze_view(lay, "local")
+    found = find_ambiguities(lay, r.observable)
+    assert len(found) == 1 and found[0].differs_in == ("w_x", "w_y", "w_z")
+    w = np.array([r.operating_point[s] for s in ("w_x", "w_y", "w_z")])
+    assert np.allclose([found[0].state[s] for s in ("w_x", "w_y", "w_z")], -w, atol=1e-6)
+
+
+def test_ambiguities_in_the_cli():
+    out = run_cli("rank", str(LAYOUTS / "depth3.toml"), "--view", "local", "--ambiguities").stdout
+    assert "global ambiguity: the same readings with a different p_z, attitude" in out
+    data = json.loads(run_cli("rank", str(LAYOUTS / "depth4.toml"), "--view", "local", "--ambiguities",
+                              "--json").stdout)  # fmt: skip
+    assert data["ambiguities"] == []

@@ -1,0 +1,118 @@
+"""Global ambiguities that a local rank cannot see.
+
+From a true state, a multi-start Levenberg-Marquardt search looks for other
+states that explain the same noiseless readings at one instant.  Only the
+states the local view calls observable move; the rest stay at the truth
+(they are free anyway).  A solution counts when its weighted residual is at
+rounding level, and it is an ambiguity when its physical meaning differs
+from the truth: attitudes are compared as rotations (or, when yaw is not
+observable, as the gravity direction in the body), never as Euler triples,
+so that the chart's own aliases are not reported.
+
+The seed page's examples: three depth sensors leave a mirror attitude
+(reflected in the sensors' plane), which a fourth, non-coplanar one
+removes; an accelerometer array cannot tell the sign of the rates, since
+the centripetal terms are quadratic.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+
+from observa.kinematics import rotation_zyx_rad
+from observa.layout import Layout
+from observa.physical import ANGLES, PhysicalModel, random_state
+from observa.simulate import DEFAULT_NOISE
+
+STARTS = 24
+ITERATIONS = 80
+
+
+@dataclass(frozen=True)
+class Ambiguity:
+    state: dict  # state -> value (angles in degrees), the observable states only
+    differs_in: tuple  # what tells it from the truth
+
+
+def _weights(layout: Layout, model: PhysicalModel) -> np.ndarray:
+    w = []
+    for s in layout.sensors:
+        sd = s.noise if s.noise else DEFAULT_NOISE[s.type]
+        w += [1.0 / sd] * len(s.axes)
+    return np.array(w)
+
+
+def _solve(model, x, free, z, weights) -> tuple[np.ndarray, float]:
+    lam = 1e-3
+    r = weights * (model.h(x) - z)
+    cost = r @ r
+    for _ in range(ITERATIONS):
+        J = weights[:, None] * model.jacobian(x)[:, free]
+        A = J.T @ J
+        g = J.T @ r
+        step = np.linalg.solve(A + lam * np.diag(np.diag(A) + 1e-12), -g)
+        trial = x.copy()
+        trial[free] += step
+        rt = weights * (model.h(trial) - z)
+        if rt @ rt < cost:
+            x, r, cost, lam = trial, rt, rt @ rt, lam / 3
+            if cost < 1e-24:
+                break
+        else:
+            lam *= 4
+    return x, float(cost)
+
+
+def _meaning(model, x, free_names) -> dict:
+    """What a state means physically, for comparing solutions."""
+    out = {s: x[model.states.index(s)] for s in free_names if s not in ANGLES}
+    angles = [a for a in ANGLES if a in free_names]
+    if angles:
+        R = rotation_zyx_rad(*x[9:12])
+        if "yaw" in angles:
+            out["R"] = R.ravel()
+        else:
+            out["R3"] = R[2]  # the gravity direction in the body
+    return out
+
+
+def find_ambiguities(layout: Layout, observable: tuple, seed: int = 0, starts: int = STARTS) -> tuple:
+    """Other states that give the same readings as a random true state."""
+    model = PhysicalModel.of(layout)
+    truth = random_state(model, seed)
+    free = [model.states.index(s) for s in observable]
+    if not free:
+        return ()
+    z = model.h(truth)
+    weights = _weights(layout, model)
+    rng = np.random.default_rng(seed + 11)
+    names = [model.states[j] for j in free]
+    reference = _meaning(model, truth, names)
+    found: list = []
+    for _ in range(starts):
+        start = truth.copy()
+        for j, s in zip(free, names):
+            if s == "pitch":
+                start[j] = rng.uniform(-1.4, 1.4)
+            elif s in ANGLES:
+                start[j] = rng.uniform(-np.pi, np.pi)
+            else:
+                start[j] = truth[j] + rng.normal(0, 1.0 + abs(truth[j]))
+        x, cost = _solve(model, start, free, z, weights)
+        if cost > 1e-16 * max(1.0, float((weights * z) @ (weights * z))):
+            continue
+        meaning = _meaning(model, x, names)
+        differs = tuple(k for k in reference if np.abs(np.asarray(meaning[k]) - reference[k]).max() > 1e-4)
+        if not differs:
+            continue
+        if any(all(np.abs(np.asarray(meaning[k]) - f[1][k]).max() < 1e-4 for k in meaning) for f in found):
+            continue
+        found.append((x, meaning, differs))
+    out = []
+    for x, _, differs in found:
+        state = {s: float(np.degrees(x[j])) if s in ANGLES else float(x[j]) for j, s in zip(free, names)}
+        pretty = tuple("attitude" if k in ("R", "R3") else k for k in differs)
+        out.append(Ambiguity(state, pretty))
+    return tuple(out)
