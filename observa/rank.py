@@ -50,8 +50,20 @@ class GenericRank:
     failure_bound: float  # probability that every draw fell short
 
 
+class GroupedVerdicts:
+    """What every view's report derives from its groups (a mixin)."""
+
+    @property
+    def confounded(self) -> tuple:
+        return tuple(g.states for g in self.groups)
+
+    @property
+    def combinations(self) -> tuple:
+        return tuple(c for g in self.groups for c in g.combinations)
+
+
 @dataclass(frozen=True)
-class RankReport:
+class RankReport(GroupedVerdicts):
     """The result of :func:`analyze_rank`; render it, do not recompute it."""
 
     view: str
@@ -76,14 +88,6 @@ class RankReport:
     @property
     def generic_rank(self) -> int:
         return self.generic.rank
-
-    @property
-    def confounded(self) -> tuple:
-        return tuple(g.states for g in self.groups)
-
-    @property
-    def combinations(self) -> tuple:
-        return tuple(c for g in self.groups for c in g.combinations)
 
     @property
     def degenerate(self) -> bool:

@@ -39,19 +39,16 @@ def linear_text(coefficients: dict, digits: int = 4) -> str:
 # rank
 
 
-def rank_json(r) -> dict:
+def verdict_json(r) -> dict:
+    """The contract keys every view shares (SPEC section 4, ``rank``)."""
     return {
         "view": r.view,
         "layout": r.layout,
-        "centripetal": r.centripetal,
         "states": list(r.states),
         "measurements": list(r.measurements),
         "rank": r.rank,
         "rank_tolerance": r.rtol,
         "generic_rank": r.generic_rank,
-        "generic_draws": r.generic.draws,
-        "generic_failure_bound": r.generic.failure_bound,
-        "degenerate": r.degenerate,
         "observable": list(r.observable),
         "confounded": [list(g) for g in r.confounded],
         "unseen": list(r.unseen),
@@ -66,6 +63,16 @@ def rank_json(r) -> dict:
             }
             for g in r.groups
         ],
+    }
+
+
+def rank_json(r) -> dict:
+    return {
+        **verdict_json(r),
+        "centripetal": r.centripetal,
+        "generic_draws": r.generic.draws,
+        "generic_failure_bound": r.generic.failure_bound,
+        "degenerate": r.degenerate,
         "symbol_values": dict(r.symbol_values),
         "other_model": r.other_model,
         "lost": list(r.lost),
@@ -181,23 +188,7 @@ VIEW_TEXT = {
 
 def view_json(r) -> dict:
     return {
-        "view": r.view,
-        "layout": r.layout,
-        "states": list(r.states),
-        "measurements": list(r.measurements),
-        "rank": r.rank,
-        "rank_tolerance": r.rtol,
-        "generic_rank": r.generic_rank,
-        "observable": list(r.observable),
-        "confounded": [list(g) for g in r.confounded],
-        "unseen": list(r.unseen),
-        "directions": [dict(d) for d in r.directions],
-        "combinations": [dict(c) for c in r.combinations],
-        "groups": [
-            {"states": list(g.states), "directions": [dict(d) for d in g.directions],
-             "combinations": [dict(c) for c in g.combinations]}
-            for g in r.groups
-        ],  # fmt: skip
+        **verdict_json(r),
         "operating_point": dict(r.operating_point),
         "rank_drops": [dict(d) for d in r.rank_drops],
         **(

@@ -31,7 +31,7 @@ from observa.errors import UsageError
 from observa.layout import Layout
 from observa.linalg import RTOL, structure
 from observa.physical import ANGLES, PhysicalModel, random_state
-from observa.rank import Group, verdicts
+from observa.rank import Group, GroupedVerdicts, verdicts
 
 #: Operating points tested for a rank drop: name -> states set to zero.
 SPECIAL_POINTS = {
@@ -45,7 +45,7 @@ WINDOW_DT = 0.1
 
 
 @dataclass(frozen=True)
-class ViewReport:
+class ViewReport(GroupedVerdicts):
     view: str
     layout: str
     states: tuple
@@ -62,14 +62,6 @@ class ViewReport:
     local_observable: tuple = ()  # dynamic view: what one instant already gives
     window: dict = field(default_factory=dict)
     ambiguities: tuple | None = None  # local view, when searched: ambiguity.Ambiguity
-
-    @property
-    def confounded(self) -> tuple:
-        return tuple(g.states for g in self.groups)
-
-    @property
-    def combinations(self) -> tuple:
-        return tuple(c for g in self.groups for c in g.combinations)
 
     @property
     def only_over_time(self) -> tuple:
