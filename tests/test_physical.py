@@ -8,6 +8,8 @@ from pathlib import Path
 
 import numpy as np
 import pytest
+from hypothesis import given, settings
+from hypothesis import strategies as st
 
 from observa.ekf import run_filter
 from observa.kinematics import rotation_zyx_rad
@@ -195,3 +197,22 @@ def test_ambiguities_in_the_cli():
     data = json.loads(run_cli("rank", str(LAYOUTS / "depth4.toml"), "--view", "local", "--ambiguities",
                               "--json").stdout)  # fmt: skip
     assert data["ambiguities"] == []
+
+
+@settings(max_examples=8, deadline=None)
+@given(st.integers(0, 10_000), st.sampled_from(["robosub", "gyroscope_magnetometer", "depth3"]))
+def test_filter_covariance_is_symmetric_positive_semidefinite(seed, name):
+    from observa.ekf import ekf_predict, ekf_update, process_noise
+
+    lay = load_layout(LAYOUTS / f"{name}.toml")
+    model = PhysicalModel.of(lay)
+    rec = record(lay, Motion.named("tumble", seed), 2.0, 20.0, seed=seed)
+    sigma0 = prior_sigma(model)
+    x, P = rec.truth[0] + sigma0 * 0.3, np.diag(sigma0**2)
+    Rn, Q = np.diag(rec.noise**2), process_noise(model.states, 0.05)
+    for k in range(len(rec.times)):
+        if k:
+            x, P = ekf_predict(x, P, 0.05, Q, model)
+        x, P, _ = ekf_update(x, P, rec.readings[k], Rn, model)
+        assert np.array_equal(P, P.T)
+        assert np.linalg.eigvalsh(P).min() >= -1e-12 * np.abs(P).max()
