@@ -24,7 +24,7 @@ from dataclasses import dataclass, replace
 
 import numpy as np
 
-from observa.emission import SEED, EmissionModel, build_emission, symbol_value
+from observa.emission import SEED, EmissionModel, build_emission, exact_rational, symbol_value
 from observa.kinematics import rotation_zyx
 from observa.layout import Layout
 from observa.linalg import pivot_columns_mod_p, rank_mod_p, structure
@@ -237,18 +237,11 @@ def exact_condition(layout: Layout, centripetal: str | None = None, seconds: flo
     elapsed = time.perf_counter() - start
     if not confirmed:
         return Condition("none", seconds=elapsed, note="no single polynomial in the positions drops the rank")
-    at = {symbols[n]: sp.Rational(*_fraction(point[n])) for n in names}
+    at = {symbols[n]: exact_rational(point[n]) for n in names}
     descriptions = tuple(describe_factor(f, sym_layout) for f in confirmed)
     vanishing = tuple(d for f, d in zip(confirmed, descriptions) if f.xreplace(at) == 0)
     factors = tuple(sp.sstr(sp.factor(f)) for f in confirmed)
     return Condition("found", factors, descriptions, vanishing, elapsed)
-
-
-def _fraction(x: float) -> tuple:
-    from fractions import Fraction
-
-    q = Fraction(float(x))
-    return q.numerator, q.denominator
 
 
 def _drops_on(f, symbols: dict, names: list, r: int, rank_at, rng) -> bool:

@@ -45,22 +45,16 @@ def process_noise(states: tuple, dt: float, process: dict = PROCESS) -> np.ndarr
     return Q
 
 
-def ekf_predict(x: np.ndarray, P: np.ndarray, dt: float, Q: np.ndarray, model: PhysicalModel, at=None):
-    """``(x, P)`` one step ahead; ``F`` is taken at ``at`` (default: ``x``).
-    (``F P F^T + Q`` is symmetric up to rounding; the update symmetrises.)"""
+def ekf_predict(x: np.ndarray, P: np.ndarray, dt: float, Q: np.ndarray, model: PhysicalModel):
+    """``(x, P)`` one step ahead.  (``F P F^T + Q`` is symmetric up to
+    rounding; the update symmetrises.)"""
     x_new, F = model.step(x, dt)
-    if at is not None:
-        F = model.step(at, dt)[1]
     return x_new, F @ P @ F.T + Q
 
 
-def ekf_update(x: np.ndarray, P: np.ndarray, z: np.ndarray, Rn: np.ndarray, model: PhysicalModel, at=None):
-    """``(x, P, innovation)`` after the readings ``z`` with noise covariance
-    ``Rn``; the Jacobian is taken at ``at`` (default: ``x``)."""
-    if at is None:
-        hx, H = model.h_and_jacobian(x)
-    else:
-        hx, H = model.h(x), model.jacobian(at)
+def ekf_update(x: np.ndarray, P: np.ndarray, z: np.ndarray, Rn: np.ndarray, model: PhysicalModel):
+    """``(x, P, innovation)`` after the readings ``z`` with noise covariance ``Rn``."""
+    hx, H = model.h_and_jacobian(x)
     return _update(x, P, z - hx, Rn, H)
 
 

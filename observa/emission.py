@@ -195,7 +195,7 @@ class EmissionModel:
         short decimals, or with ``exact`` as the rationals their floats are."""
         import sympy as sp
 
-        number = _rational if exact else _decimal
+        number = exact_rational if exact else _decimal
         g = self.layout.gravity_sign * self.layout.gravity
         providers = {
             "position": lambda s: [
@@ -238,7 +238,8 @@ def _mod(q: Fraction, prime: int) -> int:
     return q.numerator * pow(q.denominator, -1, prime) % prime
 
 
-def _rational(value: float):
+def exact_rational(value: float):
+    """The sympy Rational a float is exactly (a dyadic fraction)."""
     import sympy as sp
 
     q = Fraction(float(value))
