@@ -134,7 +134,12 @@ def deps(layout: str, view: str, centripetal: str | None, as_json: bool, quiet: 
 
 
 @cli.command()
-@layout_options
+@layout_argument
+@click.option("--view", type=click.Choice(("dynamic",)), default="dynamic", show_default=True,
+              help="The view whose verdicts the filter checks.")
+@centripetal_option
+@json_option
+@quiet_option
 @click.option("--motion", type=click.Choice(("excite", "still", "cruise", "tumble")), default="excite",
               show_default=True, help="The simulated trajectory.")
 @click.option("--duration", type=click.FloatRange(min=0, min_open=True), default=60.0, show_default=True,
@@ -156,7 +161,7 @@ def verify(layout: str, view: str, centripetal: str | None, as_json: bool, quiet
     from observa.errors import UsageError
     from observa.verify import plot, verify as run_verify
 
-    lay = _load(layout, view, ("emission", "dynamic"))
+    lay = _load(layout, view, ("dynamic",))
     if centripetal == "diagonal":
         raise UsageError("--centripetal diagonal: the simulator and the filter are the full physics")
     if plot_path:
