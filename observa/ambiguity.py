@@ -24,7 +24,7 @@ import numpy as np
 from observa.kinematics import rotation_zyx_rad
 from observa.layout import Layout
 from observa.physical import ANGLES, PhysicalModel, random_state
-from observa.simulate import DEFAULT_NOISE
+from observa.sensors import REGISTRY
 
 STARTS = 24
 ITERATIONS = 80
@@ -39,7 +39,7 @@ class Ambiguity:
 def _weights(layout: Layout, model: PhysicalModel) -> np.ndarray:
     w = []
     for s in layout.sensors:
-        sd = s.noise if s.noise else DEFAULT_NOISE[s.type]
+        sd = s.noise if s.noise else REGISTRY[s.type].noise
         w += [1.0 / sd] * len(s.axes)
     return np.array(w)
 

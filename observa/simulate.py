@@ -144,58 +144,75 @@ class Recording:
     biases: dict  # state name -> constant value
 
 
-DEFAULT_NOISE = {"accelerometer": 0.02, "gyroscope": 1e-3, "magnetometer": 2e-7, "depth": 5e-3, "zero_rate": 1e-4}
+@dataclass(frozen=True)
+class Trajectory:
+    """A simulated motion on a finite-difference grid, for the sensor kinds'
+    ``simulate`` functions: every quantity comes from positions and
+    attitudes sampled around each time and differenced."""
+
+    positions: np.ndarray  # (9, T, 3): the origin at t + k h, k = -4..4
+    attitudes: np.ndarray  # (9, T, 3, 3)
+    rate: np.ndarray  # (T, 3) body rates
+    gravity: np.ndarray  # (3,) world gravity
+    h: float
+
+    @property
+    def attitude(self) -> np.ndarray:
+        return self.attitudes[4]
+
+    def body_point(self, sensor) -> np.ndarray:
+        from observa.emission import symbol_value
+
+        return np.array([symbol_value(c) if isinstance(c, str) else c for c in sensor.position], float)
+
+    def point_position(self, p) -> np.ndarray:
+        """World position ``(T, 3)`` of the body point ``p``."""
+        return self.positions[4] + np.einsum("tij,j->ti", self.attitude, p)
+
+    def point_acceleration(self, p) -> np.ndarray:
+        """World acceleration ``(T, 3)`` of the body point ``p``, by finite differences."""
+        point = self.positions + np.einsum("ktij,j->kti", self.attitudes, p)
+        return np.tensordot(_D2, point, axes=1) / self.h**2
+
+    def mount(self, sensor) -> np.ndarray:
+        return rotation_zyx(*sensor.rotation)
+
+    def to_sensor(self, sensor, world: np.ndarray) -> np.ndarray:
+        """World vectors ``(T, 3)`` into the sensor frame: ``M^T R^T v``."""
+        return np.einsum("tji,tj->ti", self.attitude, world) @ self.mount(sensor)
 
 
 def record(layout, motion: Motion, duration: float, rate: float, seed: int = 0, h: float = 1e-2) -> Recording:
-    """Simulate ``layout`` along ``motion``: every reading from finite
-    differences of its sensor point's world position and of the attitude,
-    rotated into the sensor frame, plus the layout's noise (or a default
-    per kind) and a constant bias per biased axis.  Never calls a model.
+    """Simulate ``layout`` along ``motion``: every reading from its kind's
+    ``simulate`` on the finite-difference :class:`Trajectory` (never from a
+    model), plus the layout's noise (or the kind's default) and a constant
+    bias per biased axis.
     """
+    from observa.sensors import REGISTRY
+
     rng = np.random.default_rng(seed)
     times = np.arange(0.0, duration + 0.5 / rate, 1.0 / rate)
-    offsets = _OFFSETS * h
-    grid = times[None, :] + offsets[:, None]  # (9, T)
+    grid = times[None, :] + (_OFFSETS * h)[:, None]  # (9, T)
     coords = motion.coordinates_many(grid.ravel()).reshape(9, len(times), 6)
-    pos = coords[..., :3]  # (9, T, 3)
+    pos = coords[..., :3]
     R = rotation_zyx_array(coords[..., 3], coords[..., 4], coords[..., 5])  # (9, T, 3, 3)
-    Rdot = np.tensordot(_D1, R, axes=1) / h  # (T, 3, 3)
-    R0 = R[4]
-    w = _vee_many(np.einsum("tji,tjk->tik", R0, Rdot))  # body rates
+    w = _vee_many(np.einsum("tji,tjk->tik", R[4], np.tensordot(_D1, R, axes=1) / h))
     # alpha: differentiate the body rate with the same stencil (nested)
     w_grid = np.stack([_vee_many(np.einsum("tji,tjk->tik", R[k], _rdot_at(motion, grid[k], h))) for k in range(9)])
     alpha = np.tensordot(_D1, w_grid, axes=1) / h
     vel = np.tensordot(_D1, pos, axes=1) / h
     acc = np.tensordot(_D2, pos, axes=1) / h**2
-    frame, g = layout.frame, layout.gravity
-    gw = gravity_world(frame, g)
-    from observa.emission import symbol_value
-
+    traj = Trajectory(pos, R, w, gravity_world(layout.frame, layout.gravity), h)
     readings, noise, biases = [], [], {}
     for s in layout.sensors:
-        point_body = np.array([symbol_value(c) if isinstance(c, str) else c for c in s.position], float)
-        sd = s.noise if s.noise is not None else DEFAULT_NOISE[s.type]
-        M = rotation_zyx(*s.rotation)
-        if s.type == "accelerometer":
-            point = pos + np.einsum("ktij,j->kti", R, point_body)
-            specific = np.tensordot(_D2, point, axes=1) / h**2 - gw
-            body = np.einsum("tji,tj->ti", R0, specific) @ M  # M^T R^T f
-        elif s.type == "gyroscope":
-            body = w @ M
-        elif s.type == "magnetometer":
-            body = np.einsum("tji,j->ti", R0, np.array(s.field)) @ M
-        elif s.type == "depth":
-            point = pos[4] + np.einsum("tij,j->ti", R0, point_body)
-            body = point[:, 2:3]
-        elif s.type == "zero_rate":
-            body = np.zeros((len(times), 3))  # the pseudo-sensor asserts w = 0
-        else:  # a new kind must teach the simulator how it reads
-            raise NotImplementedError(f"the simulator has no reading for {s.type!r}")
+        kind = REGISTRY[s.type]
+        if kind.simulate is None:
+            raise NotImplementedError(f"sensor kind {s.type!r} has no simulate()")
+        sd = s.noise if s.noise is not None else kind.noise
         cols = [0] if s.axes == ("",) else ["xyz".index(a) for a in s.axes]
-        body = body[:, cols]
+        body = kind.simulate(s, traj)[:, cols]
         if s.bias:
-            b = rng.normal(0.0, 0.05 if s.type == "accelerometer" else 0.01, len(cols))
+            b = rng.normal(0.0, kind.bias_spread, len(cols))
             biases.update({f"b_{s.name}_{a}": v for a, v in zip(s.axes, b)})
             body = body + b
         readings.append(body + rng.normal(0.0, sd, body.shape))

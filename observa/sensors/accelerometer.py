@@ -44,6 +44,13 @@ def derive(centripetal: str, bias: bool):
     return make_template(reading, states, ("position", "rotation", "gravity"), AXES)
 
 
+def simulate(sensor, traj):
+    """Specific force at the sensor's point: the second difference of the
+    point's world position, minus gravity, into the sensor frame."""
+    specific = traj.point_acceleration(traj.body_point(sensor)) - traj.gravity
+    return traj.to_sensor(sensor, specific)
+
+
 KIND = SensorKind(
     name="accelerometer",
     measures="specific force at its point: a + alpha x p + w x (w x p) + gravity term",
@@ -52,4 +59,7 @@ KIND = SensorKind(
     brings=("a", "alpha", "products", "R"),
     derive=derive,
     doc=__doc__,
+    simulate=simulate,
+    noise=0.02,
+    bias_spread=0.05,
 )

@@ -222,6 +222,15 @@ class SensorKind:
     rows : tuple of str
         Axis labels of its readings (``("",)`` for a scalar); a kind with
         the ``axes`` key lets a layout keep a subset.
+    simulate : Callable[[Sensor, Trajectory], ndarray]
+        Its full reading ``(T, rows)`` computed from a simulated trajectory
+        (:class:`observa.simulate.Trajectory`: finite differences of point
+        positions and attitudes), never from the derived model: the
+        independent side of every cross-check.
+    noise : float
+        Default standard deviation when the layout gives none.
+    bias_spread : float
+        Standard deviation of the constant biases the simulator draws.
     """
 
     name: str
@@ -232,6 +241,9 @@ class SensorKind:
     derive: Callable
     doc: str = ""
     rows: tuple = ("x", "y", "z")
+    simulate: Callable | None = None
+    noise: float = 0.01
+    bias_spread: float = 0.01
 
     @property
     def selectable_axes(self) -> bool:

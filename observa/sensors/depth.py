@@ -20,6 +20,11 @@ def derive(centripetal: str, bias: bool):
     return make_template(reading, states, ("position",), ("",))
 
 
+def simulate(sensor, traj):
+    """The vertical world coordinate of the sensor's simulated point."""
+    return traj.point_position(traj.body_point(sensor))[:, 2:3]
+
+
 KIND = SensorKind(
     name="depth",
     measures="vertical world position of its point, p_z + (R p)_z",
@@ -29,4 +34,6 @@ KIND = SensorKind(
     rows=("",),
     derive=derive,
     doc=__doc__,
+    simulate=simulate,
+    noise=5e-3,
 )

@@ -21,6 +21,11 @@ def derive(centripetal: str, bias: bool):
     return make_template(reading, states, ("rotation",), AXES)
 
 
+def simulate(sensor, traj):
+    """The body rate from R^T dR/dt of the simulated attitude, into the sensor frame."""
+    return traj.rate @ traj.mount(sensor)
+
+
 KIND = SensorKind(
     name="gyroscope",
     measures="angular rate w (+ bias when bias = true)",
@@ -29,4 +34,7 @@ KIND = SensorKind(
     brings=("w",),
     derive=derive,
     doc=__doc__,
+    simulate=simulate,
+    noise=1e-3,
+    bias_spread=0.01,
 )

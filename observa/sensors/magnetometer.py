@@ -17,6 +17,13 @@ def derive(centripetal: str, bias: bool):
     return make_template(reading, group_states("R", centripetal), ("rotation", "field"), AXES)
 
 
+def simulate(sensor, traj):
+    """The world field seen through the simulated attitude, into the sensor frame."""
+    import numpy as np
+
+    return traj.to_sensor(sensor, np.broadcast_to(np.asarray(sensor.field, float), traj.rate.shape))
+
+
 KIND = SensorKind(
     name="magnetometer",
     measures="Earth field in the body frame, R^T m",
@@ -25,4 +32,6 @@ KIND = SensorKind(
     brings=("R",),
     derive=derive,
     doc=__doc__,
+    simulate=simulate,
+    noise=2e-7,
 )

@@ -16,6 +16,13 @@ def derive(centripetal: str, bias: bool):
     return make_template(s["w"], group_states("w", centripetal), (), AXES)
 
 
+def simulate(sensor, traj):
+    """The pseudo-sensor asserts w = 0 whatever the motion (hence ``--motion still``)."""
+    import numpy as np
+
+    return np.zeros_like(traj.rate)
+
+
 KIND = SensorKind(
     name="zero_rate",
     measures="calibration pseudo-sensor: asserts w = 0",
@@ -24,4 +31,6 @@ KIND = SensorKind(
     brings=("w",),
     derive=derive,
     doc=__doc__,
+    simulate=simulate,
+    noise=1e-4,
 )
