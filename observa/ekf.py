@@ -8,6 +8,7 @@ motion model is its exact SO(3) step.
 
 from __future__ import annotations
 
+import math
 from dataclasses import dataclass
 
 import numpy as np
@@ -133,17 +134,17 @@ def run_filter(model: PhysicalModel, times, readings, noise, truth, x0, P0, proc
                     x, P = ekf_predict(x, P, dt, Q, model)
             try:
                 if ideal:
-                    z = readings[k] - model.h(truth[k]) + model.jacobian(truth[k]) @ truth[k]
-                    x, P, _ = _linear_update(x, P, z, Rn, model.jacobian(truth[k]))
+                    hx, H = model.h_and_jacobian(truth[k])
+                    x, P, _ = _linear_update(x, P, readings[k] - hx + H @ truth[k], Rn, H)
                 else:
                     x, P, _ = ekf_update(x, P, readings[k], Rn, model)
             except np.linalg.LinAlgError:
                 x = np.full_like(x, np.nan)
-            if not (np.all(np.isfinite(x)) and np.all(np.isfinite(P))):
+            if not math.isfinite(x.sum() + P.trace()):  # a NaN or inf anywhere in x or diag(P)
                 diverged = float(times[k])
                 est[k:], sig[k:] = np.nan, np.inf
                 break
-            est[k], sig[k] = x, np.sqrt(np.clip(np.diag(P), 0.0, None))
+            est[k], sig[k] = x, np.sqrt(np.maximum(P.diagonal(), 0.0))
     return FilterRun(np.asarray(times), est, sig, wrap_errors(model.states, est - truth), diverged)
 
 

@@ -21,6 +21,7 @@ the body rotates.
 
 from __future__ import annotations
 
+import math
 from dataclasses import dataclass
 from functools import cached_property, lru_cache
 
@@ -142,13 +143,13 @@ class PhysicalModel:
 
 def euler_to_body(roll: float, pitch: float) -> np.ndarray:
     """``E`` with ``w_body = E @ (roll', pitch', yaw')`` for Z-Y-X angles."""
-    cr, sr, cp, sp = np.cos(roll), np.sin(roll), np.cos(pitch), np.sin(pitch)
+    cr, sr, cp, sp = math.cos(roll), math.sin(roll), math.cos(pitch), math.sin(pitch)
     return np.array([[1.0, 0.0, -sp], [0.0, cr, sr * cp], [0.0, -sr, cr * cp]])
 
 
 def body_to_euler(roll: float, pitch: float) -> np.ndarray:
     """``E^-1`` in closed form (singular at pitch = +-90 degrees)."""
-    cr, sr, cp, tp = np.cos(roll), np.sin(roll), np.cos(pitch), np.tan(pitch)
+    cr, sr, cp, tp = math.cos(roll), math.sin(roll), math.cos(pitch), math.tan(pitch)
     return np.array([[1.0, sr * tp, cr * tp], [0.0, cr, -sr], [0.0, sr / cp, cr / cp]])
 
 
@@ -172,10 +173,23 @@ def so3_exp(phi: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
     return R, Jr
 
 
+def _rotation(roll: float, pitch: float, yaw: float) -> np.ndarray:
+    """Z-Y-X rotation from radians with scalar math (the filter's hot path)."""
+    cr, sr, cp, sp = math.cos(roll), math.sin(roll), math.cos(pitch), math.sin(pitch)
+    cy, sy = math.cos(yaw), math.sin(yaw)
+    return np.array(
+        [
+            [cy * cp, cy * sp * sr - sy * cr, cy * sp * cr + sy * sr],
+            [sy * cp, sy * sp * sr + cy * cr, sy * sp * cr - cy * sr],
+            [-sp, cp * sr, cp * cr],
+        ]
+    )
+
+
 def zyx_angles(R: np.ndarray) -> np.ndarray:
     """Z-Y-X angles (radians) of a rotation matrix."""
     return np.array(
-        [np.arctan2(R[2, 1], R[2, 2]), -np.arcsin(np.clip(R[2, 0], -1, 1)), np.arctan2(R[1, 0], R[0, 0])]
+        [math.atan2(R[2, 1], R[2, 2]), -math.asin(min(1.0, max(-1.0, R[2, 0]))), math.atan2(R[1, 0], R[0, 0])]
     )
 
 
@@ -197,8 +211,6 @@ def motion_step(x: np.ndarray, dt: float, scheme: str = "midpoint") -> tuple[np.
     observable.  ``F`` is exact (SO(3) right Jacobians), not a finite
     difference.
     """
-    from observa.kinematics import rotation_zyx_rad
-
     n = len(x)
     new = np.array(x, dtype=float)
     p, v, a = x[0:3], x[3:6], x[6:9]
@@ -209,7 +221,7 @@ def motion_step(x: np.ndarray, dt: float, scheme: str = "midpoint") -> tuple[np.
     new[12:15] = w + dt * alpha
     phi_vec = dt * (w if euler else w + 0.5 * dt * alpha)
     Exp, Jr = so3_exp(phi_vec)
-    R_next = rotation_zyx_rad(*rpy) @ Exp
+    R_next = _rotation(rpy[0], rpy[1], rpy[2]) @ Exp
     new[9:12] = zyx_angles(R_next)
     F = np.eye(n)
     diag = np.arange(3)
