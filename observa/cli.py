@@ -128,8 +128,11 @@ def deps(layout: str, view: str, centripetal: str | None, as_json: bool, quiet: 
     """
     from observa import render
     from observa.deps import analyze_deps
+    from observa.errors import UsageError
 
-    report = analyze_deps(_load(layout, view), centripetal)
+    if view != "emission" and centripetal == "diagonal":
+        raise UsageError(f"--centripetal diagonal: the {view} view is the full physics")
+    report = analyze_deps(_load(layout, view, VIEWS), centripetal, view)
     return _emit(report, as_json, render.deps_json, render.render_deps, quiet=quiet)
 
 
@@ -223,7 +226,7 @@ def minimum(target: str, view: str, centripetal: str | None, with_: tuple, max_c
 
     if target in REGISTRY:
         if view != "emission":
-            raise UsageError(f"--view {view}: only the emission view is available in this version")
+            raise UsageError(f"--view {view}: this command takes emission")
         report = minimum_for_type(target, _parse_with(with_), centripetal or "full", max_count)
         return _emit(report, as_json, render.minimum_json, render.render_minimum)
     if not Path(target).exists():

@@ -41,7 +41,8 @@ class DepsReport:
         return None
 
 
-def analyze_deps(layout: Layout, centripetal: str | None = None) -> DepsReport:
+def analyze_deps(layout: Layout, centripetal: str | None = None, view: str = "emission",
+                 at: dict | None = None) -> DepsReport:  # fmt: skip
     """Single and pair removals of a layout's emission matrix.
 
     >>> from observa.layout import layout_from_dict
@@ -51,13 +52,19 @@ def analyze_deps(layout: Layout, centripetal: str | None = None) -> DepsReport:
     >>> d.codependent_pairs
     (('a_x', 'R31'), ('a_y', 'R32'), ('a_z', 'R33'))
     """
-    model, H, st = emission_structure(layout, centripetal)
+    if view == "emission":
+        model, H, st = emission_structure(layout, centripetal)
+        ranking = rank_report(layout, model, st)
+    else:  # the same removal analysis on the local or dynamic matrix
+        from observa.views import view_structure
+
+        ranking, st = view_structure(layout, view, at)
     single, pairs = removal_drops(st)
-    states = model.states
+    states = ranking.states
     return DepsReport(
         states=states,
         rank=st.rank,
         single={s: int(d) for s, d in zip(states, single)},
         codependent_pairs=tuple((states[i], states[j]) for i, j in pairs),
-        ranking=rank_report(layout, model, st),
+        ranking=ranking,
     )

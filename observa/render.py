@@ -239,7 +239,8 @@ def render_view(r, quiet: bool = False) -> None:
 def deps_json(d) -> dict:
     return {
         "layout": d.ranking.layout,
-        "centripetal": d.ranking.centripetal,
+        "view": d.ranking.view,
+        "centripetal": getattr(d.ranking, "centripetal", "full"),
         "states": list(d.states),
         "rank": d.rank,
         "single": dict(d.single),
@@ -262,7 +263,8 @@ def render_deps(d, quiet: bool = False) -> None:
     if quiet:
         con.print(f"{_esc(r.layout)}: {summary}")
         return
-    con.print(f"[bold]{_esc(r.layout)}[/bold] · column removal · centripetal model: {r.centripetal}")
+    model = getattr(r, "centripetal", "full")
+    con.print(f"[bold]{_esc(r.layout)}[/bold] · column removal · {r.view} view · centripetal model: {model}")
     con.print(f"{summary}; every removal read from one factorization")
     table = Table(title="removing one column", title_justify="left")
     table.add_column("rank drop")

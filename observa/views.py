@@ -166,6 +166,19 @@ def analyze_view(
     else:
         at = {"given": True}  # an explicit operating point: report its own rank
     st = structure(_matrix(view, model, x))
+    return _report(layout, view, model, x, st, at, seed, generic_x, ambiguities)
+
+
+def view_structure(layout: Layout, view: str, at: dict | None = None, seed: int = 0):
+    """``(report, structure)``: the view's report and the factorization it was read from."""
+    model = PhysicalModel.of(layout)
+    x = random_state(model, seed, at)
+    st = structure(_matrix(view, model, x))
+    return _report(layout, view, model, x, st, at, seed, random_state(model, seed), False), st
+
+
+def _report(layout, view, model, x, st, at, seed, generic_x, ambiguities) -> ViewReport:
+    states = model.states
     observable, unseen, groups, directions = verdicts(states, st)
     generic = st.rank if not at else structure(_matrix(view, model, generic_x)).rank
     here = _levels(states, observable, unseen)

@@ -62,7 +62,7 @@ def test_colour_follows_no_color():
 
 
 def test_unavailable_view_is_a_usage_error():
-    result = run_cli("deps", ROBOSUB, "--view", "local")
+    result = run_cli("minimum", ROBOSUB, "--view", "local")
     assert result.returncode == 2
     assert result.stderr == "observa: error: --view local: this command takes emission\n"
     at = run_cli("rank", ROBOSUB, "--at", "roll=3")

@@ -214,3 +214,17 @@ def test_minimum_cli():
     assert bad.stderr == "observa: error: 'gyro' is neither a sensor type nor a layout file; did you mean 'gyroscope'?\n"
     typo = run_cli("minimum", "gyroscope", "--with", "bias=maybe")
     assert typo.returncode == 2 and "sensors[0].bias: expected true or false" in typo.stderr
+
+
+def test_deps_in_the_dynamic_view():
+    from observa.physical import PhysicalModel
+    from observa.views import _matrix, random_state
+
+    lay = load_layout(LAYOUTS / "gyroscope_magnetometer.toml")
+    d = analyze_deps(lay, view="dynamic")
+    model = PhysicalModel.of(lay)
+    H = _matrix("dynamic", model, random_state(model, 0))
+    single, pairs = removal_drops_naive(H)
+    assert [d.single[s] for s in d.states] == single.tolist()
+    assert d.codependent_pairs == tuple((d.states[i], d.states[j]) for i, j in pairs)
+    assert d.ranking.view == "dynamic" and "b_gyro_x" in d.independent
