@@ -225,9 +225,9 @@ def minimum(target: str, view: str, centripetal: str | None, with_: tuple, max_c
     from observa.sensors import REGISTRY
 
     if target in REGISTRY:
-        if view != "emission":
-            raise UsageError(f"--view {view}: this command takes emission")
-        report = minimum_for_type(target, _parse_with(with_), centripetal or "full", max_count)
+        if view != "emission" and centripetal == "diagonal":
+            raise UsageError(f"--centripetal diagonal: the {view} view is the full physics")
+        report = minimum_for_type(target, _parse_with(with_), centripetal or "full", max_count, view)
         return _emit(report, as_json, render.minimum_json, render.render_minimum)
     if not Path(target).exists():
         hint = difflib.get_close_matches(target, list(REGISTRY), n=1, cutoff=0.5)

@@ -91,25 +91,43 @@ def _placement_condition(model: EmissionModel, target: int) -> str:
     return "none: any placement reaches it"
 
 
-def minimum_for_type(kind: str, options: dict, centripetal: str = "full", max_count: int = MAX_COUNT) -> MinimumReport:
+def minimum_for_type(kind: str, options: dict, centripetal: str = "full", max_count: int = MAX_COUNT,
+                     view: str = "emission") -> MinimumReport:  # fmt: skip
     """Rank and state counts for 1, 2, ... generic sensors of ``kind``.
+
+    In the ``local`` and ``dynamic`` views the sensors get seeded random
+    positions and mountings (unless ``options`` fix them) and the rank is
+    read numerically at a generic operating point; the placement condition
+    is derived in the emission view only.
 
     >>> r = minimum_for_type("depth", {})
     >>> r.minimum, r.max_rank, r.condition
     (4, 4, 'non-coplanar positions')
     """
-    counts, models = [], []
+    counts, structures = [], []
     for n in range(1, max_count + 1):
-        model = build_emission(type_layout(kind, n, options, centripetal), centripetal)
-        rank = generic_rank(model).rank
-        counts.append({"n": n, "rank": rank, "states": len(model.states)})
-        models.append(model)
+        lay = type_layout(kind, n, options, centripetal)
+        if view == "emission":
+            model = build_emission(lay, centripetal)
+            rank, states = generic_rank(model).rank, model.states
+            structures.append((model, None))
+        else:
+            from observa.views import view_structure
+
+            report, st = view_structure(_generic_mountings(lay, options), view)
+            rank, states = st.rank, report.states
+            structures.append((report, st))
+        counts.append({"n": n, "rank": rank, "states": len(states)})
         if n > 1 and counts[-1]["states"] - rank == counts[-2]["states"] - counts[-2]["rank"]:
             break
     final = counts[-1]["states"] - counts[-1]["rank"]
     k = next(i for i, c in enumerate(counts) if c["states"] - c["rank"] == final)
-    best = models[k]
-    st = structure(best.random_numeric())
+    best, st = structures[k]
+    if view == "emission":
+        st = structure(best.random_numeric())
+        condition = _placement_condition(best, counts[k]["rank"])
+    else:
+        condition = "derived in the emission view only"
     residual = tuple(_coefficients(d, best.states) for d in st.directions)
     involved = {s for d in residual for s in d}
     return MinimumReport(
@@ -121,8 +139,23 @@ def minimum_for_type(kind: str, options: dict, centripetal: str = "full", max_co
         max_rank=counts[k]["rank"],
         residual=residual,
         residual_states=tuple(s for s in best.states if s in involved),
-        condition=_placement_condition(best, counts[k]["rank"]),
+        condition=condition,
+        view=view,
     )
+
+
+def _generic_mountings(layout: Layout, options: dict) -> Layout:
+    """Seeded random mounting rotations, unless the options fix one."""
+    from dataclasses import replace
+
+    if "rotation" in options or not REGISTRY[layout.sensors[0].type].selectable_axes:
+        return layout
+    rng = random.Random(SEED + 3)
+    sensors = tuple(
+        replace(s, rotation=(rng.uniform(-180, 180), rng.uniform(-80, 80), rng.uniform(-180, 180)))
+        for s in layout.sensors
+    )
+    return replace(layout, sensors=sensors)
 
 
 @dataclass(frozen=True)

@@ -228,3 +228,12 @@ def test_deps_in_the_dynamic_view():
     assert [d.single[s] for s in d.states] == single.tolist()
     assert d.codependent_pairs == tuple((d.states[i], d.states[j]) for i, j in pairs)
     assert d.ranking.view == "dynamic" and "b_gyro_x" in d.independent
+
+
+def test_minimum_in_the_physical_views():
+    local = minimum_for_type("depth", {}, view="local")
+    # the unit-norm row of R gives the equation the linear model lacks
+    assert (local.minimum, local.max_rank, local.view) == (3, 3, "local")
+    gyro = minimum_for_type("gyroscope", {"bias": True}, view="dynamic")
+    assert [c["states"] - c["rank"] for c in gyro.counts] == [15, 15]
+    assert gyro.condition == "derived in the emission view only"
