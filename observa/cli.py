@@ -170,8 +170,13 @@ def verify(layout: str, view: str, centripetal: str | None, as_json: bool, quiet
     if plot_path:
         import importlib.util
 
+        from pathlib import Path
+
         if importlib.util.find_spec("matplotlib") is None:
             raise UsageError("--plot needs matplotlib: pip install 'observa-sensors[plot]'")
+        folder = Path(plot_path).resolve().parent
+        if not folder.is_dir():
+            raise UsageError(f"--plot {plot_path}: no folder {folder}")
     report = run_verify(lay, motion, duration, rate, seed)
     if plot_path:
         plot(report, report.checks, plot_path)

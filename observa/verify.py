@@ -181,5 +181,9 @@ def plot(report: VerifyReport, states: tuple, path: str) -> None:
         ax.axis("off")
     fig.suptitle(f"{report.layout}: error and ±3σ ({report.motion}, {report.duration:g} s at {report.rate:g} Hz)")
     fig.tight_layout()
-    fig.savefig(path, dpi=90)
-    plt.close(fig)
+    try:
+        fig.savefig(path, dpi=90)
+    except (OSError, ValueError) as exc:  # unwritable path, unknown image format
+        raise UsageError(f"--plot {path}: cannot write it ({exc})") from None
+    finally:
+        plt.close(fig)

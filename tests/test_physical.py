@@ -219,3 +219,12 @@ def test_filter_covariance_is_symmetric_positive_semidefinite(seed, name):
         x, P, _ = ekf_update(x, P, rec.readings[k], Rn, model)
         assert np.array_equal(P, P.T)
         assert np.linalg.eigvalsh(P).min() >= -1e-12 * np.abs(P).max()
+
+
+def test_verify_plot_errors_are_exit_2(tmp_path):
+    result = run_cli("verify", str(LAYOUTS / "depth4.toml"), "--duration", "2", "--rate", "20",
+                     "--plot", str(tmp_path / "missing" / "run.png"))  # fmt: skip
+    assert result.returncode == 2 and "Traceback" not in result.stderr
+    # without the plot extra the message says how to get it; with it, which folder is missing
+    assert ("needs matplotlib: pip install 'observa-sensors[plot]'" in result.stderr
+            or f"no folder {tmp_path / 'missing'}" in result.stderr)  # fmt: skip
