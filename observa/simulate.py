@@ -22,6 +22,20 @@ _D2 = np.array([-1 / 560, 8 / 315, -1 / 5, 8 / 5, -205 / 72, 8 / 5, -1 / 5, 8 / 
 _OFFSETS = np.arange(-4, 5)
 
 
+PITCH_BOUND = np.radians(75.0)
+
+
+def _keep_pitch(amplitudes: np.ndarray, offsets: np.ndarray) -> np.ndarray:
+    """Scale the pitch harmonics so that |pitch| can never pass 75 degrees:
+    the Z-Y-X chart the filter estimates in is singular at 90."""
+    amp = amplitudes.copy()
+    room = PITCH_BOUND - abs(offsets[4])
+    total = np.abs(amp[4]).sum()
+    if total > room:
+        amp[4] *= room / total
+    return amp
+
+
 def derivative(f, t: float, h: float = 1e-2, order: int = 1) -> np.ndarray:
     """``d^order f / dt^order`` at ``t`` by an 8th-order central difference.
 
@@ -69,7 +83,7 @@ class Motion:
             return cls(amp, base.frequencies, base.phases, base.offsets, np.array([0.8, 0, 0, 0, 0, 0.0]))
         if kind == "tumble":
             amp = base.amplitudes * np.array([1, 1, 1, 2.5, 1.2, 3.0])[:, None]
-            return cls(amp, base.frequencies, base.phases, base.offsets)
+            return cls(_keep_pitch(amp, base.offsets), base.frequencies, base.phases, base.offsets)
         raise ValueError(f"unknown motion {kind!r}")
 
     def coordinates_many(self, t: np.ndarray) -> np.ndarray:
@@ -85,12 +99,13 @@ class Motion:
     def random(cls, seed: int = 0, harmonics: int = 3, scale: float = 1.0) -> "Motion":
         rng = np.random.default_rng(seed)
         amp = rng.uniform(0.2, 1.0, (6, harmonics)) * scale
-        amp[3:] *= 0.6  # angles: keep pitch away from +-90 degrees
+        amp[3:] *= 0.6
+        offsets = rng.uniform(-1, 1, 6) * np.array([1, 1, 1, 0.3, 0.2, 0.3])
         return cls(
-            amplitudes=amp,
+            amplitudes=_keep_pitch(amp, offsets),
             frequencies=rng.uniform(0.3, 2.0, (6, harmonics)),
             phases=rng.uniform(0, 2 * np.pi, (6, harmonics)),
-            offsets=rng.uniform(-1, 1, 6) * np.array([1, 1, 1, 0.3, 0.2, 0.3]),
+            offsets=offsets,
         )
 
     def coordinates(self, t: float) -> np.ndarray:
