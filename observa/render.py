@@ -123,7 +123,6 @@ def rank_summary(r) -> str:
 
 
 def render_rank(r, quiet: bool = False) -> None:
-    from rich.table import Table
 
     con = out()
     if quiet:

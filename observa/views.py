@@ -158,29 +158,25 @@ def analyze_view(
     >>> "b_gyroscope1_x" in r.observable, "b_gyroscope1_x" in r.local_observable
     (True, False)
     """
-    model = PhysicalModel.of(layout)
-    states = model.states
-    generic_x = random_state(model, seed)
-    if x is None:
-        x = random_state(model, seed, at)
-    else:
-        at = {"given": True}  # an explicit operating point: report its own rank
-    st = structure(_matrix(view, model, x))
-    return _report(layout, view, model, x, st, at, seed, generic_x, ambiguities)
+    report, _ = view_structure(layout, view, at, seed, x, ambiguities)
+    return report
 
 
-def view_structure(layout: Layout, view: str, at: dict | None = None, seed: int = 0):
+def view_structure(layout: Layout, view: str, at: dict | None = None, seed: int = 0,
+                   x: np.ndarray | None = None, ambiguities: bool = False):  # fmt: skip
     """``(report, structure)``: the view's report and the factorization it was read from."""
     model = PhysicalModel.of(layout)
-    x = random_state(model, seed, at)
+    explicit = x is not None or bool(at)
+    if x is None:
+        x = random_state(model, seed, at)
     st = structure(_matrix(view, model, x))
-    return _report(layout, view, model, x, st, at, seed, random_state(model, seed), False), st
+    generic = structure(_matrix(view, model, random_state(model, seed))).rank if explicit else st.rank
+    return _report(layout, view, model, x, st, generic, seed, ambiguities), st
 
 
-def _report(layout, view, model, x, st, at, seed, generic_x, ambiguities) -> ViewReport:
+def _report(layout, view, model, x, st, generic: int, seed: int, ambiguities: bool) -> ViewReport:
     states = model.states
     observable, unseen, groups, directions = verdicts(states, st)
-    generic = st.rank if not at else structure(_matrix(view, model, generic_x)).rank
     here = _levels(states, observable, unseen)
     drops = []
     for name, zeroed in SPECIAL_POINTS.items():
