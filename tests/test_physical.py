@@ -67,9 +67,9 @@ def test_simulator_at_rest_and_in_free_fall():
     still = Motion.named("still", 4)
     rec = record(acc, still, 1.0, 20.0)
     R = rotation_zyx_rad(*still.coordinates(0.0)[3:])
-    clean = rec.readings - np.random.default_rng(0).normal(0, rec.noise, rec.readings.shape) * 0  # noise is small
-    assert np.allclose(clean[:, :3].mean(axis=0), R.T @ [0, 0, 9.80665], atol=0.02)  # +g along world up
-    assert np.allclose(clean[:, 3:].mean(axis=0), 0.0, atol=1e-3)
+    # averages over 21 samples: the noise (0.02 and 1e-3) shrinks well inside the tolerances
+    assert np.allclose(rec.readings[:, :3].mean(axis=0), R.T @ [0, 0, 9.80665], atol=0.02)  # +g, world up
+    assert np.allclose(rec.readings[:, 3:].mean(axis=0), 0.0, atol=1e-3)
     # free fall: world acceleration equals gravity, the accelerometer feels nothing
     fall = Motion(np.zeros((6, 1)), np.zeros((6, 1)), np.zeros((6, 1)), np.zeros(6))
 
