@@ -39,7 +39,7 @@ class Ambiguity:
 def _weights(layout: Layout, model: PhysicalModel) -> np.ndarray:
     w = []
     for s in layout.sensors:
-        sd = s.noise if s.noise else REGISTRY[s.type].noise
+        sd = s.noise_sd or REGISTRY[s.type].noise  # a zero noise still needs a finite weight
         w += [1.0 / sd] * len(s.axes)
     return np.array(w)
 

@@ -24,7 +24,7 @@ from dataclasses import dataclass, replace
 
 import numpy as np
 
-from observa.emission import SEED, EmissionModel, build_emission, exact_rational, symbol_value
+from observa.emission import SEED, EmissionModel, build_emission, exact_rational, numeric_position, symbol_value
 from observa.kinematics import rotation_zyx
 from observa.layout import Layout
 from observa.linalg import pivot_columns_mod_p, rank_mod_p, structure
@@ -72,9 +72,7 @@ def lost_states(model: EmissionModel, observable: tuple, unseen: tuple) -> tuple
 
 
 def _positions(sensors) -> np.ndarray:
-    return np.array(
-        [[symbol_value(c) if isinstance(c, str) else c for c in s.position] for s in sensors], float
-    )
+    return np.array([numeric_position(s) for s in sensors], float)
 
 
 def _affine_rank(points: np.ndarray, tol: float = 1e-9) -> int:

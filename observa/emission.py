@@ -102,9 +102,7 @@ class EmissionModel:
         symbol_values = symbol_values or {}
         g = self.layout.gravity_sign * self.layout.gravity
         providers = {
-            "position": lambda s: [
-                symbol_values.get(c, symbol_value(c)) if isinstance(c, str) else c for c in s.position
-            ],
+            "position": lambda s: numeric_position(s, symbol_values),
             "rotation": lambda s: list(rotation_zyx(*s.rotation).ravel()),
             "gravity": lambda s: [g],
             "field": lambda s: list(s.field),
@@ -223,6 +221,13 @@ def _parameter_values(block: Block, providers: dict) -> list:
     """A block's parameter values in template order; ``providers`` maps each
     parameter group to ``sensor -> list of values``."""
     return [v for group in block.template.param_groups for v in providers[group](block.sensor)]
+
+
+def numeric_position(sensor: Sensor, symbol_values: dict | None = None) -> list:
+    """A sensor's position in metres: symbols at ``symbol_values`` or else
+    at :func:`symbol_value`."""
+    symbol_values = symbol_values or {}
+    return [symbol_values.get(c, symbol_value(c)) if isinstance(c, str) else c for c in sensor.position]
 
 
 def symbol_value(name: str) -> float:

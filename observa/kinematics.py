@@ -55,8 +55,17 @@ def rotation_zyx(roll: float, pitch: float, yaw: float) -> np.ndarray:
 
 
 def rotation_zyx_rad(roll: float, pitch: float, yaw: float) -> np.ndarray:
-    """Same as :func:`rotation_zyx` with angles in radians (for simulators)."""
-    return rotation_zyx(math.degrees(roll), math.degrees(pitch), math.degrees(yaw))
+    """Same as :func:`rotation_zyx` with angles in radians (simulators and
+    the filter's hot path: scalar math, no snapping to multiples of 90)."""
+    cr, sr, cp, sp = math.cos(roll), math.sin(roll), math.cos(pitch), math.sin(pitch)
+    cy, sy = math.cos(yaw), math.sin(yaw)
+    return np.array(
+        [
+            [cy * cp, cy * sp * sr - sy * cr, cy * sp * cr + sy * sr],
+            [sy * cp, sy * sp * sr + cy * cr, sy * sp * cr - cy * sr],
+            [-sp, cp * sr, cp * cr],
+        ]
+    )
 
 
 def quaternion_rotation_unnormalized(q: tuple) -> list[list]:

@@ -67,6 +67,11 @@ class Sensor:
             raise ValueError("noise must be a non-negative number")
 
     @property
+    def noise_sd(self) -> float:
+        """The layout's noise, or the kind's default when it gives none."""
+        return self.noise if self.noise is not None else REGISTRY[self.type].noise
+
+    @property
     def symbols(self) -> tuple:
         """Names of the symbols in this sensor's position, in order."""
         return tuple(c for c in self.position if isinstance(c, str))
@@ -111,11 +116,6 @@ class Layout:
         names = [s.name for s in self.sensors]
         if len(set(names)) != len(names):
             raise ValueError("sensor names must be unique")
-
-    def with_centripetal(self, centripetal: str) -> "Layout":
-        from dataclasses import replace
-
-        return replace(self, centripetal=centripetal)
 
     @property
     def gravity_sign(self) -> int:

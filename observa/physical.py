@@ -28,6 +28,7 @@ from functools import cached_property, lru_cache
 import numpy as np
 
 from observa.emission import EmissionModel, build_emission
+from observa.kinematics import rotation_zyx_rad
 from observa.layout import Layout
 from observa.symbols import GROUPS
 
@@ -173,19 +174,6 @@ def so3_exp(phi: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
     return R, Jr
 
 
-def _rotation(roll: float, pitch: float, yaw: float) -> np.ndarray:
-    """Z-Y-X rotation from radians with scalar math (the filter's hot path)."""
-    cr, sr, cp, sp = math.cos(roll), math.sin(roll), math.cos(pitch), math.sin(pitch)
-    cy, sy = math.cos(yaw), math.sin(yaw)
-    return np.array(
-        [
-            [cy * cp, cy * sp * sr - sy * cr, cy * sp * cr + sy * sr],
-            [sy * cp, sy * sp * sr + cy * cr, sy * sp * cr - cy * sr],
-            [-sp, cp * sr, cp * cr],
-        ]
-    )
-
-
 def zyx_angles(R: np.ndarray) -> np.ndarray:
     """Z-Y-X angles (radians) of a rotation matrix."""
     return np.array(
@@ -221,7 +209,7 @@ def motion_step(x: np.ndarray, dt: float, scheme: str = "midpoint") -> tuple[np.
     new[12:15] = w + dt * alpha
     phi_vec = dt * (w if euler else w + 0.5 * dt * alpha)
     Exp, Jr = so3_exp(phi_vec)
-    R_next = _rotation(rpy[0], rpy[1], rpy[2]) @ Exp
+    R_next = rotation_zyx_rad(rpy[0], rpy[1], rpy[2]) @ Exp
     new[9:12] = zyx_angles(R_next)
     F = np.eye(n)
     diag = np.arange(3)

@@ -176,9 +176,9 @@ class Trajectory:
         return self.attitudes[4]
 
     def body_point(self, sensor) -> np.ndarray:
-        from observa.emission import symbol_value
+        from observa.emission import numeric_position
 
-        return np.array([symbol_value(c) if isinstance(c, str) else c for c in sensor.position], float)
+        return np.array(numeric_position(sensor), float)
 
     def point_position(self, p) -> np.ndarray:
         """World position ``(T, 3)`` of the body point ``p``."""
@@ -223,7 +223,7 @@ def record(layout, motion: Motion, duration: float, rate: float, seed: int = 0, 
         kind = REGISTRY[s.type]
         if kind.simulate is None:
             raise NotImplementedError(f"sensor kind {s.type!r} has no simulate()")
-        sd = s.noise if s.noise is not None else kind.noise
+        sd = s.noise_sd
         cols = [0] if s.axes == ("",) else ["xyz".index(a) for a in s.axes]
         body = kind.simulate(s, traj)[:, cols]
         if s.bias:

@@ -58,7 +58,6 @@ KIND = SensorKind(
     position_required=True,
     brings=("a", "alpha", "products", "R"),
     derive=derive,
-    doc=__doc__,
     simulate=simulate,
     noise=0.02,
     bias_spread=0.05,

@@ -19,7 +19,7 @@ from typing import Callable
 
 import numpy as np
 
-from observa.symbols import PARAMS, Sym
+from observa.symbols import LOCAL_BIAS, PARAMS, Sym
 
 #: Layout keys every kind accepts.
 COMMON_KEYS = ("type", "name", "noise")
@@ -197,7 +197,7 @@ def make_template(readings, states: tuple, param_groups: tuple, axes: tuple) -> 
 
 
 def bias_states(bias: bool) -> tuple:
-    return ("b_x", "b_y", "b_z") if bias else ()
+    return LOCAL_BIAS if bias else ()
 
 
 @dataclass(frozen=True)
@@ -239,7 +239,6 @@ class SensorKind:
     position_required: bool
     brings: tuple
     derive: Callable
-    doc: str = ""
     rows: tuple = ("x", "y", "z")
     simulate: Callable | None = None
     noise: float = 0.01

@@ -33,7 +33,6 @@ KIND = SensorKind(
     brings=("R", "p_z"),
     rows=("",),
     derive=derive,
-    doc=__doc__,
     simulate=simulate,
     noise=5e-3,
 )

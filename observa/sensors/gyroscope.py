@@ -33,7 +33,6 @@ KIND = SensorKind(
     position_required=False,
     brings=("w",),
     derive=derive,
-    doc=__doc__,
     simulate=simulate,
     noise=1e-3,
     bias_spread=0.01,

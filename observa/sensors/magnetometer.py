@@ -31,7 +31,6 @@ KIND = SensorKind(
     position_required=False,
     brings=("R",),
     derive=derive,
-    doc=__doc__,
     simulate=simulate,
     noise=2e-7,
 )

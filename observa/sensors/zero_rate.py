@@ -30,7 +30,6 @@ KIND = SensorKind(
     position_required=False,
     brings=("w",),
     derive=derive,
-    doc=__doc__,
     simulate=simulate,
     noise=1e-4,
 )
