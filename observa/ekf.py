@@ -13,7 +13,8 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from observa.physical import ANGLES, PhysicalModel
+from observa.kinematics import rotation_zyx_rad
+from observa.physical import ANGLES, PhysicalModel, body_to_euler, euler_to_body, skew
 
 #: Random-walk intensities (per second) of the driven states, and a small
 #: model-error floor on the integrated ones.
@@ -83,6 +84,36 @@ def _update(x, P, y, Rn, H):
     return x, 0.5 * (P + P.T), y
 
 
+def ideal_transition(model: PhysicalModel, before: np.ndarray, after: np.ndarray, dt: float):
+    """``(f(before), F)``: the motion step from a true state and its Jacobian
+    for the filter linearised about the true trajectory.
+
+    The true trajectory is not a solution of the noise-free model: its
+    acceleration changes, and ``after - f(before)`` in ``p``, ``v`` and ``a``
+    is that step's process noise.  Linearising with the noise held fixed in
+    the world frame treats it as a known input, and a known input makes a
+    rotated trajectory distinguishable: a filter would "learn" tilt from
+    accelerometers alone, although with isotropic noise the rotated input
+    sequence is exactly as likely (the exact symmetry the dynamic view
+    keeps).  So the step's noise is held fixed in the body frame instead,
+    ``after = f(before) + R(attitude) c`` with ``c`` constant (the same
+    stochastic model, as the noise is isotropic), and ``F`` gains its
+    derivative through the attitude, ``-[r]x R E``.  Then the linearised
+    model keeps every symmetry of the nonlinear one: the consistency
+    condition of observability-constrained filters (Huang, Mourikis and
+    Roumeliotis, 2010), met here without knowing the unobservable directions.
+    """
+    ref, F = model.step(before, dt)
+    R = rotation_zyx_rad(before[9], before[10], before[11])
+    RE = R @ euler_to_body(before[9], before[10])
+    for i in (0, 3, 6):  # p, v, a
+        F[i : i + 3, 9:12] -= skew(after[i : i + 3] - ref[i : i + 3]) @ RE
+    # the attitude's own residual, R_after = R_ref D, likewise held in the body frame
+    D = rotation_zyx_rad(ref[9], ref[10], ref[11]).T @ rotation_zyx_rad(after[9], after[10], after[11])
+    F[9:12] = body_to_euler(after[9], after[10]) @ D.T @ euler_to_body(ref[9], ref[10]) @ F[9:12]
+    return ref, F
+
+
 @dataclass(frozen=True)
 class FilterRun:
     times: np.ndarray
@@ -126,7 +157,7 @@ def run_filter(model: PhysicalModel, times, readings, noise, truth, x0, P0, proc
                 if dt_prev is None or abs(dt - dt_prev) > 1e-9 * dt:  # sample clocks jitter by rounding
                     Q, dt_prev = process_noise(model.states, dt, process), dt
                 if ideal:
-                    ref, F = model.step(truth[k - 1], dt)
+                    ref, F = ideal_transition(model, truth[k - 1], truth[k], dt)
                     x = ref + F @ (x - truth[k - 1])
                     P = F @ P @ F.T + Q
                     P = 0.5 * (P + P.T)
@@ -154,6 +185,6 @@ def prior_only_sigmas(model: PhysicalModel, times, truth, P0, process: dict = PR
     P = np.array(P0, float)
     for k in range(1, len(times)):
         dt = times[k] - times[k - 1]
-        F = model.step(truth[k - 1], dt)[1]
+        F = ideal_transition(model, truth[k - 1], truth[k], dt)[1]
         P = F @ P @ F.T + process_noise(model.states, dt, process)
     return np.sqrt(np.clip(np.diag(P), 0.0, None))

@@ -154,7 +154,7 @@ def body_to_euler(roll: float, pitch: float) -> np.ndarray:
     return np.array([[1.0, sr * tp, cr * tp], [0.0, cr, -sr], [0.0, sr / cp, cr / cp]])
 
 
-def _skew(v) -> np.ndarray:
+def skew(v) -> np.ndarray:
     return np.array([[0.0, -v[2], v[1]], [v[2], 0.0, -v[0]], [-v[1], v[0], 0.0]])
 
 
@@ -162,7 +162,7 @@ def so3_exp(phi: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
     """``(Exp(phi), J_r(phi))``: the rotation of the vector ``phi`` and its
     right Jacobian, with series near zero."""
     theta = np.float64(np.linalg.norm(phi))  # numpy floats overflow to inf, not an exception
-    K = _skew(phi)
+    K = skew(phi)
     if theta < 1e-5:
         a, b, c = 1.0 - theta**2 / 6, 0.5 - theta**2 / 24, 1 / 6 - theta**2 / 120
     else:

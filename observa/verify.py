@@ -16,7 +16,10 @@ A state counts as *converged* when both hold:
   its prior).
 
 No threshold is tuned to a layout: both criteria compare the filter with
-itself.  The judged runs are the *ideal* EKF (Jacobians at the true state);
+itself.  The judged runs are the *ideal* EKF (Jacobians at the true state,
+with each step's process noise held in the body frame so that the
+linearisation keeps the symmetries of the nonlinear system: see
+:func:`observa.ekf.ideal_transition`);
 a standard EKF, linearised at its own estimates, runs too, and the states it
 grows confident about without being observable are reported as its false
 confidence (the classic EKF inconsistency), not counted as disagreement.

@@ -11,10 +11,10 @@ import pytest
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
-from observa.ekf import run_filter
+from observa.ekf import ideal_transition, run_filter
 from observa.kinematics import rotation_zyx_rad
 from observa.layout import load_layout
-from observa.physical import PhysicalModel, motion_step, random_state, zyx_angles
+from observa.physical import PhysicalModel, euler_to_body, motion_step, random_state, zyx_angles
 from observa.simulate import Motion, gravity_world, record
 from observa.verify import prior_sigma, verify
 from observa.views import analyze_view
@@ -129,7 +129,8 @@ def test_filter_covariance_stays_symmetric_positive_definite():
     assert np.mean(np.abs(run.errors[late][:, j]) <= 3 * run.sigmas[late][:, j]) > 0.95
 
 
-@pytest.mark.parametrize("name", ["robosub", "gyroscopes_bias", "gyroscope_magnetometer", "depth3", "depth4"])
+@pytest.mark.parametrize("name", ["robosub", "gyroscopes_bias", "gyroscope_magnetometer", "depth3", "depth4",
+                                  "accelerometers_magnetometer", "accelerometers4_full"])  # fmt: skip
 def test_verify_agrees_with_the_dynamic_view(name):
     r = verify(load_layout(LAYOUTS / f"{name}.toml"), duration=20, rate=50)
     assert r.passed, [c.state for c in r.checks if not c.agrees]
@@ -140,17 +141,50 @@ def test_verify_reports_the_standard_ekf_false_confidence():
     assert r.false_confidence == ("roll", "pitch", "yaw")
 
 
-def test_verify_disagreement_for_accelerometers_and_magnetometer_is_exit_1():
-    """Known limit, kept visible: a filter whose acceleration is a slow random
-    walk learns tilt from a zero-mean motion; the dynamic view refuses that."""
+def _world_rotation(x, t, e, g):
+    """The direction in which turning the whole trajectory about ``e`` moves
+    the physical state (``a - g``, ``v - g t`` and ``p - g t^2/2`` turn;
+    the body-frame rates do not)."""
+    n = np.zeros(len(x))
+    n[0:3] = np.cross(e, x[0:3] - g * t**2 / 2)
+    n[3:6] = np.cross(e, x[3:6] - g * t)
+    n[6:9] = np.cross(e, x[6:9] - g)
+    R = rotation_zyx_rad(*x[9:12])
+    n[9:12] = np.linalg.solve(R @ euler_to_body(x[9], x[10]), e)
+    return n
+
+
+def test_ideal_filter_keeps_the_world_rotation_symmetry_of_accelerometers():
+    """Accelerometers cannot tell a trajectory from the same one turned about
+    any axis (a, v, p and the attitude turn together).  The ideal filter's
+    linearisation must keep that: F maps the direction at one sample to the
+    direction at the next, and H does not see it.  Linearised with the
+    process noise fixed in the world frame, it did not (0.02 per step in
+    a), and the filter "learnt" tilt."""
+    lay = load_layout(LAYOUTS / "accelerometers4_full.toml")
+    model = PhysicalModel.of(lay)
+    rec = record(lay, Motion.named("excite", 0), 5.0, 100.0, seed=0)
+    g = gravity_world(lay.frame, lay.gravity)
+    for k in (1, 200, 450):
+        for e in np.eye(3):
+            now, later = (_world_rotation(rec.truth[j], rec.times[j], e, g) for j in (k, k + 1))
+            _, F = ideal_transition(model, rec.truth[k], rec.truth[k + 1], rec.times[k + 1] - rec.times[k])
+            assert np.abs(F @ now - later).max() < 1e-9
+            assert np.abs(model.jacobian(rec.truth[k]) @ now).max() < 1e-9
+            plain = model.step(rec.truth[k], rec.times[k + 1] - rec.times[k])[1]
+            assert np.abs(plain @ now - later).max() > 1e-4  # the naive linearisation breaks it
+
+
+def test_verify_on_accelerometers_exits_0_with_attitude_confounded():
     result = run_cli("verify", str(LAYOUTS / "accelerometers_magnetometer.toml"), "--duration", "20",
                      "--rate", "50", "--json")  # fmt: skip
-    assert result.returncode == 1
+    assert result.returncode == 0, result.stdout
     data = json.loads(result.stdout)
-    wrong = {s["state"] for s in data["states"] if not s["agrees"]}
-    # a_x and yaw sit within 10 % of the "learnt" line; roll is far past it
-    assert "roll" in wrong and wrong <= {"a_x", "a_y", "a_z", "roll", "pitch", "yaw"}
-    assert all(s["agrees"] for s in data["states"] if s["predicted"] != "confounded")
+    rows = {s["state"]: s for s in data["states"]}
+    for s in ("a_x", "a_y", "a_z", "roll", "pitch", "yaw"):
+        assert rows[s]["predicted"] == "confounded" and not rows[s]["converged"]
+    for s in ("w_x", "w_y", "w_z", "alpha_x", "alpha_y", "alpha_z"):
+        assert rows[s]["predicted"] == "observable" and rows[s]["converged"]
 
 
 def test_verify_cli_contract_and_errors(tmp_path):
