@@ -168,7 +168,7 @@ def test_ideal_filter_keeps_the_world_rotation_symmetry_of_accelerometers():
     for k in (1, 200, 450):
         for e in np.eye(3):
             now, later = (_world_rotation(rec.truth[j], rec.times[j], e, g) for j in (k, k + 1))
-            _, F = ideal_transition(model, rec.truth[k], rec.truth[k + 1], rec.times[k + 1] - rec.times[k])
+            _, F = ideal_transition(rec.truth[k], rec.truth[k + 1], rec.times[k + 1] - rec.times[k])
             assert np.abs(F @ now - later).max() < 1e-9
             assert np.abs(model.jacobian(rec.truth[k]) @ now).max() < 1e-9
             plain = model.step(rec.truth[k], rec.times[k + 1] - rec.times[k])[1]
@@ -262,3 +262,43 @@ def test_verify_plot_errors_are_exit_2(tmp_path):
     # without the plot extra the message says how to get it; with it, which folder is missing
     assert ("needs matplotlib: pip install 'observa-sensors[plot]'" in result.stderr
             or f"no folder {tmp_path / 'missing'}" in result.stderr)  # fmt: skip
+
+
+@pytest.mark.parametrize("name", ["robosub", "depth3"])
+def test_compiled_filter_matches_the_numpy_reference(name):
+    """The compiled loop (observa.kernels) against a plain loop over the
+    numpy functions ekf_predict / ekf_update (inverse, not Cholesky)."""
+    from observa.ekf import ekf_predict, ekf_update, process_noise
+
+    lay = load_layout(LAYOUTS / f"{name}.toml")
+    model = PhysicalModel.of(lay)
+    rec = record(lay, Motion.named("excite", 1), 3.0, 50.0, seed=1)
+    sigma0 = prior_sigma(model)
+    x0, P0 = rec.truth[0] + 0.5 * sigma0, np.diag(sigma0**2)
+    run = run_filter(model, rec.times, rec.readings, rec.noise, rec.truth, x0, P0)
+    x, P = x0, P0
+    Rn, Q = np.diag(rec.noise**2), process_noise(model.states, rec.times[1] - rec.times[0])
+    for k in range(len(rec.times)):
+        if k:
+            x, P = ekf_predict(x, P, rec.times[k] - rec.times[k - 1], Q, model)
+        x, P, _ = ekf_update(x, P, rec.readings[k], Rn, model)
+        assert np.allclose(run.estimates[k], x, rtol=1e-7, atol=1e-9)
+        assert np.allclose(run.sigmas[k], np.sqrt(np.diag(P)), rtol=1e-7, atol=1e-12)
+
+
+def test_generated_features_match_the_derivation():
+    """observa/_features.py (generated) against sympy's own evaluation of the
+    derived feature map and Jacobian, at random states."""
+    import sympy as sp
+
+    from observa.physical import feature_expressions, phi_and_jacobian
+
+    x, phi, jac = feature_expressions()
+    f = sp.lambdify([x], [phi, jac], modules="numpy")
+    rng = np.random.default_rng(11)
+    for _ in range(5):
+        point = rng.uniform(-2, 2, 18)
+        want_phi, want_jac = (np.array(a, float) for a in f(point))
+        got_phi, got_jac = phi_and_jacobian(point)
+        assert np.allclose(got_phi, want_phi.ravel(), atol=1e-13)
+        assert np.allclose(got_jac, want_jac, atol=1e-13)
