@@ -2,6 +2,9 @@
 
 Run from the repository root:  pip install filterpy && python bench/bench_verify.py
 
+FilterPy steps the same model: observa's compiled ``step``, ``h`` and
+``jacobian``, called from Python once per sample as its API asks.
+
 FilterPy is installed for this benchmark only; it is not a dependency.
 Targets:
 - EKF steps per second on robosub: at least 2x FilterPy's
@@ -13,8 +16,10 @@ Targets:
 from __future__ import annotations
 
 import statistics
+import os
 import subprocess
 import sys
+import tempfile
 import time
 from pathlib import Path
 
@@ -23,7 +28,7 @@ import numpy as np
 ROOT = Path(__file__).resolve().parent.parent
 sys.path.insert(0, str(ROOT))
 
-from observa.ekf import process_noise, run_filter  # noqa: E402
+from observa.ekf import ekf_predict, ekf_update, process_noise, run_filter  # noqa: E402
 from observa.layout import load_layout  # noqa: E402
 from observa.physical import PhysicalModel  # noqa: E402
 from observa.simulate import Motion, record  # noqa: E402
@@ -58,31 +63,54 @@ def filterpy_steps(model, rec, x0, P0) -> float:
     return len(rec.times) / (time.perf_counter() - start)
 
 
+def numpy_steps(model, rec, x0, P0) -> float:
+    """The same filter as a Python loop over the numpy reference functions."""
+    x, P = x0, P0
+    Rn, dt = np.diag(rec.noise**2), rec.times[1] - rec.times[0]
+    Q = process_noise(model.states, dt)
+    start = time.perf_counter()
+    for k in range(len(rec.times)):
+        if k:
+            x, P = ekf_predict(x, P, dt, Q, model)
+        x, P, _ = ekf_update(x, P, rec.readings[k], Rn, model)
+    return len(rec.times) / (time.perf_counter() - start)
+
+
+def verify_seconds(env=None) -> tuple[float, str]:
+    start = time.perf_counter()
+    out = subprocess.run([sys.executable, "-m", "observa", "verify", "layouts/robosub.toml", "--quiet"],
+                         cwd=ROOT, capture_output=True, text=True, env=env)  # fmt: skip
+    return time.perf_counter() - start, f"exit {out.returncode}: {out.stdout.strip()}"
+
+
 def main() -> int:
     lay = load_layout(ROOT / "layouts" / "robosub.toml")
     model = PhysicalModel.of(lay)
     rec = record(lay, Motion.named("excite", 0), 20.0, 100.0)
     sigma0 = prior_sigma(model)
     x0, P0 = rec.truth[0] + 0.5 * sigma0, np.diag(sigma0**2)
-    ours, theirs = [], []
+    run_filter(model, rec.times[:3], rec.readings[:3], rec.noise, rec.truth[:3], x0, P0)  # compiled or loaded
+    ours, theirs, plain = [], [], []
     for _ in range(3):
         start = time.perf_counter()
         run_filter(model, rec.times, rec.readings, rec.noise, rec.truth, x0, P0)
         ours.append(len(rec.times) / (time.perf_counter() - start))
         theirs.append(filterpy_steps(model, rec, x0, P0))
-    o, t = statistics.median(ours), statistics.median(theirs)
-    print(f"EKF steps/s on robosub: observa {o:,.0f}, FilterPy {t:,.0f}: {o / t:.2f}x (target >= 2x)")
+        plain.append(numpy_steps(model, rec, x0, P0))
+    o, t, p = statistics.median(ours), statistics.median(theirs), statistics.median(plain)
+    print(f"EKF steps/s on robosub: observa {o:,.0f}, FilterPy {t:,.0f}: {o / t:.2f}x (target >= 2x); "
+          f"numpy reference loop {p:,.0f}: {o / p:.1f}x")
 
     start = time.perf_counter()
     analyze_view(lay, "dynamic")
     print(f"dynamic view of robosub (first call, includes deriving the model): "
           f"{time.perf_counter() - start:.2f} s (target < 5 s)")
 
-    start = time.perf_counter()
-    out = subprocess.run([sys.executable, "-m", "observa", "verify", "layouts/robosub.toml", "--quiet"],
-                         cwd=ROOT, capture_output=True, text=True)  # fmt: skip
-    print(f"observa verify layouts/robosub.toml (60 s at 100 Hz): {time.perf_counter() - start:.1f} s "
-          f"(target < 30 s); exit {out.returncode}: {out.stdout.strip()}")
+    with tempfile.TemporaryDirectory() as cold:  # an empty numba cache: the first run of an installation
+        first, _ = verify_seconds({**os.environ, "NUMBA_CACHE_DIR": cold})
+        warm, said = verify_seconds({**os.environ, "NUMBA_CACHE_DIR": cold})
+    print(f"observa verify layouts/robosub.toml (60 s at 100 Hz): {warm:.1f} s; first run of an installation "
+          f"(compiling) {first:.1f} s (target < 30 s); {said}")
     return 0
 
 

@@ -23,7 +23,7 @@ from numba import njit
 from observa import _features
 from observa.kinematics import rotation_zyx_rad
 
-_jit = njit(cache=True)
+_jit = njit(cache=True, fastmath={"reassoc", "contract"})
 
 features_into = _jit(_features.features_into)
 rotation = _jit(rotation_zyx_rad)
@@ -203,20 +203,15 @@ def joseph_update(x, P, y, r, H):
     """Kalman update with innovation ``y``, diagonal noise variances ``r``
     and Jacobian ``H``; Joseph form ``(I-KH) P (I-KH)^T + K R K^T``,
     symmetric.  ``S`` is solved by Cholesky; returns ``ok=False`` when it is
-    not positive definite."""
+    not positive definite.  Products with ``H`` put it on the left, where
+    :func:`mm` skips its zeros."""
     n, m = P.shape[0], H.shape[0]
+    Ht = H.T.copy()
     HP = mm(H, P)  # (P H^T)^T, as P is symmetric
-    S = np.empty((m, m))
-    for i in range(m):
-        for j in range(i, m):
-            s = 0.0
-            for k in range(n):
-                s += HP[i, k] * H[j, k]
-            S[i, j] = s
-            S[j, i] = s
-        S[i, i] += r[i]
+    S = mm(H, HP.T.copy())
     L = np.zeros((m, m))
     for j in range(m):
+        S[j, j] += r[j]
         d = S[j, j]
         for k in range(j):
             d -= L[j, k] * L[j, k]
@@ -229,33 +224,40 @@ def joseph_update(x, P, y, r, H):
             for k in range(j):
                 s -= L[i, k] * L[j, k]
             L[i, j] = s / d
-    Kt = HP.copy()  # solve S K^T = H P, row by row: L z = HP, then L^T K^T = z
+    Kt = HP  # solve S K^T = H P in place, row by row: L z = HP, then L^T K^T = z
     for i in range(m):
         for k in range(i):
-            Kt[i] -= L[i, k] * Kt[k]
-        Kt[i] /= L[i, i]
+            c = L[i, k]
+            for j in range(n):
+                Kt[i, j] -= c * Kt[k, j]
+        c = 1.0 / L[i, i]
+        for j in range(n):
+            Kt[i, j] *= c
     for i in range(m - 1, -1, -1):
         for k in range(i + 1, m):
-            Kt[i] -= L[k, i] * Kt[k]
-        Kt[i] /= L[i, i]
+            c = L[k, i]
+            for j in range(n):
+                Kt[i, j] -= c * Kt[k, j]
+        c = 1.0 / L[i, i]
+        for j in range(n):
+            Kt[i, j] *= c
     x_new = x.copy()
+    for k in range(m):
+        c = y[k]
+        for i in range(n):
+            x_new[i] += Kt[k, i] * c
+    IKHt = -mm(Ht, Kt)  # (I - K H)^T
     for i in range(n):
-        s = 0.0
-        for k in range(m):
-            s += Kt[k, i] * y[k]
-        x_new[i] += s
-    IKH = -mm(Kt.T.copy(), H)
+        IKHt[i, i] += 1.0
+    A = mm(P, IKHt)  # ((I - K H) P)^T
+    KR = Kt.copy()
+    for k in range(m):
+        for j in range(n):
+            KR[k, j] *= r[k]
+    P_new = mm(IKHt.T.copy(), A) + mm(KR.T.copy(), Kt)
     for i in range(n):
-        IKH[i, i] += 1.0
-    A = mm(IKH, P)
-    P_new = np.empty((n, n))
-    for i in range(n):
-        for j in range(i, n):
-            s = 0.0
-            for k in range(n):
-                s += A[i, k] * IKH[j, k]
-            for k in range(m):
-                s += Kt[k, i] * r[k] * Kt[k, j]
+        for j in range(i + 1, n):
+            s = 0.5 * (P_new[i, j] + P_new[j, i])
             P_new[i, j] = s
             P_new[j, i] = s
     return x_new, P_new, True
