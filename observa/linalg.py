@@ -68,6 +68,27 @@ def equilibrate(H: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
     return Hr / scale, scale
 
 
+def without_negligible(H: np.ndarray, rtol: float = RTOL) -> tuple[np.ndarray, tuple]:
+    """``(H', zero columns)``: ``H`` with its negligible columns and rows set
+    to exact zeros, before anything scales them.
+
+    Columns negligible against the whole matrix are zero: scaling them to
+    unit norm would blow rounding noise (a 1e-16 residue of an exact
+    symmetry) up into a column of its own.  The same for rows that are
+    rounding residue.
+    """
+    col_norm = np.linalg.norm(H, axis=0)
+    negligible = col_norm <= rtol * max(col_norm.max(initial=0.0), 1e-300)
+    zero = tuple(int(j) for j in np.flatnonzero(negligible))
+    row_norm = np.linalg.norm(H, axis=1)
+    faint = row_norm <= rtol * max(row_norm.max(initial=0.0), 1e-300)
+    if zero or faint.any():
+        H = H.copy()
+        H[:, negligible] = 0.0
+        H[faint] = 0.0
+    return H, zero
+
+
 def structure(H: np.ndarray, rtol: float = RTOL) -> Structure:
     """Rank, null directions and zero columns of ``H`` at a relative tolerance.
 
@@ -83,20 +104,7 @@ def structure(H: np.ndarray, rtol: float = RTOL) -> Structure:
     m, n = H.shape
     if m == 0 or n == 0:
         return Structure(0, rtol, np.zeros(0), tuple(range(n)), np.eye(n), tuple(range(n)))
-    # Columns negligible against the whole matrix are zero: scaling them to
-    # unit norm would blow rounding noise (a 1e-16 residue of an exact
-    # symmetry) up into a column of its own.
-    # The same for rows: a row that is rounding residue (what is left of a
-    # reading once unknown inputs are projected out) must not be scaled up.
-    col_norm = np.linalg.norm(H, axis=0)
-    negligible = col_norm <= rtol * max(col_norm.max(initial=0.0), 1e-300)
-    zero = tuple(int(j) for j in np.flatnonzero(negligible))
-    row_norm = np.linalg.norm(H, axis=1)
-    faint = row_norm <= rtol * max(row_norm.max(initial=0.0), 1e-300)
-    if zero or faint.any():
-        H = H.copy()
-        H[:, negligible] = 0.0
-        H[faint] = 0.0
+    H, zero = without_negligible(H, rtol)
     Hs, scale = equilibrate(H)
     _, sigma, vt = np.linalg.svd(Hs, full_matrices=True)
     tol = rtol * sigma[0]

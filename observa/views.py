@@ -29,7 +29,7 @@ import numpy as np
 
 from observa.errors import UsageError
 from observa.layout import Layout
-from observa.linalg import RTOL, structure
+from observa.linalg import RTOL, equilibrate, structure, without_negligible
 from observa.physical import ANGLES, PhysicalModel, random_state
 from observa.rank import Group, GroupedVerdicts, verdicts
 
@@ -128,13 +128,34 @@ def dynamic_matrix(model: PhysicalModel, x: np.ndarray, steps: int = WINDOW_STEP
             T[rows, j * len(inputs) : (j + 1) * len(inputs)] = J[k] @ C
         Phi = F[k] @ Phi
         carried = [F[k] @ C for C in carried] + [np.eye(n)[:, inputs]]
-    if T.size:
-        # Project out every direction an input can reach, down to rounding:
-        # a weak input direction left in would look like information.
-        U, sv, _ = np.linalg.svd(T, full_matrices=False)
-        basis = U[:, sv > max(T.shape) * np.finfo(float).eps * max(sv.max(initial=0.0), 1e-300)]
-        O = O - basis @ (basis.T @ O)
-    return O
+    return modulo_inputs(O, T) if T.size else O
+
+
+def modulo_inputs(O: np.ndarray, T: np.ndarray, rtol: float = RTOL) -> np.ndarray:
+    """A matrix whose null space is ``{d : O d = T u for some u}``: the state
+    directions that some input sequence can hide.
+
+    Read from the null space of ``[O T]`` (rows and columns equilibrated,
+    one SVD): its state parts span the hidden directions, and the result is
+    the orthogonal projector onto their complement (singular values 0 or 1).
+    Projecting the inputs out of ``O`` instead and handing the remainder on
+    leaves rows that are mostly cancellation (their rounding is that of the
+    rows before the projection), and equilibrating them blew rounding up
+    into rank: four accelerometers "observed" yaw along a tumbling window.
+    """
+    n = O.shape[1]
+    M, _ = without_negligible(np.hstack([O, T]), rtol)
+    M, scale = equilibrate(M)
+    _, sv, vt = np.linalg.svd(M, full_matrices=True)
+    rank = int(np.sum(sv > rtol * sv[0])) if sv.size and sv[0] > 0 else 0
+    hidden = vt[rank:, :n].T  # state parts of unit null vectors, in scaled coordinates
+    if hidden.size == 0:
+        return np.eye(n)
+    U, s2, _ = np.linalg.svd(hidden, full_matrices=False)
+    # state parts of rounding size belong to input sequences that reach no reading (d = 0)
+    basis = U[:, s2 > np.sqrt(rtol)] / scale[:n, None]  # back to the caller's coordinates
+    Q, _ = np.linalg.qr(basis)
+    return np.eye(n) - Q @ Q.T
 
 
 def _matrix(view: str, model: PhysicalModel, x: np.ndarray) -> np.ndarray:

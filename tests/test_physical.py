@@ -302,3 +302,15 @@ def test_generated_features_match_the_derivation():
         got_phi, got_jac = phi_and_jacobian(point)
         assert np.allclose(got_phi, want_phi.ravel(), atol=1e-13)
         assert np.allclose(got_jac, want_jac, atol=1e-13)
+
+
+def test_dynamic_view_along_a_tumbling_window_keeps_yaw_hidden_from_accelerometers():
+    """At this tumbling start (rates up to 1.4 rad/s, alpha 3.5 rad/s^2)
+    projecting the inputs out of the observability matrix and equilibrating
+    the remainder made four accelerometers 'observe' a and the attitude."""
+    lay = load_layout(LAYOUTS / "accelerometers4_full.toml")
+    rec = record(lay, Motion.named("tumble", 3), 1.0, 100.0, seed=3)
+    r = analyze_view(lay, "dynamic", x=rec.truth[0])
+    assert r.rank == 9
+    assert r.observable == ("w_x", "w_y", "w_z", "alpha_x", "alpha_y", "alpha_z")
+    assert not {"a_x", "a_y", "a_z", "roll", "pitch", "yaw"} & set(r.observable + r.unseen)  # confounded
