@@ -1,9 +1,12 @@
-"""An extended Kalman filter on the physical states, as pure functions.
+"""An extended Kalman filter on the physical states.
 
-``ekf_predict`` and ``ekf_update`` take arrays and return arrays; a run is a
-loop over them.  The measurement function and its Jacobian are the derived
-ones of :mod:`observa.physical` (generated once, evaluated fast); the
-motion model is its exact SO(3) step.
+``ekf_predict`` and ``ekf_update`` are the numpy reference: pure functions
+of arrays, readable, and run beside the compiled loop in a test.  A run
+(:func:`run_filter`) is that loop compiled (:mod:`observa.kernels`): the
+same motion step, measurement function and Joseph-form update, which in
+numpy would spend its time in call overhead.  The measurement function and
+its Jacobian are the derived ones of :mod:`observa.physical`; the motion
+model is its exact SO(3) step.
 """
 
 from __future__ import annotations

@@ -199,6 +199,22 @@ def _propagate(F, P, Q):
 
 
 @_jit
+def _substitute(L, X, transposed):
+    """Solve ``L Y = X`` (or ``L^T Y = X``) in place, ``L`` lower triangular,
+    row by row (each row of ``X`` a contiguous run)."""
+    m, n = X.shape
+    for step in range(m):
+        i = m - 1 - step if transposed else step
+        for k in range(i + 1, m) if transposed else range(i):
+            c = L[k, i] if transposed else L[i, k]
+            for j in range(n):
+                X[i, j] -= c * X[k, j]
+        c = 1.0 / L[i, i]
+        for j in range(n):
+            X[i, j] *= c
+
+
+@_jit
 def joseph_update(x, P, y, r, H):
     """Kalman update with innovation ``y``, diagonal noise variances ``r``
     and Jacobian ``H``; Joseph form ``(I-KH) P (I-KH)^T + K R K^T``,
@@ -224,23 +240,9 @@ def joseph_update(x, P, y, r, H):
             for k in range(j):
                 s -= L[i, k] * L[j, k]
             L[i, j] = s / d
-    Kt = HP  # solve S K^T = H P in place, row by row: L z = HP, then L^T K^T = z
-    for i in range(m):
-        for k in range(i):
-            c = L[i, k]
-            for j in range(n):
-                Kt[i, j] -= c * Kt[k, j]
-        c = 1.0 / L[i, i]
-        for j in range(n):
-            Kt[i, j] *= c
-    for i in range(m - 1, -1, -1):
-        for k in range(i + 1, m):
-            c = L[k, i]
-            for j in range(n):
-                Kt[i, j] -= c * Kt[k, j]
-        c = 1.0 / L[i, i]
-        for j in range(n):
-            Kt[i, j] *= c
+    Kt = HP  # solve S K^T = H P in place: L z = HP, then L^T K^T = z
+    _substitute(L, Kt, False)
+    _substitute(L, Kt, True)
     x_new = x.copy()
     for k in range(m):
         c = y[k]

@@ -84,6 +84,16 @@ def test_help_and_version_do_not_import_sympy():
     assert result.stdout.strip().splitlines()[-1] == "False False"
 
 
+def test_rank_in_the_emission_view_does_not_import_numba():
+    code = (
+        "import sys\nfrom observa.cli import main\n"
+        f"try:\n    main(['rank', {ROBOSUB!r}])\nexcept SystemExit as e:\n    assert e.code == 0\n"
+        "print('numba' in sys.modules)\n"
+    )
+    result = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True)
+    assert result.stdout.strip().splitlines()[-1] == "False"
+
+
 def test_version_from_one_place():
     from observa import __version__
 
