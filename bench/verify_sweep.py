@@ -6,7 +6,8 @@ Not a timing: it shows how far each judgement sits from its line.  For a
 state the dynamic view calls observable, the "learnt" ratio (final sigma over
 min(prior, uninformed sigma); the line is 0.3) and the "prior" ratio (sigma
 with a 10x wider prior over sigma; the line is sqrt(10)) should both sit
-well inside; for every other state at least one should sit well outside.
+well inside; for every other state, judged along the hidden direction the
+view names through it, at least one should sit well outside.
 """
 
 from __future__ import annotations
@@ -26,7 +27,8 @@ DEFAULT = ("excite:0", "excite:1", "tumble:3", "cruise:0")
 
 
 def ratios(c) -> tuple[float, float]:
-    return c.sigma / min(c.prior, c.sigma_uninformed), c.sigma_wide / c.sigma
+    j = c.judged  # the state's own sigmas, or those along the hidden direction judged
+    return j.sigma / min(j.prior, j.uninformed), j.sigma_wide / j.sigma
 
 
 def closeness(c) -> float:

@@ -107,6 +107,7 @@ class FilterRun:
     sigmas: np.ndarray  # (T, n)
     errors: np.ndarray  # (T, n), angles wrapped
     diverged_at: float | None = None  # time the estimate stopped being finite
+    covariance: np.ndarray | None = None  # the last one
 
 
 def wrap_errors(states: tuple, errors: np.ndarray) -> np.ndarray:
@@ -134,9 +135,9 @@ def run_filter(model: PhysicalModel, times, readings, noise, truth, x0, P0, proc
     share the true null space), and a wide prior can throw it off the linear
     regime; neither should blur a check of what is observable.
     """
-    est, sig, bad = _run(model, times, readings, noise, truth, x0, P0, process, ideal, read=True)
+    est, sig, bad, P = _run(model, times, readings, noise, truth, x0, P0, process, ideal, read=True)
     diverged = float(times[bad]) if bad >= 0 else None
-    return FilterRun(np.asarray(times), est, sig, wrap_errors(model.states, est - truth), diverged)
+    return FilterRun(np.asarray(times), est, sig, wrap_errors(model.states, est - truth), diverged, P)
 
 
 def _run(model, times, readings, noise, truth, x0, P0, process, ideal, read):
@@ -147,11 +148,12 @@ def _run(model, times, readings, noise, truth, x0, P0, process, ideal, read):
     return kernels.run_filter(*arrays, He, Hb, np.array(_intensities(process)), ideal, read)
 
 
-def prior_only_sigmas(model: PhysicalModel, times, truth, P0, process: dict = PROCESS) -> np.ndarray:
-    """Final sigmas of a filter that reads nothing: the prior and the process
-    noise alone (the reference a state must beat to have learnt anything)."""
+def prior_only_covariance(model: PhysicalModel, times, truth, P0, process: dict = PROCESS) -> np.ndarray:
+    """Final covariance of a filter that reads nothing: the prior and the
+    process noise alone (the reference a state must beat to have learnt
+    anything)."""
     truth = np.asarray(truth, float)
     readings = np.zeros((len(times), len(model.measurements)))
-    _, sig, _ = _run(model, times, readings, np.ones(len(model.measurements)), truth, truth[0], P0, process,
-                     ideal=True, read=False)  # fmt: skip
-    return sig[-1]
+    *_, P = _run(model, times, readings, np.ones(len(model.measurements)), truth, truth[0], P0, process,
+                 ideal=True, read=False)  # fmt: skip
+    return P

@@ -267,8 +267,9 @@ def joseph_update(x, P, y, r, H):
 
 @_jit
 def run_filter(times, readings, r, truth, x0, P0, He, Hb, q, ideal, read):
-    """The filter over a recording: estimates and sigmas per sample, and the
-    index of the first non-finite sample (``-1``: none).
+    """The filter over a recording: estimates and sigmas per sample, the
+    index of the first non-finite sample (``-1``: none) and the last
+    covariance.
 
     ``ideal`` linearises about ``truth``; ``read=False`` skips the updates
     (a filter that reads nothing).  ``q``: ``(q_a, q_alpha, q_bias, floor)``.
@@ -299,17 +300,17 @@ def run_filter(times, readings, r, truth, x0, P0, He, Hb, q, ideal, read):
             x, P, ok = joseph_update(x, P, y, r, H)
             if not ok:
                 est[k:], sig[k:] = np.nan, np.inf
-                return est, sig, k
+                return est, sig, k, P
         total = 0.0
         for i in range(n):
             total += x[i] + P[i, i]
         if not math.isfinite(total):  # a NaN or inf anywhere in x or diag(P)
             est[k:], sig[k:] = np.nan, np.inf
-            return est, sig, k
+            return est, sig, k, P
         for i in range(n):
             est[k, i] = x[i]
             sig[k, i] = math.sqrt(max(P[i, i], 0.0))
-    return est, sig, -1
+    return est, sig, -1, P
 
 
 @_jit

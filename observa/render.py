@@ -303,7 +303,10 @@ def verify_json(v) -> dict:
             {"state": c.state, "predicted": c.predicted, "emission": c.emission, "converged": c.converged,
              "agrees": c.agrees, "initial_error": c.initial_error, "final_error": c.final_error,
              "sigma": c.sigma, "sigma_wide_prior": c.sigma_wide, "prior": c.prior,
-             "sigma_uninformed": c.sigma_uninformed, "within_3_sigma": c.within_3_sigma}
+             "sigma_uninformed": c.sigma_uninformed, "within_3_sigma": c.within_3_sigma,
+             "judged_on": "state" if c.hidden is None else "hidden direction", "hidden_direction": c.hidden,
+             "judged": {"sigma": c.judged.sigma, "sigma_wide_prior": c.judged.sigma_wide,
+                        "prior": c.judged.prior, "sigma_uninformed": c.judged.uninformed}}
             for c in v.checks
         ],  # fmt: skip
         "agreement": v.agreement,

@@ -33,12 +33,12 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from observa.ekf import prior_only_sigmas, run_filter
+from observa.ekf import prior_only_covariance, run_filter
 from observa.errors import UsageError
 from observa.layout import Layout
 from observa.physical import PhysicalModel
 from observa.simulate import Motion, record
-from observa.views import analyze_view
+from observa.views import view_structure
 
 MOTIONS = ("excite", "still", "cruise", "tumble")
 WIDEN = 10.0
@@ -62,6 +62,24 @@ def prior_sigma(model: PhysicalModel) -> np.ndarray:
 
 
 @dataclass(frozen=True)
+class Judged:
+    """Sigmas along one direction: the filter's, with a 10x prior, the
+    prior's own, and an uninformed filter's (prior and process noise only)."""
+
+    sigma: float
+    sigma_wide: float
+    prior: float
+    uninformed: float
+
+    @property
+    def learnt(self) -> bool:
+        """Well below both the prior and the uninformed filter, and not
+        following a wider prior."""
+        return bool(self.sigma <= SHRINK * min(self.prior, self.uninformed)
+                    and self.sigma_wide <= np.sqrt(WIDEN) * self.sigma)  # fmt: skip
+
+
+@dataclass(frozen=True)
 class StateCheck:
     state: str
     predicted: str  # dynamic verdict
@@ -75,6 +93,8 @@ class StateCheck:
     prior: float
     sigma_uninformed: float  # a filter that reads nothing
     standard_converged: bool  # the standard EKF, linearised at its estimates
+    judged: "Judged"  # what the judgement read: the state's own sigmas, or those along `hidden`
+    hidden: dict | None = None  # for a state not observable: the hidden direction judged, {state: coefficient}
 
     @property
     def within_3_sigma(self) -> bool:
@@ -108,6 +128,12 @@ class VerifyReport:
         return tuple(c.state for c in self.checks if c.standard_converged and c.predicted != "observable")
 
 
+def _orthonormal(rows: np.ndarray) -> np.ndarray:
+    """Columns: an orthonormal basis of the span of ``rows``."""
+    q, _ = np.linalg.qr(rows.T)
+    return q
+
+
 def _verdict(state, report) -> str:
     if state in report.observable:
         return "observable"
@@ -125,7 +151,8 @@ def verify(layout: Layout, motion: str = "excite", duration: float = 60.0, rate:
         raise UsageError("--duration and --rate must give at least 10 samples")
     model = PhysicalModel.of(layout)
     rec = record(layout, Motion.named(motion, seed), duration, rate, seed)
-    predicted = analyze_view(layout, "dynamic", x=rec.truth[0])
+    # the verdicts, and the hidden directions, at the state the filter is judged at
+    predicted, hidden = view_structure(layout, "dynamic", x=rec.truth[-1])
     from observa.rank import analyze_rank
 
     emission = analyze_rank(layout, "full", condition_seconds=0)
@@ -133,29 +160,37 @@ def verify(layout: Layout, motion: str = "excite", duration: float = 60.0, rate:
     rng = np.random.default_rng(seed + 7)
     unit = rng.normal(0.0, 1.0, len(sigma0))
     x0 = rec.truth[0] + unit * sigma0  # one start; only the stated prior widens
+    P0 = np.diag(sigma0**2)
 
     def run(scale: float, ideal: bool):
-        P0 = np.diag((sigma0 * scale) ** 2)
-        return run_filter(model, rec.times, rec.readings, rec.noise, rec.truth, x0, P0, ideal=ideal)
+        return run_filter(model, rec.times, rec.readings, rec.noise, rec.truth, x0, P0 * scale**2, ideal=ideal)
 
     narrow, wide, standard = run(1.0, True), run(WIDEN, True), run(1.0, False)
-    free = prior_only_sigmas(model, rec.times, rec.truth, np.diag(sigma0**2))
+    free = prior_only_covariance(model, rec.times, rec.truth, P0)
+    basis = _orthonormal(hidden.directions / sigma0) if len(hidden.directions) else np.zeros((len(sigma0), 0))
 
-    def converged_in(sig_n, sig_w, j) -> bool:
-        learnt = sig_n <= SHRINK * min(free[j], sigma0[j])
-        return bool(learnt and sig_w <= np.sqrt(WIDEN) * sig_n)
+    def along(d) -> Judged:
+        return Judged(*(float(np.sqrt(d @ C @ d)) for C in (narrow.covariance, wide.covariance, P0, free)))
 
     checks = []
     for j, s in enumerate(model.states):
-        sig_n, sig_w = narrow.sigmas[-1, j], wide.sigmas[-1, j]
-        converged = converged_in(sig_n, sig_w, j)
         verdict = _verdict(s, predicted)
+        e = np.eye(len(sigma0))[j]
+        direction = None
+        if verdict == "observable":
+            judged = along(e)
+        else:  # the view's claim is a hidden direction through this state: test that direction
+            d = sigma0 * (basis @ (basis.T @ (e / sigma0)))
+            d = d / d[j]
+            direction = {model.states[i]: float(c) for i, c in enumerate(d) if abs(c) > 1e-9}
+            judged = along(d)
+        converged = judged.learnt
         em = _verdict(s, emission) if s in emission.states and not s.startswith("a_") else None
-        standard_ok = bool(standard.sigmas[-1, j] <= SHRINK * min(free[j], sigma0[j]))
+        standard_ok = bool(standard.sigmas[-1, j] <= SHRINK * min(np.sqrt(free[j, j]), sigma0[j]))
         checks.append(StateCheck(s, verdict, em, converged, converged == (verdict == "observable"),
                                  float(narrow.errors[0, j]), float(narrow.errors[-1, j]),
-                                 float(sig_n), float(sig_w), float(sigma0[j]), float(free[j]),
-                                 standard_ok))  # fmt: skip
+                                 float(narrow.sigmas[-1, j]), float(wide.sigmas[-1, j]), float(sigma0[j]),
+                                 float(np.sqrt(free[j, j])), standard_ok, judged, direction))  # fmt: skip
     return VerifyReport(layout.name or layout.source, motion, duration, rate, seed, tuple(checks),
                         narrow.times, narrow.errors, narrow.sigmas)  # fmt: skip
 

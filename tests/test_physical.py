@@ -314,3 +314,16 @@ def test_dynamic_view_along_a_tumbling_window_keeps_yaw_hidden_from_acceleromete
     assert r.rank == 9
     assert r.observable == ("w_x", "w_y", "w_z", "alpha_x", "alpha_y", "alpha_z")
     assert not {"a_x", "a_y", "a_z", "roll", "pitch", "yaw"} & set(r.observable + r.unseen)  # confounded
+
+
+def test_verify_judges_a_confounded_state_along_its_hidden_direction():
+    """Depth sensors never see the rate about the vertical.  At the end of
+    this tumble the vertical lies almost along the body's y-z plane, so the
+    hidden direction barely moves w_x and the filter's own sigma of w_x looks
+    learnt; along the hidden direction it has learnt nothing."""
+    r = verify(load_layout(LAYOUTS / "depth4.toml"), motion="tumble", seed=4)
+    assert r.passed, [c.state for c in r.checks if not c.agrees]
+    w_x = next(c for c in r.checks if c.state == "w_x")
+    assert w_x.predicted == "confounded" and not w_x.converged
+    assert w_x.sigma <= 0.3 * min(w_x.prior, w_x.sigma_uninformed)  # the marginal alone would say "learnt"
+    assert {"w_x", "w_y", "w_z"} <= set(w_x.hidden) and not w_x.judged.learnt
