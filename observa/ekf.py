@@ -137,6 +137,8 @@ def run_filter(model: PhysicalModel, times, readings, noise, truth, x0, P0, proc
     """
     est, sig, bad, P = _run(model, times, readings, noise, truth, x0, P0, process, ideal, read=True)
     diverged = float(times[bad]) if bad >= 0 else None
+    if diverged is not None:
+        P = np.full_like(P, np.inf)
     return FilterRun(np.asarray(times), est, sig, wrap_errors(model.states, est - truth), diverged, P)
 
 

@@ -6,6 +6,7 @@ the stream is not a terminal.
 from __future__ import annotations
 
 import json
+import math
 import sys
 from functools import lru_cache
 
@@ -25,8 +26,20 @@ def err():
 
 
 def print_json(data) -> None:
-    """Machine output: sorted keys, nothing else on stdout."""
-    sys.stdout.write(json.dumps(data, sort_keys=True, indent=2) + "\n")
+    """Machine output: sorted keys, nothing else on stdout; a non-finite
+    number (a diverged filter's sigma) is ``null``, as strict JSON has no
+    NaN or Infinity."""
+    sys.stdout.write(json.dumps(_finite(data), sort_keys=True, indent=2, allow_nan=False) + "\n")
+
+
+def _finite(value):
+    if isinstance(value, float):
+        return value if math.isfinite(value) else None
+    if isinstance(value, dict):
+        return {k: _finite(v) for k, v in value.items()}
+    if isinstance(value, (list, tuple)):
+        return [_finite(v) for v in value]
+    return value
 
 
 def error(message: str) -> None:

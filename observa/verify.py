@@ -170,7 +170,10 @@ def verify(layout: Layout, motion: str = "excite", duration: float = 60.0, rate:
     basis = _orthonormal(hidden.directions / sigma0) if len(hidden.directions) else np.zeros((len(sigma0), 0))
 
     def along(d) -> Judged:
-        return Judged(*(float(np.sqrt(d @ C @ d)) for C in (narrow.covariance, wide.covariance, P0, free)))
+        """Sigmas along ``d`` (infinite after a run diverged)."""
+        with np.errstate(invalid="ignore"):
+            values = (float(np.sqrt(d @ C @ d)) for C in (narrow.covariance, wide.covariance, P0, free))
+            return Judged(*(v if np.isfinite(v) else np.inf for v in values))
 
     checks = []
     for j, s in enumerate(model.states):

@@ -327,3 +327,19 @@ def test_verify_judges_a_confounded_state_along_its_hidden_direction():
     assert w_x.predicted == "confounded" and not w_x.converged
     assert w_x.sigma <= 0.3 * min(w_x.prior, w_x.sigma_uninformed)  # the marginal alone would say "learnt"
     assert {"w_x", "w_y", "w_z"} <= set(w_x.hidden) and not w_x.judged.learnt
+
+
+def test_a_diverged_run_says_where_and_json_stays_strict(capsys):
+    from observa.terminal import print_json
+
+    model = PhysicalModel.of(load_layout(LAYOUTS / "depth3.toml"))
+    rec = record(model.layout, Motion.named("excite", 0), 1.0, 20.0, seed=0)
+    readings = rec.readings.copy()
+    readings[5, 0] = np.nan  # a broken sample
+    sigma0 = prior_sigma(model)
+    run = run_filter(model, rec.times, readings, rec.noise, rec.truth, rec.truth[0], np.diag(sigma0**2))
+    assert run.diverged_at == rec.times[5]
+    assert np.isnan(run.estimates[5:]).all() and np.isfinite(run.estimates[:5]).all()
+    assert np.isinf(run.covariance).all()
+    print_json({"sigma": float(run.sigmas[-1, 0]), "ok": [1.0, float("nan")]})
+    assert json.loads(capsys.readouterr().out) == {"ok": [1.0, None], "sigma": None}
