@@ -240,7 +240,9 @@ def minimum(target: str, view: str, centripetal: str | None, with_: tuple, max_c
         raise UsageError(f"{target!r} is neither a sensor type nor a layout file{extra}")
     if with_:
         raise UsageError("--with applies to a sensor TYPE, not to a layout")
-    report = minimum_for_layout(_load(target, view), centripetal)
+    if view != "emission" and centripetal == "diagonal":
+        raise UsageError(f"--centripetal diagonal: the {view} view is the full physics")
+    report = minimum_for_layout(_load(target, view, ("emission", "local", "dynamic")), centripetal, view)
     return _emit(report, as_json, render.spare_json, render.render_spare)
 
 

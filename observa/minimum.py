@@ -165,16 +165,26 @@ class SpareReport:
     generic_rank: int
     deficiency: int
     types: tuple  # ({"sensor", "count", "minimum", "spare": [names]}, ...)
+    view: str = "emission"
 
 
-def minimum_for_layout(layout: Layout, centripetal: str | None = None) -> SpareReport:
-    """Which sensors of each type are spare for the layout's generic rank."""
+def minimum_for_layout(layout: Layout, centripetal: str | None = None, view: str = "emission") -> SpareReport:
+    """Which sensors of each type are spare for the layout's generic rank
+    (in the ``local`` and ``dynamic`` views: the rank at the seeded generic
+    operating point, full physics)."""
     from dataclasses import replace
 
     centripetal = centripetal or layout.centripetal
+    if view != "emission":
+        from observa.views import deficiency as view_deficiency
+
+        centripetal = "full"
 
     def deficiency(sensors) -> int:
-        model = build_emission(replace(layout, sensors=tuple(sensors)), centripetal)
+        trial = replace(layout, sensors=tuple(sensors))
+        if view != "emission":
+            return view_deficiency(trial, view)
+        model = build_emission(trial, centripetal)
         return len(model.states) - generic_rank(model).rank
 
     target = deficiency(layout.sensors)
@@ -189,6 +199,11 @@ def minimum_for_layout(layout: Layout, centripetal: str | None = None) -> SpareR
                 spare.append(s.name)
         count = sum(1 for s in layout.sensors if s.type == kind)
         types.append({"sensor": kind, "count": count, "minimum": count - len(spare), "spare": spare[::-1]})
+    if view != "emission":
+        from observa.physical import PhysicalModel
+
+        states = len(PhysicalModel.of(layout).states)
+        return SpareReport(layout.name or layout.source, centripetal, states - target, target, tuple(types), view)
     full_model = build_emission(layout, centripetal)
     return SpareReport(
         layout.name or layout.source, centripetal, generic_rank(full_model).rank, target, tuple(types)

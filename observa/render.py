@@ -401,6 +401,7 @@ def render_minimum(m) -> None:
 def spare_json(s) -> dict:
     return {
         "layout": s.layout,
+        "view": s.view,
         "centripetal": s.centripetal,
         "generic_rank": s.generic_rank,
         "deficiency": s.deficiency,
@@ -412,13 +413,19 @@ def render_spare(s) -> None:
     from rich.table import Table
 
     con = out()
-    con.print(f"[bold]{_esc(s.layout)}[/bold] · generic rank {s.generic_rank} · {s.deficiency} unresolved")
+    con.print(f"[bold]{_esc(s.layout)}[/bold] · {s.view} view · generic rank {s.generic_rank} · "
+              f"{s.deficiency} unresolved")  # fmt: skip
     table = Table(title="fewest of each type that keep what the layout knows (others kept)", title_justify="left")
     for col in ("type", "in layout", "needed", "spare"):
         table.add_column(col)
     for t in s.types:
         table.add_row(t["sensor"], str(t["count"]), str(t["minimum"]), _esc(" ".join(t["spare"]) or "none"))
     con.print(table)
+    if s.view != "emission":
+        con.print(
+            f"[yellow]{s.view} rank only: a global ambiguity (the mirror attitude of three depth sensors) "
+            f"is not counted; look for one with observa rank --view local --ambiguities[/yellow]"
+        )
 
 
 # --------------------------------------------------------------------------

@@ -162,6 +162,12 @@ def _matrix(view: str, model: PhysicalModel, x: np.ndarray) -> np.ndarray:
     return local_matrix(model, x) if view == "local" else dynamic_matrix(model, x)
 
 
+def deficiency(layout: Layout, view: str, seed: int = 0) -> int:
+    """States minus rank in ``view`` at the generic operating point of ``seed``."""
+    model = PhysicalModel.of(layout)
+    return len(model.states) - structure(_matrix(view, model, random_state(model, seed))).rank
+
+
 def _levels(states, observable, unseen) -> dict:
     return {s: 2 if s in observable else 0 if s in unseen else 1 for s in states}
 

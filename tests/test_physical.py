@@ -343,3 +343,16 @@ def test_a_diverged_run_says_where_and_json_stays_strict(capsys):
     assert np.isinf(run.covariance).all()
     print_json({"sigma": float(run.sigmas[-1, 0]), "ok": [1.0, float("nan")]})
     assert json.loads(capsys.readouterr().out) == {"ok": [1.0, None], "sigma": None}
+
+
+def test_minimum_layout_in_the_local_and_dynamic_views():
+    depth4 = str(LAYOUTS / "depth4.toml")
+    for view, rank, unresolved in (("emission", 4, 6), ("local", 3, 15), ("dynamic", 9, 9)):
+        data = json.loads(run_cli("minimum", depth4, "--view", view, "--json").stdout)
+        assert (data["view"], data["generic_rank"], data["deficiency"]) == (view, rank, unresolved)
+        spare = [] if view == "emission" else ["depth4"]  # the page's four; locally three (and a mirror)
+        assert data["types"] == [{"sensor": "depth", "count": 4, "minimum": 4 - len(spare), "spare": spare}]
+    human = run_cli("minimum", depth4, "--view", "local")
+    assert human.returncode == 0 and "global ambiguity" in human.stdout
+    bad = run_cli("minimum", depth4, "--view", "local", "--centripetal", "diagonal")
+    assert bad.returncode == 2 and "the local view is the full physics" in bad.stderr
