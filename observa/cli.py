@@ -242,7 +242,7 @@ def minimum(target: str, view: str, centripetal: str | None, with_: tuple, max_c
         raise UsageError("--with applies to a sensor TYPE, not to a layout")
     if view != "emission" and centripetal == "diagonal":
         raise UsageError(f"--centripetal diagonal: the {view} view is the full physics")
-    report = minimum_for_layout(_load(target, view, ("emission", "local", "dynamic")), centripetal, view)
+    report = minimum_for_layout(_load(target, view, VIEWS), centripetal, view)
     return _emit(report, as_json, render.spare_json, render.render_spare)
 
 

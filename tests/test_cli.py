@@ -61,9 +61,8 @@ def test_colour_follows_no_color():
 
 
 def test_unavailable_view_is_a_usage_error():
-    result = run_cli("minimum", ROBOSUB, "--view", "local")
-    assert result.returncode == 2
-    assert result.stderr == "observa: error: --view local: this command takes emission\n"
+    result = run_cli("verify", ROBOSUB, "--view", "local")
+    assert result.returncode == 2 and "Invalid value for '--view': 'local' is not 'dynamic'" in result.stderr
     at = run_cli("rank", ROBOSUB, "--at", "roll=3")
     assert (at.returncode, at.stderr) == (2, "observa: error: --at and --ambiguities apply to the local and dynamic views\n")
 
