@@ -145,6 +145,10 @@ def run_filter(model: PhysicalModel, times, readings, noise, truth, x0, P0, proc
 def _run(model, times, readings, noise, truth, x0, P0, process, ideal, read):
     from observa import kernels
 
+    n, T = len(model.states), len(times)
+    shapes = (np.shape(readings), np.shape(truth), np.shape(x0), np.shape(P0), np.shape(noise))
+    if shapes != ((T, len(model.measurements)), (T, n), (n,), (n, n), (len(model.measurements),)):
+        raise ValueError(f"run shapes {shapes} do not fit {T} samples of {n} states")  # compiled: no bounds checks
     He, Hb = model._split
     arrays = (np.ascontiguousarray(a, float) for a in (times, readings, np.asarray(noise, float) ** 2, truth, x0, P0))
     return kernels.run_filter(*arrays, He, Hb, np.array(_intensities(process)), ideal, read)

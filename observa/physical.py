@@ -155,7 +155,10 @@ class PhysicalModel:
         """:meth:`h` and :meth:`jacobian` in one evaluation (compiled)."""
         from observa import kernels
 
-        return kernels.h_and_jacobian(np.asarray(x, float), *self._split)
+        x = np.ascontiguousarray(x, float)
+        if x.shape != (len(self.states),):  # the compiled code does not check bounds
+            raise ValueError(f"state of shape {x.shape}: this layout has {len(self.states)} states")
+        return kernels.h_and_jacobian(x, *self._split)
 
     def jacobian(self, x: np.ndarray) -> np.ndarray:
         """``dh/dx`` at ``x`` (rows: measurements, columns: :attr:`states`)."""
@@ -192,7 +195,10 @@ def motion_step(x: np.ndarray, dt: float, scheme: str = "midpoint") -> tuple[np.
 
     if scheme not in ("midpoint", "euler"):
         raise ValueError(f"scheme {scheme!r}: midpoint or euler")
-    return kernels.motion_step(np.asarray(x, float), float(dt), scheme == "euler")
+    x = np.ascontiguousarray(x, float)
+    if x.ndim != 1 or len(x) < 18:  # the compiled code does not check bounds
+        raise ValueError(f"state of shape {x.shape}: the 18 kinematic states, then biases")
+    return kernels.motion_step(x, float(dt), scheme == "euler")
 
 
 def zyx_angles(R: np.ndarray) -> np.ndarray:

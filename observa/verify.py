@@ -4,16 +4,25 @@ The independent simulator (:mod:`observa.simulate`) moves the body and
 records every sensor from its own trajectory; the EKF (:mod:`observa.ekf`)
 runs twice from perturbed initial states, once with the default prior and
 once from the same start with a prior ten times wider.
-A state counts as *converged* when both hold:
+The filter has *learnt* along a direction when both hold:
 
-- the data taught the filter something: its final sigma is well below
-  (``<= 0.3x``) both its prior and the sigma of a filter that reads nothing
-  (prior and process noise alone, which for a random walk keeps growing);
-  and
-- its final sigma does not follow the prior: widening the prior 10x moves
-  it by less than ``sqrt(10)`` (the geometric midpoint between "not at all",
-  for an observable state, and "10x", for a state whose only information is
+- the data taught the filter something: its final sigma along it is well
+  below (``<= 0.3x``) both the prior's and that of a filter that reads
+  nothing (prior and process noise alone, which for a random walk keeps
+  growing); and
+- that sigma does not follow the prior: widening the prior 10x moves it by
+  less than ``sqrt(10)`` (the geometric midpoint between "not at all", for
+  an observable direction, and "10x", for one whose only information is
   its prior).
+
+The prediction is the ``dynamic`` view at the state the filter is judged
+at (the end of the run).  A state it calls observable must be learnt
+itself ("converged").  For a state it calls confounded or unseen, the claim
+is a hidden direction through the state (its projection onto the view's
+hidden subspace, in prior-scaled units), and that direction must not be
+learnt: a state's own sigma can look learnt merely because the hidden
+direction barely moves it.  They agree when "observable" matches
+"converged".
 
 No threshold is tuned to a layout: both criteria compare the filter with
 itself.  The judged runs are the *ideal* EKF (Jacobians at the true state,
@@ -23,8 +32,6 @@ linearisation keeps the symmetries of the nonlinear system: see
 a standard EKF, linearised at its own estimates, runs too, and the states it
 grows confident about without being observable are reported as its false
 confidence (the classic EKF inconsistency), not counted as disagreement.
-The prediction is the ``dynamic`` verdict at the run's own initial state;
-they agree when "observable" matches "converged".
 """
 
 from __future__ import annotations
@@ -184,6 +191,8 @@ def verify(layout: Layout, motion: str = "excite", duration: float = 60.0, rate:
             judged = along(e)
         else:  # the view's claim is a hidden direction through this state: test that direction
             d = sigma0 * (basis @ (basis.T @ (e / sigma0)))
+            if abs(d[j]) <= 1e-9 * np.abs(d).max(initial=0.0):
+                d = e  # the verdict's tolerance and the basis disagree: judge the state itself
             d = d / d[j]
             direction = {model.states[i]: float(c) for i, c in enumerate(d) if abs(c) > 1e-9}
             judged = along(d)
