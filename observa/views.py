@@ -146,7 +146,8 @@ def modulo_inputs(O: np.ndarray, T: np.ndarray, rtol: float = RTOL) -> np.ndarra
     n = O.shape[1]
     M, _ = without_negligible(np.hstack([O, T]), rtol)
     M, scale = equilibrate(M)
-    _, sv, vt = np.linalg.svd(M, full_matrices=True)
+    # every right singular vector, and no more left ones than needed (U of a tall M is big)
+    _, sv, vt = np.linalg.svd(M, full_matrices=M.shape[0] < M.shape[1])
     rank = int(np.sum(sv > rtol * sv[0])) if sv.size and sv[0] > 0 else 0
     hidden = vt[rank:, :n].T  # state parts of unit null vectors, in scaled coordinates
     if hidden.size == 0:
