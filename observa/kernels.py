@@ -9,7 +9,10 @@ the only implementation: :mod:`observa.physical` and :mod:`observa.ekf` call
 them from Python, and the filter loop calls them compiled.
 
 Small dense products are plain loops; numba's ``@`` would need SciPy's BLAS,
-a dependency this does not justify.  The state layout is fixed: the 18
+a dependency this does not justify.  numpy's error model: a division by
+zero (``1/cos(pitch)`` at the chart's singularity) gives inf or NaN, which
+the loop reports as divergence, not an exception; it also compiles about a
+third faster.  The state layout is fixed: the 18
 kinematic states (:data:`observa.physical.KINEMATIC`), then the biases.
 """
 
@@ -23,7 +26,7 @@ from numba import njit
 from observa import _features
 from observa.kinematics import rotation_zyx_rad
 
-_jit = njit(cache=True, fastmath={"reassoc", "contract"})
+_jit = njit(cache=True, fastmath={"reassoc", "contract"}, error_model="numpy")
 
 features_into = _jit(_features.features_into)
 rotation = _jit(rotation_zyx_rad)
