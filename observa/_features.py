@@ -7,7 +7,19 @@ import math
 
 
 def features_into(x, phi, jac):  # noqa: PLR0915
-    p_x, p_y, p_z, v_x, v_y, v_z, a_x, a_y, a_z, roll, pitch, yaw, w_x, w_y, w_z, alpha_x, alpha_y, alpha_z = x[0], x[1], x[2], x[3], x[4], x[5], x[6], x[7], x[8], x[9], x[10], x[11], x[12], x[13], x[14], x[15], x[16], x[17]
+    p_z = x[2]
+    a_x = x[6]
+    a_y = x[7]
+    a_z = x[8]
+    roll = x[9]
+    pitch = x[10]
+    yaw = x[11]
+    w_x = x[12]
+    w_y = x[13]
+    w_z = x[14]
+    alpha_x = x[15]
+    alpha_y = x[16]
+    alpha_z = x[17]
     t0 = math.sin(pitch)
     t1 = a_z*t0
     t2 = math.cos(pitch)

@@ -95,8 +95,9 @@ def feature_source() -> str:
         "",
         "",
         "def features_into(x, phi, jac):  # noqa: PLR0915",
-        f"    {', '.join(map(str, x))} = {', '.join(f'x[{i}]' for i in range(len(x)))}",
     ]
+    used = set().union(*(e.free_symbols for e in [*(v for _, v in subs), *reduced]))
+    lines += [f"    {v} = x[{i}]" for i, v in enumerate(x) if v in used]
     lines += [f"    {name} = {pycode(value)}" for name, value in subs]
     lines += [f"    {t} = {pycode(e)}" for t, e in zip(targets, reduced)]
     return "\n".join(lines) + "\n"
