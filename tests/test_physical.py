@@ -356,3 +356,31 @@ def test_minimum_layout_in_the_local_and_dynamic_views():
     assert human.returncode == 0 and "global ambiguity" in human.stdout
     bad = run_cli("minimum", depth4, "--view", "local", "--centripetal", "diagonal")
     assert bad.returncode == 2 and "the local view is the full physics" in bad.stderr
+
+
+def test_process_noise_is_the_integrated_white_jerk_model():
+    """Q against a quadrature of the continuous model: for each axis the chain
+    (p, v, a) driven by white jerk of intensity q_a and (w, alpha) by white
+    angular jerk of q_alpha; Q = q * integral of e^{As} g g^T e^{A^T s} ds."""
+    from observa.ekf import PROCESS, process_noise
+
+    model = PhysicalModel.of(load_layout(LAYOUTS / "gyroscopes_bias.toml"))
+    dt = 0.05
+    Q = process_noise(model.states, dt)
+    s = (np.arange(20_000) + 0.5) * (dt / 20_000)  # midpoint rule
+    chain3 = np.stack([s**2 / 2, s, np.ones_like(s)])  # e^{As} g for p'=v, v'=a, a'=noise
+    chain2 = np.stack([s, np.ones_like(s)])
+    want3 = PROCESS["a"] * (chain3 @ chain3.T) * (dt / 20_000)
+    want2 = PROCESS["alpha"] * (chain2 @ chain2.T) * (dt / 20_000)
+    floor = PROCESS["floor"] * dt
+    for axis in "xyz":
+        idx = [model.states.index(f"{k}_{axis}") for k in ("p", "v", "a")]
+        assert np.allclose(Q[np.ix_(idx, idx)], want3 + floor * np.eye(3), rtol=1e-6, atol=0)
+        idx = [model.states.index(f"{k}_{axis}") for k in ("w", "alpha")]
+        assert np.allclose(Q[np.ix_(idx, idx)], want2 + floor * np.eye(2), rtol=1e-6, atol=0)
+    biases = [j for j, name in enumerate(model.states) if name.startswith("b_")]
+    assert biases and np.allclose(np.diag(Q)[biases], (PROCESS["bias"] + PROCESS["floor"]) * dt)
+    off = Q.copy()
+    for j in range(len(Q)):  # nothing couples different axes or kinds
+        off[j, j] = 0.0
+    assert np.count_nonzero(off) == 3 * (6 + 2)
