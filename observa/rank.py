@@ -61,6 +61,12 @@ class GroupedVerdicts:
     def combinations(self) -> tuple:
         return tuple(c for g in self.groups for c in g.combinations)
 
+    def verdict(self, state: str) -> str:
+        """``observable``, ``unseen`` or ``confounded``."""
+        if state in self.observable:
+            return "observable"
+        return "unseen" if state in self.unseen else "confounded"
+
 
 @dataclass(frozen=True)
 class RankReport(GroupedVerdicts):

@@ -185,11 +185,20 @@ VIEW_TEXT = {
 }
 
 
+VIEW_DIFFERENCE = {
+    "local": "here R is a rotation and w_i·w_j are products of one w: equations the linear model lacks; "
+    "a second solution can remain (the mirror attitude of three depth sensors, the sign of w): "
+    "--ambiguities looks for one",
+    "dynamic": "here the motion model links the states over time (p' = v, v' = a, R' = R[w]x, w' = alpha)",
+}
+
+
 def view_json(r) -> dict:
     return {
         **verdict_json(r),
         "operating_point": dict(r.operating_point),
         "rank_drops": [dict(d) for d in r.rank_drops],
+        "emission_differs": [{"state": st, "here": here, "emission": em} for st, here, em in r.emission_differs],
         **(
             {"only_over_time": list(r.only_over_time), "never": list(r.never), "window": dict(r.window)}
             if r.view == "dynamic"
@@ -216,6 +225,14 @@ def render_view(r, quiet: bool = False) -> None:
     con.print(f"[bold]{summary}[/bold] (tolerance {r.rtol:g}·σmax after equilibration)")
     for d in r.rank_drops:
         con.print(f"[yellow]rank drops to {d['rank']} at {_esc(d['at'])}[/yellow]: loses {_esc(' '.join(d['lost']))}")
+    if r.emission_differs:
+        pairs: dict = {}
+        for st, here, em in r.emission_differs:
+            pairs.setdefault((here, em), []).append(st)
+        said = "; ".join(f"{here} here, {em} there: {' '.join(sts)}" for (here, em), sts in pairs.items())
+        con.print(f"[yellow]differs from the emission view[/yellow] (the source page's linear model, R's entries "
+                  f"and the rate products w_i·w_j free unknowns): {_esc(said)}")  # fmt: skip
+        con.print("  " + _esc(VIEW_DIFFERENCE[r.view]))
     if r.view == "dynamic":
         con.print(f"observable only over time: {_esc(' '.join(r.only_over_time)) or 'nothing'}")
         con.print(f"never observable: {_esc(' '.join(r.never)) or 'nothing'}")

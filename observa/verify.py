@@ -141,12 +141,6 @@ def _orthonormal(rows: np.ndarray) -> np.ndarray:
     return q
 
 
-def _verdict(state, report) -> str:
-    if state in report.observable:
-        return "observable"
-    return "unseen" if state in report.unseen else "confounded"
-
-
 def verify(layout: Layout, motion: str = "excite", duration: float = 60.0, rate: float = 100.0,
            seed: int = 0) -> VerifyReport:  # fmt: skip
     """Simulate, filter twice, and compare with the dynamic verdicts."""
@@ -160,9 +154,6 @@ def verify(layout: Layout, motion: str = "excite", duration: float = 60.0, rate:
     rec = record(layout, Motion.named(motion, seed), duration, rate, seed)
     # the verdicts, and the hidden directions, at the state the filter is judged at
     predicted, hidden = view_structure(layout, "dynamic", x=rec.truth[-1])
-    from observa.rank import analyze_rank
-
-    emission = analyze_rank(layout, "full", condition_seconds=0)
     sigma0 = prior_sigma(model)
     rng = np.random.default_rng(seed + 7)
     unit = rng.normal(0.0, 1.0, len(sigma0))
@@ -184,7 +175,7 @@ def verify(layout: Layout, motion: str = "excite", duration: float = 60.0, rate:
 
     checks = []
     for j, s in enumerate(model.states):
-        verdict = _verdict(s, predicted)
+        verdict = predicted.verdict(s)
         e = np.eye(len(sigma0))[j]
         direction = None
         if verdict == "observable":
@@ -197,7 +188,7 @@ def verify(layout: Layout, motion: str = "excite", duration: float = 60.0, rate:
             direction = {model.states[i]: float(c) for i, c in enumerate(d) if abs(c) > 1e-9}
             judged = along(d)
         converged = judged.learnt
-        em = _verdict(s, emission) if s in emission.states and not s.startswith("a_") else None
+        em = predicted.emission.get(s)
         standard_ok = bool(standard.sigmas[-1, j] <= SHRINK * min(np.sqrt(free[j, j]), sigma0[j]))
         checks.append(StateCheck(s, verdict, em, converged, converged == (verdict == "observable"),
                                  float(narrow.errors[0, j]), float(narrow.errors[-1, j]),

@@ -62,6 +62,12 @@ class ViewReport(GroupedVerdicts):
     local_observable: tuple = ()  # dynamic view: what one instant already gives
     window: dict = field(default_factory=dict)
     ambiguities: tuple | None = None  # local view, when searched: ambiguity.Ambiguity
+    emission: dict = field(default_factory=dict)  # the emission view's verdicts of the states both views have
+
+    @property
+    def emission_differs(self) -> tuple:
+        """``(state, verdict here, emission verdict)`` where the views disagree."""
+        return tuple((st, self.verdict(st), v) for st, v in self.emission.items() if v != self.verdict(st))
 
     @property
     def only_over_time(self) -> tuple:
@@ -169,6 +175,16 @@ def deficiency(layout: Layout, view: str, seed: int = 0) -> int:
     return len(model.states) - structure(_matrix(view, model, random_state(model, seed))).rank
 
 
+def emission_verdicts(layout: Layout, states: tuple) -> dict:
+    """The emission view's verdicts (full physics) of the physical states it
+    also has: ``p_z``, ``alpha``, ``w``, biases (its ``a`` is body-frame and
+    its attitude is R's entries, so those are not the same states)."""
+    from observa.rank import analyze_rank
+
+    em = analyze_rank(layout, "full", condition_seconds=0)
+    return {s: em.verdict(s) for s in states if s in em.states and not s.startswith("a_")}
+
+
 def _levels(states, observable, unseen) -> dict:
     return {s: 2 if s in observable else 0 if s in unseen else 1 for s in states}
 
@@ -228,6 +244,7 @@ def _report(layout, view, model, x, st, generic: int, seed: int, ambiguities: bo
         found = find_ambiguities(layout, observable if view == "local" else local_obs, seed)
     point = {s: float(np.degrees(v)) if s in ANGLES else float(v) for s, v in zip(states, x)}
     return ViewReport(
+        emission=emission_verdicts(layout, states),
         view=view,
         layout=layout.name or layout.source,
         states=states,

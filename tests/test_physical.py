@@ -384,3 +384,14 @@ def test_process_noise_is_the_integrated_white_jerk_model():
     for j in range(len(Q)):  # nothing couples different axes or kinds
         off[j, j] = 0.0
     assert np.count_nonzero(off) == 3 * (6 + 2)
+
+
+def test_physical_views_say_where_they_differ_from_the_page_model():
+    out = run_cli("rank", str(LAYOUTS / "depth3.toml"), "--view", "local")
+    assert out.returncode == 0
+    assert "differs from the emission view" in out.stdout and "observable here, confounded there: p_z" in out.stdout
+    assert "--ambiguities looks for one" in out.stdout
+    data = json.loads(run_cli("rank", str(LAYOUTS / "depth3.toml"), "--view", "local", "--json").stdout)
+    assert data["emission_differs"] == [{"state": "p_z", "here": "observable", "emission": "confounded"}]
+    data = json.loads(run_cli("rank", str(LAYOUTS / "depth4.toml"), "--view", "local", "--json").stdout)
+    assert data["emission_differs"] == []  # four non-coplanar sensors: p_z in both
