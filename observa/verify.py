@@ -99,7 +99,7 @@ class StateCheck:
     sigma_wide: float
     prior: float
     sigma_uninformed: float  # a filter that reads nothing
-    standard_converged: bool  # the standard EKF, linearised at its estimates
+    standard_converged: bool  # the standard EKF (linearised at its estimates) learnt along the same direction
     judged: "Judged"  # what the judgement read: the state's own sigmas, or those along `hidden`
     hidden: dict | None = None  # for a state not observable: the hidden direction judged, {state: coefficient}
 
@@ -163,14 +163,15 @@ def verify(layout: Layout, motion: str = "excite", duration: float = 60.0, rate:
     def run(scale: float, ideal: bool):
         return run_filter(model, rec.times, rec.readings, rec.noise, rec.truth, x0, P0 * scale**2, ideal=ideal)
 
-    narrow, wide, standard = run(1.0, True), run(WIDEN, True), run(1.0, False)
+    narrow, wide = run(1.0, True), run(WIDEN, True)
+    standard, standard_wide = run(1.0, False), run(WIDEN, False)
     free = prior_only_covariance(model, rec.times, rec.truth, P0)
     basis = _orthonormal(hidden.directions / sigma0) if len(hidden.directions) else np.zeros((len(sigma0), 0))
 
-    def along(d) -> Judged:
+    def along(d, runs=(narrow, wide)) -> Judged:
         """Sigmas along ``d`` (infinite after a run diverged)."""
         with np.errstate(invalid="ignore"):
-            values = (float(np.sqrt(d @ C @ d)) for C in (narrow.covariance, wide.covariance, P0, free))
+            values = (float(np.sqrt(d @ C @ d)) for C in (runs[0].covariance, runs[1].covariance, P0, free))
             return Judged(*(v if np.isfinite(v) else np.inf for v in values))
 
     checks = []
@@ -178,6 +179,7 @@ def verify(layout: Layout, motion: str = "excite", duration: float = 60.0, rate:
         verdict = predicted.verdict(s)
         e = np.eye(len(sigma0))[j]
         direction = None
+        d = e
         if verdict == "observable":
             judged = along(e)
         else:  # the view's claim is a hidden direction through this state: test that direction
@@ -189,7 +191,7 @@ def verify(layout: Layout, motion: str = "excite", duration: float = 60.0, rate:
             judged = along(d)
         converged = judged.learnt
         em = predicted.emission.get(s)
-        standard_ok = bool(standard.sigmas[-1, j] <= SHRINK * min(np.sqrt(free[j, j]), sigma0[j]))
+        standard_ok = along(d, (standard, standard_wide)).learnt  # the same judgement of the standard EKF
         checks.append(StateCheck(s, verdict, em, converged, converged == (verdict == "observable"),
                                  float(narrow.errors[0, j]), float(narrow.errors[-1, j]),
                                  float(narrow.sigmas[-1, j]), float(wide.sigmas[-1, j]), float(sigma0[j]),

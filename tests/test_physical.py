@@ -137,8 +137,15 @@ def test_verify_agrees_with_the_dynamic_view(name):
 
 
 def test_verify_reports_the_standard_ekf_false_confidence():
+    """Judged like the ideal filter (along the hidden direction, prior widened
+    too): the standard EKF turns heading about the field, and tilt from
+    accelerometers, into false information; three biased gyroscopes'
+    w + b combination is prior-level in both filters, so no false confidence."""
     r = verify(load_layout(LAYOUTS / "gyroscope_magnetometer.toml"), duration=20, rate=50)
     assert r.false_confidence == ("roll", "pitch", "yaw")
+    r = verify(load_layout(LAYOUTS / "accelerometers4_full.toml"))  # a minute at 100 Hz, the default
+    assert r.passed and r.false_confidence == ("a_x", "a_y", "a_z", "roll", "pitch", "yaw")
+    assert verify(load_layout(LAYOUTS / "gyroscopes_bias.toml"), duration=20, rate=50).false_confidence == ()
 
 
 def _world_rotation(x, t, e, g):
