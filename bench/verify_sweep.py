@@ -1,6 +1,6 @@
 """verify on every bundled layout over several motions and seeds, with margins.
 
-Run from the repository root:  python bench/verify_sweep.py [motion:seed ...]
+Run from the repository root:  python bench/verify_sweep.py [motion:seed ... | random:seed:count]
 
 Not a timing: it shows how far each judgement sits from its line.  For a
 state the dynamic view calls observable, the "learnt" ratio (final sigma over
@@ -24,6 +24,36 @@ from observa.layout import load_layout  # noqa: E402
 from observa.verify import SHRINK, WIDEN, verify  # noqa: E402
 
 DEFAULT = ("excite:0", "excite:1", "tumble:3", "cruise:0")
+KINDS = ("accelerometer", "gyroscope", "magnetometer", "depth")
+
+
+def random_layouts(seed: int, count: int):
+    """``count`` seeded random layouts (1-5 sensors of random kinds, positions,
+    mountings, axis subsets and biases), each with a random motion and seed:
+    layouts nobody designed, to see where the judgement and the view part."""
+    from observa.layout import layout_from_dict
+
+    rng = np.random.default_rng(seed)
+    for trial in range(count):
+        sensors = []
+        for _ in range(rng.integers(1, 6)):
+            kind = str(rng.choice(KINDS))
+            table: dict = {"type": kind}
+            if kind in ("accelerometer", "depth"):
+                table["position"] = [float(v) for v in rng.uniform(-0.5, 0.5, 3)]
+            if kind != "depth":
+                if rng.random() < 0.3:
+                    table["axes"] = [str(a) for a in rng.choice(["x", "y", "z"], rng.integers(1, 3), replace=False)]
+                if rng.random() < 0.4:
+                    table["rotation"] = [float(v) for v in rng.uniform(-90, 90, 3)]
+                if kind in ("accelerometer", "gyroscope") and rng.random() < 0.4:
+                    table["bias"] = True
+            sensors.append(table)
+        name = f"random {seed}:{trial} " + "+".join(t["type"][:4] + ("/b" if t.get("bias") else "") for t in sensors)
+        yield layout_from_dict({"name": name, "sensors": sensors}, name), str(rng.choice(MOTIONS)), int(rng.integers(100))
+
+
+MOTIONS = ("excite", "tumble", "cruise")
 
 
 def ratios(c) -> tuple[float, float]:
@@ -37,26 +67,39 @@ def closeness(c) -> float:
     return max(learnt / SHRINK, prior / np.sqrt(WIDEN))
 
 
-def main(configs) -> int:
-    failures = 0
+def runs(configs):
+    """``(label, layout, motion, seed)``: ``motion:seed`` over the bundled
+    layouts, or ``random:seed:count``."""
     for config in configs:
+        if config.startswith("random:"):
+            _, seed, count = config.split(":")
+            for lay, motion, run_seed in random_layouts(int(seed), int(count)):
+                yield f"{motion}:{run_seed}", lay, motion, run_seed
+            continue
         motion, seed = config.split(":")
         for path in sorted((ROOT / "layouts").glob("*.toml")):
             zero_rate = "zero_rate" in path.stem
             if zero_rate and motion != "excite":
                 continue
-            r = verify(load_layout(path), motion="still" if zero_rate else motion, seed=int(seed))
-            obs = [c for c in r.checks if c.predicted == "observable"]
-            other = [c for c in r.checks if c.predicted != "observable"]
-            worst = max(obs, key=closeness, default=None)
-            nearest = min(other, key=closeness, default=None)
-            show = lambda c: f"{c.state} {closeness(c):.2f}" if c else "-"  # noqa: E731
-            wrong = [c.state for c in r.checks if not c.agrees]
-            failures += bool(wrong)
-            print(f"{config:10s} {path.stem:28s} {'agree' if not wrong else 'DISAGREE'}  "
-                  f"observable, nearest the line: {show(worst):16s} others, nearest: {show(nearest):16s} "
-                  f"{' '.join(wrong)}", flush=True)  # fmt: skip
-    print(f"{failures} disagreement(s)")
+            yield config, load_layout(path), "still" if zero_rate else motion, int(seed)
+
+
+def main(configs) -> int:
+    failures = total = 0
+    for config, lay, motion, seed in runs(configs):
+        r = verify(lay, motion=motion, seed=seed)
+        obs = [c for c in r.checks if c.predicted == "observable"]
+        other = [c for c in r.checks if c.predicted != "observable"]
+        worst = max(obs, key=closeness, default=None)
+        nearest = min(other, key=closeness, default=None)
+        show = lambda c: f"{c.state} {closeness(c):.2f}" if c else "-"  # noqa: E731
+        wrong = [c.state for c in r.checks if not c.agrees]
+        failures += bool(wrong)
+        total += 1
+        print(f"{config:10s} {r.layout[:34]:34s} {'agree' if not wrong else 'DISAGREE'}  "
+              f"observable, nearest the line: {show(worst):16s} others, nearest: {show(nearest):16s} "
+              f"{' '.join(wrong)}", flush=True)  # fmt: skip
+    print(f"{failures} of {total} run(s) with a disagreement")
     return 1 if failures else 0
 
 
