@@ -68,6 +68,12 @@ def equilibrate(H: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
     return Hr / scale, scale
 
 
+def orthonormal(columns: np.ndarray) -> np.ndarray:
+    """An orthonormal basis (columns) of the span of ``columns`` (assumed independent)."""
+    q, _ = np.linalg.qr(columns)
+    return q
+
+
 def without_negligible(H: np.ndarray, rtol: float = RTOL) -> tuple[np.ndarray, tuple]:
     """``(H', zero columns)``: ``H`` with its negligible columns and rows set
     to exact zeros, before anything scales them.

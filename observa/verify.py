@@ -43,6 +43,7 @@ import numpy as np
 from observa.ekf import prior_only_covariance, run_filter
 from observa.errors import UsageError
 from observa.layout import Layout
+from observa.linalg import orthonormal
 from observa.physical import PhysicalModel
 from observa.simulate import Motion, record
 from observa.views import view_structure
@@ -135,12 +136,6 @@ class VerifyReport:
         return tuple(c.state for c in self.checks if c.standard_converged and c.predicted != "observable")
 
 
-def _orthonormal(rows: np.ndarray) -> np.ndarray:
-    """Columns: an orthonormal basis of the span of ``rows``."""
-    q, _ = np.linalg.qr(rows.T)
-    return q
-
-
 def verify(layout: Layout, motion: str = "excite", duration: float = 60.0, rate: float = 100.0,
            seed: int = 0) -> VerifyReport:  # fmt: skip
     """Simulate, filter twice, and compare with the dynamic verdicts."""
@@ -153,7 +148,7 @@ def verify(layout: Layout, motion: str = "excite", duration: float = 60.0, rate:
     model = PhysicalModel.of(layout)
     rec = record(layout, Motion.named(motion, seed), duration, rate, seed)
     # the verdicts, and the hidden directions, at the state the filter is judged at
-    predicted, hidden = view_structure(layout, "dynamic", x=rec.truth[-1])
+    predicted, hidden = view_structure(layout, "dynamic", x=rec.truth[-1], compare=True)
     sigma0 = prior_sigma(model)
     rng = np.random.default_rng(seed + 7)
     unit = rng.normal(0.0, 1.0, len(sigma0))
@@ -166,7 +161,7 @@ def verify(layout: Layout, motion: str = "excite", duration: float = 60.0, rate:
     narrow, wide = run(1.0, True), run(WIDEN, True)
     standard, standard_wide = run(1.0, False), run(WIDEN, False)
     free = prior_only_covariance(model, rec.times, rec.truth, P0)
-    basis = _orthonormal(hidden.directions / sigma0) if len(hidden.directions) else np.zeros((len(sigma0), 0))
+    basis = orthonormal((hidden.directions / sigma0).T) if len(hidden.directions) else np.zeros((len(sigma0), 0))
 
     def along(d, runs=(narrow, wide)) -> Judged:
         """Sigmas along ``d`` (infinite after a run diverged)."""

@@ -29,7 +29,7 @@ import numpy as np
 
 from observa.errors import UsageError
 from observa.layout import Layout
-from observa.linalg import RTOL, equilibrate, structure, without_negligible
+from observa.linalg import RTOL, equilibrate, orthonormal, structure, without_negligible
 from observa.physical import ANGLES, PhysicalModel, random_state
 from observa.rank import Group, GroupedVerdicts, verdicts
 
@@ -161,7 +161,7 @@ def modulo_inputs(O: np.ndarray, T: np.ndarray, rtol: float = RTOL) -> np.ndarra
     U, s2, _ = np.linalg.svd(hidden, full_matrices=False)
     # state parts of rounding size belong to input sequences that reach no reading (d = 0)
     basis = U[:, s2 > np.sqrt(rtol)] / scale[:n, None]  # back to the caller's coordinates
-    Q, _ = np.linalg.qr(basis)
+    Q = orthonormal(basis)
     return np.eye(n) - Q @ Q.T
 
 
@@ -202,23 +202,24 @@ def analyze_view(
     >>> "b_gyroscope1_x" in r.observable, "b_gyroscope1_x" in r.local_observable
     (True, False)
     """
-    report, _ = view_structure(layout, view, at, seed, x, ambiguities)
+    report, _ = view_structure(layout, view, at, seed, x, ambiguities, compare=True)
     return report
 
 
 def view_structure(layout: Layout, view: str, at: dict | None = None, seed: int = 0,
-                   x: np.ndarray | None = None, ambiguities: bool = False):  # fmt: skip
-    """``(report, structure)``: the view's report and the factorization it was read from."""
+                   x: np.ndarray | None = None, ambiguities: bool = False, compare: bool = False):  # fmt: skip
+    """``(report, structure)``: the view's report and the factorization it was read from;
+    ``compare`` adds the emission view's verdicts (one more analysis)."""
     model = PhysicalModel.of(layout)
     explicit = x is not None or bool(at)
     if x is None:
         x = random_state(model, seed, at)
     st = structure(_matrix(view, model, x))
     generic = structure(_matrix(view, model, random_state(model, seed))).rank if explicit else st.rank
-    return _report(layout, view, model, x, st, generic, seed, ambiguities), st
+    return _report(layout, view, model, x, st, generic, seed, ambiguities, compare), st
 
 
-def _report(layout, view, model, x, st, generic: int, seed: int, ambiguities: bool) -> ViewReport:
+def _report(layout, view, model, x, st, generic: int, seed: int, ambiguities: bool, compare: bool) -> ViewReport:
     states = model.states
     observable, unseen, groups, directions = verdicts(states, st)
     here = _levels(states, observable, unseen)
@@ -244,7 +245,7 @@ def _report(layout, view, model, x, st, generic: int, seed: int, ambiguities: bo
         found = find_ambiguities(layout, observable if view == "local" else local_obs, seed)
     point = {s: float(np.degrees(v)) if s in ANGLES else float(v) for s, v in zip(states, x)}
     return ViewReport(
-        emission=emission_verdicts(layout, states),
+        emission=emission_verdicts(layout, states) if compare else {},
         view=view,
         layout=layout.name or layout.source,
         states=states,
