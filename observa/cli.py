@@ -220,6 +220,7 @@ def minimum(target: str, view: str, centripetal: str | None, with_: tuple, max_c
         observa minimum accelerometer --centripetal diagonal
         observa minimum gyroscope --with bias=true
         observa minimum layouts/robosub.toml
+        observa minimum layouts/depth4.toml --view local
     """
     import difflib
     from pathlib import Path
