@@ -78,7 +78,7 @@ def large_layout(n: int, bias: bool):
 
 
 def in_process_large(bias: bool) -> tuple[float, int, int]:
-    from observa.rank import analyze_rank
+    from observa.analysis.rank import analyze_rank
 
     lay = large_layout(200, bias)
     times = []
@@ -93,7 +93,7 @@ def in_process_reference() -> tuple[float, float]:
     import numpy as np
 
     from observa.layout import load_layout
-    from observa.rank import analyze_rank
+    from observa.analysis.rank import analyze_rank
 
     lay = load_layout(ROOT / "layouts" / "robosub.toml")
     analyze_rank(lay)  # one-time derivation of the templates

@@ -28,12 +28,12 @@ import numpy as np
 ROOT = Path(__file__).resolve().parent.parent
 sys.path.insert(0, str(ROOT))
 
-from observa.ekf import ekf_predict, ekf_update, process_noise, run_filter  # noqa: E402
+from observa.filter.ekf import ekf_predict, ekf_update, process_noise, run_filter  # noqa: E402
 from observa.layout import load_layout  # noqa: E402
-from observa.physical import PhysicalModel  # noqa: E402
-from observa.simulate import Motion, record  # noqa: E402
-from observa.verify import prior_sigma  # noqa: E402
-from observa.views import analyze_view  # noqa: E402
+from observa.model.physical import PhysicalModel  # noqa: E402
+from observa.filter.simulate import Motion, record  # noqa: E402
+from observa.filter.verify import prior_sigma  # noqa: E402
+from observa.analysis.views import analyze_view  # noqa: E402
 
 
 def filterpy_steps(model, rec, x0, P0) -> float:

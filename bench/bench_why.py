@@ -25,10 +25,10 @@ from pathlib import Path
 ROOT = Path(__file__).resolve().parent.parent
 sys.path.insert(0, str(ROOT))
 
-from observa.emission import build_emission  # noqa: E402
+from observa.model.emission import build_emission  # noqa: E402
 from observa.layout import layout_from_dict, load_layout  # noqa: E402
-from observa.linalg import removal_drops, removal_drops_naive, structure  # noqa: E402
-from observa.rank import generic_rank  # noqa: E402
+from observa.analysis.linalg import removal_drops, removal_drops_naive, structure  # noqa: E402
+from observa.analysis.rank import generic_rank  # noqa: E402
 
 N = 7
 
@@ -65,7 +65,7 @@ def sympy_rank_seconds(cap: float) -> tuple[float, bool]:
         f"""
         import sys, time
         sys.path.insert(0, {str(ROOT)!r})
-        from observa.emission import build_emission
+        from observa.model.emission import build_emission
         from observa.layout import layout_from_dict
         sensors = [{{"type": "accelerometer", "name": f"a{{i}}", "position": "generic"}} for i in range(3)]
         M = build_emission(layout_from_dict({{"sensors": sensors}})).symbolic()

@@ -21,7 +21,7 @@ ROOT = Path(__file__).resolve().parent.parent
 sys.path.insert(0, str(ROOT))
 
 from observa.layout import load_layout  # noqa: E402
-from observa.verify import SHRINK, WIDEN, verify  # noqa: E402
+from observa.filter.verify import SHRINK, WIDEN, verify  # noqa: E402
 
 DEFAULT = ("excite:0", "excite:1", "tumble:3", "cruise:0")
 KINDS = ("accelerometer", "gyroscope", "magnetometer", "depth")

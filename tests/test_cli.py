@@ -127,7 +127,8 @@ def test_usage_errors(args):
 
 def test_internal_error_is_not_exit_2(monkeypatch):
     """A bug is reported as a bug (exit 70), never as bad input."""
-    from observa import cli, rank
+    from observa import cli
+    from observa.analysis import rank
 
     def boom(*a, **k):
         raise ZeroDivisionError("oops")

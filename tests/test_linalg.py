@@ -6,7 +6,7 @@ import numpy as np
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
-from observa.linalg import components, rank_mod_p, rref, structure
+from observa.analysis.linalg import components, rank_mod_p, rref, structure
 
 P = 2_147_483_647
 

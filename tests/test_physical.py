@@ -11,13 +11,13 @@ import pytest
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
-from observa.ekf import ideal_transition, run_filter
-from observa.kinematics import rotation_zyx_rad
+from observa.filter.ekf import ideal_transition, run_filter
+from observa.model.kinematics import rotation_zyx_rad
 from observa.layout import load_layout
-from observa.physical import PhysicalModel, euler_to_body, motion_step, random_state, zyx_angles
-from observa.simulate import Motion, gravity_world, record
-from observa.verify import prior_sigma, verify
-from observa.views import analyze_view
+from observa.model.physical import PhysicalModel, euler_to_body, motion_step, random_state, zyx_angles
+from observa.filter.simulate import Motion, gravity_world, record
+from observa.filter.verify import prior_sigma, verify
+from observa.analysis.views import analyze_view
 
 from helpers import layout, run_cli
 
@@ -215,7 +215,7 @@ def test_rank_views_in_the_cli():
 
 
 def test_mirror_attitude_of_three_depth_sensors_and_not_of_four():
-    from observa.ambiguity import find_ambiguities
+    from observa.analysis.ambiguity import find_ambiguities
 
     three = load_layout(LAYOUTS / "depth3.toml")
     found = find_ambiguities(three, analyze_view(three, "local").observable)
@@ -225,7 +225,7 @@ def test_mirror_attitude_of_three_depth_sensors_and_not_of_four():
 
 
 def test_accelerometers_cannot_tell_the_sign_of_the_rates():
-    from observa.ambiguity import find_ambiguities
+    from observa.analysis.ambiguity import find_ambiguities
 
     lay = load_layout(LAYOUTS / "accelerometers4_full.toml")
     r = analyze_view(lay, "local")
@@ -246,7 +246,7 @@ def test_ambiguities_in_the_cli():
 @settings(max_examples=8, deadline=None)
 @given(st.integers(0, 10_000), st.sampled_from(["robosub", "gyroscope_magnetometer", "depth3"]))
 def test_filter_covariance_is_symmetric_positive_semidefinite(seed, name):
-    from observa.ekf import ekf_predict, ekf_update, process_noise
+    from observa.filter.ekf import ekf_predict, ekf_update, process_noise
 
     lay = load_layout(LAYOUTS / f"{name}.toml")
     model = PhysicalModel.of(lay)
@@ -273,9 +273,9 @@ def test_verify_plot_errors_are_exit_2(tmp_path):
 
 @pytest.mark.parametrize("name", ["robosub", "depth3"])
 def test_compiled_filter_matches_the_numpy_reference(name):
-    """The compiled loop (observa.kernels) against a plain loop over the
+    """The compiled loop (observa.model.kernels) against a plain loop over the
     numpy functions ekf_predict / ekf_update (inverse, not Cholesky)."""
-    from observa.ekf import ekf_predict, ekf_update, process_noise
+    from observa.filter.ekf import ekf_predict, ekf_update, process_noise
 
     lay = load_layout(LAYOUTS / f"{name}.toml")
     model = PhysicalModel.of(lay)
@@ -298,7 +298,7 @@ def test_generated_features_match_the_derivation():
     derived feature map and Jacobian, at random states."""
     import sympy as sp
 
-    from observa.physical import feature_expressions, phi_and_jacobian
+    from observa.model.physical import feature_expressions, phi_and_jacobian
 
     x, phi, jac = feature_expressions()
     f = sp.lambdify([x], [phi, jac], modules="numpy")
@@ -337,7 +337,7 @@ def test_verify_judges_a_confounded_state_along_its_hidden_direction():
 
 
 def test_a_diverged_run_says_where_and_json_stays_strict(capsys):
-    from observa.terminal import print_json
+    from observa.render.terminal import print_json
 
     model = PhysicalModel.of(load_layout(LAYOUTS / "depth3.toml"))
     rec = record(model.layout, Motion.named("excite", 0), 1.0, 20.0, seed=0)
@@ -369,7 +369,7 @@ def test_process_noise_is_the_integrated_white_jerk_model():
     """Q against a quadrature of the continuous model: for each axis the chain
     (p, v, a) driven by white jerk of intensity q_a and (w, alpha) by white
     angular jerk of q_alpha; Q = q * integral of e^{As} g g^T e^{A^T s} ds."""
-    from observa.ekf import PROCESS, process_noise
+    from observa.filter.ekf import PROCESS, process_noise
 
     model = PhysicalModel.of(load_layout(LAYOUTS / "gyroscopes_bias.toml"))
     dt = 0.05

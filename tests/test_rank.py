@@ -11,10 +11,10 @@ import pytest
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
-from observa.emission import build_emission
-from observa.kinematics import rotation_zyx, zyx_from_matrix
+from observa.model.emission import build_emission
+from observa.model.kinematics import rotation_zyx, zyx_from_matrix
 from observa.layout import load_layout
-from observa.rank import analyze_rank
+from observa.analysis.rank import analyze_rank
 
 from helpers import layout
 

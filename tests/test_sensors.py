@@ -1,6 +1,6 @@
 """Every derived sensor model against the independent finite-difference simulator.
 
-The simulator (observa.simulate) moves a rigid body along a smooth random
+The simulator (observa.filter.simulate) moves a rigid body along a smooth random
 trajectory and differentiates positions numerically; it never calls a model.
 The model's emission row times the feature vector at the same instant must
 match the simulated reading to 1e-6 relative.
@@ -11,9 +11,9 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
-from observa.emission import build_emission
-from observa.kinematics import rotation_zyx
-from observa.simulate import Motion, gravity_world
+from observa.model.emission import build_emission
+from observa.model.kinematics import rotation_zyx
+from observa.filter.simulate import Motion, gravity_world
 
 from helpers import layout
 

@@ -10,13 +10,13 @@ import pytest
 import sympy as sp
 from hypothesis import given, settings
 
-from observa.degeneracy import exact_condition, symbolize
-from observa.deps import analyze_deps
-from observa.emission import build_emission
+from observa.analysis.degeneracy import exact_condition, symbolize
+from observa.analysis.deps import analyze_deps
+from observa.model.emission import build_emission
 from observa.layout import load_layout
-from observa.linalg import removal_drops, removal_drops_naive, structure
-from observa.minimum import minimum_for_layout, minimum_for_type
-from observa.rank import analyze_rank
+from observa.analysis.linalg import removal_drops, removal_drops_naive, structure
+from observa.analysis.minimum import minimum_for_layout, minimum_for_type
+from observa.analysis.rank import analyze_rank
 
 from helpers import layout, run_cli
 from test_rank import sensor_lists
@@ -216,8 +216,8 @@ def test_minimum_cli():
 
 
 def test_deps_in_the_dynamic_view():
-    from observa.physical import PhysicalModel
-    from observa.views import _matrix, random_state
+    from observa.model.physical import PhysicalModel
+    from observa.analysis.views import _matrix, random_state
 
     lay = load_layout(LAYOUTS / "gyroscope_magnetometer.toml")
     d = analyze_deps(lay, view="dynamic")

@@ -22,7 +22,7 @@ from observa.sensors.base import (
     scale,
     transpose,
 )
-from observa.symbols import AXES, Sym, group_states
+from observa.model.symbols import AXES, Sym, group_states
 
 
 def derive(centripetal: str, bias: bool):

@@ -1,7 +1,7 @@
 """What every sensor kind provides, and the derivation machinery they share.
 
 A kind derives its model once per structural option (centripetal model, bias
-or not) in the polynomial ring of :class:`observa.symbols.Sym`: the *reading*
+or not) in the polynomial ring of :class:`observa.model.symbols.Sym`: the *reading*
 is a vector of polynomials in the kinematic quantities and the sensor's
 parameters.  Its emission block is the Jacobian with respect to the feature
 states, in which the reading must be linear.  The block's entries are
@@ -19,7 +19,7 @@ from typing import Callable
 
 import numpy as np
 
-from observa.symbols import LOCAL_BIAS, PARAMS, Sym
+from observa.model.symbols import LOCAL_BIAS, PARAMS, Sym
 
 #: Layout keys every kind accepts.
 COMMON_KEYS = ("type", "name", "noise")
@@ -62,7 +62,7 @@ class Template:
     axes : tuple of str
         Row labels (``x y z`` for triaxial kinds, ``""`` for a scalar).
     param_groups : tuple of str
-        Keys of :data:`observa.symbols.PARAMS`, in parameter order.
+        Keys of :data:`observa.model.symbols.PARAMS`, in parameter order.
     """
 
     readings: list
@@ -216,7 +216,7 @@ class SensorKind:
     position_required : bool
         Whether the sensor's point on the body enters its model.
     brings : tuple of str
-        Emission state groups it brings (:data:`observa.symbols.GROUPS`).
+        Emission state groups it brings (:data:`observa.model.symbols.GROUPS`).
     derive : Callable[[str, bool], Template]
         Derivation ``(centripetal, bias) -> Template``.
     rows : tuple of str
@@ -224,7 +224,7 @@ class SensorKind:
         the ``axes`` key lets a layout keep a subset.
     simulate : Callable[[Sensor, Trajectory], ndarray]
         Its full reading ``(T, rows)`` computed from a simulated trajectory
-        (:class:`observa.simulate.Trajectory`: finite differences of point
+        (:class:`observa.filter.simulate.Trajectory`: finite differences of point
         positions and attitudes), never from the derived model: the
         independent side of every cross-check.
     noise : float

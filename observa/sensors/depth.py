@@ -9,7 +9,7 @@ height, the negative of depth: the sign does not change what is observable.)
 from __future__ import annotations
 
 from observa.sensors.base import SensorKind, make_template, matvec
-from observa.symbols import Sym, group_states
+from observa.model.symbols import Sym, group_states
 
 
 def derive(centripetal: str, bias: bool):

@@ -9,7 +9,7 @@ that any number of biased gyroscopes stays three equations short.
 from __future__ import annotations
 
 from observa.sensors.base import SensorKind, add, bias_states, make_template, matvec, transpose
-from observa.symbols import AXES, Sym, group_states
+from observa.model.symbols import AXES, Sym, group_states
 
 
 def derive(centripetal: str, bias: bool):

@@ -8,7 +8,7 @@ entries of ``R``; position does not enter (a uniform field).
 from __future__ import annotations
 
 from observa.sensors.base import SensorKind, make_template, matvec, transpose
-from observa.symbols import AXES, Sym, group_states
+from observa.model.symbols import AXES, Sym, group_states
 
 
 def derive(centripetal: str, bias: bool):

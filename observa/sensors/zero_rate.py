@@ -8,7 +8,7 @@ offsets.  It reads the three rates directly.
 from __future__ import annotations
 
 from observa.sensors.base import SensorKind, make_template
-from observa.symbols import AXES, Sym, group_states
+from observa.model.symbols import AXES, Sym, group_states
 
 
 def derive(centripetal: str, bias: bool):

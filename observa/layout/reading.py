@@ -119,7 +119,7 @@ class Layout:
 
     @property
     def gravity_sign(self) -> int:
-        from observa.kinematics import GRAVITY_SIGN
+        from observa.model.kinematics import GRAVITY_SIGN
 
         return GRAVITY_SIGN[self.frame]
 
@@ -267,7 +267,7 @@ class _Checker:
             else:
                 self.unknown_keys(model, MODEL_KEYS, "model")
                 if "centripetal" in model:
-                    from observa.symbols import CENTRIPETAL_MODELS
+                    from observa.model.symbols import CENTRIPETAL_MODELS
 
                     kwargs["centripetal"] = self.choice(
                         model["centripetal"], CENTRIPETAL_MODELS, "model.centripetal"
@@ -372,7 +372,7 @@ class _Checker:
                     self.fail(_join(where, "field"), "the field cannot be zero")
                 kwargs["field"] = fld
             else:
-                from observa.kinematics import DEFAULT_FIELD
+                from observa.model.kinematics import DEFAULT_FIELD
 
                 kwargs["field"] = DEFAULT_FIELD[frame]
         if len(self.problems) > before:

@@ -5,8 +5,8 @@ watches the rank: a column whose removal lowers the rank is an independent
 state; two columns that lower it only together are co-dependent (``a_x``
 and ``R31``: gravity and acceleration are felt alike).  observa computes
 every single and pair removal from the one factorization ``rank`` already
-made (:func:`observa.linalg.removal_drops`); the literal loop of re-ranks is
-kept as the reference (:func:`observa.linalg.removal_drops_naive`).
+made (:func:`observa.analysis.linalg.removal_drops`); the literal loop of re-ranks is
+kept as the reference (:func:`observa.analysis.linalg.removal_drops_naive`).
 """
 
 from __future__ import annotations
@@ -14,8 +14,8 @@ from __future__ import annotations
 from dataclasses import dataclass
 
 from observa.layout import Layout
-from observa.linalg import removal_drops
-from observa.rank import RankReport, emission_structure, rank_report
+from observa.analysis.linalg import removal_drops
+from observa.analysis.rank import RankReport, emission_structure, rank_report
 
 
 @dataclass(frozen=True)
@@ -56,7 +56,7 @@ def analyze_deps(layout: Layout, centripetal: str | None = None, view: str = "em
         model, H, st = emission_structure(layout, centripetal)
         ranking = rank_report(layout, model, st)
     else:  # the same removal analysis on the local or dynamic matrix
-        from observa.views import view_structure
+        from observa.analysis.views import view_structure
 
         ranking, st = view_structure(layout, view, at)
     single, pairs = removal_drops(st)

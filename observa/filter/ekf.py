@@ -2,10 +2,10 @@
 
 ``ekf_predict`` and ``ekf_update`` are the numpy reference: pure functions
 of arrays, readable, and run beside the compiled loop in a test.  A run
-(:func:`run_filter`) is that loop compiled (:mod:`observa.kernels`): the
+(:func:`run_filter`) is that loop compiled (:mod:`observa.model.kernels`): the
 same motion step, measurement function and Joseph-form update, which in
 numpy would spend its time in call overhead.  The measurement function and
-its Jacobian are the derived ones of :mod:`observa.physical`; the motion
+its Jacobian are the derived ones of :mod:`observa.model.physical`; the motion
 model is its exact SO(3) step.
 """
 
@@ -15,7 +15,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from observa.physical import ANGLES, KINEMATIC, PhysicalModel
+from observa.model.physical import ANGLES, KINEMATIC, PhysicalModel
 
 #: Random-walk intensities (per second) of the driven states, and a small
 #: model-error floor on the integrated ones.
@@ -24,7 +24,7 @@ PROCESS = {"a": 4.0, "alpha": 4.0, "bias": 1e-8, "floor": 1e-8}
 
 def process_noise(states: tuple, dt: float, process: dict = PROCESS) -> np.ndarray:
     """``Q`` for one step of a white-jerk model (compiled:
-    :func:`observa.kernels.process_noise`).
+    :func:`observa.model.kernels.process_noise`).
 
     Acceleration is a random walk of intensity ``q_a`` driving ``v`` and ``p``;
     angular acceleration one of ``q_alpha`` driving ``w``; the biases random
@@ -33,7 +33,7 @@ def process_noise(states: tuple, dt: float, process: dict = PROCESS) -> np.ndarr
     drop, and with them the velocity error that a changing acceleration
     leaves within one step.
     """
-    from observa import kernels
+    from observa.model import kernels
 
     if tuple(states[:18]) != KINEMATIC or not all(s.startswith("b_") for s in states[18:]):
         raise ValueError("states must be the kinematic states, then biases")
@@ -95,7 +95,7 @@ def ideal_transition(before: np.ndarray, after: np.ndarray, dt: float):
     condition of observability-constrained filters (Huang, Mourikis and
     Roumeliotis, 2010), met here without knowing the unobservable directions.
     """
-    from observa import kernels
+    from observa.model import kernels
 
     return kernels.ideal_transition(np.asarray(before, float), np.asarray(after, float), float(dt))
 
@@ -122,7 +122,7 @@ def run_filter(model: PhysicalModel, times, readings, noise, truth, x0, P0, proc
                ideal: bool = False) -> FilterRun:  # fmt: skip
     """Filter a recording from ``(x0, P0)``; returns estimates, sigmas, errors.
 
-    The loop is compiled (:func:`observa.kernels.run_filter`): the same
+    The loop is compiled (:func:`observa.model.kernels.run_filter`): the same
     motion step, measurement function and Joseph-form update as
     :func:`ekf_predict` and :func:`ekf_update`, which a test runs beside it.
 
@@ -143,7 +143,7 @@ def run_filter(model: PhysicalModel, times, readings, noise, truth, x0, P0, proc
 
 
 def _run(model, times, readings, noise, truth, x0, P0, process, ideal, read):
-    from observa import kernels
+    from observa.model import kernels
 
     n, T = len(model.states), len(times)
     shapes = (np.shape(readings), np.shape(truth), np.shape(x0), np.shape(P0), np.shape(noise))

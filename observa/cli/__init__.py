@@ -48,7 +48,7 @@ def layout_options(command):
 def _emit(report, as_json: bool, to_json, render, **render_args) -> int:
     """One result, one renderer: JSON on stdout, or the rich view."""
     if as_json:
-        from observa.terminal import print_json
+        from observa.render.terminal import print_json
 
         print_json(to_json(report))
     else:
@@ -103,14 +103,14 @@ def rank(layout: str, view: str, centripetal: str | None, as_json: bool, quiet: 
     if view == "emission":
         if at or ambiguities:
             raise UsageError("--at and --ambiguities apply to the local and dynamic views")
-        from observa.rank import analyze_rank
+        from observa.analysis.rank import analyze_rank
 
         report = analyze_rank(lay, centripetal, condition_time)
         return _emit(report, as_json, render.rank_json, render.render_rank, quiet=quiet)
     if centripetal == "diagonal":
         raise UsageError(f"--centripetal diagonal: the {view} view is the full physics")
-    from observa.physical import KINEMATIC, PhysicalModel
-    from observa.views import analyze_view, parse_at
+    from observa.model.physical import KINEMATIC, PhysicalModel
+    from observa.analysis.views import analyze_view, parse_at
 
     states = KINEMATIC + PhysicalModel.of(lay).biases
     report = analyze_view(lay, view, parse_at(at, states), ambiguities=ambiguities)
@@ -127,7 +127,7 @@ def deps(layout: str, view: str, centripetal: str | None, as_json: bool, quiet: 
         observa deps layouts/accelerometers4_diagonal.toml
     """
     from observa import render
-    from observa.deps import analyze_deps
+    from observa.analysis.deps import analyze_deps
     from observa.errors import UsageError
 
     if view != "emission" and centripetal == "diagonal":
@@ -162,7 +162,7 @@ def verify(layout: str, view: str, centripetal: str | None, as_json: bool, quiet
     """
     from observa import render
     from observa.errors import UsageError
-    from observa.verify import plot, verify as run_verify
+    from observa.filter.verify import plot, verify as run_verify
 
     lay = _load(layout, view, ("dynamic",))
     if centripetal == "diagonal":
@@ -227,7 +227,7 @@ def minimum(target: str, view: str, centripetal: str | None, with_: tuple, max_c
 
     from observa import render
     from observa.errors import UsageError
-    from observa.minimum import minimum_for_layout, minimum_for_type
+    from observa.analysis.minimum import minimum_for_layout, minimum_for_type
     from observa.sensors import REGISTRY
 
     if target in REGISTRY:
@@ -261,7 +261,7 @@ def matrix(layout: str, centripetal: str | None, fmt: str | None, as_json: bool)
         observa matrix layouts/accelerometers4.toml --markdown
     """
     from observa import render
-    from observa.emission import build_emission
+    from observa.model.emission import build_emission
 
     model = build_emission(_load(layout), centripetal)
     H = model.symbolic()
@@ -303,7 +303,7 @@ def main(argv: list[str] | None = None) -> None:
     except ObservaError as exc:
         if debug:
             raise
-        from observa.terminal import error
+        from observa.render.terminal import error
 
         error(str(exc))
         code = 2

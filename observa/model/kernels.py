@@ -5,7 +5,7 @@ about 20 x 20; in numpy each costs a microsecond of call overhead or more
 (``inv`` of 22 x 22: 15-20 us), so a Python loop spends its time calling,
 not computing.  These functions are compiled with numba (``cache=True``: the
 first run of an installation compiles them, later runs load them) and are
-the only implementation: :mod:`observa.physical` and :mod:`observa.ekf` call
+the only implementation: :mod:`observa.model.physical` and :mod:`observa.filter.ekf` call
 them from Python, and the filter loop calls them compiled.
 
 Small dense products are plain loops; numba's ``@`` would need SciPy's BLAS,
@@ -13,7 +13,7 @@ a dependency this does not justify.  numpy's error model: a division by
 zero (``1/cos(pitch)`` at the chart's singularity) gives inf or NaN, which
 the loop reports as divergence, not an exception; it also compiles about a
 third faster.  The state layout is fixed: the 18
-kinematic states (:data:`observa.physical.KINEMATIC`), then the biases.
+kinematic states (:data:`observa.model.physical.KINEMATIC`), then the biases.
 """
 
 from __future__ import annotations
@@ -23,8 +23,8 @@ import math
 import numpy as np
 from numba import njit
 
-from observa import _features
-from observa.kinematics import rotation_zyx_rad
+from observa.model import _features
+from observa.model.kinematics import rotation_zyx_rad
 
 _jit = njit(cache=True, fastmath={"reassoc", "contract"}, error_model="numpy")
 
@@ -93,7 +93,7 @@ def so3_exp(phi):
 @_jit
 def motion_step(x, dt, euler):
     """The discrete motion model and its exact Jacobian: see
-    :func:`observa.physical.motion_step`."""
+    :func:`observa.model.physical.motion_step`."""
     n = x.shape[0]
     new = x.copy()
     h2 = 0.0 if euler else 0.5 * dt * dt
@@ -128,7 +128,7 @@ def motion_step(x, dt, euler):
 def ideal_transition(before, after, dt):
     """``(f(before), F)`` for the filter linearised about the true trajectory,
     with the step's process noise held in the body frame: see
-    :func:`observa.ekf.ideal_transition`."""
+    :func:`observa.filter.ekf.ideal_transition`."""
     ref, F = motion_step(before, dt, False)
     RE = mm(rotation(before[9], before[10], before[11]), euler_to_body(before[9], before[10]))
     for i in (0, 3, 6):  # p, v, a
@@ -166,7 +166,7 @@ def h_and_jacobian(x, He, Hb):
 
 @_jit
 def process_noise(n, dt, q_a, q_alpha, q_bias, floor):
-    """``Q`` of one step of the white-jerk model: see :func:`observa.ekf.process_noise`."""
+    """``Q`` of one step of the white-jerk model: see :func:`observa.filter.ekf.process_noise`."""
     Q = np.zeros((n, n))
     for i in range(n):
         Q[i, i] = floor * dt + (q_bias * dt if i >= 18 else 0.0)

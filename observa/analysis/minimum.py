@@ -20,11 +20,11 @@ from __future__ import annotations
 import random
 from dataclasses import dataclass
 
-from observa.emission import SEED, EmissionModel, build_emission
-from observa.kinematics import quaternion_rotation_unnormalized
+from observa.model.emission import SEED, EmissionModel, build_emission
+from observa.model.kinematics import quaternion_rotation_unnormalized
 from observa.layout import Layout, layout_from_dict
-from observa.linalg import rank_mod_p, structure
-from observa.rank import PRIMES, _coefficients, generic_rank
+from observa.analysis.linalg import rank_mod_p, structure
+from observa.analysis.rank import PRIMES, _coefficients, generic_rank
 from observa.sensors import REGISTRY
 
 MAX_COUNT = 12
@@ -112,7 +112,7 @@ def minimum_for_type(kind: str, options: dict, centripetal: str = "full", max_co
             rank, states = generic_rank(model).rank, model.states
             structures.append((model, None))
         else:
-            from observa.views import view_structure
+            from observa.analysis.views import view_structure
 
             report, st = view_structure(_generic_mountings(lay, options), view)
             rank, states = st.rank, report.states
@@ -176,7 +176,7 @@ def minimum_for_layout(layout: Layout, centripetal: str | None = None, view: str
 
     centripetal = centripetal or layout.centripetal
     if view != "emission":
-        from observa.views import deficiency as view_deficiency
+        from observa.analysis.views import deficiency as view_deficiency
 
         centripetal = "full"
 
@@ -200,7 +200,7 @@ def minimum_for_layout(layout: Layout, centripetal: str | None = None, view: str
         count = sum(1 for s in layout.sensors if s.type == kind)
         types.append({"sensor": kind, "count": count, "minimum": count - len(spare), "spare": spare[::-1]})
     if view != "emission":
-        from observa.physical import PhysicalModel
+        from observa.model.physical import PhysicalModel
 
         states = len(PhysicalModel.of(layout).states)
         return SpareReport(layout.name or layout.source, centripetal, states - target, target, tuple(types), view)

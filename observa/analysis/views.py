@@ -6,7 +6,7 @@ and over time under the motion model.
 - ``dynamic``: the linearised discrete-time observability matrix over a
   window, ``[J_0; J_1 F_0; J_2 F_1 F_0; ...]``, along the noise-free
   motion from the operating point (``F_k`` the exact Jacobians of the
-  forward-Euler step of :func:`observa.physical.motion_step`), with the
+  forward-Euler step of :func:`observa.model.physical.motion_step`), with the
   random walks of ``a`` and ``alpha`` as *unknown inputs*: every output
   direction an arbitrary input sequence can produce is projected out before
   the rank is read.  Treating them as constants instead would let a
@@ -17,7 +17,7 @@ and over time under the motion model.
   space of what remains.
 
 Both report the same verdicts, groups and directions as the emission view,
-read by the same code (:func:`observa.rank.verdicts`), and the special
+read by the same code (:func:`observa.analysis.rank.verdicts`), and the special
 operating points at which the rank drops.
 """
 
@@ -29,9 +29,9 @@ import numpy as np
 
 from observa.errors import UsageError
 from observa.layout import Layout
-from observa.linalg import RTOL, equilibrate, orthonormal, structure, without_negligible
-from observa.physical import ANGLES, PhysicalModel, random_state
-from observa.rank import Group, GroupedVerdicts, verdicts
+from observa.analysis.linalg import RTOL, equilibrate, orthonormal, structure, without_negligible
+from observa.model.physical import ANGLES, PhysicalModel, random_state
+from observa.analysis.rank import Group, GroupedVerdicts, verdicts
 
 #: Operating points tested for a rank drop: name -> states set to zero.
 SPECIAL_POINTS = {
@@ -113,7 +113,7 @@ def local_matrix(model: PhysicalModel, x: np.ndarray) -> np.ndarray:
 def dynamic_matrix(model: PhysicalModel, x: np.ndarray, steps: int = WINDOW_STEPS, dt: float = WINDOW_DT):
     """The observability matrix over ``steps`` samples ``dt`` apart, with the
     output directions of unknown ``a``/``alpha`` increments projected out."""
-    from observa.physical import motion_step
+    from observa.model.physical import motion_step
 
     n, m = len(x), len(model.measurements)
     inputs = [model.states.index(s) for s in ("a_x", "a_y", "a_z", "alpha_x", "alpha_y", "alpha_z")]
@@ -179,7 +179,7 @@ def emission_verdicts(layout: Layout, states: tuple) -> dict:
     """The emission view's verdicts (full physics) of the physical states it
     also has: ``p_z``, ``alpha``, ``w``, biases (its ``a`` is body-frame and
     its attitude is R's entries, so those are not the same states)."""
-    from observa.rank import analyze_rank
+    from observa.analysis.rank import analyze_rank
 
     em = analyze_rank(layout, "full", condition_seconds=0)
     return {s: em.verdict(s) for s in states if s in em.states and not s.startswith("a_")}
@@ -240,7 +240,7 @@ def _report(layout, view, model, x, st, generic: int, seed: int, ambiguities: bo
         window = {"steps": WINDOW_STEPS, "dt": WINDOW_DT}
     found = None
     if ambiguities:
-        from observa.ambiguity import find_ambiguities
+        from observa.analysis.ambiguity import find_ambiguities
 
         found = find_ambiguities(layout, observable if view == "local" else local_obs, seed)
     point = {s: float(np.degrees(v)) if s in ANGLES else float(v) for s, v in zip(states, x)}

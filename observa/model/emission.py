@@ -21,10 +21,10 @@ from fractions import Fraction
 
 import numpy as np
 
-from observa.kinematics import quaternion_rotation_unnormalized, rotation_zyx
+from observa.model.kinematics import quaternion_rotation_unnormalized, rotation_zyx
 from observa.layout import Layout, Sensor
 from observa.sensors import REGISTRY, Template, template
-from observa.symbols import AXES, GROUP_ORDER, LOCAL_BIAS, bias_state, group_states
+from observa.model.symbols import AXES, GROUP_ORDER, LOCAL_BIAS, bias_state, group_states
 
 #: Seed of every random draw observa makes; results are deterministic.
 SEED = 20170125

@@ -1,7 +1,7 @@
 """``observa verify``: a real filter on simulated data checks the verdicts.
 
-The independent simulator (:mod:`observa.simulate`) moves the body and
-records every sensor from its own trajectory; the EKF (:mod:`observa.ekf`)
+The independent simulator (:mod:`observa.filter.simulate`) moves the body and
+records every sensor from its own trajectory; the EKF (:mod:`observa.filter.ekf`)
 runs twice from perturbed initial states, once with the default prior and
 once from the same start with a prior ten times wider.
 The filter has *learnt* along a direction when both hold:
@@ -28,7 +28,7 @@ No threshold is tuned to a layout: both criteria compare the filter with
 itself.  The judged runs are the *ideal* EKF (Jacobians at the true state,
 with each step's process noise held in the body frame so that the
 linearisation keeps the symmetries of the nonlinear system: see
-:func:`observa.ekf.ideal_transition`);
+:func:`observa.filter.ekf.ideal_transition`);
 a standard EKF, linearised at its own estimates, runs too, and the states it
 grows confident about without being observable are reported as its false
 confidence (the classic EKF inconsistency), not counted as disagreement.
@@ -40,13 +40,13 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from observa.ekf import prior_only_covariance, run_filter
+from observa.filter.ekf import prior_only_covariance, run_filter
 from observa.errors import UsageError
 from observa.layout import Layout
-from observa.linalg import orthonormal
-from observa.physical import PhysicalModel
-from observa.simulate import Motion, record
-from observa.views import view_structure
+from observa.analysis.linalg import orthonormal
+from observa.model.physical import PhysicalModel
+from observa.filter.simulate import Motion, record
+from observa.analysis.views import view_structure
 
 MOTIONS = ("excite", "still", "cruise", "tumble")
 WIDEN = 10.0

@@ -3,8 +3,8 @@
 Two ranks are reported, and they answer different questions:
 
 - ``rank``: at the layout's numbers, read from the singular values of the
-  equilibrated matrix (rows, then columns, at unit norm) with relative tolerance :data:`observa.linalg.RTOL`.
-  Position symbols take seeded values (:func:`observa.emission.symbol_value`).
+  equilibrated matrix (rows, then columns, at unit norm) with relative tolerance :data:`observa.analysis.linalg.RTOL`.
+  Position symbols take seeded values (:func:`observa.model.emission.symbol_value`).
   The verdicts are read at these numbers.
 - ``generic_rank``: what the same sensor mix reaches with every placement
   parameter (positions, mounting rotations, field direction) in general
@@ -22,10 +22,10 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from observa.emission import SEED, EmissionModel, build_emission
+from observa.model.emission import SEED, EmissionModel, build_emission
 from observa.layout import Layout
-from observa.linalg import RTOL, combinations, components, rank_mod_p, structure
-from observa.symbols import CENTRIPETAL_MODELS, PARAMS
+from observa.analysis.linalg import RTOL, combinations, components, rank_mod_p, structure
+from observa.model.symbols import CENTRIPETAL_MODELS, PARAMS
 
 PRIMES = (2_147_483_647, 2_147_483_629)  # 2**31 - 1 and the prime below it
 #: Degree of each parameter in the random draw: a rotation entry is
@@ -192,8 +192,8 @@ def analyze_rank(
 
 def rank_report(layout: Layout, model: EmissionModel, st, condition_seconds: float = 1.0) -> RankReport:
     """Read verdicts, groups and combinations off a computed structure."""
-    from observa import degeneracy
-    from observa.emission import symbol_value
+    from observa.analysis import degeneracy
+    from observa.model.emission import symbol_value
 
     centripetal = model.centripetal
     states = model.states

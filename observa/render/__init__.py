@@ -2,7 +2,7 @@
 
 from __future__ import annotations
 
-from observa.terminal import out
+from observa.render.terminal import out
 
 
 def _esc(text: str) -> str:
@@ -493,7 +493,7 @@ def render_matrix(model, H, fmt: str) -> None:
 
 
 def sensors_json(kinds) -> dict:
-    from observa.symbols import group_states
+    from observa.model.symbols import group_states
 
     return {
         "sensors": [

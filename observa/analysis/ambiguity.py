@@ -21,9 +21,9 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from observa.kinematics import rotation_zyx_rad
+from observa.model.kinematics import rotation_zyx_rad
 from observa.layout import Layout
-from observa.physical import ANGLES, PhysicalModel, random_state
+from observa.model.physical import ANGLES, PhysicalModel, random_state
 from observa.sensors import REGISTRY
 
 STARTS = 24

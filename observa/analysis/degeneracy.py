@@ -24,10 +24,10 @@ from dataclasses import dataclass, replace
 
 import numpy as np
 
-from observa.emission import SEED, EmissionModel, build_emission, exact_rational, numeric_position, symbol_value
-from observa.kinematics import rotation_zyx
+from observa.model.emission import SEED, EmissionModel, build_emission, exact_rational, numeric_position, symbol_value
+from observa.model.kinematics import rotation_zyx
 from observa.layout import Layout
-from observa.linalg import pivot_columns_mod_p, rank_mod_p, structure
+from observa.analysis.linalg import pivot_columns_mod_p, rank_mod_p, structure
 from observa.sensors import REGISTRY
 
 PRIME = 2_147_483_647

@@ -13,7 +13,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from observa.kinematics import rotation_zyx, rotation_zyx_array, rotation_zyx_rad
+from observa.model.kinematics import rotation_zyx, rotation_zyx_array, rotation_zyx_rad
 
 # Central-difference weights of order 8 (error O(h^8)) for the first and
 # second derivative on the points -4h ... 4h.
@@ -150,7 +150,7 @@ def gravity_world(frame: str, g: float) -> np.ndarray:
 @dataclass(frozen=True)
 class Recording:
     """What the simulator produced: sample times, true physical states (the
-    order of :data:`observa.physical.KINEMATIC` plus biases), readings."""
+    order of :data:`observa.model.physical.KINEMATIC` plus biases), readings."""
 
     times: np.ndarray  # (T,)
     truth: np.ndarray  # (T, n)
@@ -176,7 +176,7 @@ class Trajectory:
         return self.attitudes[4]
 
     def body_point(self, sensor) -> np.ndarray:
-        from observa.emission import numeric_position
+        from observa.model.emission import numeric_position
 
         return np.array(numeric_position(sensor), float)
 

@@ -1,0 +1,18 @@
+"""Layouts: the value objects a layout file becomes, and the reader that
+checks a file into them.
+
+>>> from observa.layout import layout_from_dict
+>>> layout_from_dict({"sensors": [{"type": "gyroscope"}]}).sensors[0].name
+'gyroscope1'
+"""
+
+from observa.layout.reading import (
+    Layout,
+    Mounting,
+    Requirements,
+    Sensor,
+    layout_from_dict,
+    load_layout,
+)
+
+__all__ = ["Layout", "Mounting", "Requirements", "Sensor", "layout_from_dict", "load_layout"]
