@@ -33,7 +33,7 @@ from observa.layout import load_layout  # noqa: E402
 from observa.model.physical import PhysicalModel  # noqa: E402
 from observa.filter.simulate import Motion, record  # noqa: E402
 from observa.filter.verify import prior_sigma  # noqa: E402
-from observa.analysis.views import analyze_view  # noqa: E402
+from observa.analysis.views import analyze as analyze_view  # noqa: E402
 
 
 def filterpy_steps(model, rec, x0, P0) -> float:

@@ -20,5 +20,7 @@ class LayoutError(ObservaError, ValueError):
         super().__init__("\n".join(self.problems))
 
 
-class UsageError(ObservaError, ValueError):
-    """A command-line argument that does not make sense."""
+class InputError(ObservaError, ValueError):
+    """An analysis input that does not make sense: an operating point, a
+    motion, a duration.  Says what is wrong in the analysis's own words; the
+    command line adds which option carried it."""

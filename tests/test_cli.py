@@ -133,7 +133,7 @@ def test_internal_error_is_not_exit_2(monkeypatch):
     def boom(*a, **k):
         raise ZeroDivisionError("oops")
 
-    monkeypatch.setattr(rank, "analyze_rank", boom)
+    monkeypatch.setattr(rank, "rank_report", boom)
     with pytest.raises(SystemExit) as info:
         cli.main(["rank", ROBOSUB])
     assert info.value.code == cli.EXIT_BUG

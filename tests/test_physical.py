@@ -17,7 +17,7 @@ from observa.layout import load_layout
 from observa.model.physical import PhysicalModel, euler_to_body, motion_step, random_state, zyx_angles
 from observa.filter.simulate import Motion, gravity_world, record
 from observa.filter.verify import prior_sigma, verify
-from observa.analysis.views import analyze_view
+from observa.analysis.views import analyze as analyze_view
 
 from helpers import layout, run_cli
 
@@ -202,7 +202,7 @@ def test_verify_cli_contract_and_errors(tmp_path):
     assert set(data["states"][0]) >= {"state", "predicted", "converged", "agrees", "initial_error",
                                       "final_error", "sigma"}  # fmt: skip
     still = run_cli("verify", str(LAYOUTS / "gyroscope_zero_rate.toml"))
-    assert still.returncode == 2 and "verify it with --motion still" in still.stderr
+    assert still.returncode == 2 and "verify it with the still motion" in still.stderr
 
 
 def test_rank_views_in_the_cli():

@@ -216,13 +216,13 @@ def test_minimum_cli():
 
 
 def test_deps_in_the_dynamic_view():
-    from observa.model.physical import PhysicalModel
-    from observa.analysis.views import _matrix, random_state
+    from observa.analysis.views import VIEWS
+    from observa.model.physical import PhysicalModel, random_state
 
     lay = load_layout(LAYOUTS / "gyroscope_magnetometer.toml")
-    d = analyze_deps(lay, view="dynamic")
+    d = analyze_deps(lay, view=VIEWS["dynamic"])
     model = PhysicalModel.of(lay)
-    H = _matrix("dynamic", model, random_state(model, 0))
+    H = VIEWS["dynamic"].matrix_at(model, random_state(model, 0))
     single, pairs = removal_drops_naive(H)
     assert [d.single[s] for s in d.states] == single.tolist()
     assert d.codependent_pairs == tuple((d.states[i], d.states[j]) for i, j in pairs)

@@ -15,7 +15,7 @@ from dataclasses import dataclass
 
 from observa.layout import Layout
 from observa.analysis.linalg import removal_drops
-from observa.analysis.rank import RankReport, emission_structure, rank_report
+from observa.analysis.views import VIEWS, View
 
 
 @dataclass(frozen=True)
@@ -24,7 +24,7 @@ class DepsReport:
     rank: int
     single: dict  # {state: rank drop when removed alone}
     codependent_pairs: tuple  # ((a, b), ...): drop together, neither alone
-    ranking: RankReport  # the groups these pairs live in
+    ranking: object  # the view's report: the groups these pairs live in
 
     @property
     def independent(self) -> tuple:
@@ -41,7 +41,7 @@ class DepsReport:
         return None
 
 
-def analyze_deps(layout: Layout, centripetal: str | None = None, view: str = "emission",
+def analyze_deps(layout: Layout, centripetal: str | None = None, view: View | None = None,
                  at: dict | None = None) -> DepsReport:  # fmt: skip
     """Single and pair removals of a layout's emission matrix.
 
@@ -52,13 +52,8 @@ def analyze_deps(layout: Layout, centripetal: str | None = None, view: str = "em
     >>> d.codependent_pairs
     (('a_x', 'R31'), ('a_y', 'R32'), ('a_z', 'R33'))
     """
-    if view == "emission":
-        model, H, st = emission_structure(layout, centripetal)
-        ranking = rank_report(layout, model, st)
-    else:  # the same removal analysis on the local or dynamic matrix
-        from observa.analysis.views import view_structure
-
-        ranking, st = view_structure(layout, view, at)
+    view = view or VIEWS["emission"]
+    ranking, st = view.analyze(layout, centripetal=centripetal, at=at, compare=False)
     single, pairs = removal_drops(st)
     states = ranking.states
     return DepsReport(

@@ -24,7 +24,8 @@ import numpy as np
 
 from observa.model.emission import SEED, EmissionModel, build_emission
 from observa.layout import Layout
-from observa.analysis.linalg import RTOL, combinations, components, rank_mod_p, structure
+from observa.analysis.linalg import RTOL, rank_mod_p, structure
+from observa.analysis.verdicts import GroupedVerdicts, verdicts
 from observa.model.symbols import CENTRIPETAL_MODELS, PARAMS
 
 PRIMES = (2_147_483_647, 2_147_483_629)  # 2**31 - 1 and the prime below it
@@ -35,37 +36,10 @@ _DRAW_DEGREE = {**{p: 1 for p in PARAMS["position"] + PARAMS["field"]},
 
 
 @dataclass(frozen=True)
-class Group:
-    """Confounded states that only combinations determine."""
-
-    states: tuple
-    directions: tuple  # ({state: coefficient}, ...) unobservable
-    combinations: tuple  # ({state: coefficient}, ...) observable
-
-
-@dataclass(frozen=True)
 class GenericRank:
     rank: int
     draws: int
     failure_bound: float  # probability that every draw fell short
-
-
-class GroupedVerdicts:
-    """What every view's report derives from its groups (a mixin)."""
-
-    @property
-    def confounded(self) -> tuple:
-        return tuple(g.states for g in self.groups)
-
-    @property
-    def combinations(self) -> tuple:
-        return tuple(c for g in self.groups for c in g.combinations)
-
-    def verdict(self, state: str) -> str:
-        """``observable``, ``unseen`` or ``confounded``."""
-        if state in self.observable:
-            return "observable"
-        return "unseen" if state in self.unseen else "confounded"
 
 
 @dataclass(frozen=True)
@@ -126,40 +100,6 @@ def _draw_degree(tpl) -> int:
         return 0
     weights = np.array([_DRAW_DEGREE[p] for p in tpl.params])
     return int((exps @ weights).max())
-
-
-def _coefficients(vector, states) -> dict:
-    return {states[j]: float(f"{vector[j]:.10g}") for j in np.flatnonzero(vector)}
-
-
-def verdicts(states: tuple, st) -> tuple:
-    """``(observable, unseen, groups, directions)`` read off a structure.
-
-    Observable: no elementary direction involves the state (its unit vector
-    lies in the row space).  Unseen: a zero column.  The rest are grouped
-    by the connected components of the column matroid, each group with its
-    elementary directions and its observable combinations.  Shared by every
-    view: only the matrix differs.
-    """
-    n = len(states)
-    zero = set(st.zero_columns)
-    supports = [set(np.flatnonzero(d)) for d in st.directions]
-    in_circuit = set().union(*supports) if supports else set()
-    observable = tuple(states[j] for j in range(n) if j not in in_circuit and j not in zero)
-    unseen = tuple(states[j] for j in sorted(zero))
-    groups = []
-    for comp in components(n, supports):
-        if len(comp) < 2:
-            continue
-        dirs = tuple(
-            _coefficients(d, states) for d, s in zip(st.directions, supports) if s <= set(comp)
-        )
-        combos = tuple(
-            _coefficients(row, states) for row in combinations(st.directions, st.pivots, comp)
-        )
-        groups.append(Group(tuple(states[j] for j in comp), dirs, combos))
-    directions = tuple(_coefficients(d, states) for d in st.directions)
-    return observable, unseen, tuple(groups), directions
 
 
 def emission_structure(layout: Layout, centripetal: str | None = None):

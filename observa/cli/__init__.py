@@ -16,9 +16,29 @@ import click
 
 from observa import __version__
 
+from observa.errors import ObservaError
+
 EXIT_BUG = 70  # EX_SOFTWARE: anything we did not mean to raise
 
-VIEWS = ("emission", "local", "dynamic")
+VIEWS = ("emission", "local", "dynamic")  # the keys of observa.analysis.views.VIEWS (a test checks)
+
+
+class UsageError(ObservaError, ValueError):
+    """A command-line argument that does not make sense."""
+
+
+def parse_at(text: str | None) -> dict:
+    """``roll=10,w_z=0`` -> ``{"roll": 10.0, "w_z": 0.0}``; the view checks the names."""
+    out: dict = {}
+    for item in (text or "").split(",") if text else ():
+        name, sep, value = item.partition("=")
+        if not sep:
+            raise UsageError(f"--at {item!r}: expected name=value, e.g. --at roll=10,w_z=0")
+        try:
+            out[name.strip()] = float(value)
+        except ValueError:
+            raise UsageError(f"--at {name.strip()}={value}: not a number") from None
+    return out
 
 view_option = click.option(
     "--view",
@@ -69,7 +89,6 @@ def cli(debug: bool) -> None:
 
 
 def _load(path: str, view: str = "emission", allowed=("emission",)):
-    from observa.errors import UsageError
     from observa.layout import load_layout
 
     if view not in allowed:
@@ -97,24 +116,20 @@ def rank(layout: str, view: str, centripetal: str | None, as_json: bool, quiet: 
         observa rank layouts/robosub.toml --view local --at w_x=0,w_y=0,w_z=0
     """
     from observa import render
-    from observa.errors import UsageError
+
+    from observa.analysis.views import VIEWS as REGISTERED
 
     lay = _load(layout, view, VIEWS)
-    if view == "emission":
-        if at or ambiguities:
-            raise UsageError("--at and --ambiguities apply to the local and dynamic views")
-        from observa.analysis.rank import analyze_rank
-
-        report = analyze_rank(lay, centripetal, condition_time)
-        return _emit(report, as_json, render.rank_json, render.render_rank, quiet=quiet)
-    if centripetal == "diagonal":
+    chosen = REGISTERED[view]
+    if not chosen.physical and (at or ambiguities):
+        raise UsageError("--at and --ambiguities apply to the local and dynamic views")
+    if chosen.physical and centripetal == "diagonal":
         raise UsageError(f"--centripetal diagonal: the {view} view is the full physics")
-    from observa.model.physical import KINEMATIC, PhysicalModel
-    from observa.analysis.views import analyze_view, parse_at
-
-    states = KINEMATIC + PhysicalModel.of(lay).biases
-    report = analyze_view(lay, view, parse_at(at, states), ambiguities=ambiguities)
-    return _emit(report, as_json, render.view_json, render.render_view, quiet=quiet)
+    report, _ = chosen.analyze(lay, centripetal=centripetal, at=parse_at(at), condition_seconds=condition_time,
+                               ambiguities=ambiguities)  # fmt: skip
+    if chosen.physical:
+        return _emit(report, as_json, render.view_json, render.render_view, quiet=quiet)
+    return _emit(report, as_json, render.rank_json, render.render_rank, quiet=quiet)
 
 
 @cli.command()
@@ -128,11 +143,12 @@ def deps(layout: str, view: str, centripetal: str | None, as_json: bool, quiet: 
     """
     from observa import render
     from observa.analysis.deps import analyze_deps
-    from observa.errors import UsageError
 
     if view != "emission" and centripetal == "diagonal":
         raise UsageError(f"--centripetal diagonal: the {view} view is the full physics")
-    report = analyze_deps(_load(layout, view, VIEWS), centripetal, view)
+    from observa.analysis.views import VIEWS as REGISTERED
+
+    report = analyze_deps(_load(layout, view, VIEWS), centripetal, REGISTERED[view])
     return _emit(report, as_json, render.deps_json, render.render_deps, quiet=quiet)
 
 
@@ -161,7 +177,6 @@ def verify(layout: str, view: str, centripetal: str | None, as_json: bool, quiet
         observa verify layouts/gyroscope_magnetometer.toml --duration 30 --plot run.png
     """
     from observa import render
-    from observa.errors import UsageError
     from observa.filter.verify import plot, verify as run_verify
 
     lay = _load(layout, view, ("dynamic",))
@@ -189,7 +204,6 @@ def _parse_with(pairs: tuple) -> dict:
     (``true``, ``0.1``, ``["x", "y"]``), never evaluated, else as a string."""
     import tomllib
 
-    from observa.errors import UsageError
 
     out = {}
     for pair in pairs:
@@ -226,14 +240,14 @@ def minimum(target: str, view: str, centripetal: str | None, with_: tuple, max_c
     from pathlib import Path
 
     from observa import render
-    from observa.errors import UsageError
     from observa.analysis.minimum import minimum_for_layout, minimum_for_type
+    from observa.analysis.views import VIEWS as REGISTERED
     from observa.sensors import REGISTRY
 
     if target in REGISTRY:
         if view != "emission" and centripetal == "diagonal":
             raise UsageError(f"--centripetal diagonal: the {view} view is the full physics")
-        report = minimum_for_type(target, _parse_with(with_), centripetal or "full", max_count, view)
+        report = minimum_for_type(target, _parse_with(with_), centripetal or "full", max_count, REGISTERED[view])
         return _emit(report, as_json, render.minimum_json, render.render_minimum)
     if not Path(target).exists():
         hint = difflib.get_close_matches(target, list(REGISTRY), n=1, cutoff=0.5)
@@ -243,7 +257,7 @@ def minimum(target: str, view: str, centripetal: str | None, with_: tuple, max_c
         raise UsageError("--with applies to a sensor TYPE, not to a layout")
     if view != "emission" and centripetal == "diagonal":
         raise UsageError(f"--centripetal diagonal: the {view} view is the full physics")
-    report = minimum_for_layout(_load(target, view, VIEWS), centripetal, view)
+    report = minimum_for_layout(_load(target, view, VIEWS), centripetal, REGISTERED[view])
     return _emit(report, as_json, render.spare_json, render.render_spare)
 
 

@@ -41,12 +41,12 @@ from dataclasses import dataclass
 import numpy as np
 
 from observa.filter.ekf import prior_only_covariance, run_filter
-from observa.errors import UsageError
+from observa.errors import InputError
 from observa.layout import Layout
 from observa.analysis.linalg import orthonormal
 from observa.model.physical import PhysicalModel
 from observa.filter.simulate import Motion, record
-from observa.analysis.views import view_structure
+from observa.analysis.views import VIEWS
 
 MOTIONS = ("excite", "still", "cruise", "tumble")
 WIDEN = 10.0
@@ -140,15 +140,15 @@ def verify(layout: Layout, motion: str = "excite", duration: float = 60.0, rate:
            seed: int = 0) -> VerifyReport:  # fmt: skip
     """Simulate, filter twice, and compare with the dynamic verdicts."""
     if motion not in MOTIONS:
-        raise UsageError(f"--motion {motion}: one of {', '.join(MOTIONS)}")
+        raise InputError(f"motion {motion!r}: one of {', '.join(MOTIONS)}")
     if motion != "still" and any(s.type == "zero_rate" for s in layout.sensors):
-        raise UsageError("a zero_rate sensor asserts w = 0: verify it with --motion still")
+        raise InputError("a zero_rate sensor asserts w = 0: verify it with the still motion")
     if duration <= 0 or rate <= 0 or duration * rate < 10:
-        raise UsageError("--duration and --rate must give at least 10 samples")
+        raise InputError("duration times rate must give at least 10 samples")
     model = PhysicalModel.of(layout)
     rec = record(layout, Motion.named(motion, seed), duration, rate, seed)
     # the verdicts, and the hidden directions, at the state the filter is judged at
-    predicted, hidden = view_structure(layout, "dynamic", x=rec.truth[-1], compare=True)
+    predicted, hidden = VIEWS["dynamic"].analyze(layout, x=rec.truth[-1], compare=True)
     sigma0 = prior_sigma(model)
     rng = np.random.default_rng(seed + 7)
     unit = rng.normal(0.0, 1.0, len(sigma0))
@@ -203,7 +203,7 @@ def plot(report: VerifyReport, states: tuple, path: str) -> None:
         matplotlib.use("Agg")
         import matplotlib.pyplot as plt
     except ImportError:
-        raise UsageError("--plot needs matplotlib: pip install 'observa-sensors[plot]'") from None
+        raise InputError("--plot needs matplotlib: pip install 'observa-sensors[plot]'") from None
     n = len(states)
     cols = 3
     rows = (n + cols - 1) // cols
@@ -222,6 +222,6 @@ def plot(report: VerifyReport, states: tuple, path: str) -> None:
     try:
         fig.savefig(path, dpi=90)
     except (OSError, ValueError) as exc:  # unwritable path, unknown image format
-        raise UsageError(f"--plot {path}: cannot write it ({exc})") from None
+        raise InputError(f"--plot {path}: cannot write it ({exc})") from None
     finally:
         plt.close(fig)

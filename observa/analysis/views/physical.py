@@ -1,0 +1,277 @@
+"""The physical views, ``local`` and ``dynamic``: physical states at an
+operating point, and over time under the motion model.
+
+- ``local``: the Jacobian of the measurement function at one operating point
+  (a seeded generic point by default, or ``--at name=value,...``).
+- ``dynamic``: the linearised discrete-time observability matrix over a
+  window, ``[J_0; J_1 F_0; J_2 F_1 F_0; ...]``, along the noise-free
+  motion from the operating point (``F_k`` the exact Jacobians of the
+  forward-Euler step of :func:`observa.model.physical.motion_step`), with the
+  random walks of ``a`` and ``alpha`` as *unknown inputs*: every output
+  direction an arbitrary input sequence can produce is projected out before
+  the rank is read.  Treating them as constants instead would let a
+  layout "know" things only a perfectly constant angular acceleration
+  reveals (three depth sensors would seem to sense the vertical rate);
+  no filter with process noise can use that, and ``verify`` shows it.
+  A state is observable over time when its unit vector lies in the row
+  space of what remains.
+
+Both report the same verdicts, groups and directions as the emission view,
+read by the same code (:func:`observa.analysis.verdicts.verdicts`), and the special
+operating points at which the rank drops.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+
+import numpy as np
+
+from observa.analysis.linalg import RTOL, equilibrate, orthonormal, structure, without_negligible
+from observa.analysis.verdicts import GroupedVerdicts, levels, verdict_map, verdicts
+from observa.analysis.views.base import View
+from observa.errors import InputError
+from observa.layout import Layout
+from observa.model.physical import ANGLES, PhysicalModel, random_state
+
+#: Operating points tested for a rank drop: name -> states set to zero.
+SPECIAL_POINTS = {
+    "w = 0 (not rotating)": ("w_x", "w_y", "w_z"),
+    "alpha = 0 (constant rates)": ("alpha_x", "alpha_y", "alpha_z"),
+    "a = 0 (no acceleration)": ("a_x", "a_y", "a_z"),
+    "level (roll = pitch = 0)": ("roll", "pitch"),
+}
+WINDOW_STEPS = 30
+WINDOW_DT = 0.1
+
+
+@dataclass(frozen=True)
+class ViewReport(GroupedVerdicts):
+    view: str
+    layout: str
+    states: tuple
+    measurements: tuple
+    rank: int
+    generic_rank: int  # at a generic operating point
+    rtol: float
+    observable: tuple
+    unseen: tuple
+    groups: tuple
+    directions: tuple
+    operating_point: dict  # state -> value (angles in degrees)
+    rank_drops: tuple = ()  # ({"at", "rank", "lost"}, ...)
+    local_observable: tuple = ()  # dynamic view: what one instant already gives
+    window: dict = field(default_factory=dict)
+    ambiguities: tuple | None = None  # local view, when searched: ambiguity.Ambiguity
+    emission: dict = field(default_factory=dict)  # the emission view's verdicts of the states both views have
+
+    @property
+    def emission_differs(self) -> tuple:
+        """``(state, verdict here, emission verdict)`` where the views disagree."""
+        return tuple((st, self.verdict(st), v) for st, v in self.emission.items() if v != self.verdict(st))
+
+    @property
+    def only_over_time(self) -> tuple:
+        return tuple(s for s in self.observable if s not in self.local_observable)
+
+    @property
+    def never(self) -> tuple:
+        return tuple(s for s in self.states if s not in self.observable)
+
+
+def check_point(at: dict, states: tuple) -> dict:
+    """An operating point ``{state: value}`` (angles in degrees), checked
+    against the view's states; raises :class:`~observa.errors.InputError`."""
+    import difflib
+
+    out = {}
+    for name, value in (at or {}).items():
+        if name not in states:
+            hint = difflib.get_close_matches(name, list(states), n=1, cutoff=0.6)
+            extra = f"; did you mean {hint[0]!r}?" if hint else f"; states: {' '.join(states)}"
+            raise InputError(f"operating point {name}: not a state of this view{extra}")
+        number = float(value)
+        if not np.isfinite(number):
+            raise InputError(f"operating point {name}={value}: not a finite number")
+        if name == "pitch" and abs(number) >= 89.0:
+            raise InputError("operating point pitch: within ±89 degrees (the Z-Y-X chart is singular at ±90)")
+        out[name] = number
+    return out
+
+
+def local_matrix(model: PhysicalModel, x: np.ndarray) -> np.ndarray:
+    return model.jacobian(x)
+
+
+def dynamic_matrix(model: PhysicalModel, x: np.ndarray, steps: int = WINDOW_STEPS, dt: float = WINDOW_DT):
+    """The observability matrix over ``steps`` samples ``dt`` apart, with the
+    output directions of unknown ``a``/``alpha`` increments projected out."""
+    from observa.model.physical import motion_step
+
+    n, m = len(x), len(model.measurements)
+    inputs = [model.states.index(s) for s in ("a_x", "a_y", "a_z", "alpha_x", "alpha_y", "alpha_z")]
+    J, F = [], []
+    for _ in range(steps):
+        J.append(model.jacobian(x))
+        x, Fk = motion_step(x, dt, scheme="euler")
+        F.append(Fk)
+    O = np.zeros((steps * m, n))
+    T = np.zeros((steps * m, len(inputs) * (steps - 1)))
+    Phi = np.eye(n)
+    # carried[j] = F_{k-1} ... F_{j+1} G: how the input entering after step j reaches step k
+    carried = []
+    for k in range(steps):
+        rows = slice(k * m, (k + 1) * m)
+        O[rows] = J[k] @ Phi
+        for j, C in enumerate(carried):
+            T[rows, j * len(inputs) : (j + 1) * len(inputs)] = J[k] @ C
+        Phi = F[k] @ Phi
+        carried = [F[k] @ C for C in carried] + [np.eye(n)[:, inputs]]
+    return modulo_inputs(O, T) if T.size else O
+
+
+def modulo_inputs(O: np.ndarray, T: np.ndarray, rtol: float = RTOL) -> np.ndarray:
+    """A matrix whose null space is ``{d : O d = T u for some u}``: the state
+    directions that some input sequence can hide.
+
+    Read from the null space of ``[O T]`` (rows and columns equilibrated,
+    one SVD): its state parts span the hidden directions, and the result is
+    the orthogonal projector onto their complement (singular values 0 or 1).
+    Projecting the inputs out of ``O`` instead and handing the remainder on
+    leaves rows that are mostly cancellation (their rounding is that of the
+    rows before the projection), and equilibrating them blew rounding up
+    into rank: four accelerometers "observed" yaw along a tumbling window.
+    """
+    n = O.shape[1]
+    M, _ = without_negligible(np.hstack([O, T]), rtol)
+    M, scale = equilibrate(M)
+    # every right singular vector, and no more left ones than needed (U of a tall M is big)
+    _, sv, vt = np.linalg.svd(M, full_matrices=M.shape[0] < M.shape[1])
+    rank = int(np.sum(sv > rtol * sv[0])) if sv.size and sv[0] > 0 else 0
+    hidden = vt[rank:, :n].T  # state parts of unit null vectors, in scaled coordinates
+    if hidden.size == 0:
+        return np.eye(n)
+    U, s2, _ = np.linalg.svd(hidden, full_matrices=False)
+    # state parts of rounding size belong to input sequences that reach no reading (d = 0)
+    basis = U[:, s2 > np.sqrt(rtol)] / scale[:n, None]  # back to the caller's coordinates
+    Q = orthonormal(basis)
+    return np.eye(n) - Q @ Q.T
+
+
+def emission_verdicts(layout: Layout, states: tuple) -> dict:
+    """The emission view's verdicts (full physics) of the physical states it
+    also has: ``p_z``, ``alpha``, ``w``, biases (its ``a`` is body-frame and
+    its attitude is R's entries, so those are not the same states).  Only
+    the verdicts: no generic rank, no degeneracy search."""
+    from observa.analysis.rank import emission_structure
+
+    model, _, st = emission_structure(layout, "full")
+    found = verdict_map(model.states, st)
+    return {s: found[s] for s in states if s in found and not s.startswith("a_")}
+
+
+def view_structure(view, layout: Layout, at: dict | None = None, seed: int = 0,
+                   x: np.ndarray | None = None, ambiguities: bool = False, compare: bool = False):  # fmt: skip
+    """``(report, structure)`` of a physical ``view``: the report and the
+    factorization it was read from; ``compare`` adds the emission view's
+    verdicts of the states both views have."""
+    model = PhysicalModel.of(layout)
+    at = check_point(at, model.states)
+    explicit = x is not None or bool(at)
+    if x is None:
+        x = random_state(model, seed, at)
+    st = structure(view.matrix_at(model, x))
+    generic = structure(view.matrix_at(model, random_state(model, seed))).rank if explicit else st.rank
+    return _report(view, layout, model, x, st, generic, seed, ambiguities, compare), st
+
+
+def _report(view, layout, model, x, st, generic: int, seed: int, ambiguities: bool, compare: bool) -> ViewReport:
+    states = model.states
+    observable, unseen, groups, directions = verdicts(states, st)
+    here = levels(states, observable, unseen)
+    drops = []
+    for name, zeroed in SPECIAL_POINTS.items():
+        special = x.copy()
+        for s in zeroed:
+            special[states.index(s)] = 0.0
+        sst = structure(view.matrix_at(model, special))
+        if sst.rank < st.rank:
+            obs, uns, _, _ = verdicts(states, sst)
+            there = levels(states, obs, uns)
+            drops.append({"at": name, "rank": sst.rank, "lost": [s for s in states if there[s] < here[s]]})
+    local_obs = ()
+    window = {}
+    if view.over_time:
+        local_obs, _, _, _ = verdicts(states, structure(local_matrix(model, x)))
+        window = {"steps": WINDOW_STEPS, "dt": WINDOW_DT}
+    found = None
+    if ambiguities:
+        from observa.analysis.ambiguity import find_ambiguities
+
+        found = find_ambiguities(layout, local_obs if view.over_time else observable, seed)
+    point = {s: float(np.degrees(v)) if s in ANGLES else float(v) for s, v in zip(states, x)}
+    return ViewReport(
+        emission=emission_verdicts(layout, states) if compare else {},
+        view=view.name,
+        layout=layout.name or layout.source,
+        states=states,
+        measurements=model.measurements,
+        rank=st.rank,
+        generic_rank=generic,
+        rtol=RTOL,
+        observable=observable,
+        unseen=unseen,
+        groups=groups,
+        directions=directions,
+        operating_point=point,
+        rank_drops=tuple(drops),
+        local_observable=local_obs,
+        window=window,
+        ambiguities=found,
+    )
+
+
+
+
+class _PhysicalView(View):
+    physical = True
+
+    def states(self, layout, centripetal=None) -> tuple:
+        self.centripetal(layout, centripetal)
+        return PhysicalModel.of(layout).states
+
+    def analyze(self, layout, *, centripetal=None, at=None, x=None, seed=0, condition_seconds=1.0,
+                ambiguities=False, compare=True):  # fmt: skip
+        self.centripetal(layout, centripetal)
+        return view_structure(self, layout, at, seed, x, ambiguities, compare)
+
+    def generic_rank(self, layout, centripetal=None) -> int:
+        """The rank at the seeded generic operating point, at the layout's placement."""
+        model = PhysicalModel.of(layout)
+        return structure(self.matrix_at(model, random_state(model, 0))).rank
+
+    def general_structure(self, layout, centripetal=None):
+        model = PhysicalModel.of(layout)
+        return model.states, structure(self.matrix_at(model, random_state(model, 0)))
+
+
+class LocalView(_PhysicalView):
+    name = "local"
+    summary = "the Jacobian of the readings at one operating point"
+    assumption = "one instant: nothing is learnt from how the readings change"
+
+    def matrix_at(self, model: PhysicalModel, x: np.ndarray) -> np.ndarray:
+        return local_matrix(model, x)
+
+
+class DynamicView(_PhysicalView):
+    name = "dynamic"
+    summary = "the observability matrix over {steps} samples {dt} s apart, under the motion model"
+    assumption = "a and alpha may change in any way (unknown inputs); biases are constant"
+    over_time = True
+
+    def matrix_at(self, model: PhysicalModel, x: np.ndarray) -> np.ndarray:
+        return dynamic_matrix(model, x)
+
+
+__all__ = ["DynamicView", "LocalView", "ViewReport", "check_point", "dynamic_matrix", "local_matrix", "view_structure"]
