@@ -16,10 +16,14 @@ Three answers, from cheap to exact:
 
 from __future__ import annotations
 
+import math
+import multiprocessing
+import os
 import random
 import signal
+import sys
+import threading
 import time
-from contextlib import contextmanager
 from dataclasses import dataclass, replace
 
 import numpy as np
@@ -124,36 +128,6 @@ def geometry_findings(layout: Layout) -> tuple:
 # The exact condition
 
 
-class _OutOfTime(Exception):
-    pass
-
-
-@contextmanager
-def _time_limit(seconds: float):
-    """Interrupt pure-Python work (sympy) after ``seconds`` (main thread, Unix)."""
-    usable = hasattr(signal, "setitimer") and _in_main_thread()
-    if not usable:
-        yield
-        return
-
-    def alarm(signum, frame):
-        raise _OutOfTime
-
-    old = signal.signal(signal.SIGALRM, alarm)
-    signal.setitimer(signal.ITIMER_REAL, seconds)
-    try:
-        yield
-    finally:
-        signal.setitimer(signal.ITIMER_REAL, 0)
-        signal.signal(signal.SIGALRM, old)
-
-
-def _in_main_thread() -> bool:
-    import threading
-
-    return threading.current_thread() is threading.main_thread()
-
-
 def symbolize(layout: Layout) -> tuple[Layout, dict]:
     """The layout with every numeric position coordinate made a symbol
     (``px_<sensor>`` ...), and the layout's numbers as a point."""
@@ -184,11 +158,29 @@ def exact_condition(layout: Layout, centripetal: str | None = None, seconds: flo
     orders) is factored; every factor is then checked by evaluating the rank
     mod p at a random point on its zero set (solving it for a variable it
     holds to the first power).  Factors that survive are reported.
-    """
-    import sympy as sp
-    from sympy.polys.matrices import DomainMatrix
 
+    The symbolic search runs in a worker process that is killed after
+    ``seconds`` of wall time (``gave up``); the caller's thread, signal
+    handlers and timers are never touched, so this is safe from any thread.
+    The size checks (``skipped``) run here and cost no worker.
+    """
     start = time.perf_counter()
+    problem = _prepare(layout, centripetal)
+    if isinstance(problem, Condition):
+        return problem
+    # imported here, once, so that every forked worker inherits them
+    import sympy  # noqa: F401
+    import sympy.polys.matrices  # noqa: F401
+
+    found = _within(seconds, _search, layout, centripetal)
+    if found is None:
+        return Condition("gave up", seconds=seconds, note=f"no exact condition within {seconds:g} s")
+    return replace(found, seconds=time.perf_counter() - start)
+
+
+def _prepare(layout: Layout, centripetal: str | None):
+    """``(sym_layout, model, point, names, A, r, rng)``, or the Condition
+    when the layout is too large or has no position symbol."""
     if len(layout.sensors) > MAX_CONDITION_SENSORS:
         return Condition("skipped", note=f"more than {MAX_CONDITION_SENSORS} sensors")
     sym_layout, point = symbolize(layout)
@@ -197,49 +189,126 @@ def exact_condition(layout: Layout, centripetal: str | None = None, seconds: flo
     if not names:
         return Condition("none", note="no sensor position enters this layout's model")
     rng = random.Random(SEED)
-
-    def rank_at(values: dict) -> int:
-        return rank_mod_p(model.modular_at(PRIME, values), PRIME)
-
     generic = {n: rng.randrange(1, PRIME) for n in names}
     A = model.modular_at(PRIME, generic)
     r = rank_mod_p(A, PRIME)
     if r > MAX_CONDITION_RANK:
         return Condition("skipped", note=f"rank {r} is above {MAX_CONDITION_RANK}")
-    try:
-        with _time_limit(seconds):
-            H = model.symbolic(exact=True)
-            symbols = {n: sp.Symbol(n, real=True) for n in names}
-            gcd = None
-            for attempt in range(3):
-                order = list(range(A.shape[1]))
-                if attempt:
-                    rng.shuffle(order)
-                cols = [order[c] for c in pivot_columns_mod_p(A[:, order], PRIME)]
-                rows = pivot_columns_mod_p(A[:, cols].T, PRIME)
-                sub = H.extract(rows, cols)
-                dm = DomainMatrix.from_Matrix(sub)
-                det = sp.expand(dm.domain.to_sympy(dm.det()))
-                gcd = det if gcd is None else sp.gcd(gcd, det)
-                if gcd.free_symbols == set():
-                    break
-            _, factors = sp.factor_list(gcd)
-            confirmed = []
-            for f, _mult in factors:
-                if not f.free_symbols:
-                    continue
-                if _drops_on(f, symbols, names, r, rank_at, rng):
-                    confirmed.append(f)
-    except _OutOfTime:
-        return Condition("gave up", seconds=seconds, note=f"no exact condition within {seconds:g} s")
-    elapsed = time.perf_counter() - start
+    return sym_layout, model, point, names, A, r, rng
+
+
+def _search(layout: Layout, centripetal: str | None) -> Condition:
+    """The exact condition without a time limit (run by :func:`_within`).
+
+    It takes the layout rather than the prepared model because a sympy
+    ring does not pickle; preparing again is a few milliseconds and, seeded,
+    the same."""
+    import sympy as sp
+    from sympy.polys.matrices import DomainMatrix
+
+    problem = _prepare(layout, centripetal)
+    if isinstance(problem, Condition):
+        return problem
+    sym_layout, model, point, names, A, r, rng = problem
+
+    def rank_at(values: dict) -> int:
+        return rank_mod_p(model.modular_at(PRIME, values), PRIME)
+
+    H = model.symbolic(exact=True)
+    symbols = {n: sp.Symbol(n, real=True) for n in names}
+    gcd = None
+    for attempt in range(3):
+        order = list(range(A.shape[1]))
+        if attempt:
+            rng.shuffle(order)
+        cols = [order[c] for c in pivot_columns_mod_p(A[:, order], PRIME)]
+        rows = pivot_columns_mod_p(A[:, cols].T, PRIME)
+        sub = H.extract(rows, cols)
+        dm = DomainMatrix.from_Matrix(sub)
+        det = sp.expand(dm.domain.to_sympy(dm.det()))
+        gcd = det if gcd is None else sp.gcd(gcd, det)
+        if gcd.free_symbols == set():
+            break
+    _, factors = sp.factor_list(gcd)
+    confirmed = [f for f, _mult in factors if f.free_symbols and _drops_on(f, symbols, names, r, rank_at, rng)]
     if not confirmed:
-        return Condition("none", seconds=elapsed, note="no single polynomial in the positions drops the rank")
+        return Condition("none", note="no single polynomial in the positions drops the rank")
     at = {symbols[n]: exact_rational(point[n]) for n in names}
     descriptions = tuple(describe_factor(f, sym_layout) for f in confirmed)
     vanishing = tuple(d for f, d in zip(confirmed, descriptions) if f.xreplace(at) == 0)
     factors = tuple(sp.sstr(sp.factor(f)) for f in confirmed)
-    return Condition("found", factors, descriptions, vanishing, elapsed)
+    return Condition("found", factors, descriptions, vanishing)
+
+
+# --------------------------------------------------------------------------
+# A time limit that cannot leak
+#
+# An exception raised from a SIGALRM handler lands wherever the interpreter
+# happens to be (inside sympy, in a ``finally``, in another library's
+# cleanup) and a broad ``except`` there swallows it; it also works only in
+# the main thread.  A sympy determinant or gcd is one call that no deadline
+# checked between steps can bound.  A worker process can be stopped at any
+# point without leaving anything half-done in the caller.
+
+#: How long an orphaned worker (its caller killed outright) may outlive
+#: its deadline before it ends itself.
+ORPHAN_GRACE = 5.0
+
+
+def _context():
+    # fork costs ~10-30 ms and copies the imported sympy; spawn would import
+    # it again (~0.5 s, taken out of the limit).  macOS and Windows spawn.
+    if sys.platform.startswith("linux") and "fork" in multiprocessing.get_all_start_methods():
+        return multiprocessing.get_context("fork")
+    return multiprocessing.get_context("spawn")
+
+
+def _within(seconds: float, fn, *args):
+    """``fn(*args)`` computed in a worker process, or None when it has not
+    answered ``seconds`` (wall time) after the call; the worker is then
+    killed.  ``fn``, ``args`` and the result must pickle (for spawn); an
+    exception in the worker is raised here."""
+    if not seconds > 0:
+        return None
+    ctx = _context()
+    receive, send = ctx.Pipe(duplex=False)
+    worker = ctx.Process(target=_serve, args=(send, seconds, fn, args), daemon=True)
+    worker.start()
+    send.close()  # the worker holds the only writer: its death reads as EOF
+    try:
+        if not receive.poll(None if math.isinf(seconds) else seconds):
+            return None
+        try:
+            ok, value = receive.recv()
+        except EOFError:
+            worker.join()
+            raise RuntimeError(f"the exact-condition worker died (exit code {worker.exitcode})") from None
+        if not ok:
+            raise value
+        return value
+    finally:
+        if worker.is_alive():
+            worker.kill()
+        worker.join()
+        receive.close()
+
+
+def _serve(send, seconds: float, fn, args) -> None:
+    """The worker's side of :func:`_within`."""
+    signal.signal(signal.SIGINT, signal.SIG_IGN)  # Ctrl-C is the caller's; it kills us
+    if not math.isinf(seconds):
+        guard = threading.Timer(seconds + ORPHAN_GRACE, os._exit, (1,))
+        guard.daemon = True
+        guard.start()
+    try:
+        reply = (True, fn(*args))
+    except Exception as exc:  # handed to the caller, who raises it
+        reply = (False, exc)
+    try:
+        send.send(reply)
+    except Exception as exc:  # an exception or result that does not pickle
+        send.send((False, RuntimeError(f"exact-condition worker: {exc!r}")))
+    send.close()
 
 
 def _drops_on(f, symbols: dict, names: list, r: int, rank_at, rng) -> bool:
