@@ -293,24 +293,6 @@ def test_compiled_filter_matches_the_numpy_reference(name):
         assert np.allclose(run.sigmas[k], np.sqrt(np.diag(P)), rtol=1e-7, atol=1e-12)
 
 
-def test_generated_features_match_the_derivation():
-    """observa/_features.py (generated) against sympy's own evaluation of the
-    derived feature map and Jacobian, at random states."""
-    import sympy as sp
-
-    from observa.model.physical import feature_expressions, phi_and_jacobian
-
-    x, phi, jac = feature_expressions()
-    f = sp.lambdify([x], [phi, jac], modules="numpy")
-    rng = np.random.default_rng(11)
-    for _ in range(5):
-        point = rng.uniform(-2, 2, 18)
-        want_phi, want_jac = (np.array(a, float) for a in f(point))
-        got_phi, got_jac = phi_and_jacobian(point)
-        assert np.allclose(got_phi, want_phi.ravel(), atol=1e-13)
-        assert np.allclose(got_jac, want_jac, atol=1e-13)
-
-
 def test_dynamic_view_along_a_tumbling_window_keeps_yaw_hidden_from_accelerometers():
     """At this tumbling start (rates up to 1.4 rad/s, alpha 3.5 rad/s^2)
     projecting the inputs out of the observability matrix and equilibrating

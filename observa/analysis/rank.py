@@ -95,7 +95,7 @@ def generic_rank(model: EmissionModel, draws: int = 2) -> GenericRank:
 
 
 def _draw_degree(tpl) -> int:
-    exps, _ = tpl._monomials
+    exps, _ = tpl.monomials
     if exps.size == 0:
         return 0
     weights = np.array([_DRAW_DEGREE[p] for p in tpl.params])

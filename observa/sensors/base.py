@@ -14,12 +14,10 @@ prime).
 from __future__ import annotations
 
 from dataclasses import dataclass
-from functools import cached_property
 from typing import Callable
 
-import numpy as np
-
 from observa.model.symbols import LOCAL_BIAS, PARAMS, Sym
+from observa.sensors.tables import Template
 
 #: Layout keys every kind accepts.
 COMMON_KEYS = ("type", "name", "noise")
@@ -47,90 +45,56 @@ def transpose(A):
 
 
 @dataclass(frozen=True)
-class Template:
-    """A kind's derived measurement block for one set of structural options.
+class Derivation:
+    """A kind's derived measurement block for one set of structural options,
+    as ring elements: what :func:`make_template` returns and a kind's
+    ``derive`` hands back.
 
     Attributes
     ----------
     readings : list
         The reading per axis as derived, ring elements.
-    coefficients : list of list
+    block : list of list
         ``d reading_i / d state_j``, ring elements in the parameters only.
-    states : tuple of str
-        Local state names of the columns; ``b_<axis>`` is a bias, renamed
-        ``b_<sensor>_<axis>`` when placed in a layout.
-    axes : tuple of str
-        Row labels (``x y z`` for triaxial kinds, ``""`` for a scalar).
-    param_groups : tuple of str
-        Keys of :data:`observa.model.symbols.PARAMS`, in parameter order.
+    states, axes, param_groups : tuple
+        As in :class:`~observa.sensors.tables.Template`.
     """
 
     readings: list
-    coefficients: list
+    block: list
     states: tuple
     axes: tuple
     param_groups: tuple
 
     def __post_init__(self):
-        if len(self.coefficients) != len(self.axes) or any(
-            len(row) != len(self.states) for row in self.coefficients
-        ):
+        if len(self.block) != len(self.axes) or any(len(row) != len(self.states) for row in self.block):
             raise ValueError("template shape does not match its axes and states")
 
     @property
     def params(self) -> tuple:
-        """Parameter names, in the order :meth:`evaluate` takes their values."""
         return tuple(n for g in self.param_groups for n in PARAMS[g])
 
-    @cached_property
-    def _monomials(self):
-        """Exponents ``(n_mono, n_params)`` and integer coefficients ``(n_mono, entries)``."""
+    def template(self) -> Template:
+        """The block as a monomial table (what evaluation uses), with this
+        derivation attached.  Monomials are numbered in the order the
+        entries first use them, so the generated tables and a run-time
+        derivation evaluate in the same order, to the last bit."""
         names = Sym.get()["names"]
         index = [names.index(p) for p in self.params]
-        entries = [c for row in self.coefficients for c in row]
         monos: dict = {}
-        terms = []
-        for k, poly in enumerate(entries):
+        for k, poly in enumerate(c for row in self.block for c in row):
             for monom, coeff in poly.terms():
-                key = tuple(monom[i] for i in index)
-                terms.append((monos.setdefault(key, len(monos)), k, int(coeff)))
-        exponents = np.array(list(monos) or [()], dtype=np.int64).reshape(len(monos), len(index))
-        coeffs = np.zeros((len(monos), len(entries)), dtype=np.int64)
-        for m, k, c in terms:
-            coeffs[m, k] += c
-        return exponents, coeffs
-
-    def evaluate(self, values: np.ndarray) -> np.ndarray:
-        """The block for many sensors at once.
-
-        Parameters
-        ----------
-        values : array ``(n_sensors, n_params)``
-            Floats, or an object array of Python integers for exact work.
-
-        Returns
-        -------
-        array ``(n_sensors, rows, states)`` of the same kind.
-        """
-        exponents, coeffs = self._monomials
-        n = values.shape[0]
-        if values.dtype == object:
-            mono = np.ones((n, len(exponents)), dtype=object)
-            for m, exps in enumerate(exponents):
-                for j, e in enumerate(exps):
-                    if e:
-                        mono[:, m] = mono[:, m] * values[:, j] ** int(e)
-            out = mono.dot(coeffs.astype(object))
-        else:
-            mono = np.prod(values[:, None, :] ** exponents[None, :, :], axis=2)
-            out = mono @ coeffs
-        return out.reshape(n, len(self.axes), len(self.states))
+                row = monos.setdefault(tuple(monom[i] for i in index), {})
+                row[k] = row.get(k, 0) + int(coeff)
+        coefficients = tuple(tuple((k, c) for k, c in row.items() if c) for row in monos.values())
+        return Template(self.states, self.axes, self.param_groups, tuple(monos), coefficients,
+                        derivation=lambda: self)  # fmt: skip
 
     def expressions(self):
         """The block as a sympy Matrix in the parameter symbols (for display)."""
         import sympy as sp
 
-        return sp.Matrix([[c.as_expr() for c in row] for row in self.coefficients])
+        return sp.Matrix([[c.as_expr() for c in row] for row in self.block])
 
 
 def rate_products_to_features(readings, centripetal: str):
@@ -168,7 +132,7 @@ def rate_products_to_features(readings, centripetal: str):
     return out
 
 
-def make_template(readings, states: tuple, param_groups: tuple, axes: tuple) -> Template:
+def make_template(readings, states: tuple, param_groups: tuple, axes: tuple) -> Derivation:
     """The Jacobian of derived readings with respect to ``states``.
 
     One pass over the terms: every term must hold exactly one state to the
@@ -193,7 +157,7 @@ def make_template(readings, states: tuple, param_groups: tuple, axes: tuple) -> 
             rest[held[0]] = 0
             row[column[held[0]]][tuple(rest)] = coeff
         coefficients.append([ring.from_dict(terms) if terms else ring.zero for terms in row])
-    return Template(list(readings), coefficients, tuple(states), tuple(axes), tuple(param_groups))
+    return Derivation(list(readings), coefficients, tuple(states), tuple(axes), tuple(param_groups))
 
 
 def bias_states(bias: bool) -> tuple:
@@ -217,8 +181,10 @@ class SensorKind:
         Whether the sensor's point on the body enters its model.
     brings : tuple of str
         Emission state groups it brings (:data:`observa.model.symbols.GROUPS`).
-    derive : Callable[[str, bool], Template]
-        Derivation ``(centripetal, bias) -> Template``.
+    derive : Callable[[str, bool], Derivation]
+        Derivation ``(centripetal, bias) -> Derivation`` (sympy; see
+        :func:`observa.sensors.template`, which uses the generated tables
+        of the bundled kinds instead).
     rows : tuple of str
         Axis labels of its readings (``("",)`` for a scalar); a kind with
         the ``axes`` key lets a layout keep a subset.
