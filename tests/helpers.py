@@ -1,10 +1,14 @@
-"""Shared test helpers: building layouts from plain data."""
+"""Shared test helpers: building layouts from plain data, running the CLI."""
 
 from __future__ import annotations
 
+import contextlib
+import io
 import os
 import subprocess
 import sys
+from dataclasses import dataclass
+from unittest import mock
 
 from observa.layout import layout_from_dict
 
@@ -14,11 +18,38 @@ def layout(*sensors, **top):
     return layout_from_dict({**top, "sensors": list(sensors)}, source="test.toml")
 
 
-def run_cli(*args, env=None):
-    """``python -m observa ARGS`` in a child process, text output captured."""
-    return subprocess.run(
-        [sys.executable, "-m", "observa", *args],
-        capture_output=True,
-        text=True,
-        env={**os.environ, **(env or {})},
-    )
+@dataclass
+class Result:
+    returncode: int
+    stdout: str
+    stderr: str
+
+
+def run_cli(*args, env=None, isolated=False) -> Result:
+    """``observa ARGS``, output captured.
+
+    In this process by default (``observa.cli.main``, exit code from its
+    ``SystemExit``): the suite stays fast.  ``isolated`` runs
+    ``python -m observa`` in a child process, for what only a fresh
+    interpreter shows (imports, colour detection of a real stream).
+    """
+    if isolated:
+        done = subprocess.run([sys.executable, "-m", "observa", *args], capture_output=True, text=True,
+                              env={**os.environ, **(env or {})})  # fmt: skip
+        return Result(done.returncode, done.stdout, done.stderr)
+    from observa.cli import main
+    from observa.render import terminal
+
+    out, err = io.StringIO(), io.StringIO()
+    code = 0
+    with mock.patch.dict(os.environ, env or {}), contextlib.redirect_stdout(out), contextlib.redirect_stderr(err):
+        for console in (terminal.out, terminal.err):  # consoles read the environment when made
+            console.cache_clear()
+        try:
+            main(list(args))
+        except SystemExit as exc:
+            code = exc.code if isinstance(exc.code, int) else (0 if exc.code is None else 1)
+        finally:
+            for console in (terminal.out, terminal.err):
+                console.cache_clear()
+    return Result(code, out.getvalue(), err.getvalue())

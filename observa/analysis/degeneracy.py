@@ -104,15 +104,8 @@ def geometry_findings(layout: Layout) -> tuple:
                 found.append(f"the {kind} sensors {names} are collinear")
             elif r == 2 and len(sensors) >= 4:
                 found.append(f"the {kind} sensors {names} are coplanar")
-        if kind == "accelerometer":
-            for s in sensors:
-                if np.allclose(_positions([s]), 0.0, atol=1e-12):
-                    found.append(f"{s.name} sits at the body origin: it feels neither α×p nor ω×(ω×p)")
-        if kind == "magnetometer":
-            for s in sensors:
-                f = np.array(s.field)
-                if np.linalg.norm(np.cross(f, [0, 0, 1])) <= 1e-9 * np.linalg.norm(f):
-                    found.append(f"{s.name}'s field is vertical: parallel to gravity, it adds no heading")
+        if REGISTRY[kind].geometry is not None:
+            found.extend(REGISTRY[kind].geometry(sensors))
         if REGISTRY[kind].selectable_axes:
             axes = [rotation_zyx(*s.rotation)[:, "xyz".index(a)] for s in sensors for a in s.axes]
             span = np.linalg.matrix_rank(np.array(axes), tol=1e-9)

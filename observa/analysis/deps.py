@@ -15,7 +15,7 @@ from dataclasses import dataclass
 
 from observa.layout import Layout
 from observa.analysis.linalg import removal_drops
-from observa.analysis.views import VIEWS, View
+from observa.analysis.views import View, as_view
 
 
 @dataclass(frozen=True)
@@ -41,7 +41,7 @@ class DepsReport:
         return None
 
 
-def analyze_deps(layout: Layout, centripetal: str | None = None, view: View | None = None,
+def analyze_deps(layout: Layout, centripetal: str | None = None, view: View | str | None = None,
                  at: dict | None = None) -> DepsReport:  # fmt: skip
     """Single and pair removals of a layout's emission matrix.
 
@@ -52,7 +52,7 @@ def analyze_deps(layout: Layout, centripetal: str | None = None, view: View | No
     >>> d.codependent_pairs
     (('a_x', 'R31'), ('a_y', 'R32'), ('a_z', 'R33'))
     """
-    view = view or VIEWS["emission"]
+    view = as_view(view)
     ranking, st = view.analyze(layout, centripetal=centripetal, at=at, compare=False)
     single, pairs = removal_drops(st)
     states = ranking.states

@@ -21,7 +21,7 @@ import random
 from dataclasses import dataclass
 
 from observa.analysis.verdicts import coefficients
-from observa.analysis.views import VIEWS, View
+from observa.analysis.views import View, as_view
 from observa.layout import Layout, layout_from_dict
 from observa.model.emission import SEED
 from observa.sensors import REGISTRY
@@ -55,7 +55,7 @@ def type_layout(kind: str, n: int, options: dict, centripetal: str, source: str 
 
 
 def minimum_for_type(kind: str, options: dict, centripetal: str = "full", max_count: int = MAX_COUNT,
-                     view: View | None = None) -> MinimumReport:  # fmt: skip
+                     view: View | str | None = None) -> MinimumReport:  # fmt: skip
     """Rank and state counts for 1, 2, ... generic sensors of ``kind``.
 
     The sensors get seeded random positions and mountings (unless
@@ -67,7 +67,7 @@ def minimum_for_type(kind: str, options: dict, centripetal: str = "full", max_co
     >>> r.minimum, r.max_rank, r.condition
     (4, 4, 'non-coplanar positions')
     """
-    view = view or VIEWS["emission"]
+    view = as_view(view)
     counts, trials = [], []
     for n in range(1, max_count + 1):
         lay = _generic_mountings(type_layout(kind, n, options, centripetal), options)
@@ -119,13 +119,13 @@ class SpareReport:
     view: str = "emission"
 
 
-def minimum_for_layout(layout: Layout, centripetal: str | None = None, view: View | None = None) -> SpareReport:
+def minimum_for_layout(layout: Layout, centripetal: str | None = None, view: View | str | None = None) -> SpareReport:
     """Which sensors of each type are spare for the layout's generic rank
     (in the physical views: the rank at the seeded generic operating point,
     at the layout's placement)."""
     from dataclasses import replace
 
-    view = view or VIEWS["emission"]
+    view = as_view(view)
     centripetal = view.centripetal(layout, centripetal)
 
     def deficiency(sensors) -> int:

@@ -26,6 +26,7 @@ from observa.model.emission import SEED, EmissionModel, build_emission
 from observa.layout import Layout
 from observa.analysis.linalg import RTOL, rank_mod_p, structure
 from observa.analysis.verdicts import GroupedVerdicts, verdicts
+from observa.sensors import REGISTRY
 from observa.model.symbols import CENTRIPETAL_MODELS, PARAMS
 
 PRIMES = (2_147_483_647, 2_147_483_629)  # 2**31 - 1 and the prime below it
@@ -64,6 +65,7 @@ class RankReport(GroupedVerdicts):
     lost: tuple = ()  # states with a worse verdict here than in general position
     geometry: tuple = ()  # named geometric causes (when degenerate)
     condition: object = None  # degeneracy.Condition (when degenerate)
+    left_out: tuple = ()  # sensors not linear in the feature states: no row in this view
 
     @property
     def generic_rank(self) -> int:
@@ -139,7 +141,7 @@ def rank_report(layout: Layout, model: EmissionModel, st, condition_seconds: flo
     states = model.states
     observable, unseen, groups, directions = verdicts(states, st)
     other = None
-    if any(s.type == "accelerometer" for s in layout.sensors):
+    if any("products" in REGISTRY[s.type].brings for s in layout.sensors):  # the centripetal model matters
         alt = next(c for c in CENTRIPETAL_MODELS if c != centripetal)
         alt_model = build_emission(layout, alt)
         other = {
@@ -173,6 +175,7 @@ def rank_report(layout: Layout, model: EmissionModel, st, condition_seconds: flo
         groups=groups,
         directions=directions,
         symbol_values={name: symbol_value(name) for name in model.symbols},
+        left_out=model.left_out,
         other_model=other,
         **extra,
     )

@@ -149,9 +149,46 @@ def _run(model, times, readings, noise, truth, x0, P0, process, ideal, read):
     shapes = (np.shape(readings), np.shape(truth), np.shape(x0), np.shape(P0), np.shape(noise))
     if shapes != ((T, len(model.measurements)), (T, n), (n,), (n, n), (len(model.measurements),)):
         raise ValueError(f"run shapes {shapes} do not fit {T} samples of {n} states")  # compiled: no bounds checks
-    He, Hb = model._split
-    arrays = (np.ascontiguousarray(a, float) for a in (times, readings, np.asarray(noise, float) ** 2, truth, x0, P0))
+    arrays = [np.ascontiguousarray(a, float) for a in (times, readings, np.asarray(noise, float) ** 2, truth, x0, P0)]
+    if not model.compiled:  # a kind that gives h(x) itself: the same loop, stepped from Python
+        return _run_stepped(model, *arrays, np.array(_intensities(process)), ideal, read)
+    He, Hb = model.linear_rows
     return kernels.run_filter(*arrays, He, Hb, np.array(_intensities(process)), ideal, read)
+
+
+def _run_stepped(model, times, readings, r, truth, x0, P0, q, ideal, read):
+    """:func:`observa.model.kernels.run_filter` with the measurement function
+    called from Python (a non-linear kind's ``measure``), compiled steps inside."""
+    from observa.model import kernels
+
+    T, n = len(times), len(x0)
+    x, P = x0.copy(), P0.copy()
+    est, sig = np.empty((T, n)), np.empty((T, n))
+    Q, dt_prev = np.zeros((n, n)), -1.0
+    for k in range(T):
+        if k:
+            dt = times[k] - times[k - 1]
+            if abs(dt - dt_prev) > 1e-9 * dt:
+                Q, dt_prev = kernels.process_noise(n, dt, *q), dt
+            if ideal:
+                ref, F = kernels.ideal_transition(truth[k - 1], truth[k], dt)
+                x = ref + F @ (x - truth[k - 1])
+            else:
+                x, F = kernels.motion_step(x, dt, False)
+            P = F @ P @ F.T + Q
+        if read:
+            at = truth[k] if ideal else x
+            hx, H = model.h_and_jacobian(at)
+            y = readings[k] - hx - (H @ (x - truth[k]) if ideal else 0.0)
+            x, P, ok = kernels.joseph_update(x, P, y, r, np.ascontiguousarray(H))
+            if not ok:
+                est[k:], sig[k:] = np.nan, np.inf
+                return est, sig, k, P
+        if not np.isfinite(x.sum() + np.trace(P)):
+            est[k:], sig[k:] = np.nan, np.inf
+            return est, sig, k, P
+        est[k], sig[k] = x, np.sqrt(np.maximum(np.diag(P), 0.0))
+    return est, sig, -1, P
 
 
 def prior_only_covariance(model: PhysicalModel, times, truth, P0, process: dict = PROCESS) -> np.ndarray:

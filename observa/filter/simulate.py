@@ -203,7 +203,7 @@ def record(layout, motion: Motion, duration: float, rate: float, seed: int = 0, 
     model), plus the layout's noise (or the kind's default) and a constant
     bias per biased axis.
     """
-    from observa.sensors import REGISTRY
+    from observa.sensors import REGISTRY, measurement_order
 
     rng = np.random.default_rng(seed)
     times = np.arange(0.0, duration + 0.5 / rate, 1.0 / rate)
@@ -219,7 +219,7 @@ def record(layout, motion: Motion, duration: float, rate: float, seed: int = 0, 
     acc = np.tensordot(_D2, pos, axes=1) / h**2
     traj = Trajectory(pos, R, w, gravity_world(layout.frame, layout.gravity), h)
     readings, noise, biases = [], [], {}
-    for s in layout.sensors:
+    for s in measurement_order(layout):
         kind = REGISTRY[s.type]
         if kind.simulate is None:
             raise NotImplementedError(f"sensor kind {s.type!r} has no simulate()")

@@ -22,6 +22,8 @@ from observa.sensors import REGISTRY
 IDENTIFIER = re.compile(r"[A-Za-z_][A-Za-z0-9_]*\Z")
 FRAMES = ("FLU", "FRD")
 VIEWS = ("emission", "local", "dynamic")
+#: Shared sensor keys are read in this order, then a kind's own keys.
+_KEY_ORDER = ("position", "rotation", "axes", "bias")
 TOP_KEYS = ("name", "frame", "gravity", "model", "sensors", "requirements", "mounting")
 MODEL_KEYS = ("centripetal",)
 REQUIREMENT_KEYS = ("view", "observable", "redundancy", "max_sigma")
@@ -31,7 +33,6 @@ DEFAULT_GRAVITY = 9.80665
 # for tesla), and far enough past them floats overflow into a wrong answer.
 POSITION_LIMIT = (1e4, "m")
 GRAVITY_LIMIT = (1e4, "m/s^2")
-FIELD_LIMIT = (1e2, "T")
 
 #: A position coordinate: a number (metres) or the name of a symbol.
 Coordinate = float | str
@@ -53,7 +54,7 @@ class Sensor:
     axes: tuple = ("x", "y", "z")
     noise: float | None = None
     bias: bool = False
-    field: tuple | None = None
+    options: tuple = ()  # ((key, value), ...): the kind's own keys, sorted by key
 
     def __post_init__(self):
         kind = REGISTRY.get(self.type)
@@ -70,6 +71,15 @@ class Sensor:
     def noise_sd(self) -> float:
         """The layout's noise, or the kind's default when it gives none."""
         return self.noise if self.noise is not None else REGISTRY[self.type].noise
+
+    def option(self, key: str, default=None):
+        """The value of one of the kind's own keys (``field`` of a magnetometer)."""
+        return dict(self.options).get(key, default)
+
+    @property
+    def field(self) -> tuple | None:
+        """A magnetometer's world field, tesla."""
+        return self.option("field")
 
     @property
     def symbols(self) -> tuple:
@@ -345,39 +355,63 @@ class _Checker:
                 f"expected a plain identifier (letters, digits, '_'), got {_describe(name)}",
             )
         kwargs["name"] = name
-        if kind.position_required:
-            if "position" not in table:
-                self.fail(where, f"missing key 'position' ({_article(kind_name)}'s reading depends on its point)")
-            elif table["position"] == "generic":
-                kwargs["position"] = tuple(f"p{axis}_{name}" for axis in "xyz")
-            else:
-                kwargs["position"] = self.triple(
-                    table["position"], _join(where, "position"), symbols=True, limit=POSITION_LIMIT
-                )
-        if "rotation" in table:
-            kwargs["rotation"] = self.triple(table["rotation"], _join(where, "rotation"))
-        if kind.selectable_axes:
-            if "axes" in table:
-                kwargs["axes"] = self.axes(table["axes"], _join(where, "axes"))
-        else:
+        if not kind.selectable_axes:
             kwargs["axes"] = kind.rows
+        options = {}
+        # shared keys first, in a fixed order, so that messages come in the order of a table
+        ordered = sorted(kind.keys, key=lambda k: _KEY_ORDER.index(k.name) if k.name in _KEY_ORDER else 99)
+        for key in [k for k in ordered if k.name in _KEY_ORDER[:3]]:
+            self.sensor_key(key, table, where, name, kind_name, frame, kwargs, options)
         if "noise" in table:
             kwargs["noise"] = self.number(table["noise"], _join(where, "noise"), minimum=0.0)
-        if "bias" in table:
-            kwargs["bias"] = self.boolean(table["bias"], _join(where, "bias"))
-        if "field" in kind.keys:
-            if "field" in table:
-                fld = self.triple(table["field"], _join(where, "field"), limit=FIELD_LIMIT)
-                if fld is not None and not any(fld):
-                    self.fail(_join(where, "field"), "the field cannot be zero")
-                kwargs["field"] = fld
-            else:
-                from observa.model.kinematics import DEFAULT_FIELD
-
-                kwargs["field"] = DEFAULT_FIELD[frame]
+        for key in [k for k in ordered if k.name not in _KEY_ORDER[:3]]:
+            self.sensor_key(key, table, where, name, kind_name, frame, kwargs, options)
+        kwargs["options"] = tuple(sorted(options.items()))
         if len(self.problems) > before:
             return None
         return Sensor(**kwargs)
+
+    def sensor_key(self, key, table, where, name, kind_name, frame, kwargs, options) -> None:
+        """Read one key a kind declares (:class:`observa.sensors.keys.Key`)."""
+        from observa.sensors.keys import SENSOR_FIELDS
+
+        target = kwargs if key.name in SENSOR_FIELDS else options
+        at = _join(where, key.name)
+        if key.name not in table:
+            if key.required:
+                why = f" ({_article(kind_name)}'s reading depends on its point)" if key.form == "position" else ""
+                self.fail(where, f"missing key {key.name!r}{why}")
+            elif key.default is not None:
+                target[key.name] = key.default_for(frame)
+            return
+        value = table[key.name]
+        if key.form == "position":
+            if value == "generic":
+                target[key.name] = tuple(f"p{axis}_{name}" for axis in "xyz")
+                return
+            parsed = self.triple(value, at, symbols=True, limit=key.limit)
+        elif key.form == "triple":
+            parsed = self.triple(value, at, limit=key.limit)
+        elif key.form == "number":
+            parsed = self.number(value, at, limit=key.limit)
+        elif key.form == "boolean":
+            parsed = self.boolean(value, at)
+        elif key.form == "axes":
+            parsed = self.axes(value, at)
+        else:  # points: a list of three-number lists
+            parsed = self.points(value, at, key.limit)
+        if parsed is not None and key.check is not None:
+            message = key.check(parsed)
+            if message:
+                self.fail(at, message)
+        target[key.name] = parsed
+
+    def points(self, value, where: str, limit=None):
+        if not isinstance(value, list) or not value:
+            self.fail(where, f"expected a non-empty list of [x, y, z] points, got {_describe(value)}")
+            return None
+        out = [self.triple(p, f"{where}[{i}]", limit=limit) for i, p in enumerate(value)]
+        return None if None in out else tuple(out)
 
     def axes(self, value, where: str):
         if not isinstance(value, list) or not value or not all(isinstance(a, str) for a in value):

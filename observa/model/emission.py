@@ -54,6 +54,10 @@ class EmissionModel:
     measurements : tuple of str
         Row names, ``<sensor>.<axis>`` (``<sensor>`` for scalar sensors).
     blocks : tuple of Block
+    left_out : tuple of str
+        Sensors whose kind is not linear in the feature states
+        (:attr:`observa.sensors.kind.SensorKind.linear`): this view has no
+        row for them; the physical views do.
     """
 
     layout: Layout
@@ -61,6 +65,7 @@ class EmissionModel:
     states: tuple
     measurements: tuple
     blocks: tuple
+    left_out: tuple = ()
 
     @property
     def shape(self) -> tuple:
@@ -271,14 +276,15 @@ def build_emission(layout: Layout, centripetal: str | None = None) -> EmissionMo
     [[0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 1.0, 0.0, 0.0, 1.0]]
     """
     centripetal = centripetal or layout.centripetal
-    brought = {g for s in layout.sensors for g in REGISTRY[s.type].brings}
+    linear = [s for s in layout.sensors if REGISTRY[s.type].linear]
+    brought = {g for s in linear for g in REGISTRY[s.type].brings}
     states = [n for g in GROUP_ORDER if g in brought for n in group_states(g, centripetal)]
-    for s in layout.sensors:
+    for s in linear:
         if s.bias:
             states += [bias_state(s.name, a) for a in s.axes]
     index = {n: i for i, n in enumerate(states)}
     blocks, measurements = [], []
-    for s in layout.sensors:
+    for s in linear:
         tpl = template(s.type, centripetal, s.bias)
         rows = tuple(AXES.index(a) for a in s.axes) if s.axes != ("",) else (0,)
         columns = []
@@ -290,4 +296,5 @@ def build_emission(layout: Layout, centripetal: str | None = None) -> EmissionMo
                 columns.append(index[name])
         blocks.append(Block(s, tpl, rows, tuple(columns)))
         measurements += [f"{s.name}.{a}" if a else s.name for a in s.axes]
-    return EmissionModel(layout, centripetal, tuple(states), tuple(measurements), tuple(blocks))
+    left_out = tuple(s.name for s in layout.sensors if not REGISTRY[s.type].linear)
+    return EmissionModel(layout, centripetal, tuple(states), tuple(measurements), tuple(blocks), left_out)

@@ -18,9 +18,6 @@ import numpy as np
 #: gravity +g e_z, reading -g on body z, which again points up).
 GRAVITY_SIGN = {"FLU": 1, "FRD": -1}
 
-#: A mid-latitude Earth field (tesla) in each world frame, for magnetometers
-#: that do not give one: 20 uT north, 45 uT down.
-DEFAULT_FIELD = {"FLU": (0.0, 2.0e-5, -4.5e-5), "FRD": (2.0e-5, 0.0, 4.5e-5)}
 
 
 def _cos_sin_degrees(angle: float) -> tuple[float, float]:
@@ -102,7 +99,7 @@ def rotation_zyx_array(roll: np.ndarray, pitch: np.ndarray, yaw: np.ndarray) -> 
     cr, sr = np.cos(roll), np.sin(roll)
     cp, sp = np.cos(pitch), np.sin(pitch)
     cy, sy = np.cos(yaw), np.sin(yaw)
-    R = np.empty(np.shape(roll) + (3, 3))
+    R = np.empty(np.shape(roll) + (3, 3), dtype=np.result_type(roll, pitch, yaw, float))  # complex steps too
     R[..., 0, 0] = cy * cp
     R[..., 0, 1] = cy * sp * sr - sy * cr
     R[..., 0, 2] = cy * sp * cr + sy * sr

@@ -30,6 +30,7 @@ import numpy as np
 from observa.model.emission import EmissionModel, build_emission
 from observa.layout import Layout
 from observa.model.symbols import GROUPS
+from observa.sensors import REGISTRY, measurement_order
 
 KINEMATIC = (
     "p_x", "p_y", "p_z", "v_x", "v_y", "v_z", "a_x", "a_y", "a_z",
@@ -69,12 +70,24 @@ class PhysicalModel:
     def states(self) -> tuple:
         return KINEMATIC + self.biases
 
+    @cached_property
+    def nonlinear(self) -> tuple:
+        """Sensors whose kind gives ``h(x)`` itself (no emission block); their
+        rows follow the emission rows."""
+        return tuple(s for s in measurement_order(self.layout) if not REGISTRY[s.type].linear)
+
     @property
     def measurements(self) -> tuple:
-        return self.emission.measurements
+        extra = tuple(f"{s.name}.{a}" if a else s.name for s in self.nonlinear for a in s.axes)
+        return self.emission.measurements + extra
+
+    @property
+    def compiled(self) -> bool:
+        """Every reading goes through the compiled feature map (no non-linear kind)."""
+        return not self.nonlinear
 
     @cached_property
-    def _split(self):
+    def linear_rows(self):
         """Emission matrix split into its feature columns and its bias columns."""
         H = self.emission.numeric()
         index = {s: j for j, s in enumerate(self.emission.states)}
@@ -96,7 +109,18 @@ class PhysicalModel:
         x = np.ascontiguousarray(x, float)
         if x.shape != (len(self.states),):  # the compiled code does not check bounds
             raise ValueError(f"state of shape {x.shape}: this layout has {len(self.states)} states")
-        return kernels.h_and_jacobian(x, *self._split)
+        h, H = kernels.h_and_jacobian(x, *self.linear_rows)
+        if not self.nonlinear:
+            return h, H
+        parts, jacobians = [h], [H]
+        for s in self.nonlinear:
+            z, J = reading_and_jacobian(s, self.layout, x[:18])
+            rows = [0] if s.axes == ("",) else ["xyz".index(a) for a in s.axes]
+            full = np.zeros((len(rows), len(self.states)))
+            full[:, :18] = np.asarray(J, float)[rows]
+            parts.append(np.asarray(z, float)[rows])
+            jacobians.append(full)
+        return np.concatenate(parts), np.vstack(jacobians)
 
     def jacobian(self, x: np.ndarray) -> np.ndarray:
         """``dh/dx`` at ``x`` (rows: measurements, columns: :attr:`states`)."""
@@ -108,6 +132,25 @@ class PhysicalModel:
         See :func:`motion_step`; the biases stay constant.
         """
         return motion_step(x, dt)
+
+
+def reading_and_jacobian(sensor, layout: Layout, x: np.ndarray, step: float = 1e-30):
+    """A non-linear kind's reading ``h`` and ``dh/dx`` over the 18 kinematic
+    states: the kind's own Jacobian, or else complex steps,
+    ``dh/dx_j = Im h(x + i t e_j) / t``, which have no subtraction and so
+    no cancellation: exact to rounding for any ``h`` written with analytic
+    numpy functions."""
+    kind = REGISTRY[sensor.type]
+    x = np.asarray(x[:18], float)
+    h = np.asarray(kind.reading(sensor, layout, x), float)
+    if kind.jacobian is not None:
+        return h, np.asarray(kind.jacobian(sensor, layout, x), float)
+    J = np.empty((len(h), 18))
+    for j in range(18):
+        xc = x.astype(complex)
+        xc[j] += 1j * step
+        J[:, j] = np.imag(kind.reading(sensor, layout, xc)) / step
+    return h, J
 
 
 def motion_step(x: np.ndarray, dt: float, scheme: str = "midpoint") -> tuple[np.ndarray, np.ndarray]:

@@ -1,7 +1,7 @@
 """The registry of sensor kinds: one module per kind, one entry here.
 
 Adding a kind means writing ``observa/sensors/<kind>.py`` with a ``KIND``
-(:class:`~observa.sensors.base.SensorKind`) and listing it below; then
+(:class:`~observa.sensors.kind.SensorKind`) and listing it below; then
 ``python tools/generate.py`` adds its tables to the generated
 :mod:`observa.model._templates` (until then it is derived at run time).
 """
@@ -11,12 +11,20 @@ from __future__ import annotations
 from functools import lru_cache, partial
 
 from observa.sensors import accelerometer, depth, gyroscope, magnetometer, zero_rate
-from observa.sensors.base import Derivation, SensorKind
+from observa.sensors.base import Derivation
+from observa.sensors.kind import SensorKind
 from observa.sensors.tables import Template
 
 REGISTRY: dict[str, SensorKind] = {
     m.KIND.name: m.KIND for m in (accelerometer, gyroscope, magnetometer, depth, zero_rate)
 }
+
+
+def measurement_order(layout) -> tuple:
+    """A layout's sensors in the order of its readings: the kinds linear in
+    the feature states first, then the others, each in layout order (the
+    physical model's rows and the simulator's columns both follow it)."""
+    return tuple(sorted(layout.sensors, key=lambda s: not REGISTRY[s.type].linear))
 
 
 def derivation_name(kind: SensorKind) -> str:
@@ -47,4 +55,4 @@ def template(kind: str, centripetal: str, bias: bool) -> Template:
     return Template(**fields, derivation=derive)
 
 
-__all__ = ["REGISTRY", "Derivation", "SensorKind", "Template", "derivation_name", "template"]
+__all__ = ["measurement_order", "REGISTRY", "Derivation", "SensorKind", "Template", "derivation_name", "template"]

@@ -12,7 +12,6 @@ by its mounting rotation ``M``: ``reading = M^T (...)``.
 from __future__ import annotations
 
 from observa.sensors.base import (
-    SensorKind,
     add,
     bias_states,
     cross,
@@ -23,6 +22,8 @@ from observa.sensors.base import (
     transpose,
 )
 from observa.model.symbols import AXES, Sym, group_states
+from observa.sensors.kind import SensorKind
+from observa.sensors.keys import AXES as AXES_KEY, BIAS, POSITION, ROTATION
 
 
 def derive(centripetal: str, bias: bool):
@@ -51,14 +52,21 @@ def simulate(sensor, traj):
     return traj.to_sensor(sensor, specific)
 
 
+def geometry(sensors) -> list:
+    """An accelerometer at the body origin feels neither alpha x p nor w x (w x p)."""
+    return [f"{s.name} sits at the body origin: it feels neither α×p nor ω×(ω×p)"
+            for s in sensors if all(isinstance(c, float) and abs(c) <= 1e-12 for c in s.position)]
+
+
 KIND = SensorKind(
     name="accelerometer",
     measures="specific force at its point: a + alpha x p + w x (w x p) + gravity term",
-    keys=("rotation", "axes", "bias"),
-    position_required=True,
+    keys=(POSITION, ROTATION, AXES_KEY, BIAS),
     brings=("a", "alpha", "products", "R"),
     derive=derive,
     simulate=simulate,
     noise=0.02,
     bias_spread=0.05,
+    bias_prior=0.2,
+    geometry=geometry,
 )

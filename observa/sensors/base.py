@@ -19,9 +19,6 @@ from typing import Callable
 from observa.model.symbols import LOCAL_BIAS, PARAMS, Sym
 from observa.sensors.tables import Template
 
-#: Layout keys every kind accepts.
-COMMON_KEYS = ("type", "name", "noise")
-
 
 # Small vector algebra that works on ring elements (and on numbers).
 def cross(u, v):
@@ -163,57 +160,3 @@ def make_template(readings, states: tuple, param_groups: tuple, axes: tuple) -> 
 def bias_states(bias: bool) -> tuple:
     return LOCAL_BIAS if bias else ()
 
-
-@dataclass(frozen=True)
-class SensorKind:
-    """One sensor type: its layout keys, its states and its derived model.
-
-    Attributes
-    ----------
-    name : str
-        The layout's ``type``.
-    measures : str
-        One line for ``observa sensors``.
-    keys : tuple of str
-        Optional layout keys beyond ``type``, ``name``, ``noise`` and
-        (when ``position_required``) ``position``.
-    position_required : bool
-        Whether the sensor's point on the body enters its model.
-    brings : tuple of str
-        Emission state groups it brings (:data:`observa.model.symbols.GROUPS`).
-    derive : Callable[[str, bool], Derivation]
-        Derivation ``(centripetal, bias) -> Derivation`` (sympy; see
-        :func:`observa.sensors.template`, which uses the generated tables
-        of the bundled kinds instead).
-    rows : tuple of str
-        Axis labels of its readings (``("",)`` for a scalar); a kind with
-        the ``axes`` key lets a layout keep a subset.
-    simulate : Callable[[Sensor, Trajectory], ndarray]
-        Its full reading ``(T, rows)`` computed from a simulated trajectory
-        (:class:`observa.filter.simulate.Trajectory`: finite differences of point
-        positions and attitudes), never from the derived model: the
-        independent side of every cross-check.
-    noise : float
-        Default standard deviation when the layout gives none.
-    bias_spread : float
-        Standard deviation of the constant biases the simulator draws.
-    """
-
-    name: str
-    measures: str
-    keys: tuple
-    position_required: bool
-    brings: tuple
-    derive: Callable
-    rows: tuple = ("x", "y", "z")
-    simulate: Callable | None = None
-    noise: float = 0.01
-    bias_spread: float = 0.01
-
-    @property
-    def selectable_axes(self) -> bool:
-        return "axes" in self.keys
-
-    @property
-    def allowed_keys(self) -> tuple:
-        return COMMON_KEYS + (("position",) if self.position_required else ()) + self.keys

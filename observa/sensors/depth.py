@@ -8,7 +8,9 @@ height, the negative of depth: the sign does not change what is observable.)
 
 from __future__ import annotations
 
-from observa.sensors.base import SensorKind, make_template, matvec
+from observa.sensors.base import make_template, matvec
+from observa.sensors.keys import POSITION
+from observa.sensors.kind import SensorKind
 from observa.model.symbols import Sym, group_states
 
 
@@ -28,8 +30,7 @@ def simulate(sensor, traj):
 KIND = SensorKind(
     name="depth",
     measures="vertical world position of its point, p_z + (R p)_z",
-    keys=(),
-    position_required=True,
+    keys=(POSITION,),
     brings=("R", "p_z"),
     rows=("",),
     derive=derive,

@@ -8,7 +8,9 @@ that any number of biased gyroscopes stays three equations short.
 
 from __future__ import annotations
 
-from observa.sensors.base import SensorKind, add, bias_states, make_template, matvec, transpose
+from observa.sensors.base import add, bias_states, make_template, matvec, transpose
+from observa.sensors.keys import AXES as AXES_KEY, BIAS, ROTATION
+from observa.sensors.kind import SensorKind
 from observa.model.symbols import AXES, Sym, group_states
 
 
@@ -29,8 +31,7 @@ def simulate(sensor, traj):
 KIND = SensorKind(
     name="gyroscope",
     measures="angular rate w (+ bias when bias = true)",
-    keys=("rotation", "axes", "bias"),
-    position_required=False,
+    keys=(ROTATION, AXES_KEY, BIAS),
     brings=("w",),
     derive=derive,
     simulate=simulate,

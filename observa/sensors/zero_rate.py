@@ -7,7 +7,8 @@ offsets.  It reads the three rates directly.
 
 from __future__ import annotations
 
-from observa.sensors.base import SensorKind, make_template
+from observa.sensors.base import make_template
+from observa.sensors.kind import SensorKind
 from observa.model.symbols import AXES, Sym, group_states
 
 
@@ -26,8 +27,7 @@ def simulate(sensor, traj):
 KIND = SensorKind(
     name="zero_rate",
     measures="calibration pseudo-sensor: asserts w = 0",
-    keys=(),
-    position_required=False,
+    needs_rest=True,
     brings=("w",),
     derive=derive,
     simulate=simulate,

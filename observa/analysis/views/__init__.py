@@ -38,6 +38,13 @@ def get_view(name: str) -> View:
     return VIEWS[name]
 
 
+def as_view(view: str | View | None) -> View:
+    """A view object from a name, a view, or ``None`` (the emission view)."""
+    if view is None:
+        return VIEWS["emission"]
+    return get_view(view) if isinstance(view, str) else view
+
+
 def analyze(layout, view: str | View = "emission", **options):
     """The report of ``layout`` in ``view`` (a name or a view object);
     ``options`` as :meth:`View.analyze` takes them.
@@ -49,9 +56,8 @@ def analyze(layout, view: str | View = "emission", **options):
     >>> "b_gyroscope1_x" in r.observable, "b_gyroscope1_x" in r.local_observable
     (True, False)
     """
-    chosen = get_view(view) if isinstance(view, str) else view
-    report, _ = chosen.analyze(layout, **options)
+    report, _ = as_view(view).analyze(layout, **options)
     return report
 
 
-__all__ = ["VIEWS", "View", "analyze", "get_view"]
+__all__ = ["VIEWS", "View", "analyze", "as_view", "get_view"]

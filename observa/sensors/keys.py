@@ -1,0 +1,70 @@
+"""Layout keys a sensor kind declares: name, type of value, default, checks.
+
+The layout reader (:mod:`observa.layout.reading`) knows how to read each
+*form* of value (a number, three numbers, a list of axes, ...); a kind
+lists the keys it takes as :class:`Key` objects, and the reader checks a
+sensor table against exactly those.  ``type``, ``name`` and ``noise`` are
+common to every kind; the keys below are shared by many.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+from typing import Callable
+
+#: The forms of value the layout reader understands.
+FORMS = ("number", "boolean", "triple", "position", "axes", "points")
+
+
+@dataclass(frozen=True)
+class Key:
+    """One layout key of a sensor kind.
+
+    Attributes
+    ----------
+    name : str
+        The key in the ``[[sensors]]`` table.
+    form : str
+        One of :data:`FORMS`: how the reader parses and checks the value.
+    doc : str
+        One line for ``observa sensors`` and the docs.
+    default : object or callable
+        The value when the key is absent; a callable takes the layout's
+        frame (``"FLU"`` or ``"FRD"``).  ``None``: the Sensor's own default.
+    required : bool
+        A missing key is an error.
+    limit : tuple (magnitude, unit), optional
+        Larger magnitudes are refused as a likely unit mistake.
+    check : callable, optional
+        ``value -> message or None``: a further check of a parsed value.
+    """
+
+    name: str
+    form: str
+    doc: str = ""
+    default: object = None
+    required: bool = False
+    limit: tuple | None = None
+    check: Callable | None = None
+
+    def __post_init__(self):
+        if self.form not in FORMS:
+            raise ValueError(f"key {self.name!r}: form {self.form!r} is not one of {FORMS}")
+
+    def default_for(self, frame: str):
+        return self.default(frame) if callable(self.default) else self.default
+
+
+#: Magnitudes past these are unit mistakes (millimetres for metres, gauss
+#: for tesla), and far enough past them floats overflow into a wrong answer.
+POSITION_LIMIT = (1e4, "m")
+
+POSITION = Key("position", "position", "metres, body frame; strings are symbols, \"generic\" fresh ones",
+               required=True, limit=POSITION_LIMIT)  # fmt: skip
+ROTATION = Key("rotation", "triple", "mounting rotation roll, pitch, yaw in degrees (sensor to body)")
+AXES = Key("axes", "axes", "the measured axes, a subset of x, y, z")
+BIAS = Key("bias", "boolean", "estimate a constant bias per measured axis")
+
+#: Sensor attributes with a field of their own on :class:`observa.layout.Sensor`;
+#: any other key a kind declares is kept in ``Sensor.options``.
+SENSOR_FIELDS = ("position", "rotation", "axes", "bias")

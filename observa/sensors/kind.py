@@ -1,0 +1,114 @@
+"""What a sensor kind declares: everything the rest of observa reads from it.
+
+The layout reader checks a sensor table against :attr:`SensorKind.keys`;
+the emission builder places the block its ``derive`` gives; the physical
+model adds the rows of a kind whose reading is not linear in the feature
+states through its ``reading``; the simulator calls its ``simulate``; the
+filter takes its bias prior; degeneracy asks its ``geometry``.  No other
+module compares a sensor's type with a name.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+from typing import Callable
+
+from observa.sensors.keys import AXES, POSITION, Key
+
+#: Layout keys every kind accepts.
+COMMON_KEYS = ("type", "name", "noise")
+
+
+@dataclass(frozen=True)
+class SensorKind:
+    """One sensor type.
+
+    Attributes
+    ----------
+    name : str
+        The layout's ``type``.
+    measures : str
+        One line for ``observa sensors``.
+    keys : tuple of Key
+        Layout keys beyond ``type``, ``name`` and ``noise``
+        (:mod:`observa.sensors.keys`); with :data:`~observa.sensors.keys.POSITION`
+        the sensor's point enters its model, with
+        :data:`~observa.sensors.keys.AXES` a layout may keep a subset of rows.
+    brings : tuple of str
+        Emission state groups it brings (:data:`observa.model.symbols.GROUPS`).
+    derive : Callable[[str, bool], Derivation] or None
+        The emission block, derived ``(centripetal, bias) -> Derivation`` in
+        the polynomial ring (:mod:`observa.sensors.base`).  ``None`` for a
+        kind whose reading is not linear in the feature states: the emission
+        view names such a sensor and leaves it out.
+    reading : Callable[[Sensor, Layout, ndarray], ndarray] or None
+        For a kind without ``derive``: ``h`` ``(rows,)`` at the 18 kinematic
+        states of :data:`observa.model.physical.KINEMATIC`, written once
+        with numpy so that it also takes complex numbers: its Jacobian is
+        then exact to rounding by complex steps
+        (:func:`observa.model.physical.reading_and_jacobian`).
+    jacobian : Callable[[Sensor, Layout, ndarray], ndarray] or None
+        ``dh/dx`` ``(rows, 18)``, when the kind gives it in closed form.
+    rows : tuple of str
+        Axis labels of its readings (``("",)`` for a scalar).
+    simulate : Callable[[Sensor, Trajectory], ndarray]
+        Its full reading ``(T, rows)`` computed from a simulated trajectory
+        (:class:`observa.filter.simulate.Trajectory`: finite differences of
+        point positions and attitudes), never from the model: the
+        independent side of every cross-check.
+    noise : float
+        Default standard deviation when the layout gives none.
+    bias_spread : float
+        Standard deviation of the constant biases the simulator draws.
+    bias_prior : float
+        The filter's prior standard deviation of those biases.
+    geometry : Callable[[list of Sensor], list of str] or None
+        Named placements of this kind that lose information (beyond the
+        shared point, line, plane and parallel-axes checks), as sentences.
+    needs_rest : bool
+        Its reading is only true at rest (a calibration pseudo-sensor).
+    """
+
+    name: str
+    measures: str
+    keys: tuple = ()
+    brings: tuple = ()
+    derive: Callable | None = None
+    reading: Callable | None = None
+    jacobian: Callable | None = None
+    rows: tuple = ("x", "y", "z")
+    simulate: Callable | None = None
+    noise: float = 0.01
+    bias_spread: float = 0.01
+    bias_prior: float = 0.05
+    geometry: Callable | None = None
+    needs_rest: bool = False
+
+    def __post_init__(self):
+        if (self.derive is None) == (self.reading is None):
+            raise ValueError(f"sensor kind {self.name!r}: give exactly one of derive (linear) and reading")
+        if self.reading is not None and any(k.name == "bias" for k in self.keys):
+            raise ValueError(f"sensor kind {self.name!r}: biases enter through an emission block (derive)")
+        if not all(isinstance(k, Key) for k in self.keys):
+            raise ValueError(f"sensor kind {self.name!r}: keys must be Key objects")
+
+    @property
+    def linear(self) -> bool:
+        """Linear in the emission view's feature states (it has an emission block)."""
+        return self.derive is not None
+
+    @property
+    def position_required(self) -> bool:
+        return POSITION in self.keys
+
+    @property
+    def selectable_axes(self) -> bool:
+        return AXES in self.keys
+
+    @property
+    def key_names(self) -> tuple:
+        return tuple(k.name for k in self.keys)
+
+    @property
+    def allowed_keys(self) -> tuple:
+        return COMMON_KEYS + self.key_names
