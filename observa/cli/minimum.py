@@ -1,0 +1,55 @@
+"""``observa minimum``: minimum sensor counts for a TYPE, or the spare sensors of a LAYOUT."""
+
+from __future__ import annotations
+
+import click
+
+from observa.cli.options import (VIEWS, UsageError, _emit, _full_physics, _load, _parse_with, _view,
+                                 centripetal_option, json_option, view_option)  # fmt: skip
+
+
+@click.command()
+@click.argument("target")
+@view_option
+@centripetal_option
+@click.option("--with", "with_", multiple=True, metavar="KEY=VALUE", help="A layout key for the sensors of TYPE.")
+@click.option("--max", "max_count", type=click.IntRange(2, 64), default=12, show_default=True,
+              help="Largest count tried for a TYPE.")
+@json_option
+def minimum(target: str, view: str, centripetal: str | None, with_: tuple, max_count: int, as_json: bool) -> int:
+    """Minimum sensor counts: for a sensor TYPE, or which sensors of a LAYOUT are spare.
+
+    \b
+    Examples:
+        observa minimum depth
+        observa minimum accelerometer --centripetal diagonal
+        observa minimum gyroscope --with bias=true
+        observa minimum layouts/robosub.toml
+        observa minimum layouts/depth4.toml --view local
+    """
+    import difflib
+    from pathlib import Path
+
+    from observa.sensors import REGISTRY
+
+    if target in REGISTRY:
+        from observa.analysis.minimum import minimum_for_type
+        from observa.render.minimum import render_minimum
+
+        chosen = _view(view)
+        _full_physics(chosen, centripetal)
+        report = minimum_for_type(target, _parse_with(with_), centripetal or "full", max_count, chosen)
+        return _emit(report, as_json, "minimum", render_minimum)
+    if not Path(target).exists():
+        hint = difflib.get_close_matches(target, list(REGISTRY), n=1, cutoff=0.5)
+        extra = f"; did you mean {hint[0]!r}?" if hint else f" (types: {', '.join(REGISTRY)})"
+        raise UsageError(f"{target!r} is neither a sensor type nor a layout file{extra}")
+    if with_:
+        raise UsageError("--with applies to a sensor TYPE, not to a layout")
+    from observa.analysis.minimum import minimum_for_layout
+    from observa.render.minimum import render_spare
+
+    chosen = _view(view)
+    _full_physics(chosen, centripetal)
+    report = minimum_for_layout(_load(target, view, VIEWS), centripetal, chosen)
+    return _emit(report, as_json, "minimum", render_spare)

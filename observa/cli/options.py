@@ -1,0 +1,141 @@
+"""What every command shares: its options, the layout argument, reading
+``KEY=VALUE`` text, and the one place a result leaves as JSON or a table.
+
+Only click is imported at module level, so that ``--help`` stays fast.
+"""
+
+from __future__ import annotations
+
+import click
+
+from observa.errors import ObservaError
+
+# The --view choices, in one place.  Not read from the analysis's view
+# registry: that would import numpy for every --help.
+VIEWS = ("emission", "local", "dynamic")
+CENTRIPETAL = ("full", "diagonal")
+
+
+class UsageError(ObservaError, ValueError):
+    """A command-line argument that does not make sense (exit code 2).
+
+    Its message names the option, as the user typed it: ``--at pitch: ...``.
+    """
+
+
+view_option = click.option(
+    "--view",
+    type=click.Choice(VIEWS),
+    default="emission",
+    show_default=True,
+    help="emission: the seed page's linear matrix in feature states.",
+)
+centripetal_option = click.option(
+    "--centripetal",
+    type=click.Choice(CENTRIPETAL),
+    default=None,
+    help="Override the layout's [model] centripetal (full physics, or the page's diagonal model).",
+)
+json_option = click.option("--json", "as_json", is_flag=True, help="Machine output on stdout, nothing else.")
+quiet_option = click.option("--quiet", is_flag=True, help="One summary line.")
+layout_argument = click.argument("layout", type=click.Path(dir_okay=True, path_type=str))
+
+
+def layout_options(command):
+    """LAYOUT plus the options every layout analysis takes."""
+    for option in (quiet_option, json_option, centripetal_option, view_option, layout_argument):
+        command = option(command)
+    return command
+
+
+def _emit(result, as_json: bool, command: str, render, **render_args) -> int:
+    """One result, one renderer: the ``command`` report as JSON on stdout, or
+    the rich view."""
+    if as_json:
+        from observa.render.terminal import print_json
+        from observa.report import to_json
+
+        print_json(to_json(command, result))
+    else:
+        render(result, **render_args)
+    return 0
+
+
+def _load(path: str, view: str = "emission", allowed=("emission",)):
+    """The layout at ``path``, once ``view`` is known to be one this command takes."""
+    from observa.layout import load_layout
+
+    if view not in allowed:
+        raise UsageError(f"--view {view}: this command takes {' or '.join(allowed)}")
+    return load_layout(path)
+
+
+def _view(name: str):
+    """The analysis's view object for a ``--view`` choice."""
+    from observa.analysis.views import VIEWS as REGISTERED
+
+    return REGISTERED[name]
+
+
+def _full_physics(view, centripetal: str | None, subject: str | None = None) -> None:
+    """A physical view has no diagonal model: refuse ``--centripetal diagonal`` there."""
+    if view.physical and centripetal == "diagonal":
+        raise UsageError(f"--centripetal diagonal: {subject or f'the {view.name} view is'} the full physics")
+
+
+def _parse_with(pairs: tuple) -> dict:
+    """``KEY=VALUE`` options as layout keys; each VALUE is read as a TOML value
+    (``true``, ``0.1``, ``["x", "y"]``), never evaluated, else as a string.
+
+    >>> _parse_with(("bias=true", "axes=['x', 'y']", "name=gyro"))
+    {'bias': True, 'axes': ['x', 'y'], 'name': 'gyro'}
+    """
+    import tomllib
+
+    out = {}
+    for pair in pairs:
+        key, sep, value = pair.partition("=")
+        if not sep or not key.strip():
+            raise UsageError(f"--with {pair!r}: expected KEY=VALUE, e.g. --with bias=true")
+        try:
+            out[key.strip()] = tomllib.loads(f"v = {value}")["v"]
+        except tomllib.TOMLDecodeError:
+            out[key.strip()] = value
+    return out
+
+
+def parse_at(text: str | None, states: tuple) -> dict:
+    """``--at roll=10,w_z=0`` -> ``{"roll": 10.0, "w_z": 0.0}`` (angles in degrees).
+
+    >>> parse_at("roll=10, w_z=0", ("roll", "pitch", "w_z"))
+    {'roll': 10.0, 'w_z': 0.0}
+    >>> parse_at("rol=10", ("roll", "pitch"))
+    Traceback (most recent call last):
+    ...
+    observa.cli.options.UsageError: --at rol: not a state of this view; did you mean 'roll'?
+    """
+    import difflib
+    import math
+
+    out: dict = {}
+    if not text:
+        return out
+    for item in text.split(","):
+        name, sep, value = item.partition("=")
+        name = name.strip()
+        if not sep:
+            raise UsageError(f"--at {item!r}: expected name=value, e.g. --at roll=10,w_z=0")
+        if name not in states:
+            hint = difflib.get_close_matches(name, list(states), n=1, cutoff=0.6)
+            extra = f"; did you mean {hint[0]!r}?" if hint else f"; states: {' '.join(states)}"
+            raise UsageError(f"--at {name}: not a state of this view{extra}")
+        try:
+            number = float(value)
+        except ValueError:
+            raise UsageError(f"--at {name}={value}: not a number") from None
+        if not math.isfinite(number):
+            raise UsageError(f"--at {name}={value}: not a finite number")
+        if name == "pitch" and abs(number) >= 89.0:
+            raise UsageError("--at pitch: within ±89 degrees (the Z-Y-X chart is singular at ±90)")
+        out[name] = number
+    return out

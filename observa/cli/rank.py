@@ -1,0 +1,39 @@
+"""``observa rank``: rank, a verdict per state, groups and their combinations."""
+
+from __future__ import annotations
+
+import click
+
+from observa.cli.options import VIEWS, UsageError, _emit, _full_physics, _load, _view, layout_options, parse_at
+
+
+@click.command()
+@layout_options
+@click.option("--condition-time", type=click.FloatRange(0), default=1.0, show_default=True,
+              metavar="SECONDS", help="Time for the exact degeneracy condition (0: skip it).")
+@click.option("--at", "at", default=None, metavar="NAME=VALUE,...",
+              help="local/dynamic: the operating point (angles in degrees), e.g. roll=10,w_z=0.")
+@click.option("--ambiguities", is_flag=True,
+              help="local/dynamic: search for other states that give the same readings.")
+def rank(layout: str, view: str, centripetal: str | None, as_json: bool, quiet: bool,
+         condition_time: float, at: str | None, ambiguities: bool) -> int:  # fmt: skip
+    """Rank, a verdict per state, confounded groups and their combinations.
+
+    \b
+    Examples:
+        observa rank layouts/robosub.toml
+        observa rank layouts/accelerometers4_full.toml --centripetal diagonal --json
+        observa rank layouts/robosub.toml --view dynamic
+        observa rank layouts/robosub.toml --view local --at w_x=0,w_y=0,w_z=0
+    """
+    lay = _load(layout, view, VIEWS)
+    chosen = _view(view)
+    if not chosen.physical and (at or ambiguities):
+        raise UsageError("--at and --ambiguities apply to the local and dynamic views")
+    _full_physics(chosen, centripetal)
+    from observa.render.rank import render_rank, render_view
+
+    point = parse_at(at, chosen.states(lay)) if at else None
+    report, _ = chosen.analyze(lay, centripetal=centripetal, at=point, condition_seconds=condition_time,
+                               ambiguities=ambiguities)  # fmt: skip
+    return _emit(report, as_json, "rank", render_view if chosen.physical else render_rank, quiet=quiet)

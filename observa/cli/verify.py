@@ -1,0 +1,64 @@
+"""``observa verify``: a filter on simulated data checks every dynamic verdict."""
+
+from __future__ import annotations
+
+import click
+
+from observa.cli.options import (UsageError, _emit, _full_physics, _load, _view, centripetal_option,
+                                 json_option, layout_argument, quiet_option)  # fmt: skip
+
+
+@click.command()
+@layout_argument
+@click.option("--view", type=click.Choice(("dynamic",)), default="dynamic", show_default=True,
+              help="The view whose verdicts the filter checks.")
+@centripetal_option
+@json_option
+@quiet_option
+@click.option("--motion", type=click.Choice(("excite", "still", "cruise", "tumble")), default="excite",
+              show_default=True, help="The simulated trajectory.")
+@click.option("--duration", type=click.FloatRange(min=0, min_open=True), default=60.0, show_default=True,
+              help="Seconds of motion.")
+@click.option("--rate", type=click.FloatRange(min=0, min_open=True), default=100.0, show_default=True,
+              help="Samples per second.")
+@click.option("--seed", type=int, default=0, show_default=True, help="Seed of motion, noise and start.")
+@click.option("--plot", "plot_path", default=None, metavar="FILE.png", help="Error and ±3σ per state.")
+def verify(layout: str, view: str, centripetal: str | None, as_json: bool, quiet: bool, motion: str,
+           duration: float, rate: float, seed: int, plot_path: str | None) -> int:  # fmt: skip
+    """Run a filter on simulated data and check every dynamic verdict; exit 1 on a disagreement.
+
+    \b
+    Example:
+        observa verify layouts/robosub.toml
+        observa verify layouts/gyroscope_magnetometer.toml --duration 30 --plot run.png
+    """
+    from observa.filter.verify import verify as run_verify
+    from observa.render.verify import render_verify
+
+    lay = _load(layout, view, ("dynamic",))
+    _full_physics(_view(view), centripetal, "the simulator and the filter are")
+    if plot_path:
+        _check_plot(plot_path)
+    report = run_verify(lay, motion, duration, rate, seed)
+    if plot_path:
+        from observa.errors import InputError
+        from observa.render.plot import plot
+
+        try:
+            plot(report, report.checks, plot_path)
+        except InputError as exc:
+            raise UsageError(f"--plot {exc}") from None
+    _emit(report, as_json, "verify", render_verify, quiet=quiet)
+    return 0 if report.passed else 1
+
+
+def _check_plot(path: str) -> None:
+    """Before a minute of simulation: can ``--plot`` draw, and is there a folder to put it in?"""
+    import importlib.util
+    from pathlib import Path
+
+    if importlib.util.find_spec("matplotlib") is None:
+        raise UsageError("--plot needs matplotlib: pip install 'observa-sensors[plot]'")
+    folder = Path(path).resolve().parent
+    if not folder.is_dir():
+        raise UsageError(f"--plot {path}: no folder {folder}")

@@ -1,0 +1,50 @@
+"""``observa minimum``: counts for a sensor TYPE, or the spare sensors of a LAYOUT."""
+
+from __future__ import annotations
+
+from observa.render.terminal import out
+from observa.render.text import _esc
+
+
+def render_minimum(m) -> None:
+    import json
+
+    from rich.table import Table
+
+    con = out()
+    opts = ", ".join(f"{k}={json.dumps(v)}" for k, v in m.options.items())
+    con.print(
+        f"[bold]{m.sensor}[/bold]{_esc(' (' + opts + ')') if opts else ''} · {m.view} view · "
+        f"centripetal model: {m.centripetal} · generic placement"
+    )
+    table = Table(title_justify="left")
+    for col in ("sensors", "generic rank", "states", "unresolved"):
+        table.add_column(col, justify="right")
+    for c in m.counts:
+        table.add_row(str(c["n"]), str(c["rank"]), str(c["states"]), str(c["states"] - c["rank"]))
+    con.print(table)
+    con.print(f"[bold]minimum: {m.minimum}[/bold] (rank {m.max_rank}); placement needed: {m.condition}")
+    if m.residual:
+        con.print(
+            f"no number of {m.sensor} sensors resolves {len(m.residual)} direction(s), in: "
+            f"{_esc(' '.join(m.residual_states))}"
+        )
+
+
+def render_spare(s) -> None:
+    from rich.table import Table
+
+    con = out()
+    con.print(f"[bold]{_esc(s.layout)}[/bold] · {s.view} view · generic rank {s.generic_rank} · "
+              f"{s.deficiency} unresolved")  # fmt: skip
+    table = Table(title="fewest of each type that keep what the layout knows (others kept)", title_justify="left")
+    for col in ("type", "in layout", "needed", "spare"):
+        table.add_column(col)
+    for t in s.types:
+        table.add_row(t["sensor"], str(t["count"]), str(t["minimum"]), _esc(" ".join(t["spare"]) or "none"))
+    con.print(table)
+    if s.view != "emission":
+        con.print(
+            f"[yellow]{s.view} rank only: a global ambiguity (the mirror attitude of three depth sensors) "
+            f"is not counted; look for one with observa rank --view local --ambiguities[/yellow]"
+        )

@@ -1,0 +1,253 @@
+"""The ``--json`` output of every command, built in one place, and its schema.
+
+``to_json(command, result)`` turns the result object a command computed into
+the plain data its ``--json`` prints (:func:`observa.render.terminal.print_json`
+writes it with sorted keys, a non-finite number as ``null``);
+``schema(command)`` is the JSON Schema (draft 2020-12) that data follows,
+shipped as ``observa/report/schemas/<command>.json``.  Change a report here
+and in its schema together: ``tests/test_report.py`` holds them to each other.
+
+>>> sorted(schema("deps")["required"])[:3]
+['codependent_pairs', 'groups', 'rank']
+"""
+
+from __future__ import annotations
+
+import json
+
+from observa.render.text import linear_text
+
+#: the commands whose output has a schema (``observa schema --list``)
+COMMANDS = ("rank", "deps", "minimum", "verify", "matrix", "sensors")
+
+
+def to_json(command: str, result) -> dict:
+    """The ``--json`` data of ``command`` for the result it computed.
+
+    ``rank``: a rank report of any view; ``minimum``: the report for a
+    sensor TYPE or for a LAYOUT; ``matrix``: the emission model; ``sensors``:
+    the sensor kinds.
+    """
+    return _BUILDERS[command](result)
+
+
+def schema(command: str) -> dict:
+    """The JSON Schema of ``command``'s ``--json`` output."""
+    from importlib.resources import files
+
+    if command not in COMMANDS:
+        raise KeyError(command)
+    return json.loads(files(__name__).joinpath("schemas", f"{command}.json").read_text(encoding="utf-8"))
+
+
+# --------------------------------------------------------------------------
+# rank: one builder for the emission view, one for the local and dynamic
+# views; the contract keys they share come from verdict_json
+
+
+def _rank(r) -> dict:
+    from observa.analysis.rank import RankReport
+
+    return rank_json(r) if isinstance(r, RankReport) else view_json(r)
+
+
+def verdict_json(r) -> dict:
+    """The contract keys every view shares (SPEC section 4, ``rank``)."""
+    return {
+        "view": r.view,
+        "layout": r.layout,
+        "states": list(r.states),
+        "measurements": list(r.measurements),
+        "rank": r.rank,
+        "rank_tolerance": r.rtol,
+        "generic_rank": r.generic_rank,
+        "observable": list(r.observable),
+        "confounded": [list(g) for g in r.confounded],
+        "unseen": list(r.unseen),
+        "directions": [dict(d) for d in r.directions],
+        "combinations": [dict(c) for c in r.combinations],
+        "groups": [
+            {
+                "states": list(g.states),
+                "directions": [dict(d) for d in g.directions],
+                "combinations": [dict(c) for c in g.combinations],
+                "combinations_text": [linear_text(c) for c in g.combinations],
+            }
+            for g in r.groups
+        ],
+    }
+
+
+def rank_json(r) -> dict:
+    return {
+        **verdict_json(r),
+        "centripetal": r.centripetal,
+        "generic_draws": r.generic.draws,
+        "generic_failure_bound": r.generic.failure_bound,
+        "degenerate": r.degenerate,
+        "symbol_values": dict(r.symbol_values),
+        "other_model": r.other_model,
+        "lost": list(r.lost),
+        "geometry": list(r.geometry),
+        "condition": condition_json(r.condition),
+    }
+
+
+def condition_json(c) -> dict | None:
+    if c is None:
+        return None
+    return {
+        "status": c.status,
+        "factors": list(c.factors),
+        "descriptions": list(c.descriptions),
+        "vanishing": list(c.vanishing),
+        "note": c.note,
+    }
+
+
+def view_json(r) -> dict:
+    return {
+        **verdict_json(r),
+        "operating_point": dict(r.operating_point),
+        "rank_drops": [dict(d) for d in r.rank_drops],
+        "emission_differs": [{"state": st, "here": here, "emission": em} for st, here, em in r.emission_differs],
+        **(
+            {"only_over_time": list(r.only_over_time), "never": list(r.never), "window": dict(r.window)}
+            if r.view == "dynamic"
+            else {}
+        ),
+        **(
+            {"ambiguities": [{"state": a.state, "differs_in": list(a.differs_in)} for a in r.ambiguities]}
+            if r.ambiguities is not None
+            else {}
+        ),
+    }
+
+
+# --------------------------------------------------------------------------
+# deps
+
+
+def deps_json(d) -> dict:
+    return {
+        "layout": d.ranking.layout,
+        "view": d.ranking.view,
+        "centripetal": getattr(d.ranking, "centripetal", "full"),
+        "states": list(d.states),
+        "rank": d.rank,
+        "single": dict(d.single),
+        "independent": list(d.independent),
+        "codependent_pairs": [list(p) for p in d.codependent_pairs],
+        "groups": [list(g) for g in d.groups],
+        "unseen": list(d.ranking.unseen),
+    }
+
+
+# --------------------------------------------------------------------------
+# verify
+
+
+def verify_json(v) -> dict:
+    return {
+        "view": v.view,
+        "layout": v.layout,
+        "motion": v.motion,
+        "duration": v.duration,
+        "rate": v.rate,
+        "seed": v.seed,
+        "states": [
+            {"state": c.state, "predicted": c.predicted, "emission": c.emission, "converged": c.converged,
+             "agrees": c.agrees, "initial_error": c.initial_error, "final_error": c.final_error,
+             "sigma": c.sigma, "sigma_wide_prior": c.sigma_wide, "prior": c.prior,
+             "sigma_uninformed": c.sigma_uninformed, "within_3_sigma": c.within_3_sigma,
+             "judged_on": "state" if c.hidden is None else "hidden direction", "hidden_direction": c.hidden,
+             "judged": {"sigma": c.judged.sigma, "sigma_wide_prior": c.judged.sigma_wide,
+                        "prior": c.judged.prior, "sigma_uninformed": c.judged.uninformed}}
+            for c in v.checks
+        ],  # fmt: skip
+        "agreement": v.agreement,
+        "passed": v.passed,
+        "false_confidence": list(v.false_confidence),
+    }
+
+
+# --------------------------------------------------------------------------
+# minimum: for a sensor TYPE, or the spare sensors of a LAYOUT
+
+
+def _minimum(m) -> dict:
+    from observa.analysis.minimum import SpareReport
+
+    return spare_json(m) if isinstance(m, SpareReport) else minimum_json(m)
+
+
+def minimum_json(m) -> dict:
+    return {
+        "sensor": m.sensor,
+        "view": m.view,
+        "centripetal": m.centripetal,
+        "options": m.options,
+        "counts": [dict(c) for c in m.counts],
+        "minimum": m.minimum,
+        "max_rank": m.max_rank,
+        "residual": [dict(d) for d in m.residual],
+        "residual_states": list(m.residual_states),
+        "condition": m.condition,
+    }
+
+
+def spare_json(s) -> dict:
+    return {
+        "layout": s.layout,
+        "view": s.view,
+        "centripetal": s.centripetal,
+        "generic_rank": s.generic_rank,
+        "deficiency": s.deficiency,
+        "types": [dict(t) for t in s.types],
+    }
+
+
+# --------------------------------------------------------------------------
+# matrix and sensors
+
+
+def matrix_json(model) -> dict:
+    import sympy as sp
+
+    H = model.symbolic()
+
+    return {
+        "layout": model.layout.name or model.layout.source,
+        "centripetal": model.centripetal,
+        "states": list(model.states),
+        "measurements": list(model.measurements),
+        "matrix": [[sp.sstr(e, full_prec=False) for e in H.row(i)] for i in range(H.rows)],
+    }
+
+
+def sensors_json(kinds) -> dict:
+    from observa.model.symbols import group_states
+
+    return {
+        "sensors": [
+            {
+                "type": k.name,
+                "measures": k.measures,
+                "position_matters": k.position_required,
+                "parameters": [p for p in k.allowed_keys if p != "type"],
+                "states": {c: [s for g in k.brings for s in group_states(g, c)] for c in ("full", "diagonal")},
+                "bias_states": "bias" in k.keys,
+            }
+            for k in kinds
+        ]
+    }
+
+
+_BUILDERS = {
+    "rank": _rank,
+    "deps": deps_json,
+    "minimum": _minimum,
+    "verify": verify_json,
+    "matrix": matrix_json,
+    "sensors": sensors_json,
+}

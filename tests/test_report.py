@@ -1,0 +1,189 @@
+"""The JSON contract as data: every command's ``--json`` output on every
+bundled layout validates against the schema ``observa schema`` prints, and a
+schema rejects an output that lacks a contract key."""
+
+from __future__ import annotations
+
+import copy
+import io
+import json
+from contextlib import redirect_stderr, redirect_stdout
+from functools import lru_cache
+from pathlib import Path
+
+import pytest
+from jsonschema import Draft202012Validator
+
+from observa.cli import main
+from observa.report import COMMANDS, schema
+
+ROOT = Path(__file__).parent.parent
+LAYOUTS = sorted(p.stem for p in (ROOT / "layouts").glob("*.toml"))
+TYPES = ("accelerometer", "gyroscope", "magnetometer", "depth", "zero_rate")
+
+# SPEC section 4: the keys a consumer may rely on
+CONTRACT = {
+    "rank": ("view", "states", "measurements", "rank", "generic_rank", "observable", "confounded", "unseen",
+             "directions", "combinations"),
+    "deps": ("states", "rank", "single", "codependent_pairs", "groups"),
+    "minimum": ("sensor", "view", "counts", "minimum", "max_rank", "residual", "condition"),
+    "verify": ("view", "states", "agreement"),
+    "matrix": ("states", "measurements", "matrix"),
+    "sensors": ("sensors",),
+}
+
+
+def run(*args: str) -> tuple[int, str, str]:
+    """``observa ARGS`` in this process: (exit code, stdout, stderr)."""
+    out, err = io.StringIO(), io.StringIO()
+    with redirect_stdout(out), redirect_stderr(err):
+        try:
+            main(list(args))
+            code = 0
+        except SystemExit as exc:
+            code = exc.code
+    return code, out.getvalue(), err.getvalue()
+
+
+@lru_cache(maxsize=None)
+def output(*args: str) -> dict:
+    """The parsed ``--json`` output of ``observa ARGS --json`` (computed once per test session)."""
+    code, out, err = run(*args, "--json")
+    assert code in (0, 1), err
+    return json.loads(out)
+
+
+@lru_cache(maxsize=None)
+def validator(command: str) -> Draft202012Validator:
+    return Draft202012Validator(schema(command))
+
+
+def assert_valid(command: str, data: dict) -> None:
+    errors = sorted(validator(command).iter_errors(data), key=lambda e: list(e.absolute_path))
+    assert not errors, [f"{list(e.absolute_path)}: {e.message[:200]}" for e in errors[:5]]
+
+
+def layout(name: str) -> str:
+    return str(ROOT / "layouts" / f"{name}.toml")
+
+
+@pytest.mark.parametrize("command", COMMANDS)
+def test_schemas_are_valid_draft_2020_12(command):
+    s = schema(command)
+    Draft202012Validator.check_schema(s)
+    assert s["$schema"] == "https://json-schema.org/draft/2020-12/schema"
+    # minimum's contract keys are those of its TYPE report; its LAYOUT report has its own
+    required = s["$defs"]["for_type"]["required"] if command == "minimum" else s["required"]
+    assert set(CONTRACT[command]) <= set(required)
+
+
+def test_every_schema_file_belongs_to_a_command():
+    shipped = sorted(p.stem for p in (ROOT / "observa" / "report" / "schemas").glob("*.json"))
+    assert shipped == sorted(COMMANDS)
+
+
+@pytest.mark.parametrize("name", LAYOUTS)
+@pytest.mark.parametrize("options", [("--view", "emission"), ("--view", "local"), ("--view", "dynamic"),
+                                     ("--centripetal", "diagonal")])  # fmt: skip
+def test_rank_output_follows_its_schema(name, options):
+    data = output("rank", layout(name), *options)
+    assert_valid("rank", data)
+    assert data["view"] == (options[1] if options[0] == "--view" else "emission")
+
+
+@pytest.mark.parametrize("name", LAYOUTS)
+@pytest.mark.parametrize("view", ["emission", "local", "dynamic"])
+def test_deps_output_follows_its_schema(name, view):
+    assert_valid("deps", output("deps", layout(name), "--view", view))
+
+
+@pytest.mark.parametrize("kind", TYPES)
+def test_minimum_of_a_type_follows_its_schema(kind):
+    assert_valid("minimum", output("minimum", kind))
+
+
+@pytest.mark.parametrize("name", LAYOUTS)
+def test_minimum_of_a_layout_follows_its_schema(name):
+    assert_valid("minimum", output("minimum", layout(name)))
+
+
+@pytest.mark.parametrize("name", LAYOUTS)
+def test_matrix_output_follows_its_schema(name):
+    assert_valid("matrix", output("matrix", layout(name)))
+
+
+def test_sensors_output_follows_its_schema():
+    assert_valid("sensors", output("sensors"))
+
+
+@pytest.mark.parametrize("name", ["robosub", "depth4", "gyroscope_magnetometer"])
+def test_verify_output_follows_its_schema(name):
+    assert_valid("verify", output("verify", layout(name), "--duration", "5", "--rate", "20"))
+
+
+def test_the_rank_schema_tells_the_views_apart():
+    emission = output("rank", layout("robosub"))
+    dynamic = output("rank", layout("robosub"), "--view", "dynamic")
+    local = output("rank", layout("depth3"), "--view", "local", "--ambiguities")
+    for data in (emission, dynamic, local):
+        assert_valid("rank", data)
+    assert local["ambiguities"]  # the mirror attitude: the optional key is covered, not just absent
+    # an emission report calling itself local, or a local one without its operating point, is not a rank report
+    assert not validator("rank").is_valid({**emission, "view": "local"})
+    assert not validator("rank").is_valid({k: v for k, v in local.items() if k != "operating_point"})
+    assert not validator("rank").is_valid({**dynamic, "view": "local"})  # window, never: dynamic only
+
+
+def test_verify_numbers_may_be_null_and_verdicts_are_an_enum():
+    data = copy.deepcopy(output("verify", layout("depth4"), "--duration", "5", "--rate", "20"))
+    data["states"][0]["sigma"] = None  # a diverged run: print_json writes inf as null
+    assert_valid("verify", data)
+    data["states"][0]["predicted"] = "observed"
+    assert not validator("verify").is_valid(data)
+
+
+CASES = {
+    "rank": ("rank", "robosub"),
+    "deps": ("deps", "robosub"),
+    "minimum": ("minimum", "depth"),
+    "verify": ("verify", "depth4", "--duration", "5", "--rate", "20"),
+    "matrix": ("matrix", "depth3"),
+    "sensors": ("sensors",),
+}
+
+
+@pytest.mark.parametrize("command", COMMANDS)
+def test_a_schema_rejects_an_output_without_a_contract_key(command):
+    cmd, *rest = CASES[command]
+    args = [layout(rest[0]) if rest and rest[0] in LAYOUTS else a for a in rest[:1]] + rest[1:]
+    data = output(cmd, *args)
+    assert_valid(command, data)
+    for key in CONTRACT[command]:
+        assert not validator(command).is_valid({k: v for k, v in data.items() if k != key}), key
+
+
+def test_a_schema_rejects_an_undescribed_key():
+    for command, data in (("rank", output("rank", layout("robosub"))), ("deps", output("deps", layout("robosub")))):
+        assert not validator(command).is_valid({**data, "ranks": 3})
+
+
+def test_minimum_for_a_layout_lacks_the_type_keys():
+    spare = output("minimum", layout("robosub"))
+    assert "sensor" not in spare and spare["types"]
+    assert not validator("minimum").is_valid({k: v for k, v in spare.items() if k != "types"})
+
+
+@pytest.mark.parametrize("command", COMMANDS)
+def test_observa_schema_prints_the_shipped_schema(command):
+    code, out, err = run("schema", command)
+    assert (code, err) == (0, "")
+    printed = json.loads(out)
+    assert printed == schema(command)
+    Draft202012Validator.check_schema(printed)
+
+
+def test_observa_schema_list_and_unknown_command():
+    assert run("schema", "--list") == (0, "".join(f"{c}\n" for c in COMMANDS), "")
+    assert run("schema", "rnak") == (2, "", "observa: error: no schema for 'rnak'; did you mean 'rank'?\n")
+    code, _, err = run("schema")
+    assert code == 2 and "observa schema --list" in err
