@@ -43,6 +43,7 @@ import numpy as np
 from observa.filter.ekf import prior_only_covariance, run_filter
 from observa.errors import InputError
 from observa.layout import Layout
+from observa.sensors import REGISTRY
 from observa.analysis.linalg import orthonormal
 from observa.model.physical import PhysicalModel
 from observa.filter.simulate import Motion, record
@@ -52,16 +53,16 @@ MOTIONS = ("excite", "still", "cruise", "tumble")
 WIDEN = 10.0
 SHRINK = 0.3
 PRIOR = {"p": 1.0, "v": 0.5, "a": 3.0, "angle": np.radians(20.0), "w": 0.5, "alpha": 1.0,
-         "bias_accelerometer": 0.2, "bias": 0.05}  # fmt: skip
+         "bias": 0.05}  # fmt: skip
 
 
 def prior_sigma(model: PhysicalModel) -> np.ndarray:
     out = []
-    kinds = {s.name: s.type for s in model.layout.sensors}
+    kinds = {s.name: REGISTRY[s.type] for s in model.layout.sensors}
     for s in model.states:
         if s.startswith("b_"):
             sensor = s[2:].rsplit("_", 1)[0]
-            out.append(PRIOR["bias_accelerometer"] if kinds.get(sensor) == "accelerometer" else PRIOR["bias"])
+            out.append(kinds[sensor].bias_prior if sensor in kinds else PRIOR["bias"])
         elif s in ("roll", "pitch", "yaw"):
             out.append(PRIOR["angle"])
         else:
@@ -141,8 +142,9 @@ def verify(layout: Layout, motion: str = "excite", duration: float = 60.0, rate:
     """Simulate, filter twice, and compare with the dynamic verdicts."""
     if motion not in MOTIONS:
         raise InputError(f"motion {motion!r}: one of {', '.join(MOTIONS)}")
-    if motion != "still" and any(s.type == "zero_rate" for s in layout.sensors):
-        raise InputError("a zero_rate sensor asserts w = 0: verify it with the still motion")
+    resting = [s.type for s in layout.sensors if REGISTRY[s.type].needs_rest]
+    if motion != "still" and resting:
+        raise InputError(f"a {resting[0]} sensor asserts w = 0: verify it with the still motion")
     if duration <= 0 or rate <= 0 or duration * rate < 10:
         raise InputError("duration times rate must give at least 10 samples")
     model = PhysicalModel.of(layout)

@@ -236,7 +236,7 @@ def sensors_json(kinds) -> dict:
                 "position_matters": k.position_required,
                 "parameters": [p for p in k.allowed_keys if p != "type"],
                 "states": {c: [s for g in k.brings for s in group_states(g, c)] for c in ("full", "diagonal")},
-                "bias_states": "bias" in k.keys,
+                "bias_states": "bias" in k.key_names,
             }
             for k in kinds
         ]
