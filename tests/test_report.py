@@ -187,3 +187,22 @@ def test_observa_schema_list_and_unknown_command():
     assert run("schema", "rnak") == (2, "", "observa: error: no schema for 'rnak'; did you mean 'rank'?\n")
     code, _, err = run("schema")
     assert code == 2 and "observa schema --list" in err
+
+
+def test_view_choices_are_the_registered_views():
+    """``--view`` lists its choices without importing the analysis (fast --help): one tuple, kept equal."""
+    from observa.analysis.views import VIEWS as REGISTERED
+    from observa.cli.options import VIEWS
+
+    assert VIEWS == tuple(REGISTERED)
+
+
+def test_usage_errors_name_the_option_and_exit_2():
+    from observa.cli.options import UsageError, parse_at
+    from observa.errors import ObservaError
+
+    assert issubclass(UsageError, ObservaError)
+    with pytest.raises(UsageError, match=r"^--at pitch: within ±89 degrees"):
+        parse_at("pitch=90", ("roll", "pitch"))
+    code, out, err = run("rank", layout("robosub"), "--view", "local", "--centripetal", "diagonal")
+    assert (code, out, err) == (2, "", "observa: error: --centripetal diagonal: the local view is the full physics\n")
