@@ -11,7 +11,7 @@ from observa.layout import load_layout
 
 from helpers import layout, run_cli
 
-BAD = Path(__file__).parent / "bad_layouts"
+BAD = Path(__file__).parents[1] / "bad_layouts"
 
 # file -> the exact problem line(s) after "<file>: "
 EXPECTED = {

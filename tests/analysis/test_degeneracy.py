@@ -14,7 +14,7 @@ import pytest
 from observa.analysis.degeneracy import _within, exact_condition
 from observa.layout import load_layout
 
-LAYOUTS = Path(__file__).parent.parent / "layouts"
+LAYOUTS = Path(__file__).parents[2] / "layouts"
 # A 12x12 symbolic minor: unbounded, the search takes minutes.
 SLOW = LAYOUTS / "accelerometers4_full.toml"
 # Generous for a loaded machine; the limit itself is met within ~30 ms.

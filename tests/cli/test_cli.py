@@ -11,7 +11,7 @@ import pytest
 
 from helpers import run_cli
 
-ROOT = Path(__file__).parent.parent
+ROOT = Path(__file__).parents[2]
 ROBOSUB = str(ROOT / "layouts" / "robosub.toml")
 
 

@@ -25,7 +25,7 @@ import observa.sensors as sensors
 from observa.model import _templates
 from observa.sensors import REGISTRY, template
 
-ROOT = Path(__file__).resolve().parent.parent
+ROOT = Path(__file__).resolve().parents[2]
 LAYOUTS = ROOT / "layouts"
 
 

@@ -21,7 +21,7 @@ from observa.analysis.views import analyze as analyze_view
 
 from helpers import layout, run_cli
 
-LAYOUTS = Path(__file__).parent.parent / "layouts"
+LAYOUTS = Path(__file__).parents[2] / "layouts"
 ROBOSUB = load_layout(LAYOUTS / "robosub.toml")
 
 
@@ -129,6 +129,7 @@ def test_filter_covariance_stays_symmetric_positive_definite():
     assert np.mean(np.abs(run.errors[late][:, j]) <= 3 * run.sigmas[late][:, j]) > 0.95
 
 
+@pytest.mark.slow
 @pytest.mark.parametrize("name", ["robosub", "gyroscopes_bias", "gyroscope_magnetometer", "depth3", "depth4",
                                   "accelerometers_magnetometer", "accelerometers4_full"])  # fmt: skip
 def test_verify_agrees_with_the_dynamic_view(name):
@@ -136,6 +137,7 @@ def test_verify_agrees_with_the_dynamic_view(name):
     assert r.passed, [c.state for c in r.checks if not c.agrees]
 
 
+@pytest.mark.slow
 def test_verify_reports_the_standard_ekf_false_confidence():
     """Judged like the ideal filter (along the hidden direction, prior widened
     too): the standard EKF turns heading about the field, and tilt from
@@ -182,6 +184,7 @@ def test_ideal_filter_keeps_the_world_rotation_symmetry_of_accelerometers():
             assert np.abs(plain @ now - later).max() > 1e-4  # the naive linearisation breaks it
 
 
+@pytest.mark.slow
 def test_verify_on_accelerometers_exits_0_with_attitude_confounded():
     result = run_cli("verify", str(LAYOUTS / "accelerometers_magnetometer.toml"), "--duration", "20",
                      "--rate", "50", "--json")  # fmt: skip
@@ -194,6 +197,7 @@ def test_verify_on_accelerometers_exits_0_with_attitude_confounded():
         assert rows[s]["predicted"] == "observable" and rows[s]["converged"]
 
 
+@pytest.mark.slow
 def test_verify_cli_contract_and_errors(tmp_path):
     ok = run_cli("verify", str(LAYOUTS / "depth4.toml"), "--duration", "20", "--rate", "50", "--json")
     assert ok.returncode == 0
@@ -305,6 +309,7 @@ def test_dynamic_view_along_a_tumbling_window_keeps_yaw_hidden_from_acceleromete
     assert not {"a_x", "a_y", "a_z", "roll", "pitch", "yaw"} & set(r.observable + r.unseen)  # confounded
 
 
+@pytest.mark.slow
 def test_verify_judges_a_confounded_state_along_its_hidden_direction():
     """Depth sensors never see the rate about the vertical.  At the end of
     this tumble the vertical lies almost along the body's y-z plane, so the

@@ -21,7 +21,7 @@ from observa.analysis.rank import analyze_rank
 from helpers import layout, run_cli
 from test_rank import sensor_lists
 
-LAYOUTS = Path(__file__).parent.parent / "layouts"
+LAYOUTS = Path(__file__).parents[2] / "layouts"
 BUNDLED = sorted(p.name for p in LAYOUTS.glob("*.toml"))
 
 

@@ -17,7 +17,7 @@ from jsonschema import Draft202012Validator
 from observa.cli import main
 from observa.report import COMMANDS, schema
 
-ROOT = Path(__file__).parent.parent
+ROOT = Path(__file__).parents[2]
 LAYOUTS = sorted(p.stem for p in (ROOT / "layouts").glob("*.toml"))
 TYPES = ("accelerometer", "gyroscope", "magnetometer", "depth", "zero_rate")
 
@@ -116,6 +116,7 @@ def test_sensors_output_follows_its_schema():
     assert_valid("sensors", output("sensors"))
 
 
+@pytest.mark.slow
 @pytest.mark.parametrize("name", ["robosub", "depth4", "gyroscope_magnetometer"])
 def test_verify_output_follows_its_schema(name):
     assert_valid("verify", output("verify", layout(name), "--duration", "5", "--rate", "20"))

@@ -117,6 +117,7 @@ def test_the_model_agrees_with_the_independent_simulator(beacon_kind):
     np.testing.assert_allclose(predicted, rec.readings, atol=1e-6)
 
 
+@pytest.mark.slow
 def test_verify_runs_the_kind_through_the_filter(beacon_kind):
     from observa.filter.verify import verify
 

@@ -18,7 +18,7 @@ from observa.analysis.rank import analyze_rank
 
 from helpers import layout
 
-LAYOUTS = Path(__file__).parent.parent / "layouts"
+LAYOUTS = Path(__file__).parents[2] / "layouts"
 G = 9.80665
 R_UNSEEN_BY_GRAVITY = ("R11", "R12", "R13", "R21", "R22", "R23")
 TILT_PAIRS = (("a_x", "R31"), ("a_y", "R32"), ("a_z", "R33"))
