@@ -4,7 +4,7 @@ from __future__ import annotations
 
 import click
 
-from observa.cli.options import VIEWS, _emit, _full_physics, _load, _view, layout_options
+from observa.cli.options import VIEWS, emit, full_physics, load_checked, view_named, layout_options
 
 
 @click.command()
@@ -19,7 +19,7 @@ def deps(layout: str, view: str, centripetal: str | None, as_json: bool, quiet: 
     from observa.analysis.deps import analyze_deps
     from observa.render.deps import render_deps
 
-    chosen = _view(view)
-    _full_physics(chosen, centripetal)
-    report = analyze_deps(_load(layout, view, VIEWS), centripetal, chosen)
-    return _emit(report, as_json, "deps", render_deps, quiet=quiet)
+    chosen = view_named(view)
+    full_physics(chosen, centripetal)
+    report = analyze_deps(load_checked(layout, view, VIEWS), centripetal, chosen)
+    return emit(report, as_json, "deps", render_deps, quiet=quiet)

@@ -4,7 +4,7 @@ from __future__ import annotations
 
 import click
 
-from observa.cli.options import _emit, _load, centripetal_option, json_option, layout_argument
+from observa.cli.options import emit, load_checked, centripetal_option, json_option, layout_argument
 
 
 @click.command()
@@ -23,4 +23,4 @@ def matrix(layout: str, centripetal: str | None, fmt: str | None, as_json: bool)
     from observa.model.emission import build_emission
     from observa.render.matrix import render_matrix
 
-    return _emit(build_emission(_load(layout), centripetal), as_json, "matrix", render_matrix, fmt=fmt or "table")
+    return emit(build_emission(load_checked(layout), centripetal), as_json, "matrix", render_matrix, fmt=fmt or "table")

@@ -4,7 +4,7 @@ from __future__ import annotations
 
 import click
 
-from observa.cli.options import (VIEWS, UsageError, _emit, _full_physics, _load, _parse_with, _view,
+from observa.cli.options import (VIEWS, UsageError, emit, full_physics, load_checked, parse_with, view_named,
                                  centripetal_option, json_option, view_option)  # fmt: skip
 
 
@@ -36,10 +36,10 @@ def minimum(target: str, view: str, centripetal: str | None, with_: tuple, max_c
         from observa.analysis.minimum import minimum_for_type
         from observa.render.minimum import render_minimum
 
-        chosen = _view(view)
-        _full_physics(chosen, centripetal)
-        report = minimum_for_type(target, _parse_with(with_), centripetal or "full", max_count, chosen)
-        return _emit(report, as_json, "minimum", render_minimum)
+        chosen = view_named(view)
+        full_physics(chosen, centripetal)
+        report = minimum_for_type(target, parse_with(with_), centripetal or "full", max_count, chosen)
+        return emit(report, as_json, "minimum", render_minimum)
     if not Path(target).exists():
         hint = difflib.get_close_matches(target, list(REGISTRY), n=1, cutoff=0.5)
         extra = f"; did you mean {hint[0]!r}?" if hint else f" (types: {', '.join(REGISTRY)})"
@@ -49,7 +49,7 @@ def minimum(target: str, view: str, centripetal: str | None, with_: tuple, max_c
     from observa.analysis.minimum import minimum_for_layout
     from observa.render.minimum import render_spare
 
-    chosen = _view(view)
-    _full_physics(chosen, centripetal)
-    report = minimum_for_layout(_load(target, view, VIEWS), centripetal, chosen)
-    return _emit(report, as_json, "minimum", render_spare)
+    chosen = view_named(view)
+    full_physics(chosen, centripetal)
+    report = minimum_for_layout(load_checked(target, view, VIEWS), centripetal, chosen)
+    return emit(report, as_json, "minimum", render_spare)

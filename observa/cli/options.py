@@ -10,10 +10,8 @@ import click
 
 from observa.errors import ObservaError
 
-# The --view choices, in one place.  Not read from the analysis's view
-# registry: that would import numpy for every --help.
-VIEWS = ("emission", "local", "dynamic")
-CENTRIPETAL = ("full", "diagonal")
+from observa.vocabulary import CENTRIPETAL_MODELS as CENTRIPETAL
+from observa.vocabulary import MOTIONS, VIEWS  # noqa: F401  (the commands' choices)
 
 
 class UsageError(ObservaError, ValueError):
@@ -48,7 +46,7 @@ def layout_options(command):
     return command
 
 
-def _emit(result, as_json: bool, command: str, render, **render_args) -> int:
+def emit(result, as_json: bool, command: str, render, **render_args) -> int:
     """One result, one renderer: the ``command`` report as JSON on stdout, or
     the rich view."""
     if as_json:
@@ -61,7 +59,7 @@ def _emit(result, as_json: bool, command: str, render, **render_args) -> int:
     return 0
 
 
-def _load(path: str, view: str = "emission", allowed=("emission",)):
+def load_checked(path: str, view: str = "emission", allowed=("emission",)):
     """The layout at ``path``, once ``view`` is known to be one this command takes."""
     from observa.layout import load_layout
 
@@ -70,24 +68,24 @@ def _load(path: str, view: str = "emission", allowed=("emission",)):
     return load_layout(path)
 
 
-def _view(name: str):
+def view_named(name: str):
     """The analysis's view object for a ``--view`` choice."""
     from observa.analysis.views import VIEWS as REGISTERED
 
     return REGISTERED[name]
 
 
-def _full_physics(view, centripetal: str | None, subject: str | None = None) -> None:
+def full_physics(view, centripetal: str | None, subject: str | None = None) -> None:
     """A physical view has no diagonal model: refuse ``--centripetal diagonal`` there."""
     if view.physical and centripetal == "diagonal":
         raise UsageError(f"--centripetal diagonal: {subject or f'the {view.name} view is'} the full physics")
 
 
-def _parse_with(pairs: tuple) -> dict:
+def parse_with(pairs: tuple) -> dict:
     """``KEY=VALUE`` options as layout keys; each VALUE is read as a TOML value
     (``true``, ``0.1``, ``["x", "y"]``), never evaluated, else as a string.
 
-    >>> _parse_with(("bias=true", "axes=['x', 'y']", "name=gyro"))
+    >>> parse_with(("bias=true", "axes=['x', 'y']", "name=gyro"))
     {'bias': True, 'axes': ['x', 'y'], 'name': 'gyro'}
     """
     import tomllib

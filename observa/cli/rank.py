@@ -4,7 +4,7 @@ from __future__ import annotations
 
 import click
 
-from observa.cli.options import VIEWS, UsageError, _emit, _full_physics, _load, _view, layout_options, parse_at
+from observa.cli.options import VIEWS, UsageError, emit, full_physics, load_checked, view_named, layout_options, parse_at
 
 
 @click.command()
@@ -26,14 +26,14 @@ def rank(layout: str, view: str, centripetal: str | None, as_json: bool, quiet: 
         observa rank layouts/robosub.toml --view dynamic
         observa rank layouts/robosub.toml --view local --at w_x=0,w_y=0,w_z=0
     """
-    lay = _load(layout, view, VIEWS)
-    chosen = _view(view)
+    lay = load_checked(layout, view, VIEWS)
+    chosen = view_named(view)
     if not chosen.physical and (at or ambiguities):
         raise UsageError("--at and --ambiguities apply to the local and dynamic views")
-    _full_physics(chosen, centripetal)
+    full_physics(chosen, centripetal)
     from observa.render.rank import render_rank, render_view
 
     point = parse_at(at, chosen.states(lay)) if at else None
     report, _ = chosen.analyze(lay, centripetal=centripetal, at=point, condition_seconds=condition_time,
                                ambiguities=ambiguities)  # fmt: skip
-    return _emit(report, as_json, "rank", render_view if chosen.physical else render_rank, quiet=quiet)
+    return emit(report, as_json, "rank", render_view if chosen.physical else render_rank, quiet=quiet)

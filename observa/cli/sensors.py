@@ -4,7 +4,7 @@ from __future__ import annotations
 
 import click
 
-from observa.cli.options import _emit, json_option
+from observa.cli.options import emit, json_option
 
 
 @click.command()
@@ -19,4 +19,4 @@ def sensors(as_json: bool) -> int:
     from observa.render.sensors import render_sensors
     from observa.sensors import REGISTRY
 
-    return _emit(tuple(REGISTRY.values()), as_json, "sensors", render_sensors)
+    return emit(tuple(REGISTRY.values()), as_json, "sensors", render_sensors)

@@ -4,8 +4,18 @@ from __future__ import annotations
 
 import click
 
-from observa.cli.options import (UsageError, _emit, _full_physics, _load, _view, centripetal_option,
-                                 json_option, layout_argument, quiet_option)  # fmt: skip
+from observa.cli.options import (
+    MOTIONS,
+    UsageError,
+    centripetal_option,
+    emit,
+    full_physics,
+    json_option,
+    layout_argument,
+    load_checked,
+    quiet_option,
+    view_named,
+)  # fmt: skip
 
 
 @click.command()
@@ -15,7 +25,7 @@ from observa.cli.options import (UsageError, _emit, _full_physics, _load, _view,
 @centripetal_option
 @json_option
 @quiet_option
-@click.option("--motion", type=click.Choice(("excite", "still", "cruise", "tumble")), default="excite",
+@click.option("--motion", type=click.Choice(MOTIONS), default="excite",
               show_default=True, help="The simulated trajectory.")
 @click.option("--duration", type=click.FloatRange(min=0, min_open=True), default=60.0, show_default=True,
               help="Seconds of motion.")
@@ -35,8 +45,8 @@ def verify(layout: str, view: str, centripetal: str | None, as_json: bool, quiet
     from observa.filter.verify import verify as run_verify
     from observa.render.verify import render_verify
 
-    lay = _load(layout, view, ("dynamic",))
-    _full_physics(_view(view), centripetal, "the simulator and the filter are")
+    lay = load_checked(layout, view, ("dynamic",))
+    full_physics(view_named(view), centripetal, "the simulator and the filter are")
     if plot_path:
         _check_plot(plot_path)
     report = run_verify(lay, motion, duration, rate, seed)
@@ -48,7 +58,7 @@ def verify(layout: str, view: str, centripetal: str | None, as_json: bool, quiet
             plot(report, report.checks, plot_path)
         except InputError as exc:
             raise UsageError(f"--plot {exc}") from None
-    _emit(report, as_json, "verify", render_verify, quiet=quiet)
+    emit(report, as_json, "verify", render_verify, quiet=quiet)
     return 0 if report.passed else 1
 
 

@@ -44,12 +44,12 @@ from observa.filter.ekf import prior_only_covariance, run_filter
 from observa.errors import InputError
 from observa.layout import Layout
 from observa.sensors import REGISTRY
+from observa.vocabulary import MOTIONS
 from observa.analysis.linalg import orthonormal
 from observa.model.physical import PhysicalModel
 from observa.filter.simulate import Motion, record
 from observa.analysis.views import VIEWS
 
-MOTIONS = ("excite", "still", "cruise", "tumble")
 WIDEN = 10.0
 SHRINK = 0.3
 PRIOR = {"p": 1.0, "v": 0.5, "a": 3.0, "angle": np.radians(20.0), "w": 0.5, "alpha": 1.0,

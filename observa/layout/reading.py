@@ -20,8 +20,7 @@ from observa.errors import LayoutError
 from observa.sensors import REGISTRY
 
 IDENTIFIER = re.compile(r"[A-Za-z_][A-Za-z0-9_]*\Z")
-FRAMES = ("FLU", "FRD")
-VIEWS = ("emission", "local", "dynamic")
+from observa.vocabulary import FRAMES, VIEWS  # noqa: E402
 #: Shared sensor keys are read in this order, then a kind's own keys.
 _KEY_ORDER = ("position", "rotation", "axes", "bias")
 TOP_KEYS = ("name", "frame", "gravity", "model", "sensors", "requirements", "mounting")

@@ -21,7 +21,7 @@ GROUPS = {
     "p_z": ("p_z",),
 }
 GROUP_ORDER = tuple(GROUPS)
-CENTRIPETAL_MODELS = ("full", "diagonal")
+from observa.vocabulary import CENTRIPETAL_MODELS  # noqa: E402,F401
 
 
 def group_states(group: str, centripetal: str) -> tuple:

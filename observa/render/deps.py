@@ -3,7 +3,7 @@
 from __future__ import annotations
 
 from observa.render.terminal import out
-from observa.render.text import _esc
+from observa.render.text import escape
 
 
 def render_deps(d, quiet: bool = False) -> None:
@@ -16,28 +16,28 @@ def render_deps(d, quiet: bool = False) -> None:
         f"rank {d.rank} of {len(d.states)}"
     )
     if quiet:
-        con.print(f"{_esc(r.layout)}: {summary}")
+        con.print(f"{escape(r.layout)}: {summary}")
         return
     model = getattr(r, "centripetal", "full")
-    con.print(f"[bold]{_esc(r.layout)}[/bold] · column removal · {r.view} view · centripetal model: {model}")
+    con.print(f"[bold]{escape(r.layout)}[/bold] · column removal · {r.view} view · centripetal model: {model}")
     con.print(f"{summary}; every removal read from one factorization")
     table = Table(title="removing one column", title_justify="left")
     table.add_column("rank drop")
     table.add_column("states", overflow="fold")
     table.add_column("meaning", overflow="fold")
-    table.add_row("1", _esc(" ".join(d.independent)), "independent: tied to no other state")
+    table.add_row("1", escape(" ".join(d.independent)), "independent: tied to no other state")
     quiet_states = [s for s in d.states if not d.single[s] and s not in r.unseen]
     if quiet_states:
-        table.add_row("0", _esc(" ".join(quiet_states)), "dependent: another column can stand in")
+        table.add_row("0", escape(" ".join(quiet_states)), "dependent: another column can stand in")
     if r.unseen:
-        table.add_row("0", _esc(" ".join(r.unseen)), "unseen: a zero column")
+        table.add_row("0", escape(" ".join(r.unseen)), "unseen: a zero column")
     con.print(table)
     if d.codependent_pairs:
         pairs = Table(title="co-dependent pairs (removing both drops the rank by 1)", title_justify="left")
         pairs.add_column("pair")
         pairs.add_column("group")
         for a, b in d.codependent_pairs:
-            pairs.add_row(_esc(f"{a} – {b}"), str(d.group_of(a)))
+            pairs.add_row(escape(f"{a} – {b}"), str(d.group_of(a)))
         con.print(pairs)
     for k, g in enumerate(d.groups, 1):
-        con.print(f"group {k}: {_esc(' '.join(g))}")
+        con.print(f"group {k}: {escape(' '.join(g))}")

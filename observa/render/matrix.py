@@ -3,7 +3,7 @@
 from __future__ import annotations
 
 from observa.render.terminal import out
-from observa.render.text import _esc
+from observa.render.text import escape
 
 
 def render_matrix(model, fmt: str = "table") -> None:
@@ -31,5 +31,5 @@ def render_matrix(model, fmt: str = "table") -> None:
     for s in model.states:
         table.add_column(s, overflow="fold")
     for m, row in zip(model.measurements, cells):
-        table.add_row(_esc(m), *(_esc(c) for c in row))
+        table.add_row(escape(m), *(escape(c) for c in row))
     con.print(table)

@@ -3,7 +3,7 @@
 from __future__ import annotations
 
 from observa.render.terminal import out
-from observa.render.text import _esc
+from observa.render.text import escape
 
 
 def render_minimum(m) -> None:
@@ -14,7 +14,7 @@ def render_minimum(m) -> None:
     con = out()
     opts = ", ".join(f"{k}={json.dumps(v)}" for k, v in m.options.items())
     con.print(
-        f"[bold]{m.sensor}[/bold]{_esc(' (' + opts + ')') if opts else ''} · {m.view} view · "
+        f"[bold]{m.sensor}[/bold]{escape(' (' + opts + ')') if opts else ''} · {m.view} view · "
         f"centripetal model: {m.centripetal} · generic placement"
     )
     table = Table(title_justify="left")
@@ -27,7 +27,7 @@ def render_minimum(m) -> None:
     if m.residual:
         con.print(
             f"no number of {m.sensor} sensors resolves {len(m.residual)} direction(s), in: "
-            f"{_esc(' '.join(m.residual_states))}"
+            f"{escape(' '.join(m.residual_states))}"
         )
 
 
@@ -35,15 +35,17 @@ def render_spare(s) -> None:
     from rich.table import Table
 
     con = out()
-    con.print(f"[bold]{_esc(s.layout)}[/bold] · {s.view} view · generic rank {s.generic_rank} · "
+    con.print(f"[bold]{escape(s.layout)}[/bold] · {s.view} view · generic rank {s.generic_rank} · "
               f"{s.deficiency} unresolved")  # fmt: skip
     table = Table(title="fewest of each type that keep what the layout knows (others kept)", title_justify="left")
     for col in ("type", "in layout", "needed", "spare"):
         table.add_column(col)
     for t in s.types:
-        table.add_row(t["sensor"], str(t["count"]), str(t["minimum"]), _esc(" ".join(t["spare"]) or "none"))
+        table.add_row(t["sensor"], str(t["count"]), str(t["minimum"]), escape(" ".join(t["spare"]) or "none"))
     con.print(table)
-    if s.view != "emission":
+    from observa.analysis.views import VIEWS
+
+    if VIEWS[s.view].physical:
         con.print(
             f"[yellow]{s.view} rank only: a global ambiguity (the mirror attitude of three depth sensors) "
             f"is not counted; look for one with observa rank --view local --ambiguities[/yellow]"

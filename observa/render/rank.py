@@ -3,7 +3,7 @@
 from __future__ import annotations
 
 from observa.render.terminal import out
-from observa.render.text import _esc, linear_text
+from observa.render.text import escape, linear_text
 
 CENTRIPETAL_TEXT = {
     "full": "full physics: w x (w x p), all six products w_i*w_j",
@@ -30,9 +30,9 @@ def render_degeneracy(r) -> None:
         f"{r.generic_rank - r.rank} rank against the generic {r.generic_rank}[/yellow]"
     )
     if r.lost:
-        con.print(f"  known better in general position: {_esc(' '.join(r.lost))}")
+        con.print(f"  known better in general position: {escape(' '.join(r.lost))}")
     for finding in r.geometry:
-        con.print(f"  geometry: {_esc(finding)}")
+        con.print(f"  geometry: {escape(finding)}")
     c = r.condition
     if c is None:
         return
@@ -40,9 +40,9 @@ def render_degeneracy(r) -> None:
         con.print("  exact condition (the rank drops wherever one of these vanishes):")
         for d in c.descriptions:
             mark = "  ← zero at this layout's numbers" if d in c.vanishing else ""
-            con.print(f"    {_esc(d)}{mark}")
+            con.print(f"    {escape(d)}{mark}")
     else:
-        con.print(f"  exact condition: {c.status} ({_esc(c.note)})")
+        con.print(f"  exact condition: {c.status} ({escape(c.note)})")
 
 
 def rank_summary(r) -> str:
@@ -55,9 +55,9 @@ def rank_summary(r) -> str:
 def render_rank(r, quiet: bool = False) -> None:
     con = out()
     if quiet:
-        con.print(f"{_esc(r.layout)}: {rank_summary(r)}")
+        con.print(f"{escape(r.layout)}: {rank_summary(r)}")
         return
-    con.print(f"[bold]{_esc(r.layout)}[/bold] · {r.view} view · {len(r.measurements)} measurements")
+    con.print(f"[bold]{escape(r.layout)}[/bold] · {r.view} view · {len(r.measurements)} measurements")
     con.print(f"centripetal model: {r.centripetal} ({CENTRIPETAL_TEXT[r.centripetal]})")
     con.print(
         f"[bold]rank {r.rank}[/bold] of {len(r.states)} states at the layout's numbers "
@@ -76,7 +76,7 @@ def render_rank(r, quiet: bool = False) -> None:
         render_degeneracy(r)
     if r.symbol_values:
         vals = ", ".join(f"{k}={v:.3f}" for k, v in r.symbol_values.items())
-        con.print(f"position symbols evaluated at seeded values: {_esc(vals)}")
+        con.print(f"position symbols evaluated at seeded values: {escape(vals)}")
     if r.other_model:
         o = r.other_model
         con.print(
@@ -96,42 +96,42 @@ def render_verdicts(r) -> None:
     table.add_column("states", overflow="fold")
     table.add_column("what the layout knows of them", overflow="fold")
     if r.observable:
-        table.add_row("[green]observable[/]", _esc(" ".join(r.observable)), "each on its own")
+        table.add_row("[green]observable[/]", escape(" ".join(r.observable)), "each on its own")
     for k, g in enumerate(r.groups, 1):
         known = "\n".join(linear_text(c) for c in g.combinations)
-        table.add_row(f"[yellow]confounded[/] (group {k})", _esc(" ".join(g.states)), _esc(known))
+        table.add_row(f"[yellow]confounded[/] (group {k})", escape(" ".join(g.states)), escape(known))
     if r.unseen:
-        table.add_row("[red]unseen[/]", _esc(" ".join(r.unseen)), "nothing: no reading depends on them")
+        table.add_row("[red]unseen[/]", escape(" ".join(r.unseen)), "nothing: no reading depends on them")
     con.print(table)
     for k, g in enumerate(r.groups, 1):
         dirs = "; ".join(linear_text(d) for d in g.directions)
-        con.print(f"group {k} moves unseen along: {_esc(dirs)}")
+        con.print(f"group {k} moves unseen along: {escape(dirs)}")
 
 
 def render_view(r, quiet: bool = False) -> None:
     con = out()
     summary = f"rank {r.rank} of {len(r.states)} states ({r.view} view); at a generic operating point {r.generic_rank}"
     if quiet:
-        con.print(f"{_esc(r.layout)}: {summary}")
+        con.print(f"{escape(r.layout)}: {summary}")
         return
     text = VIEW_TEXT[r.view].format(**r.window) if r.window else VIEW_TEXT[r.view]
-    con.print(f"[bold]{_esc(r.layout)}[/bold] · {r.view} view: {text}")
+    con.print(f"[bold]{escape(r.layout)}[/bold] · {r.view} view: {text}")
     point = " ".join(f"{k}={v:.3g}" for k, v in r.operating_point.items() if not k.startswith("b_"))
-    con.print(f"operating point (angles in degrees): {_esc(point)}")
+    con.print(f"operating point (angles in degrees): {escape(point)}")
     con.print(f"[bold]{summary}[/bold] (tolerance {r.rtol:g}·σmax after equilibration)")
     for d in r.rank_drops:
-        con.print(f"[yellow]rank drops to {d['rank']} at {_esc(d['at'])}[/yellow]: loses {_esc(' '.join(d['lost']))}")
+        con.print(f"[yellow]rank drops to {d['rank']} at {escape(d['at'])}[/yellow]: loses {escape(' '.join(d['lost']))}")
     if r.emission_differs:
         pairs: dict = {}
         for st, here, em in r.emission_differs:
             pairs.setdefault((here, em), []).append(st)
         said = "; ".join(f"{here} here, {em} there: {' '.join(sts)}" for (here, em), sts in pairs.items())
         con.print(f"[yellow]differs from the emission view[/yellow] (the source page's linear model, R's entries "
-                  f"and the rate products w_i·w_j free unknowns): {_esc(said)}")  # fmt: skip
-        con.print("  " + _esc(VIEW_DIFFERENCE[r.view]))
-    if r.view == "dynamic":
-        con.print(f"observable only over time: {_esc(' '.join(r.only_over_time)) or 'nothing'}")
-        con.print(f"never observable: {_esc(' '.join(r.never)) or 'nothing'}")
+                  f"and the rate products w_i·w_j free unknowns): {escape(said)}")  # fmt: skip
+        con.print("  " + escape(VIEW_DIFFERENCE[r.view]))
+    if r.window:  # a view over time
+        con.print(f"observable only over time: {escape(' '.join(r.only_over_time)) or 'nothing'}")
+        con.print(f"never observable: {escape(' '.join(r.never)) or 'nothing'}")
     if r.ambiguities is not None:
         if not r.ambiguities:
             con.print("global ambiguities: none found (multi-start search from one true state)")
@@ -139,6 +139,6 @@ def render_view(r, quiet: bool = False) -> None:
             values = " ".join(f"{k}={v:.3g}" for k, v in a.state.items())
             con.print(
                 f"[yellow]global ambiguity[/yellow]: the same readings with a different "
-                f"{_esc(', '.join(a.differs_in))}: {_esc(values)}"
+                f"{escape(', '.join(a.differs_in))}: {escape(values)}"
             )
     render_verdicts(r)

@@ -3,11 +3,11 @@
 from __future__ import annotations
 
 
-def _esc(text: str) -> str:
+def escape(text: str) -> str:
     """Dynamic text (layout names, conditions) must not be read as rich markup."""
-    from rich.markup import escape
+    from rich.markup import escape as rich_escape
 
-    return escape(str(text))
+    return rich_escape(str(text))
 
 
 def linear_text(coefficients: dict, digits: int = 4) -> str:

@@ -3,7 +3,7 @@
 from __future__ import annotations
 
 from observa.render.terminal import out
-from observa.render.text import _esc
+from observa.render.text import escape
 
 
 def render_verify(v, quiet: bool = False) -> None:
@@ -12,10 +12,10 @@ def render_verify(v, quiet: bool = False) -> None:
     con = out()
     summary = f"{sum(c.agrees for c in v.checks)} of {len(v.checks)} states agree with the dynamic view"
     if quiet:
-        con.print(f"{_esc(v.layout)}: {summary}")
+        con.print(f"{escape(v.layout)}: {summary}")
         return
     con.print(
-        f"[bold]{_esc(v.layout)}[/bold] · verify: simulator ({v.motion}, {v.duration:g} s at {v.rate:g} Hz, "
+        f"[bold]{escape(v.layout)}[/bold] · verify: simulator ({v.motion}, {v.duration:g} s at {v.rate:g} Hz, "
         f"seed {v.seed}) → filter, judged against the dynamic view"
     )
     from rich import box
@@ -41,5 +41,5 @@ def render_verify(v, quiet: bool = False) -> None:
     if v.false_confidence:
         con.print(
             f"[yellow]a standard EKF (linearised at its own estimates) grows confident about "
-            f"{_esc(' '.join(v.false_confidence))}, which the layout cannot observe[/yellow]"
+            f"{escape(' '.join(v.false_confidence))}, which the layout cannot observe[/yellow]"
         )

@@ -13,6 +13,8 @@ and in its schema together: ``tests/test_report.py`` holds them to each other.
 
 from __future__ import annotations
 
+from observa.vocabulary import CENTRIPETAL_MODELS
+
 import json
 
 from observa.render.text import linear_text
@@ -113,7 +115,7 @@ def view_json(r) -> dict:
         "emission_differs": [{"state": st, "here": here, "emission": em} for st, here, em in r.emission_differs],
         **(
             {"only_over_time": list(r.only_over_time), "never": list(r.never), "window": dict(r.window)}
-            if r.view == "dynamic"
+            if r.window
             else {}
         ),
         **(
@@ -235,7 +237,7 @@ def sensors_json(kinds) -> dict:
                 "measures": k.measures,
                 "position_matters": k.position_required,
                 "parameters": [p for p in k.allowed_keys if p != "type"],
-                "states": {c: [s for g in k.brings for s in group_states(g, c)] for c in ("full", "diagonal")},
+                "states": {c: [s for g in k.brings for s in group_states(g, c)] for c in CENTRIPETAL_MODELS},
                 "bias_states": "bias" in k.key_names,
             }
             for k in kinds

@@ -14,7 +14,6 @@ prime).
 from __future__ import annotations
 
 from dataclasses import dataclass
-from typing import Callable
 
 from observa.model.symbols import LOCAL_BIAS, PARAMS, Sym
 from observa.sensors.tables import Template

@@ -23,9 +23,12 @@ import difflib
 from observa.analysis.views.base import View
 from observa.analysis.views.emission import EmissionView
 from observa.analysis.views.physical import DynamicView, LocalView
+from observa import vocabulary
 from observa.errors import InputError
 
 VIEWS: dict[str, View] = {v.name: v for v in (EmissionView(), LocalView(), DynamicView())}
+if tuple(VIEWS) != vocabulary.VIEWS:  # the command line's choices come from the vocabulary
+    raise ImportError(f"views {tuple(VIEWS)} differ from observa.vocabulary.VIEWS {vocabulary.VIEWS}")
 
 
 def get_view(name: str) -> View:

@@ -1,0 +1,10 @@
+"""The names the layout file, the command line and the analyses share,
+written once.  Light on purpose: the command line reads it for every
+``--help`` without importing numpy.  Each tuple is checked against what it
+names (the view registry, the simulator's motions) when those load.
+"""
+
+VIEWS = ("emission", "local", "dynamic")
+CENTRIPETAL_MODELS = ("full", "diagonal")
+MOTIONS = ("excite", "still", "cruise", "tumble")
+FRAMES = ("FLU", "FRD")
