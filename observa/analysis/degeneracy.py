@@ -28,10 +28,11 @@ from dataclasses import dataclass, replace
 
 import numpy as np
 
-from observa.model.emission import SEED, EmissionModel, build_emission, exact_rational, numeric_position, symbol_value
+from observa.model.emission import EmissionModel, build_emission, exact_rational
 from observa.model.kinematics import rotation_zyx
-from observa.layout import Layout
+from observa.layout import Layout, symbol_value
 from observa.analysis.linalg import pivot_columns_mod_p, rank_mod_p, structure
+from observa.seeds import SEED
 from observa.sensors import REGISTRY
 
 PRIME = 2_147_483_647
@@ -76,7 +77,7 @@ def lost_states(model: EmissionModel, observable: tuple, unseen: tuple) -> tuple
 
 
 def _positions(sensors) -> np.ndarray:
-    return np.array([numeric_position(s) for s in sensors], float)
+    return np.array([s.numeric_position() for s in sensors], float)
 
 
 def _affine_rank(points: np.ndarray, tol: float = 1e-9) -> int:

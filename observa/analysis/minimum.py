@@ -23,7 +23,7 @@ from dataclasses import dataclass
 from observa.analysis.verdicts import coefficients
 from observa.analysis.views import View, as_view
 from observa.layout import Layout, layout_from_dict
-from observa.model.emission import SEED
+from observa.seeds import SEED
 from observa.sensors import REGISTRY
 
 MAX_COUNT = 12

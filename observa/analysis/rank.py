@@ -4,7 +4,7 @@ Two ranks are reported, and they answer different questions:
 
 - ``rank``: at the layout's numbers, read from the singular values of the
   equilibrated matrix (rows, then columns, at unit norm) with relative tolerance :data:`observa.analysis.linalg.RTOL`.
-  Position symbols take seeded values (:func:`observa.model.emission.symbol_value`).
+  Position symbols take seeded values (:func:`observa.layout.symbol_value`).
   The verdicts are read at these numbers.
 - ``generic_rank``: what the same sensor mix reaches with every placement
   parameter (positions, mounting rotations, field direction) in general
@@ -22,7 +22,8 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from observa.model.emission import SEED, EmissionModel, build_emission
+from observa.model.emission import EmissionModel, build_emission
+from observa.seeds import SEED
 from observa.layout import Layout
 from observa.analysis.linalg import RTOL, rank_mod_p, structure
 from observa.analysis.verdicts import GroupedVerdicts, verdicts
@@ -135,7 +136,7 @@ def analyze_rank(
 def rank_report(layout: Layout, model: EmissionModel, st, condition_seconds: float = 1.0) -> RankReport:
     """Read verdicts, groups and combinations off a computed structure."""
     from observa.analysis import degeneracy
-    from observa.model.emission import symbol_value
+    from observa.layout import symbol_value
 
     centripetal = model.centripetal
     states = model.states

@@ -176,9 +176,7 @@ class Trajectory:
         return self.attitudes[4]
 
     def body_point(self, sensor) -> np.ndarray:
-        from observa.model.emission import numeric_position
-
-        return np.array(numeric_position(sensor), float)
+        return np.array(sensor.numeric_position(), float)
 
     def point_position(self, p) -> np.ndarray:
         """World position ``(T, 3)`` of the body point ``p``."""

@@ -13,6 +13,7 @@ from observa.layout.reading import (
     Sensor,
     layout_from_dict,
     load_layout,
+    symbol_value,
 )
 
-__all__ = ["Layout", "Mounting", "Requirements", "Sensor", "layout_from_dict", "load_layout"]
+__all__ = ["Layout", "Mounting", "Requirements", "Sensor", "layout_from_dict", "load_layout", "symbol_value"]

@@ -11,12 +11,14 @@ from __future__ import annotations
 
 import difflib
 import math
+import random
 import re
 import tomllib
 from dataclasses import dataclass, field
 from pathlib import Path
 
 from observa.errors import LayoutError
+from observa.seeds import SEED
 from observa.sensors import REGISTRY
 
 IDENTIFIER = re.compile(r"[A-Za-z_][A-Za-z0-9_]*\Z")
@@ -35,6 +37,20 @@ GRAVITY_LIMIT = (1e4, "m/s^2")
 
 #: A position coordinate: a number (metres) or the name of a symbol.
 Coordinate = float | str
+
+
+def symbol_value(name: str) -> float:
+    """The value a position symbol takes at "the layout's numbers".
+
+    Seeded by the name alone, so that reordering sensors changes nothing:
+    like the seed page's "4 random locations", but reproducible.
+
+    >>> symbol_value("px_acc1") == symbol_value("px_acc1")
+    True
+    >>> -1.0 <= symbol_value("px_acc1") <= 1.0
+    True
+    """
+    return random.Random(f"{SEED}:{name}").uniform(-1.0, 1.0)
 
 
 @dataclass(frozen=True)
@@ -84,6 +100,16 @@ class Sensor:
     def symbols(self) -> tuple:
         """Names of the symbols in this sensor's position, in order."""
         return tuple(c for c in self.position if isinstance(c, str))
+
+    def numeric_position(self, symbol_values: dict | None = None) -> list:
+        """The position in metres: symbols at ``symbol_values`` or else at
+        :func:`symbol_value`.
+
+        >>> Sensor("accelerometer", "a1", position=(0.5, "py_a1", 0.0)).numeric_position({"py_a1": 0.25})
+        [0.5, 0.25, 0.0]
+        """
+        symbol_values = symbol_values or {}
+        return [symbol_values.get(c, symbol_value(c)) if isinstance(c, str) else c for c in self.position]
 
 
 @dataclass(frozen=True)

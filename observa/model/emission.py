@@ -23,12 +23,9 @@ import numpy as np
 
 from observa.model.kinematics import quaternion_rotation_unnormalized, rotation_zyx
 from observa.layout import Layout, Sensor
+from observa.seeds import SEED
 from observa.sensors import REGISTRY, Template, template
 from observa.model.symbols import AXES, GROUP_ORDER, LOCAL_BIAS, bias_state, group_states
-
-#: Seed of every random draw observa makes; results are deterministic.
-SEED = 20170125
-
 
 @dataclass(frozen=True)
 class Block:
@@ -102,12 +99,12 @@ class EmissionModel:
         """The matrix at the layout's numbers, as floats.
 
         Position symbols take ``symbol_values[name]`` or else
-        :func:`symbol_value` (seeded, uniform in [-1, 1] m).
+        :func:`observa.layout.symbol_value` (seeded, uniform in [-1, 1] m).
         """
         symbol_values = symbol_values or {}
         g = self.layout.gravity_sign * self.layout.gravity
         providers = {
-            "position": lambda s: numeric_position(s, symbol_values),
+            "position": lambda s: s.numeric_position(symbol_values),
             "rotation": lambda s: list(rotation_zyx(*s.rotation).ravel()),
             "gravity": lambda s: [g],
             "field": lambda s: list(s.field),
@@ -226,22 +223,6 @@ def _parameter_values(block: Block, providers: dict) -> list:
     """A block's parameter values in template order; ``providers`` maps each
     parameter group to ``sensor -> list of values``."""
     return [v for group in block.template.param_groups for v in providers[group](block.sensor)]
-
-
-def numeric_position(sensor: Sensor, symbol_values: dict | None = None) -> list:
-    """A sensor's position in metres: symbols at ``symbol_values`` or else
-    at :func:`symbol_value`."""
-    symbol_values = symbol_values or {}
-    return [symbol_values.get(c, symbol_value(c)) if isinstance(c, str) else c for c in sensor.position]
-
-
-def symbol_value(name: str) -> float:
-    """The value a position symbol takes at "the layout's numbers".
-
-    Seeded by the name alone, so that reordering sensors changes nothing:
-    like the seed page's "4 random locations", but reproducible.
-    """
-    return random.Random(f"{SEED}:{name}").uniform(-1.0, 1.0)
 
 
 def _mod(q: Fraction, prime: int) -> int:

@@ -2,6 +2,9 @@
 
 from __future__ import annotations
 
+import random
+import subprocess
+import sys
 from pathlib import Path
 
 import pytest
@@ -188,3 +191,27 @@ def test_frozen_objects_check_themselves():
         Sensor(type="sonar", name="s")
     with pytest.raises(ValueError, match="unique"):
         Layout(sensors=(Sensor(type="gyroscope", name="g"), Sensor(type="gyroscope", name="g")))
+
+
+def test_the_simulator_reads_positions_from_the_layout_not_the_model():
+    # The simulator is the independent side of verify's checks: a symbol
+    # takes the layout's seeded value there without the emission model.
+    code = (
+        "import sys\n"
+        "from observa.layout import layout_from_dict, symbol_value\n"
+        "from observa.filter.simulate import Trajectory\n"
+        "s = layout_from_dict({'sensors': [{'type': 'accelerometer', 'position': [0.25, 'y1', 0]}]}).sensors[0]\n"
+        "assert Trajectory.body_point(None, s).tolist() == [0.25, symbol_value('y1'), 0.0]\n"
+        "assert s.numeric_position({'y1': -0.5}) == [0.25, -0.5, 0.0]\n"
+        "print('observa.model.emission' in sys.modules)\n"
+    )
+    done = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True)
+    assert done.returncode == 0, done.stderr
+    assert done.stdout == "False\n"
+
+
+def test_symbol_values_are_seeded_by_name():
+    from observa.layout import symbol_value
+
+    assert symbol_value("px_acc1") == random.Random("20170125:px_acc1").uniform(-1.0, 1.0)
+    assert symbol_value("px_acc1") != symbol_value("px_acc2")

@@ -12,7 +12,8 @@ import random
 from observa.analysis.linalg import rank_mod_p, structure
 from observa.analysis.views.base import View
 from observa.errors import InputError
-from observa.model.emission import SEED, build_emission
+from observa.model.emission import build_emission
+from observa.seeds import SEED
 from observa.model.kinematics import quaternion_rotation_unnormalized
 from observa.sensors import REGISTRY
 
