@@ -25,7 +25,7 @@ IDENTIFIER = re.compile(r"[A-Za-z_][A-Za-z0-9_]*\Z")
 from observa.vocabulary import FRAMES, VIEWS  # noqa: E402
 #: Shared sensor keys are read in this order, then a kind's own keys.
 _KEY_ORDER = ("position", "rotation", "axes", "bias")
-TOP_KEYS = ("name", "frame", "gravity", "model", "sensors", "requirements", "mounting")
+TOP_KEYS = ("name", "frame", "gravity", "units_checked", "model", "sensors", "requirements", "mounting")
 MODEL_KEYS = ("centripetal",)
 REQUIREMENT_KEYS = ("view", "observable", "redundancy", "max_sigma")
 MOUNTING_KEYS = ("box", "points")
@@ -34,6 +34,12 @@ DEFAULT_GRAVITY = 9.80665
 # for tesla), and far enough past them floats overflow into a wrong answer.
 POSITION_LIMIT = (1e4, "m")
 GRAVITY_LIMIT = (1e4, "m/s^2")
+#: More sensors than any vehicle carries; past it the matrices (a column per
+#: bias state, a row per axis) outgrow memory and time.
+MAX_SENSORS = 1000
+#: World frames, which ``frame`` (the body frame) is often confused with,
+#: and the body frame that goes with each (SPEC section 1).
+WORLD_FRAMES = {"ENU": ("an", "FLU", "x forward, y left, z up"), "NED": ("a", "FRD", "x forward, y right, z down")}
 
 #: A position coordinate: a number (metres) or the name of a symbol.
 Coordinate = float | str
@@ -142,6 +148,9 @@ class Layout:
     source: str = "<layout>"
     requirements: Requirements | None = None
     mounting: Mounting | None = field(default=None)
+    #: Likely unit slips the reader noticed (a field in microtesla, a rotation
+    #: in radians), one line each with its location; the CLI prints them.
+    warnings: tuple = field(default=(), compare=False)
 
     def __post_init__(self):
         if not self.sensors:
@@ -180,17 +189,68 @@ def load_layout(path: str | Path) -> Layout:
         raise LayoutError([f"{source}: no such file"]) from None
     except OSError as exc:
         raise LayoutError([f"{source}: cannot read: {exc.strerror or exc}"]) from None
-    if b"\x00" in raw:
-        raise LayoutError([f"{source}: not a text file (NUL byte at offset {raw.index(0)})"])
-    try:
-        text = raw.decode("utf-8")
-    except UnicodeDecodeError as exc:
-        raise LayoutError([f"{source}: not UTF-8 text (bad byte at offset {exc.start})"]) from None
+    text = _decode(raw, source)
     try:
         data = tomllib.loads(text)
     except tomllib.TOMLDecodeError as exc:
         raise LayoutError([f"{source}: TOML syntax error: {exc}"]) from None
     return layout_from_dict(data, source)
+
+
+#: Byte-order marks of encodings a text editor may save a layout in, longest first.
+_BOMS = (
+    (b"\x00\x00\xfe\xff", "UTF-32"),
+    (b"\xff\xfe\x00\x00", "UTF-32"),
+    (b"\xfe\xff", "UTF-16"),
+    (b"\xff\xfe", "UTF-16"),
+)
+
+
+def _decode(raw: bytes, source: str) -> str:
+    """The text of a layout file: UTF-8, with or without a byte-order mark
+    (Windows editors write one).  Another encoding is named, so that the fix
+    (save it as UTF-8) is in the message."""
+    for bom, name in _BOMS:
+        if raw.startswith(bom):
+            raise LayoutError([f"{source}: looks like {name} (it starts with a {name} byte-order mark); "
+                               "save it as UTF-8"])  # fmt: skip
+    if b"\x00" in raw:
+        wide = _utf16_without_bom(raw)
+        if wide:
+            raise LayoutError([f"{source}: looks like UTF-16 ({wide}-endian, without a byte-order mark); "
+                               "save it as UTF-8"])  # fmt: skip
+        raise LayoutError([f"{source}: not a text file (NUL byte at offset {raw.index(0)})"])
+    try:
+        return raw.decode("utf-8-sig")
+    except UnicodeDecodeError as exc:
+        line = raw.count(b"\n", 0, exc.start) + 1
+        column = exc.start - (raw.rfind(b"\n", 0, exc.start) + 1) + 1
+        where = f"byte 0x{raw[exc.start]:02x} at line {line}, column {column}"
+        raise LayoutError([f"{source}: not UTF-8 text ({where}); looks like {_legacy_encoding(raw)}: "
+                           "save it as UTF-8"]) from None  # fmt: skip
+
+
+def _utf16_without_bom(raw: bytes) -> str | None:
+    """``"little"`` or ``"big"`` (endian UTF-16) when the NUL bytes sit at every other
+    offset, as ASCII text in UTF-16 does; else None (a binary file)."""
+    if len(raw) < 2:
+        return None
+    even, odd = raw[0::2], raw[1::2]
+    for nuls, text, codec, order in ((odd, even, "utf-16-le", "little"), (even, odd, "utf-16-be", "big")):
+        if nuls.count(0) >= 0.9 * len(nuls) and text.count(0) <= 0.1 * len(text):
+            try:
+                raw.decode(codec)
+            except UnicodeDecodeError:
+                continue
+            return order
+    return None
+
+
+def _legacy_encoding(raw: bytes) -> str:
+    """A guess at the 8-bit encoding of text that is not UTF-8."""
+    if any(0x80 <= b <= 0x9F for b in raw):
+        return "Windows-1252 (or another 8-bit encoding)"
+    return "Latin-1 or Windows-1252 (or another 8-bit encoding)"
 
 
 def layout_from_dict(data: dict, source: str = "<layout>") -> Layout:
@@ -257,8 +317,9 @@ class _Checker:
             return None
         return value
 
-    def triple(self, value, where: str, *, symbols=False, limit=None):
-        """Three numbers (or identifier strings when ``symbols``)."""
+    def triple(self, value, where: str, *, symbols=False, limit=None, sensor: str = ""):
+        """Three numbers (or identifier strings when ``symbols``, for the
+        position of the sensor named ``sensor``)."""
         what = "3 numbers or symbol names" if symbols else "3 numbers"
         if not isinstance(value, list):
             self.fail(where, f"expected {what}, got {_describe(value)}")
@@ -270,7 +331,12 @@ class _Checker:
         for i, item in enumerate(value):
             if symbols and isinstance(item, str):
                 if IDENTIFIER.match(item):
-                    out.append(item)
+                    taken = _reserved(item)
+                    if taken:
+                        self.fail(f"{where}[{i}]", f"{item!r} {taken}; {_another_name(sensor, i)}")
+                        out.append(None)
+                    else:
+                        out.append(item)
                 else:
                     self.fail(
                         f"{where}[{i}]",
@@ -292,7 +358,10 @@ class _Checker:
                 kwargs["name"] = data["name"]
             else:
                 self.fail("name", f"expected a string, got {_describe(data['name'])}")
-        frame = self.choice(data["frame"], FRAMES, "frame") if "frame" in data else "FLU"
+        frame = self.frame(data["frame"]) if "frame" in data else "FLU"
+        units_checked = False
+        if "units_checked" in data:
+            units_checked = self.boolean(data["units_checked"], "units_checked")
         if "gravity" in data:
             kwargs["gravity"] = self.number(data["gravity"], "gravity", minimum=0.0, limit=GRAVITY_LIMIT)
         if "model" in data:
@@ -318,8 +387,29 @@ class _Checker:
             source=self.source,
             requirements=requirements,
             mounting=mounting,
+            warnings=() if units_checked else self.unit_warnings(data.get("sensors"), sensors),
             **kwargs,
         )
+
+    def frame(self, value) -> str | None:
+        """``frame`` is the body frame; a world frame's name gets the body frame that goes with it."""
+        if isinstance(value, str) and value.upper() in WORLD_FRAMES:
+            article, body, axes = WORLD_FRAMES[value.upper()]
+            self.fail("frame", f"{value!r} names a world frame, and frame is the body frame: {article} "
+                               f"{value.upper()} world goes with frame = \"{body}\" ({axes})")  # fmt: skip
+            return None
+        if isinstance(value, str) and value not in FRAMES and value.upper() in FRAMES:
+            self.fail("frame", f"{value!r} is not one of {', '.join(map(repr, FRAMES))}; "
+                               f"did you mean {value.upper()!r}?")  # fmt: skip
+            return None
+        return self.choice(value, FRAMES, "frame")
+
+    def unit_warnings(self, tables: list, sensors: tuple) -> tuple:
+        """Values that read like another unit: a field in microtesla or gauss,
+        a rotation in radians, positions in millimetres."""
+        from observa.layout.units import unit_warnings
+
+        return tuple(f"{self.source}: {line}" for line in unit_warnings(tables, sensors))
 
     def sensors(self, tables, frame: str) -> tuple:
         if tables is None:
@@ -330,6 +420,10 @@ class _Checker:
             return ()
         if not tables:
             self.fail("sensors", "no sensors: add at least one [[sensors]] table")
+            return ()
+        if len(tables) > MAX_SENSORS:
+            self.fail("sensors", f"{len(tables)} sensors; a layout takes at most {MAX_SENSORS} "
+                                 "(its matrices grow with every sensor)")  # fmt: skip
             return ()
         out, seen, counts = [], {}, {}
         for i, table in enumerate(tables):
@@ -342,8 +436,20 @@ class _Checker:
                     f"duplicate sensor name {sensor.name!r} (also sensors[{seen[sensor.name]}])",
                 )
             seen.setdefault(sensor.name, i)
-            out.append(sensor)
-        return tuple(out)
+            out.append((i, sensor))
+        self.bias_symbols(out)
+        return tuple(sensor for _, sensor in out)
+
+    def bias_symbols(self, indexed: list) -> None:
+        """A position symbol may not be named like one of this layout's bias states."""
+        from observa.model.symbols import bias_state
+
+        biases = {bias_state(s.name, a) for _, s in indexed for a in s.axes}
+        for i, sensor in indexed:
+            for j, c in enumerate(sensor.position):
+                if isinstance(c, str) and c in biases:
+                    self.fail(f"sensors[{i}].position[{j}]",
+                              f"{c!r} is the name of a bias state; {_another_name(sensor.name, j)}")  # fmt: skip
 
     def sensor(self, table: dict, where: str, frame: str, counts: dict) -> Sensor | None:
         before = len(self.problems)
@@ -414,7 +520,7 @@ class _Checker:
             if value == "generic":
                 target[key.name] = tuple(f"p{axis}_{name}" for axis in "xyz")
                 return
-            parsed = self.triple(value, at, symbols=True, limit=key.limit)
+            parsed = self.triple(value, at, symbols=True, limit=key.limit, sensor=name)
         elif key.form == "triple":
             parsed = self.triple(value, at, limit=key.limit)
         elif key.form == "number":
@@ -510,6 +616,27 @@ class _Checker:
             return None
         out = [self.triple(p, f"mounting.points[{i}]") for i, p in enumerate(pts)]
         return None if None in out else Mounting(points=tuple(out))
+
+
+def _reserved(name: str) -> str | None:
+    """Why ``name`` cannot be a position symbol (it is a word or a name the
+    model already uses), or None."""
+    from observa.model.symbols import GROUPS, LOCAL_BIAS, PARAMS
+
+    if name == "generic":
+        return 'is a keyword: position = "generic" (not in a list) makes fresh symbols'
+    states = {n for g in GROUPS.values() for n in g} | {"p_x", "p_y", "roll", "pitch", "yaw"}
+    states |= {f"{q}_{a}" for q in ("p", "v", "a", "w", "alpha") for a in "xyz"}
+    if name in states:
+        return "is the name of a state"
+    if name in {n for g in PARAMS.values() for n in g} | set(LOCAL_BIAS):
+        return "is the name of a model parameter"
+    return None
+
+
+def _another_name(sensor: str, axis: int) -> str:
+    """The advice after a refused symbol name: the name "generic" would give."""
+    return f"a symbol needs a name of its own, e.g. 'p{'xyz'[axis]}_{sensor}'"
 
 
 def _article(noun: str) -> str:

@@ -45,7 +45,41 @@ EXPECTED = {
         "sensors[0]: missing key 'position' (an accelerometer's reading depends on its point)"
     ],
     "bad_axes.toml": ["sensors[0].axes: unknown axis 'w'; axes are 'x', 'y', 'z'"],
-    "bad_frame.toml": ["frame: 'NED' is not one of 'FLU', 'FRD'"],
+    "bad_frame.toml": [
+        "frame: 'NED' names a world frame, and frame is the body frame: a NED world goes with "
+        'frame = "FRD" (x forward, y right, z down)'
+    ],
+    "enu_frame.toml": [
+        "frame: 'enu' names a world frame, and frame is the body frame: an ENU world goes with "
+        'frame = "FLU" (x forward, y left, z up)'
+    ],
+    "lowercase_frame.toml": ["frame: 'frd' is not one of 'FLU', 'FRD'; did you mean 'FRD'?"],
+    "utf16_bom.toml": ["looks like UTF-16 (it starts with a UTF-16 byte-order mark); save it as UTF-8"],
+    "utf16_no_bom.toml": ["looks like UTF-16 (big-endian, without a byte-order mark); save it as UTF-8"],
+    "latin1.toml": [
+        "not UTF-8 text (byte 0xe0 at line 1, column 20); looks like Latin-1 or Windows-1252 "
+        "(or another 8-bit encoding): save it as UTF-8"
+    ],
+    "windows1252.toml": [
+        "not UTF-8 text (byte 0x93 at line 1, column 9); looks like Windows-1252 (or another 8-bit "
+        "encoding): save it as UTF-8"
+    ],
+    "generic_symbol.toml": [
+        "sensors[0].position[0]: 'generic' is a keyword: position = \"generic\" (not in a list) makes "
+        "fresh symbols; a symbol needs a name of its own, e.g. 'px_acc'"
+    ],
+    "state_symbol.toml": [
+        "sensors[0].position[0]: 'a_x' is the name of a state; a symbol needs a name of its own, e.g. 'px_d1'",
+        "sensors[0].position[1]: 'R11' is the name of a state; a symbol needs a name of its own, e.g. 'py_d1'",
+        "sensors[0].position[2]: 'P_z' is the name of a model parameter; a symbol needs a name of its own, "
+        "e.g. 'pz_d1'",
+    ],
+    "bias_symbol.toml": [
+        "sensors[1].position[0]: 'b_gyro_x' is the name of a bias state; a symbol needs a name of its own, "
+        "e.g. 'px_d1'"
+    ],
+    "bad_units_checked.toml": ["units_checked: expected true or false, got a string ('yes')"],
+    "too_many_sensors.toml": ["sensors: 1001 sensors; a layout takes at most 1000 (its matrices grow with every sensor)"],
     "bad_centripetal.toml": [
         "model.centripetal: 'diagnal' is not one of 'full', 'diagonal'; did you mean 'diagonal'?"
     ],
@@ -135,8 +169,41 @@ def test_unreadable_file(tmp_path, monkeypatch):
 def test_not_utf8(tmp_path):
     path = tmp_path / "latin1.toml"
     path.write_bytes('name = "caf\xe9"\n'.encode("latin-1"))
-    with pytest.raises(LayoutError, match=r"latin1.toml: not UTF-8 text \(bad byte at offset 11\)"):
+    with pytest.raises(LayoutError, match=r"latin1.toml: not UTF-8 text \(byte 0xe9 at line 1, column 12\)"):
         load_layout(path)
+
+
+def test_utf8_byte_order_mark_is_read(tmp_path):
+    """Windows editors save UTF-8 with a byte-order mark; TOML would call it an invalid statement."""
+    path = tmp_path / "bom.toml"
+    path.write_bytes(b"\xef\xbb\xbfname = 'sub'\n[[sensors]]\ntype = 'gyroscope'\n")
+    assert load_layout(path).name == "sub"
+
+
+@pytest.mark.parametrize("codec", ["utf-16-le", "utf-32"])
+def test_wide_encodings_are_named(tmp_path, codec):
+    path = tmp_path / "wide.toml"
+    path.write_bytes("[[sensors]]\ntype = 'gyroscope'\n".encode(codec))
+    with pytest.raises(LayoutError) as info:
+        load_layout(path)
+    expected = {
+        "utf-16-le": "looks like UTF-16 (little-endian, without a byte-order mark); save it as UTF-8",
+        "utf-32": "looks like UTF-32 (it starts with a UTF-32 byte-order mark); save it as UTF-8",
+    }[codec]
+    assert info.value.problems == [f"{path}: {expected}"]
+
+
+def test_reserved_names_cover_every_state_and_parameter():
+    """The reader's list of taken names is written without importing the
+    physical model (numpy); it must not drift from it."""
+    from observa.layout.reading import _reserved
+    from observa.model.physical import KINEMATIC
+    from observa.model.symbols import GROUPS, LOCAL_BIAS, PARAMS
+
+    names = set(KINEMATIC) | {n for g in GROUPS.values() for n in g} | set(LOCAL_BIAS)
+    names |= {n for g in PARAMS.values() for n in g}
+    assert [n for n in sorted(names) if _reserved(n) is None] == []
+    assert _reserved("px1") is None and _reserved("generic")
 
 
 def test_symbols_from_identifiers_and_generic():
