@@ -67,6 +67,8 @@ class RankReport(GroupedVerdicts):
     geometry: tuple = ()  # named geometric causes (when degenerate)
     condition: object = None  # degeneracy.Condition (when degenerate)
     left_out: tuple = ()  # sensors not linear in the feature states: no row in this view
+    sigma: dict | None = None  # with the snapshot bound: {state: σ or None}
+    combination_sigma: tuple = ()
 
     @property
     def generic_rank(self) -> int:

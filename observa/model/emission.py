@@ -69,6 +69,11 @@ class EmissionModel:
         return len(self.measurements), len(self.states)
 
     @property
+    def noise(self) -> np.ndarray:
+        """Standard deviation of each row's reading (the layout's, or the kind's default)."""
+        return np.array([b.sensor.noise_sd for b in self.blocks for _ in b.rows], dtype=float)
+
+    @property
     def symbols(self) -> tuple:
         """Position symbols of the layout, sorted by name."""
         return tuple(sorted({n for b in self.blocks for n in b.sensor.symbols}))

@@ -82,6 +82,12 @@ class PhysicalModel:
         return self.emission.measurements + extra
 
     @property
+    def noise(self) -> np.ndarray:
+        """Standard deviation of each reading, in :attr:`measurements` order."""
+        extra = [s.noise_sd for s in self.nonlinear for _ in s.axes]
+        return np.concatenate([self.emission.noise, np.array(extra, dtype=float)])
+
+    @property
     def compiled(self) -> bool:
         """Every reading goes through the compiled feature map (no non-linear kind)."""
         return not self.nonlinear

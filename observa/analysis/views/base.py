@@ -44,9 +44,11 @@ class View:
 
     def analyze(self, layout, *, centripetal: str | None = None, at: dict | None = None, x=None,
                 seed: int = 0, condition_seconds: float = 1.0, ambiguities: bool = False,
-                compare: bool = True):  # fmt: skip
+                compare: bool = True, sigma: bool = False):  # fmt: skip
         """``(report, structure)``: the view's report of ``layout`` at its
-        numbers (and operating point) and the factorization it was read from."""
+        numbers (and operating point) and the factorization it was read from;
+        ``sigma`` adds the snapshot Cramér–Rao bound
+        (:mod:`observa.analysis.bounds`) where the view is one instant."""
         raise NotImplementedError
 
     def generic_rank(self, layout, centripetal: str | None = None) -> int:

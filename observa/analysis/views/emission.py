@@ -20,7 +20,7 @@ from observa.sensors import REGISTRY
 
 class EmissionView(View):
     name = "emission"
-    summary = "the source page's linear matrix: readings are linear in feature states"
+    summary = "the linear model of the Palouse RoboSub page: readings are linear in feature states"
     assumption = "R's nine entries and the rate products are free numbers, not tied together"
     physical = False
 
@@ -28,13 +28,20 @@ class EmissionView(View):
         return build_emission(layout, self.centripetal(layout, centripetal)).states
 
     def analyze(self, layout, *, centripetal=None, at=None, x=None, seed=0, condition_seconds=1.0,
-                ambiguities=False, compare=True):  # fmt: skip
+                ambiguities=False, compare=True, sigma=False):  # fmt: skip
+        from dataclasses import replace
+
+        from observa.analysis.bounds import snapshot_bound
         from observa.analysis.rank import emission_structure, rank_report
 
         if at or ambiguities or x is not None:
             raise InputError("an operating point and the ambiguity search apply to the local and dynamic views")
-        model, _, st = emission_structure(layout, self.centripetal(layout, centripetal))
-        return rank_report(layout, model, st, condition_seconds), st
+        model, H, st = emission_structure(layout, self.centripetal(layout, centripetal))
+        report = rank_report(layout, model, st, condition_seconds)
+        if sigma:
+            b = snapshot_bound(H, model.noise, report.states, report.observable, report.combinations, report.rank)
+            report = replace(report, sigma=b.sigma, combination_sigma=b.combination_sigma)
+        return report, st
 
     def generic_rank(self, layout, centripetal=None) -> int:
         from observa.analysis.rank import generic_rank

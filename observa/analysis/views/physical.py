@@ -63,6 +63,8 @@ class ViewReport(GroupedVerdicts):
     local_observable: tuple = ()  # dynamic view: what one instant already gives
     window: dict = field(default_factory=dict)
     ambiguities: tuple | None = None  # local view, when searched: ambiguity.Ambiguity
+    sigma: dict | None = None  # with the snapshot bound: {state: σ or None}, SI (radians)
+    combination_sigma: tuple = ()
     emission: dict = field(default_factory=dict)  # the emission view's verdicts of the states both views have
 
     @property
@@ -241,9 +243,22 @@ class _PhysicalView(View):
         return PhysicalModel.of(layout).states
 
     def analyze(self, layout, *, centripetal=None, at=None, x=None, seed=0, condition_seconds=1.0,
-                ambiguities=False, compare=True):  # fmt: skip
+                ambiguities=False, compare=True, sigma=False):  # fmt: skip
+        from dataclasses import replace
+
+        from observa.analysis.bounds import snapshot_bound
+
         self.centripetal(layout, centripetal)
-        return view_structure(self, layout, at, seed, x, ambiguities, compare)
+        if sigma and self.over_time:
+            raise InputError(f"the snapshot bound is of one instant: the emission and local views, not {self.name}")
+        report, st = view_structure(self, layout, at, seed, x, ambiguities, compare)
+        if sigma:
+            model = PhysicalModel.of(layout)
+            point = x if x is not None else random_state(model, seed, check_point(at, model.states))
+            b = snapshot_bound(self.matrix_at(model, point), model.noise, report.states, report.observable,
+                               report.combinations, report.rank)  # fmt: skip
+            report = replace(report, sigma=b.sigma, combination_sigma=b.combination_sigma)
+        return report, st
 
     def generic_rank(self, layout, centripetal=None) -> int:
         """The rank at the seeded generic operating point, at the layout's placement."""
