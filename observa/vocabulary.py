@@ -8,3 +8,7 @@ VIEWS = ("emission", "local", "dynamic")
 CENTRIPETAL_MODELS = ("full", "diagonal")
 MOTIONS = ("excite", "still", "cruise", "tumble")
 FRAMES = ("FLU", "FRD")
+
+#: Seconds the exact degeneracy condition may take by default: a bundled
+#: degenerate layout needs 0.3-0.7 s, so a busy machine still finds it.
+CONDITION_SECONDS = 3.0

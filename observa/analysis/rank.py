@@ -29,6 +29,7 @@ from observa.analysis.linalg import RTOL, rank_mod_p, structure
 from observa.analysis.verdicts import GroupedVerdicts, verdicts
 from observa.sensors import REGISTRY
 from observa.model.symbols import CENTRIPETAL_MODELS, PARAMS
+from observa.vocabulary import CONDITION_SECONDS
 
 PRIMES = (2_147_483_647, 2_147_483_629)  # 2**31 - 1 and the prime below it
 #: Degree of each parameter in the random draw: a rotation entry is
@@ -116,7 +117,7 @@ def emission_structure(layout: Layout, centripetal: str | None = None):
 
 
 def analyze_rank(
-    layout: Layout, centripetal: str | None = None, condition_seconds: float = 1.0
+    layout: Layout, centripetal: str | None = None, condition_seconds: float = CONDITION_SECONDS
 ) -> RankReport:
     """Rank and verdicts of a layout in the emission view.
 
@@ -135,7 +136,7 @@ def analyze_rank(
     return rank_report(layout, model, st, condition_seconds)
 
 
-def rank_report(layout: Layout, model: EmissionModel, st, condition_seconds: float = 1.0) -> RankReport:
+def rank_report(layout: Layout, model: EmissionModel, st, condition_seconds: float = CONDITION_SECONDS) -> RankReport:
     """Read verdicts, groups and combinations off a computed structure."""
     from observa.analysis import degeneracy
     from observa.layout import symbol_value

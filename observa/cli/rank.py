@@ -4,19 +4,22 @@ from __future__ import annotations
 
 import click
 
+from observa.vocabulary import CONDITION_SECONDS
+
 from observa.cli.options import VIEWS, UsageError, emit, full_physics, load_checked, view_named, layout_options, parse_at
 
 
 @click.command()
 @layout_options
-@click.option("--condition-time", type=click.FloatRange(0), default=1.0, show_default=True,
+@click.option("--condition-time", type=click.FloatRange(0), default=CONDITION_SECONDS, show_default=True,
               metavar="SECONDS", help="Time for the exact degeneracy condition (0: skip it).")
 @click.option("--at", "at", default=None, metavar="NAME=VALUE,...",
               help="local/dynamic: the operating point (angles in degrees), e.g. roll=10,w_z=0.")
 @click.option("--ambiguities", is_flag=True,
               help="local/dynamic: search for other states that give the same readings.")
+@click.option("-v", "--verbose", is_flag=True, help="Also how the rank was computed (tolerances, exact arithmetic).")
 def rank(layout: str, view: str, centripetal: str | None, as_json: bool, quiet: bool,
-         condition_time: float, at: str | None, ambiguities: bool) -> int:  # fmt: skip
+         condition_time: float, at: str | None, ambiguities: bool, verbose: bool) -> int:  # fmt: skip
     """Rank, a verdict per state, confounded groups and their combinations.
 
     \b
@@ -36,4 +39,5 @@ def rank(layout: str, view: str, centripetal: str | None, as_json: bool, quiet: 
     point = parse_at(at, chosen.states(lay)) if at else None
     report, _ = chosen.analyze(lay, centripetal=centripetal, at=point, condition_seconds=condition_time,
                                ambiguities=ambiguities)  # fmt: skip
-    return emit(report, as_json, "rank", render_view if chosen.physical else render_rank, quiet=quiet)
+    return emit(report, as_json, "rank", render_view if chosen.physical else render_rank, quiet=quiet,
+                verbose=verbose)  # fmt: skip

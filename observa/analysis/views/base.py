@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 from observa.errors import InputError
+from observa.vocabulary import CONDITION_SECONDS
 
 
 class View:
@@ -43,8 +44,8 @@ class View:
         raise NotImplementedError
 
     def analyze(self, layout, *, centripetal: str | None = None, at: dict | None = None, x=None,
-                seed: int = 0, condition_seconds: float = 1.0, ambiguities: bool = False,
-                compare: bool = True, sigma: bool = False):  # fmt: skip
+                seed: int = 0, condition_seconds: float = CONDITION_SECONDS,
+                ambiguities: bool = False, compare: bool = True, sigma: bool = False):  # fmt: skip
         """``(report, structure)``: the view's report of ``layout`` at its
         numbers (and operating point) and the factorization it was read from;
         ``sigma`` adds the snapshot Cramér–Rao bound

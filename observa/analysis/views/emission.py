@@ -16,6 +16,7 @@ from observa.model.emission import build_emission
 from observa.seeds import SEED
 from observa.model.kinematics import quaternion_rotation_unnormalized
 from observa.sensors import REGISTRY
+from observa.vocabulary import CONDITION_SECONDS
 
 
 class EmissionView(View):
@@ -27,8 +28,8 @@ class EmissionView(View):
     def states(self, layout, centripetal=None) -> tuple:
         return build_emission(layout, self.centripetal(layout, centripetal)).states
 
-    def analyze(self, layout, *, centripetal=None, at=None, x=None, seed=0, condition_seconds=1.0,
-                ambiguities=False, compare=True, sigma=False):  # fmt: skip
+    def analyze(self, layout, *, centripetal=None, at=None, x=None, seed=0,
+                condition_seconds=CONDITION_SECONDS, ambiguities=False, compare=True, sigma=False):  # fmt: skip
         from dataclasses import replace
 
         from observa.analysis.bounds import snapshot_bound

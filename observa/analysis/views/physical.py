@@ -33,6 +33,7 @@ from observa.analysis.views.base import View
 from observa.errors import InputError
 from observa.layout import Layout
 from observa.model.physical import ANGLES, PhysicalModel, random_state
+from observa.vocabulary import CONDITION_SECONDS
 
 #: Operating points tested for a rank drop: name -> states set to zero.
 SPECIAL_POINTS = {
@@ -242,8 +243,8 @@ class _PhysicalView(View):
         self.centripetal(layout, centripetal)
         return PhysicalModel.of(layout).states
 
-    def analyze(self, layout, *, centripetal=None, at=None, x=None, seed=0, condition_seconds=1.0,
-                ambiguities=False, compare=True, sigma=False):  # fmt: skip
+    def analyze(self, layout, *, centripetal=None, at=None, x=None, seed=0,
+                condition_seconds=CONDITION_SECONDS, ambiguities=False, compare=True, sigma=False):  # fmt: skip
         from dataclasses import replace
 
         from observa.analysis.bounds import snapshot_bound
