@@ -24,3 +24,9 @@ class InputError(ObservaError, ValueError):
     """An analysis input that does not make sense: an operating point, a
     motion, a duration.  Says what is wrong in the analysis's own words; the
     command line adds which option carried it."""
+
+
+class ResourceError(InputError):
+    """An input that would need more memory than a run can have (a
+    simulation of 10^12 samples, a symbolic matrix of millions of entries).
+    Refused before any allocation, with the limit and what to lower."""

@@ -39,19 +39,41 @@ for _command in (rank.rank, deps.deps, verify.verify, minimum.minimum, matrix.ma
     cli.add_command(_command)
 
 
+def usage_message(exc: click.ClickException) -> str:
+    """A click error as observa's ``observa: error: ...`` line, then click's
+    hint (``Try 'observa rank --help' for help.``) when it has a command.
+
+    >>> usage_message(click.ClickException("No such file"))
+    'observa: error: No such file\\n'
+    """
+    message = f"observa: error: {exc.format_message()}\n"
+    ctx = getattr(exc, "ctx", None)
+    if isinstance(exc, click.UsageError) and ctx is not None and ctx.command.get_help_option(ctx) is not None:
+        names = ctx.help_option_names
+        message += f"Try '{ctx.command_path} {'--help' if '--help' in names else names[0]}' for help.\n"
+    return message
+
+
 def main(argv: list[str] | None = None) -> None:
     """Entry point: run the CLI and map every outcome to an exit code."""
     from observa.errors import ObservaError
 
     args = sys.argv[1:] if argv is None else list(argv)
-    debug = "--debug" in args
+    # --debug is taken anywhere before "--" (after the command too, where one reaches for it)
+    end = args.index("--") if "--" in args else len(args)
+    debug = "--debug" in args[:end]
+    if debug:
+        args = [a for a in args[:end] if a != "--debug"] + args[end:]
     try:
         code = cli.main(args=args, prog_name="observa", standalone_mode=False)
     except click.exceptions.Exit as exc:
         code = exc.exit_code
-    except click.ClickException as exc:
-        exc.show()
-        code = exc.exit_code
+    except click.exceptions.NoArgsIsHelpError as exc:  # `observa` alone: the help, as click gives it
+        sys.stderr.write(exc.format_message() + "\n")
+        code = 2
+    except click.ClickException as exc:  # click's own usage errors, in observa's words and exit code
+        sys.stderr.write(usage_message(exc))
+        code = 2
     except click.exceptions.Abort:
         sys.stderr.write("observa: aborted\n")
         code = 1

@@ -4,7 +4,11 @@ from __future__ import annotations
 
 import click
 
-from observa.cli.options import emit, load_checked, centripetal_option, json_option, layout_argument
+from observa.cli.options import UsageError, emit, load_checked, centripetal_option, json_option, layout_argument
+
+#: Entries of a symbolic matrix this command prints: about 160 biased
+#: accelerometers, a few seconds of sympy; past it, time and memory explode.
+MAX_ENTRIES = 250_000
 
 
 @click.command()
@@ -18,9 +22,14 @@ def matrix(layout: str, centripetal: str | None, fmt: str | None, as_json: bool)
 
     \b
     Example:
-        observa matrix layouts/accelerometers4.toml --markdown
+        observa matrix layouts/accelerometers4_diagonal.toml --markdown
     """
     from observa.model.emission import build_emission
     from observa.render.matrix import render_matrix
 
-    return emit(build_emission(load_checked(layout), centripetal), as_json, "matrix", render_matrix, fmt=fmt or "table")
+    model = build_emission(load_checked(layout), centripetal)
+    rows, columns = model.shape
+    if rows * columns > MAX_ENTRIES:
+        raise UsageError(f"{layout}: the symbolic matrix would be {rows} × {columns} = {rows * columns:,} entries; "
+                         f"observa matrix prints at most {MAX_ENTRIES:,} (observa rank handles the layout)")  # fmt: skip
+    return emit(model, as_json, "matrix", render_matrix, fmt=fmt or "table")

@@ -5,18 +5,21 @@ from __future__ import annotations
 import click
 
 from observa.cli.options import (VIEWS, UsageError, emit, full_physics, load_checked, parse_with, view_named,
-                                 centripetal_option, json_option, view_option)  # fmt: skip
+                                 centripetal_option, json_option, quiet_option, view_option)  # fmt: skip
 
 
 @click.command()
 @click.argument("target")
 @view_option
 @centripetal_option
-@click.option("--with", "with_", multiple=True, metavar="KEY=VALUE", help="A layout key for the sensors of TYPE.")
+@click.option("--with", "with_", multiple=True, metavar="KEY=VALUE",
+              help="A layout key for the sensors of TYPE, e.g. bias=true (repeatable).")
 @click.option("--max", "max_count", type=click.IntRange(2, 64), default=12, show_default=True,
               help="Largest count tried for a TYPE.")
 @json_option
-def minimum(target: str, view: str, centripetal: str | None, with_: tuple, max_count: int, as_json: bool) -> int:
+@quiet_option
+def minimum(target: str, view: str, centripetal: str | None, with_: tuple, max_count: int, as_json: bool,
+            quiet: bool) -> int:  # fmt: skip
     """Minimum sensor counts: for a sensor TYPE, or which sensors of a LAYOUT are spare.
 
     \b
@@ -39,7 +42,7 @@ def minimum(target: str, view: str, centripetal: str | None, with_: tuple, max_c
         chosen = view_named(view)
         full_physics(chosen, centripetal)
         report = minimum_for_type(target, parse_with(with_), centripetal or "full", max_count, chosen)
-        return emit(report, as_json, "minimum", render_minimum)
+        return emit(report, as_json, "minimum", render_minimum, quiet=quiet)
     if not Path(target).exists():
         hint = difflib.get_close_matches(target, list(REGISTRY), n=1, cutoff=0.5)
         extra = f"; did you mean {hint[0]!r}?" if hint else f" (types: {', '.join(REGISTRY)})"
@@ -52,4 +55,4 @@ def minimum(target: str, view: str, centripetal: str | None, with_: tuple, max_c
     chosen = view_named(view)
     full_physics(chosen, centripetal)
     report = minimum_for_layout(load_checked(target, view, VIEWS), centripetal, chosen)
-    return emit(report, as_json, "minimum", render_spare)
+    return emit(report, as_json, "minimum", render_spare, quiet=quiet)

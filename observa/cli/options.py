@@ -26,7 +26,9 @@ view_option = click.option(
     type=click.Choice(VIEWS),
     default="emission",
     show_default=True,
-    help="emission: the seed page's linear matrix in feature states.",
+    help="emission: the seed page's linear matrix in feature states; local: the Jacobian of the "
+    "readings in physical states at one operating point; dynamic: local observability over time "
+    "under the motion model.",
 )
 centripetal_option = click.option(
     "--centripetal",
@@ -65,7 +67,18 @@ def load_checked(path: str, view: str = "emission", allowed=("emission",)):
 
     if view not in allowed:
         raise UsageError(f"--view {view}: this command takes {' or '.join(allowed)}")
-    return load_layout(path)
+    layout = load_layout(path)
+    warn(layout.warnings)
+    return layout
+
+
+def warn(lines) -> None:
+    """The layout's warnings (likely unit slips), once, on stderr: never in
+    ``--json`` stdout.  Plain text, like errors: they end up in CI logs."""
+    import sys
+
+    for line in lines:
+        sys.stderr.write(f"observa: warning: {line}\n")
 
 
 def view_named(name: str):

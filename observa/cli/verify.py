@@ -38,7 +38,7 @@ def verify(layout: str, view: str, centripetal: str | None, as_json: bool, quiet
     """Run a filter on simulated data and check every dynamic verdict; exit 1 on a disagreement.
 
     \b
-    Example:
+    Examples:
         observa verify layouts/robosub.toml
         observa verify layouts/gyroscope_magnetometer.toml --duration 30 --plot run.png
     """
@@ -49,7 +49,17 @@ def verify(layout: str, view: str, centripetal: str | None, as_json: bool, quiet
     full_physics(view_named(view), centripetal, "the simulator and the filter are")
     if plot_path:
         _check_plot(plot_path)
-    report = run_verify(lay, motion, duration, rate, seed)
+    import math
+
+    from observa.errors import ResourceError
+
+    for flag, value in (("--duration", duration), ("--rate", rate)):
+        if not math.isfinite(value):
+            raise UsageError(f"{flag} {value}: not a finite number")
+    try:
+        report = run_verify(lay, motion, duration, rate, seed)
+    except ResourceError as exc:
+        raise UsageError(f"--duration {duration:g} × --rate {rate:g} = {exc}; lower --duration or --rate") from None
     if plot_path:
         from observa.errors import InputError
         from observa.render.plot import plot
@@ -68,7 +78,8 @@ def _check_plot(path: str) -> None:
     from pathlib import Path
 
     if importlib.util.find_spec("matplotlib") is None:
-        raise UsageError("--plot needs matplotlib: pip install 'observa-sensors[plot]'")
+        raise UsageError("--plot needs matplotlib: pip install matplotlib (or, in a clone of observa, "
+                         "pip install '.[plot]')")  # fmt: skip
     folder = Path(path).resolve().parent
     if not folder.is_dir():
         raise UsageError(f"--plot {path}: no folder {folder}")

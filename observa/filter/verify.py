@@ -41,7 +41,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from observa.filter.ekf import prior_only_covariance, run_filter
-from observa.errors import InputError
+from observa.errors import InputError, ResourceError
 from observa.layout import Layout
 from observa.sensors import REGISTRY
 from observa.vocabulary import MOTIONS
@@ -50,6 +50,11 @@ from observa.model.physical import PhysicalModel
 from observa.filter.simulate import Motion, record
 from observa.analysis.views import VIEWS
 
+#: What one run holds in memory: measured, a run keeps about 110 floats per
+#: sample plus 14 per state and sample (the recording, four filter runs and
+#: their sigmas), so these two bounds keep it under about 4 GB.
+MAX_SAMPLES = 1_000_000
+MAX_STATE_SAMPLES = 30_000_000
 WIDEN = 10.0
 SHRINK = 0.3
 PRIOR = {"p": 1.0, "v": 0.5, "a": 3.0, "angle": np.radians(20.0), "w": 0.5, "alpha": 1.0,
@@ -137,6 +142,24 @@ class VerifyReport:
         return tuple(c.state for c in self.checks if c.standard_converged and c.predicted != "observable")
 
 
+def check_size(states: int, duration: float, rate: float) -> None:
+    """Refuse a run of ``duration × rate`` samples of ``states`` states that
+    would not fit in memory, before it allocates.
+
+    >>> check_size(21, 1e6, 1e6)
+    Traceback (most recent call last):
+    ...
+    observa.errors.ResourceError: 1e+12 samples; a run holds at most 1,000,000 samples in memory
+    """
+    samples = duration * rate
+    if not samples <= MAX_SAMPLES:
+        raise ResourceError(f"{samples:g} samples; a run holds at most {MAX_SAMPLES:,} samples in memory")
+    if states * samples > MAX_STATE_SAMPLES:
+        raise ResourceError(f"{samples:g} samples of {states} states; a run holds at most "
+                            f"{MAX_STATE_SAMPLES:,} state-samples in memory ({MAX_STATE_SAMPLES // states:,} "
+                            f"samples of {states} states)")  # fmt: skip
+
+
 def verify(layout: Layout, motion: str = "excite", duration: float = 60.0, rate: float = 100.0,
            seed: int = 0) -> VerifyReport:  # fmt: skip
     """Simulate, filter twice, and compare with the dynamic verdicts."""
@@ -148,6 +171,7 @@ def verify(layout: Layout, motion: str = "excite", duration: float = 60.0, rate:
     if duration <= 0 or rate <= 0 or duration * rate < 10:
         raise InputError("duration times rate must give at least 10 samples")
     model = PhysicalModel.of(layout)
+    check_size(len(model.states), duration, rate)
     rec = record(layout, Motion.named(motion, seed), duration, rate, seed)
     # the verdicts, and the hidden directions, at the state the filter is judged at
     predicted, hidden = VIEWS["dynamic"].analyze(layout, x=rec.truth[-1], compare=True)

@@ -78,5 +78,10 @@ def _rotation(where: str, angles: tuple) -> list[str]:
     if not (within or any(like_pi(a) for a in fractional)):
         return []
     given = ", ".join(f"{a:g}" for a in angles)
-    degrees = ", ".join(f"{math.degrees(a):.4g}" if within or like_pi(a) else f"{a:g}" for a in angles)
-    return [f"{where}: [{given}] looks like radians; rotation is in degrees: [{degrees}] {SILENCE}"]
+    if within:
+        degrees = ", ".join(f"{math.degrees(a):.4g}" for a in angles)
+        return [f"{where}: [{given}] looks like radians; rotation is in degrees: [{degrees}] {SILENCE}"]
+    slips = [a for a in angles if like_pi(a)]
+    said = ", ".join(f"{a:g} ({math.degrees(a):.4g} degrees)" for a in slips)
+    verb = "looks" if len(slips) == 1 else "look"
+    return [f"{where}: [{given}]: {said} {verb} like radians; rotation is in degrees {SILENCE}"]

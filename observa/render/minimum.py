@@ -6,12 +6,16 @@ from observa.render.terminal import out
 from observa.render.text import escape
 
 
-def render_minimum(m) -> None:
+def render_minimum(m, quiet: bool = False) -> None:
     import json
 
     from rich.table import Table
 
     con = out()
+    if quiet:
+        con.print(f"{m.sensor}: minimum {m.minimum} (rank {m.max_rank}) in the {m.view} view; "
+                  f"placement needed: {m.condition}", markup=False, highlight=False, soft_wrap=True)  # fmt: skip
+        return
     opts = ", ".join(f"{k}={json.dumps(v)}" for k, v in m.options.items())
     con.print(
         f"[bold]{m.sensor}[/bold]{escape(' (' + opts + ')') if opts else ''} · {m.view} view · "
@@ -31,10 +35,15 @@ def render_minimum(m) -> None:
         )
 
 
-def render_spare(s) -> None:
+def render_spare(s, quiet: bool = False) -> None:
     from rich.table import Table
 
     con = out()
+    if quiet:
+        spare = [n for t in s.types for n in t["spare"]]
+        con.print(f"{s.layout}: generic rank {s.generic_rank} in the {s.view} view; "
+                  f"spare: {' '.join(spare) or 'none'}", markup=False, highlight=False, soft_wrap=True)  # fmt: skip
+        return
     con.print(f"[bold]{escape(s.layout)}[/bold] · {s.view} view · generic rank {s.generic_rank} · "
               f"{s.deficiency} unresolved")  # fmt: skip
     table = Table(title="fewest of each type that keep what the layout knows (others kept)", title_justify="left")
