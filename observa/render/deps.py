@@ -16,7 +16,7 @@ def render_deps(d, quiet: bool = False) -> None:
         f"rank {d.rank} of {len(d.states)}"
     )
     if quiet:
-        con.print(f"{escape(r.layout)}: {summary}")
+        con.print(f"{escape(r.layout)}: {summary}", soft_wrap=True)  # --quiet: one line, for scripts
         return
     model = getattr(r, "centripetal", "full")
     con.print(f"[bold]{escape(r.layout)}[/bold] · column removal · {r.view} view · centripetal model: {model}")

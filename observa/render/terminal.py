@@ -15,7 +15,7 @@ from functools import lru_cache
 def out():
     from rich.console import Console
 
-    return Console(highlight=False, soft_wrap=True)
+    return Console(highlight=False)  # prose wraps at words to the terminal's width
 
 
 @lru_cache(maxsize=None)

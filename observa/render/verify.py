@@ -12,7 +12,7 @@ def render_verify(v, quiet: bool = False) -> None:
     con = out()
     summary = f"{sum(c.agrees for c in v.checks)} of {len(v.checks)} states agree with the dynamic view"
     if quiet:
-        con.print(f"{escape(v.layout)}: {summary}")
+        con.print(f"{escape(v.layout)}: {summary}", soft_wrap=True)  # --quiet: one line, for scripts
         return
     con.print(
         f"[bold]{escape(v.layout)}[/bold] · verify: simulator ({v.motion}, {v.duration:g} s at {v.rate:g} Hz, "

@@ -383,8 +383,9 @@ def test_process_noise_is_the_integrated_white_jerk_model():
 def test_physical_views_say_where_they_differ_from_the_page_model():
     out = run_cli("rank", str(LAYOUTS / "depth3.toml"), "--view", "local")
     assert out.returncode == 0
-    assert "differs from the emission view" in out.stdout and "observable here, confounded there: p_z" in out.stdout
-    assert "--ambiguities looks for one" in out.stdout
+    said = " ".join(out.stdout.split())  # prose wraps at the terminal's width
+    assert "differs from the emission view" in said and "observable here, confounded there: p_z" in said
+    assert "--ambiguities looks for one" in said
     data = json.loads(run_cli("rank", str(LAYOUTS / "depth3.toml"), "--view", "local", "--json").stdout)
     assert data["emission_differs"] == [{"state": "p_z", "here": "observable", "emission": "confounded"}]
     data = json.loads(run_cli("rank", str(LAYOUTS / "depth4.toml"), "--view", "local", "--json").stdout)
