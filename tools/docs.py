@@ -74,7 +74,15 @@ class Block:
 
     @property
     def where(self) -> str:
-        return f"{self.path.relative_to(ROOT)}:{self.start + 1}"
+        return f"{_name(self.path)}:{self.start + 1}"
+
+
+def _name(path: Path) -> str:
+    """A path as the messages show it: from the repository root when inside it."""
+    try:
+        return str(path.resolve().relative_to(ROOT))
+    except ValueError:
+        return str(path)
 
 
 def parse_command(line: str) -> Command:
@@ -105,7 +113,7 @@ def find_blocks(path: Path) -> tuple[list, list]:
         while j < len(lines) and not lines[j].strip().startswith(fence):
             j += 1
         body = lines[i + 1 : j]
-        where = f"{path.relative_to(ROOT)}:{i + 1}"
+        where = f"{_name(path)}:{i + 1}"
         if info == "console":
             commands = []
             for k, text in enumerate(body):
@@ -208,8 +216,9 @@ def check_inline(path: Path) -> list:
             except SystemExit as exc:
                 code = exc.code if isinstance(exc.code, int) else 1
         if code != 0:
-            message = buffer.getvalue().strip().splitlines()
-            problems.append(f"{path.relative_to(ROOT)}: `{span}` does not parse: {message[-1] if message else code}")
+            message = [m for m in buffer.getvalue().splitlines() if m.strip()]
+            said = next((m for m in message if m.startswith("Error")), message[-1] if message else f"exit {code}")
+            problems.append(f"{_name(path)}: `{span}` does not parse: {said}")
     return problems
 
 
