@@ -8,7 +8,6 @@ from observa.cli.options import (
     MOTIONS,
     UsageError,
     centripetal_option,
-    emit,
     full_physics,
     json_option,
     layout_argument,
@@ -33,8 +32,9 @@ from observa.cli.options import (
               help="Samples per second.")
 @click.option("--seed", type=int, default=0, show_default=True, help="Seed of motion, noise and start.")
 @click.option("--plot", "plot_path", default=None, metavar="FILE.png", help="Error and ±3σ per state.")
+@click.option("-v", "--verbose", is_flag=True, help="Also how each state was judged (priors, a 10× wider prior).")
 def verify(layout: str, view: str, centripetal: str | None, as_json: bool, quiet: bool, motion: str,
-           duration: float, rate: float, seed: int, plot_path: str | None) -> int:  # fmt: skip
+           duration: float, rate: float, seed: int, plot_path: str | None, verbose: bool) -> int:  # fmt: skip
     """Run a filter on simulated data and check every dynamic verdict; exit 1 on a disagreement.
 
     \b
@@ -60,15 +60,24 @@ def verify(layout: str, view: str, centripetal: str | None, as_json: bool, quiet
         report = run_verify(lay, motion, duration, rate, seed)
     except ResourceError as exc:
         raise UsageError(f"--duration {duration:g} × --rate {rate:g} = {exc}; lower --duration or --rate") from None
+    from observa.report.units import state_units
+
+    units = state_units([c.state for c in report.checks], lay)  # a bias is in its sensor's reading unit
     if plot_path:
         from observa.errors import InputError
         from observa.render.plot import plot
 
         try:
-            plot(report, report.checks, plot_path)
+            plot(report, report.checks, plot_path, units)
         except InputError as exc:
             raise UsageError(f"--plot {exc}") from None
-    emit(report, as_json, "verify", render_verify, quiet=quiet)
+    if as_json:  # emit's two ways, with the units only the layout knows
+        from observa.render.terminal import print_json
+        from observa.report import to_json
+
+        print_json(to_json("verify", report, units=units))
+    else:
+        render_verify(report, quiet=quiet, verbose=verbose, units=units)
     return 0 if report.passed else 1
 
 

@@ -6,8 +6,13 @@ from __future__ import annotations
 from observa.errors import InputError
 
 
-def plot(report, states: tuple, path: str) -> None:
-    """Error and +-3 sigma per state over time, one panel each, saved to ``path``."""
+def plot(report, states: tuple, path: str, units: dict | None = None) -> None:
+    """Error and +-3 sigma per state over time, one panel each, saved to
+    ``path``; each panel's axis names its unit (``units``, {state: SI
+    unit}), angles in degrees."""
+    import numpy as np
+
+    from observa.report.units import ANGLES, shown_unit
     try:
         import matplotlib
 
@@ -20,12 +25,18 @@ def plot(report, states: tuple, path: str) -> None:
     rows = (n + cols - 1) // cols
     fig, axes = plt.subplots(rows, cols, figsize=(12, 2.2 * rows), sharex=True, squeeze=False)
     for j, (ax, check) in enumerate(zip(axes.ravel(), report.checks)):
-        ax.fill_between(report.times, -3 * report.sigmas[:, j], 3 * report.sigmas[:, j], color="0.85")
-        ax.plot(report.times, report.errors[:, j], lw=0.8)
+        scale = np.degrees(1.0) if check.state in ANGLES else 1.0  # people read angles in degrees
+        sigma, error = scale * report.sigmas[:, j], scale * report.errors[:, j]
+        ax.fill_between(report.times, -3 * sigma, 3 * sigma, color="0.85")
+        ax.plot(report.times, error, lw=0.8)
         ax.set_title(f"{check.state}: {check.predicted}, {'converged' if check.converged else 'not converged'}",
                      fontsize=8)  # fmt: skip
-        bound = max(3 * report.sigmas[len(report.times) // 10 :, j].max(), 1e-12)
+        unit = "deg" if check.state in ANGLES else (units or {}).get(check.state) or shown_unit(check.state)
+        ax.set_ylabel(f"error ({unit})", fontsize=7)
+        bound = max(3 * sigma[len(report.times) // 10 :].max(), 1e-12)
         ax.set_ylim(-1.5 * bound, 1.5 * bound)
+    for ax in axes[-1]:
+        ax.set_xlabel("time (s)", fontsize=7)
     for ax in axes.ravel()[n:]:
         ax.axis("off")
     fig.suptitle(f"{report.layout}: error and ±3σ ({report.motion}, {report.duration:g} s at {report.rate:g} Hz)")

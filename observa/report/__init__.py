@@ -20,17 +20,18 @@ import json
 from observa.render.text import linear_text
 
 #: the commands whose output has a schema (``observa schema --list``)
-COMMANDS = ("rank", "deps", "minimum", "verify", "matrix", "sensors")
+COMMANDS = ("rank", "deps", "minimum", "verify", "sigma", "matrix", "sensors")
 
 
-def to_json(command: str, result) -> dict:
+def to_json(command: str, result, **context) -> dict:
     """The ``--json`` data of ``command`` for the result it computed.
 
     ``rank``: a rank report of any view; ``minimum``: the report for a
     sensor TYPE or for a LAYOUT; ``matrix``: the emission model; ``sensors``:
-    the sensor kinds.
+    the sensor kinds.  ``context``: what the result does not carry
+    (``verify``: ``units``, ``{state: unit}`` from the layout's sensors).
     """
-    return _BUILDERS[command](result)
+    return _BUILDERS[command](result, **context)
 
 
 def schema(command: str) -> dict:
@@ -149,8 +150,13 @@ def deps_json(d) -> dict:
 # verify
 
 
-def verify_json(v) -> dict:
+def verify_json(v, units: dict | None = None) -> dict:
+    """``units``: the SI unit of each state (angles in rad); without it a
+    bias's unit is named as its sensor's reading unit."""
+    from observa.report.units import state_units
+
     return {
+        "units": {**state_units([c.state for c in v.checks]), **(units or {})},
         "view": v.view,
         "layout": v.layout,
         "motion": v.motion,
@@ -245,8 +251,32 @@ def sensors_json(kinds) -> dict:
     }
 
 
+def sigma_json(b) -> dict:
+    """``observa sigma``: SI units (angles in radians), times in seconds."""
+    import math
+
+    def num(v):
+        return float(v) if v is not None and math.isfinite(v) else None
+
+    return {
+        "layout": b.layout,
+        "motion": b.motion,
+        "duration": b.duration,
+        "rate": b.rate,
+        "seed": b.seed,
+        "states": list(b.states),
+        "times": [float(t) for t in b.times],
+        "sigma": {s: [num(v) for v in b.sigma[:, j]] for j, s in enumerate(b.states)},
+        "prior": {s: float(b.prior[j]) for j, s in enumerate(b.states)},
+        "steady_state": {s: num(v) for s, v in b.steady_state.items()},
+        "targets": [{"state": s, "sigma": b.targets[s], "reached_at": t} for s, t in b.reached.items()],
+        "units": dict(b.units),
+    }
+
+
 _BUILDERS = {
     "rank": _rank,
+    "sigma": sigma_json,
     "deps": deps_json,
     "minimum": _minimum,
     "verify": verify_json,
