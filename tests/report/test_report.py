@@ -30,6 +30,7 @@ CONTRACT = {
     "verify": ("view", "states", "agreement"),
     "matrix": ("states", "measurements", "matrix"),
     "sensors": ("sensors",),
+    "sigma": ("states", "times", "sigma", "steady_state", "units"),
 }
 
 
@@ -150,6 +151,7 @@ CASES = {
     "verify": ("verify", "depth4", "--duration", "5", "--rate", "20"),
     "matrix": ("matrix", "depth3"),
     "sensors": ("sensors",),
+    "sigma": ("sigma", "depth4", "--duration", "2", "--rate", "20"),
 }
 
 

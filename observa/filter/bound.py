@@ -1,0 +1,122 @@
+"""How well over time: the posterior Cramér–Rao bound along a motion.
+
+For the layout's stochastic model (the motion model with its process
+noise, the sensors' noise, the filter's prior as the information at the
+start), the bound on the error covariance of any estimator follows the
+recursion of Tichavský, Muravchik and Nehorai (1998).  With additive
+Gaussian noise and the Jacobians taken along the true trajectory it is the
+Riccati recursion of a Kalman filter linearised about the truth:
+
+    J₀ = P₀⁻¹,   J_{k+1} = (Q + F_k J_k⁻¹ F_kᵀ)⁻¹ + H_{k+1}ᵀ R⁻¹ H_{k+1},
+
+so it is computed by the compiled filter loop in its ideal mode, which
+never reads the readings' values for its covariance.  σ(t) is the square
+root of the diagonal of ``J⁻¹``: a bound for each state with every other
+state a nuisance.  It is an answer for *this* trajectory (seeded), and, as
+the filter's, for the process model's smoothness: what the dynamic view's
+"whatever the motion" refuses, this bound counts.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+
+from observa.errors import InputError
+from observa.filter.ekf import run_filter
+from observa.filter.simulate import Motion, record
+from observa.layout import Layout
+from observa.model.physical import PhysicalModel
+from observa.vocabulary import MOTIONS
+
+#: Times (s) the table shows, when the run is that long; the end is always shown.
+SHOWN_TIMES = (1.0, 10.0, 60.0)
+#: A steady state: the last fifth of the run changed σ by less than this, relatively.
+STEADY = 0.01
+
+
+@dataclass(frozen=True)
+class BoundOverTime:
+    """σ(t) of every state along one simulated motion.
+
+    Attributes
+    ----------
+    states : tuple of str
+    times : ndarray ``(T,)``
+        Seconds.
+    sigma : ndarray ``(T, n)``
+        The bound at each time, SI units (angles in radians).
+    prior : ndarray ``(n,)``
+        σ at the start (the filter's prior).
+    steady_state : dict
+        ``{state: σ or None}``: σ at the end when the last fifth of the run
+        changed it by less than :data:`STEADY`; ``None`` while it still moves.
+    reached : dict
+        ``{state: seconds or None}`` for each ``--target``: when σ first fell
+        to the target (``None``: not within the run).
+    targets : dict
+        ``{state: target σ}`` as asked, SI units.
+    """
+
+    layout: str
+    motion: str
+    duration: float
+    rate: float
+    seed: int
+    states: tuple
+    times: np.ndarray
+    sigma: np.ndarray
+    prior: np.ndarray
+    steady_state: dict
+    reached: dict
+    targets: dict
+    units: dict
+
+    def shown_times(self) -> list:
+        """Indices of the times the table shows (1 s, 10 s, 60 s, the end)."""
+        picks = [int(np.searchsorted(self.times, t - 1e-9)) for t in SHOWN_TIMES if t < self.times[-1] - 1e-9]
+        return sorted(set(picks)) + [len(self.times) - 1]
+
+
+def bound_over_time(layout: Layout, motion: str = "excite", duration: float = 60.0, rate: float = 100.0,
+                    seed: int = 0, targets: dict | None = None) -> BoundOverTime:  # fmt: skip
+    """The posterior Cramér–Rao bound of every state along ``motion``.
+
+    >>> from observa.layout import layout_from_dict
+    >>> lay = layout_from_dict({"sensors": [{"type": "gyroscope", "bias": True}, {"type": "magnetometer"}]})
+    >>> b = bound_over_time(lay, duration=20.0, rate=50.0)
+    >>> bool(b.sigma[-1, b.states.index("b_gyroscope1_z")] < 0.1 * b.prior[b.states.index("b_gyroscope1_z")])
+    True
+    """
+    from observa.filter.verify import prior_sigma
+    from observa.report.units import state_units
+
+    if motion not in MOTIONS:
+        raise InputError(f"motion {motion!r}: one of {', '.join(MOTIONS)}")
+    if duration <= 0 or rate <= 0 or duration * rate < 10:
+        raise InputError("duration times rate must give at least 10 samples")
+    model = PhysicalModel.of(layout)
+    targets = dict(targets or {})
+    for name, value in targets.items():
+        if name not in model.states:
+            raise InputError(f"target {name}: not a state of this layout ({' '.join(model.states)})")
+        if not value > 0:
+            raise InputError(f"target {name}={value}: a standard deviation above zero")
+    rec = record(layout, Motion.named(motion, seed), duration, rate, seed)
+    sigma0 = prior_sigma(model)
+    run = run_filter(model, rec.times, np.zeros_like(rec.readings), rec.noise, rec.truth, rec.truth[0],
+                     np.diag(sigma0**2), ideal=True)  # fmt: skip
+    sig = run.sigmas
+    tail = sig[int(0.8 * (len(sig) - 1))]
+    steady = {}
+    for j, s in enumerate(model.states):
+        end = sig[-1, j]
+        moved = abs(end - tail[j]) / max(end, 1e-300)
+        steady[s] = float(end) if np.isfinite(end) and moved < STEADY else None
+    reached = {}
+    for name, value in targets.items():
+        below = np.flatnonzero(sig[:, model.states.index(name)] <= value)
+        reached[name] = float(rec.times[below[0]]) if below.size else None
+    return BoundOverTime(layout.name or layout.source, motion, duration, rate, seed, model.states, rec.times,
+                         sig, sigma0, steady, reached, targets, state_units(model.states, layout))  # fmt: skip

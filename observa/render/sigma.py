@@ -1,0 +1,73 @@
+"""``observa sigma``: σ(t) of every state, a table at a few times."""
+
+from __future__ import annotations
+
+from observa.render.terminal import out
+from observa.render.text import escape
+from observa.report.units import shown_unit, shown_value
+
+
+def _number(value) -> str:
+    return "—" if value is None or value != value or value == float("inf") else f"{value:.3g}"
+
+
+def render_sigma(b) -> None:
+    from rich.table import Table
+
+    con = out()
+    con.print(f"[bold]{escape(b.layout)}[/bold] · Cramér–Rao σ along the {b.motion} motion "
+              f"({b.duration:g} s at {b.rate:g} Hz, seed {b.seed})")  # fmt: skip
+    picks = b.shown_times()
+    table = Table(title_justify="left")
+    table.add_column("state", no_wrap=True)
+    table.add_column("unit", no_wrap=True)
+    table.add_column("prior", justify="right", no_wrap=True)
+    for k in picks:
+        table.add_column(f"{b.times[k]:g} s", justify="right", no_wrap=True)
+    table.add_column("steady", justify="right", no_wrap=True)
+    for j, s in enumerate(b.states):
+        unit = b.units.get(s, "")
+        unit = shown_unit(s) if s in ("roll", "pitch", "yaw") else unit
+        cells = [_number(shown_value(s, float(b.prior[j])))]
+        cells += [_number(shown_value(s, float(b.sigma[k, j]))) for k in picks]
+        cells.append(_number(shown_value(s, b.steady_state[s])) if b.steady_state[s] is not None else "—")
+        table.add_row(escape(s), escape(unit), *cells)
+    con.print(table)
+    con.print("steady: σ where the last fifth of the run changed it by under 1 %; — while it still moves")
+    for name, t in b.reached.items():
+        target = _number(shown_value(name, b.targets[name]))
+        when = f"after {t:g} s" if t is not None else f"not within {b.duration:g} s"
+        unit = shown_unit(name) if name in ("roll", "pitch", "yaw") else b.units.get(name, "")
+        con.print(f"{escape(name)} reaches σ = {target} {escape(unit)} {when}")
+    con.print("The bound assumes the filter's motion model (random-walk a and alpha) and this one trajectory.")
+
+
+def plot_sigma(b, path: str) -> None:
+    """σ(t) on log axes, one line per state, angles in degrees."""
+    from observa.cli.options import UsageError
+
+    try:
+        import matplotlib
+
+        matplotlib.use("Agg")
+        import matplotlib.pyplot as plt
+    except ImportError:
+        raise UsageError("--plot needs matplotlib: pip install matplotlib") from None
+    groups = {}
+    for j, s in enumerate(b.states):
+        groups.setdefault(shown_unit(s) if s in ("roll", "pitch", "yaw") else b.units.get(s, ""), []).append((j, s))
+    fig, axes = plt.subplots(len(groups), 1, figsize=(8, 2.6 * len(groups)), sharex=True, squeeze=False)
+    for ax, (unit, members) in zip(axes[:, 0], groups.items()):
+        for j, s in members:
+            ax.loglog(b.times[1:], [shown_value(s, v) for v in b.sigma[1:, j]], label=s, lw=1)
+        ax.set_ylabel(f"σ ({unit})")
+        ax.legend(fontsize=7, ncol=4)
+    axes[-1, 0].set_xlabel("time (s)")
+    fig.suptitle(f"{b.layout}: Cramér–Rao σ ({b.motion}, {b.duration:g} s at {b.rate:g} Hz)")
+    fig.tight_layout()
+    try:
+        fig.savefig(path, dpi=90)
+    except (OSError, ValueError) as exc:
+        raise UsageError(f"--plot {path}: cannot write it ({exc})") from None
+    finally:
+        plt.close(fig)
