@@ -17,9 +17,12 @@ from observa.cli.options import VIEWS, UsageError, emit, full_physics, load_chec
               help="local/dynamic: the operating point (angles in degrees), e.g. roll=10,w_z=0.")
 @click.option("--ambiguities", is_flag=True,
               help="local/dynamic: search for other states that give the same readings.")
+@click.option("--sigma", "with_sigma", is_flag=True,
+              help="emission/local: each observable state's predicted σ from the sensors' noise "
+                   "(the snapshot Cramér–Rao bound).")
 @click.option("-v", "--verbose", is_flag=True, help="Also how the rank was computed (tolerances, exact arithmetic).")
 def rank(layout: str, view: str, centripetal: str | None, as_json: bool, quiet: bool,
-         condition_time: float, at: str | None, ambiguities: bool, verbose: bool) -> int:  # fmt: skip
+         condition_time: float, at: str | None, ambiguities: bool, with_sigma: bool, verbose: bool) -> int:  # fmt: skip
     """Rank, a verdict per state, confounded groups and their combinations.
 
     \b
@@ -28,16 +31,34 @@ def rank(layout: str, view: str, centripetal: str | None, as_json: bool, quiet: 
         observa rank layouts/accelerometers4_full.toml --centripetal diagonal --json
         observa rank layouts/robosub.toml --view dynamic
         observa rank layouts/robosub.toml --view local --at w_x=0,w_y=0,w_z=0
+        observa rank layouts/robosub.toml --view local --sigma
     """
     lay = load_checked(layout, view, VIEWS)
     chosen = view_named(view)
     if not chosen.physical and (at or ambiguities):
         raise UsageError("--at and --ambiguities apply to the local and dynamic views")
     full_physics(chosen, centripetal)
+    if with_sigma and chosen.over_time:
+        raise UsageError(f"--sigma: the bound of one instant (emission, local); over time: observa sigma {layout}")
     from observa.render.rank import render_rank, render_view
 
     point = parse_at(at, chosen.states(lay)) if at else None
     report, _ = chosen.analyze(lay, centripetal=centripetal, at=point, condition_seconds=condition_time,
-                               ambiguities=ambiguities)  # fmt: skip
-    return emit(report, as_json, "rank", render_view if chosen.physical else render_rank, quiet=quiet,
-                verbose=verbose)  # fmt: skip
+                               ambiguities=ambiguities, sigma=with_sigma)  # fmt: skip
+    render = render_view if chosen.physical else render_rank
+    if not with_sigma:
+        return emit(report, as_json, "rank", render, quiet=quiet, verbose=verbose)
+    from observa.render.sigma import render_snapshot
+    from observa.report.units import state_units
+
+    units = state_units(report.states, lay)  # a bias is in its sensor's reading unit
+    if as_json:
+        from observa.render.terminal import print_json
+        from observa.report import to_json
+
+        print_json(to_json("rank", report, units=units))
+        return 0
+    render(report, quiet=quiet, verbose=verbose)
+    if not quiet:
+        render_snapshot(report, units)
+    return 0

@@ -42,6 +42,29 @@ def render_sigma(b) -> None:
     con.print("The bound assumes the filter's motion model (random-walk a and alpha) and this one trajectory.")
 
 
+def render_snapshot(r, units: dict) -> None:
+    """The snapshot bound of a rank report: σ of each observable state and combination."""
+    from rich.table import Table
+
+    from observa.render.text import linear_text
+
+    con = out()
+    con.print("predicted σ from one set of readings (Cramér–Rao bound; the other states unknown too)")
+    table = Table()
+    table.add_column("state", no_wrap=True)
+    table.add_column("σ", justify="right", no_wrap=True)
+    table.add_column("unit", no_wrap=True)
+    for s in r.states:
+        if r.sigma.get(s) is not None:
+            unit = shown_unit(s) if s in ("roll", "pitch", "yaw") else units.get(s, "")
+            table.add_row(escape(s), _number(shown_value(s, r.sigma[s])), escape(unit))
+    for c, value in zip(r.combinations, r.combination_sigma):
+        table.add_row(escape(linear_text(c)), _number(value), "")
+    if table.row_count:
+        con.print(table)
+    con.print("Confounded and unseen states have no σ: no number of readings bounds them.")
+
+
 def plot_sigma(b, path: str) -> None:
     """σ(t) on log axes, one line per state, angles in degrees."""
     from observa.cli.options import UsageError

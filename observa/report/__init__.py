@@ -48,10 +48,10 @@ def schema(command: str) -> dict:
 # views; the contract keys they share come from verdict_json
 
 
-def _rank(r) -> dict:
+def _rank(r, units: dict | None = None) -> dict:
     from observa.analysis.rank import RankReport
 
-    return rank_json(r) if isinstance(r, RankReport) else view_json(r)
+    return rank_json(r, units) if isinstance(r, RankReport) else view_json(r, units)
 
 
 def verdict_json(r) -> dict:
@@ -81,9 +81,22 @@ def verdict_json(r) -> dict:
     }
 
 
-def rank_json(r) -> dict:
+def sigma_keys(r, units: dict | None = None) -> dict:
+    """With the snapshot bound: ``sigma``, ``combination_sigma`` and the SI
+    unit of each state (``units``: from the layout, which knows its biases)."""
+    if r.sigma is None:
+        return {}
+    from observa.report.units import state_units
+
+    return {"sigma": dict(r.sigma), "combination_sigma": list(r.combination_sigma),
+            "sigma_units": dict(units) if units else state_units(r.states)}
+
+
+def rank_json(r, units: dict | None = None) -> dict:
     return {
         **verdict_json(r),
+        **sigma_keys(r, units),
+        "left_out": list(r.left_out),
         "centripetal": r.centripetal,
         "generic_draws": r.generic.draws,
         "generic_failure_bound": r.generic.failure_bound,
@@ -108,9 +121,10 @@ def condition_json(c) -> dict | None:
     }
 
 
-def view_json(r) -> dict:
+def view_json(r, units: dict | None = None) -> dict:
     return {
         **verdict_json(r),
+        **sigma_keys(r, units),
         "operating_point": dict(r.operating_point),
         "rank_drops": [dict(d) for d in r.rank_drops],
         "emission_differs": [{"state": st, "here": here, "emission": em} for st, here, em in r.emission_differs],

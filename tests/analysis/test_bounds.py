@@ -64,3 +64,23 @@ def test_a_second_sensor_of_the_same_noise_shrinks_sigma_by_root_two():
         sig.append(snapshot_bound(model.numeric(), model.noise, report.states, report.observable,
                                   report.combinations, report.rank).sigma["w_x"])  # fmt: skip
     assert sig[0] == pytest.approx(0.01) and sig[1] == pytest.approx(0.01 / np.sqrt(2))
+
+
+def test_rank_sigma_in_the_cli_follows_the_schema():
+    import json
+
+    from jsonschema import Draft202012Validator
+
+    from helpers import run_cli
+    from observa.report import schema
+
+    result = run_cli("rank", str(LAYOUTS / "robosub.toml"), "--view", "local", "--sigma", "--json")
+    assert result.returncode == 0, result.stderr
+    data = json.loads(result.stdout)
+    Draft202012Validator(schema("rank")).validate(data)
+    assert data["sigma"]["p_z"] > 0 and data["sigma"]["p_x"] is None
+    assert data["sigma_units"]["roll"] == "rad" and data["sigma_units"]["b_gyro_x"] == "rad/s"
+    human = run_cli("rank", str(LAYOUTS / "depth4.toml"), "--view", "local", "--sigma", env={"COLUMNS": "80"})
+    assert "roll" in human.stdout and "deg" in human.stdout
+    refused = run_cli("rank", str(LAYOUTS / "depth4.toml"), "--view", "dynamic", "--sigma")
+    assert refused.returncode == 2 and "observa sigma" in refused.stderr
