@@ -1,4 +1,4 @@
-"""``observa deps``: the seed page's column removal."""
+"""``observa deps``: the rank drop when each state's column is removed."""
 
 from __future__ import annotations
 
@@ -9,8 +9,9 @@ from observa.cli.options import VIEWS, emit, full_physics, load_checked, view_na
 
 @click.command()
 @layout_options
-def deps(layout: str, view: str, centripetal: str | None, as_json: bool, quiet: bool) -> int:
-    """The seed page's column removal: the rank drop for each column and pair.
+@click.option("-v", "--verbose", is_flag=True, help="Also how the rank drops were computed.")
+def deps(layout: str, view: str, centripetal: str | None, as_json: bool, quiet: bool, verbose: bool) -> int:
+    """Column removal, as on the Palouse RoboSub page: the rank drop for each state and pair.
 
     \b
     Example:
@@ -22,4 +23,4 @@ def deps(layout: str, view: str, centripetal: str | None, as_json: bool, quiet: 
     chosen = view_named(view)
     full_physics(chosen, centripetal)
     report = analyze_deps(load_checked(layout, view, VIEWS), centripetal, chosen)
-    return emit(report, as_json, "deps", render_deps, quiet=quiet)
+    return emit(report, as_json, "deps", render_deps, quiet=quiet, verbose=verbose)

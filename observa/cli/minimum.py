@@ -18,8 +18,9 @@ from observa.cli.options import (VIEWS, UsageError, emit, full_physics, load_che
               help="Largest count tried for a TYPE.")
 @json_option
 @quiet_option
+@click.option("-v", "--verbose", is_flag=True, help="Also how the generic ranks were computed.")
 def minimum(target: str, view: str, centripetal: str | None, with_: tuple, max_count: int, as_json: bool,
-            quiet: bool) -> int:  # fmt: skip
+            quiet: bool, verbose: bool) -> int:  # fmt: skip
     """Minimum sensor counts: for a sensor TYPE, or which sensors of a LAYOUT are spare.
 
     \b
@@ -42,7 +43,7 @@ def minimum(target: str, view: str, centripetal: str | None, with_: tuple, max_c
         chosen = view_named(view)
         full_physics(chosen, centripetal)
         report = minimum_for_type(target, parse_with(with_), centripetal or "full", max_count, chosen)
-        return emit(report, as_json, "minimum", render_minimum, quiet=quiet)
+        return emit(report, as_json, "minimum", render_minimum, quiet=quiet, verbose=verbose)
     if not Path(target).exists():
         hint = difflib.get_close_matches(target, list(REGISTRY), n=1, cutoff=0.5)
         extra = f"; did you mean {hint[0]!r}?" if hint else f" (types: {', '.join(REGISTRY)})"
@@ -55,4 +56,4 @@ def minimum(target: str, view: str, centripetal: str | None, with_: tuple, max_c
     chosen = view_named(view)
     full_physics(chosen, centripetal)
     report = minimum_for_layout(load_checked(target, view, VIEWS), centripetal, chosen)
-    return emit(report, as_json, "minimum", render_spare, quiet=quiet)
+    return emit(report, as_json, "minimum", render_spare, quiet=quiet, verbose=verbose)
