@@ -53,7 +53,7 @@ def render_minimum(m, quiet: bool = False, verbose: bool = False) -> None:
 
         details(con, [f"centripetal model: {m.centripetal} ({CENTRIPETAL_TEXT[m.centripetal]})",
                       "generic rank: at random positions and rotations, " + (
-                          "at a seeded random operating point" if view.physical
+                          "at one random operating point (the same every run)" if view.physical
                           else "exactly, modulo a large prime (GF(p))")])  # fmt: skip
 
 
