@@ -221,6 +221,22 @@ def attitude_reason(r) -> str | None:
     return None
 
 
+def render_tiers(con, r) -> None:
+    """The three tiers over time, each with what it assumes, and the
+    symmetries that hide the states no motion reveals."""
+    smooth = [s for s, t in r.tier.items() if t == "smooth_motion"]
+    never = [s for s, t in r.tier.items() if t == "never"]
+    if smooth:
+        print_lines(con, "observable through smooth motion only (if a and alpha change slowly, as a "
+                         "Lie-derivative test assumes; not whatever the motion):", smooth)  # fmt: skip
+    if never:
+        print_lines(con, "never observable, by any motion:", never)
+    for sym in r.symmetries:
+        moved = [s for s in sym["states"] if s in never]
+        if moved:
+            print_lines(con, f"  hidden by {sym['name']}:", moved)
+
+
 def render_view(r, quiet: bool = False, verbose: bool = False) -> None:
     from observa.analysis.views import VIEWS
 
@@ -236,6 +252,8 @@ def render_view(r, quiet: bool = False, verbose: bool = False) -> None:
     render_verdicts(r)
     if r.window and r.only_over_time:  # a view over time
         print_lines(con, "observable only over time (one instant does not give them):", r.only_over_time)
+    if r.tier:
+        render_tiers(con, r)
     reason = attitude_reason(r)
     if reason:
         con.print(escape(reason))

@@ -129,7 +129,9 @@ def view_json(r, units: dict | None = None) -> dict:
         "rank_drops": [dict(d) for d in r.rank_drops],
         "emission_differs": [{"state": st, "here": here, "emission": em} for st, here, em in r.emission_differs],
         **(
-            {"only_over_time": list(r.only_over_time), "never": list(r.never), "window": dict(r.window)}
+            {"only_over_time": list(r.only_over_time), "never": list(r.never), "window": dict(r.window),
+             "tier": dict(r.tier), "symmetries": [{"name": d["name"], "states": list(d["states"])}
+                                                  for d in r.symmetries]}
             if r.window
             else {}
         ),

@@ -64,6 +64,8 @@ class ViewReport(GroupedVerdicts):
     local_observable: tuple = ()  # dynamic view: what one instant already gives
     window: dict = field(default_factory=dict)
     ambiguities: tuple | None = None  # local view, when searched: ambiguity.Ambiguity
+    tier: dict = field(default_factory=dict)  # over time: {state: any_motion | smooth_motion | never}
+    symmetries: tuple = ()  # over time: ({"name", "states"}, ...) the symmetries the layout does not break
     sigma: dict | None = None  # with the snapshot bound: {state: σ or None}, SI (radians)
     combination_sigma: tuple = ()
     emission: dict = field(default_factory=dict)  # the emission view's verdicts of the states both views have
@@ -109,6 +111,15 @@ def local_matrix(model: PhysicalModel, x: np.ndarray) -> np.ndarray:
 def dynamic_matrix(model: PhysicalModel, x: np.ndarray, steps: int = WINDOW_STEPS, dt: float = WINDOW_DT):
     """The observability matrix over ``steps`` samples ``dt`` apart, with the
     output directions of unknown ``a``/``alpha`` increments projected out."""
+    return dynamic_matrices(model, x, steps, dt)[0]
+
+
+def dynamic_matrices(model: PhysicalModel, x: np.ndarray, steps: int = WINDOW_STEPS, dt: float = WINDOW_DT):
+    """``(any motion, smooth motion)``: the observability matrix over the
+    window with the inputs' output directions projected out (what holds
+    whatever ``a`` and ``alpha`` do), and the same matrix with the inputs
+    held at their values (the drift alone, what a Lie-derivative test
+    holding the inputs constant reads)."""
     from observa.model.physical import motion_step
 
     n, m = len(x), len(model.measurements)
@@ -130,7 +141,7 @@ def dynamic_matrix(model: PhysicalModel, x: np.ndarray, steps: int = WINDOW_STEP
             T[rows, j * len(inputs) : (j + 1) * len(inputs)] = J[k] @ C
         Phi = F[k] @ Phi
         carried = [F[k] @ C for C in carried] + [np.eye(n)[:, inputs]]
-    return modulo_inputs(O, T) if T.size else O
+    return (modulo_inputs(O, T) if T.size else O), O
 
 
 def modulo_inputs(O: np.ndarray, T: np.ndarray, rtol: float = RTOL) -> np.ndarray:
@@ -159,6 +170,83 @@ def modulo_inputs(O: np.ndarray, T: np.ndarray, rtol: float = RTOL) -> np.ndarra
     basis = U[:, s2 > np.sqrt(rtol)] / scale[:n, None]  # back to the caller's coordinates
     Q = orthonormal(basis)
     return np.eye(n) - Q @ Q.T
+
+
+#: Continuous symmetries of the physics a layout may fail to break, each
+#: with the generators of its action on the state at the start of the
+#: window: a state's unit change, or ``turn <axis>`` (the whole path turned
+#: about a world axis through the origin: positions, velocities and
+#: accelerations turn with it, body rates do not), or ``tilt <axis>`` (the
+#: same turn with a constant horizontal acceleration standing in for the
+#: gravity that did not turn: what an accelerometer cannot tell apart).
+SYMMETRIES = (
+    ("moving the whole path horizontally", ("p_x", "p_y")),
+    ("moving the whole path vertically", ("p_z",)),
+    ("adding a constant horizontal velocity", ("v_x", "v_y")),
+    ("adding a constant vertical velocity", ("v_z",)),
+    ("adding a constant horizontal acceleration", ("a_x", "a_y")),
+    ("adding a constant vertical acceleration", ("a_z",)),
+    ("turning about the vertical", ("turn z",)),
+    ("turning about a horizontal axis", ("turn x", "turn y")),
+    ("tilting, with an acceleration standing in for gravity", ("tilt x", "tilt y")),
+    ("turning about the magnetic field", ("turn field",)),
+    ("turning about the magnetic field, with an acceleration standing in for gravity", ("tilt field",)),
+)
+#: A generator is hidden when the window's matrix moves it by less than this,
+#: relative to the matrix's largest gain (columns at unit norm).
+SYMMETRY_RTOL = 1e-8
+
+
+def _generator(model: PhysicalModel, x: np.ndarray, name: str) -> np.ndarray | None:
+    """The state perturbation of one generator at ``x`` (``None``: it does
+    not apply to this layout, e.g. no magnetic field)."""
+    from observa.model.kinematics import rotation_zyx_rad, zyx_from_matrix
+
+    g = np.zeros(len(x))
+    if " " not in name:
+        g[model.states.index(name)] = 1.0
+        return g
+    how, axis_name = name.split()
+    if axis_name == "field":
+        fields = [s.field for s in model.layout.sensors if s.field is not None]
+        if not fields:
+            return None
+        axis = np.array(fields[0], float) / np.linalg.norm(fields[0])
+    else:
+        axis = np.eye(3)["xyz".index(axis_name)]
+    lay = model.layout
+    felt = np.array([0.0, 0.0, lay.gravity_sign * lay.gravity])  # a + this is what accelerometers feel
+    for k in (0, 3, 6):  # p, v, a in the world frame
+        g[k : k + 3] = np.cross(axis, x[k : k + 3] + (felt if how == "tilt" and k == 6 else 0.0))
+    K = np.array([[0, -axis[2], axis[1]], [axis[2], 0, -axis[0]], [-axis[1], axis[0], 0]])
+    R = rotation_zyx_rad(*x[9:12])
+
+    def angles(t):  # the attitude turned by t about the world axis (Rodrigues, exact)
+        return np.radians(zyx_from_matrix((np.eye(3) + np.sin(t) * K + (1 - np.cos(t)) * K @ K) @ R))
+
+    eps = 1e-5
+    g[9:12] = (angles(eps) - angles(-eps)) / (2 * eps)  # central: error of order eps**2
+    return g
+
+
+def hidden_symmetries(model: PhysicalModel, x: np.ndarray, O: np.ndarray) -> tuple:
+    """``({"name", "states"}, ...)``: the symmetries of :data:`SYMMETRIES`
+    whose every generator the matrix ``O`` does not see, with the states
+    they move."""
+    scale = np.linalg.norm(O, axis=0)
+    scale[scale == 0] = 1.0
+    Os = O / scale
+    top = np.linalg.norm(Os, 2) if Os.size else 0.0
+    found = []
+    for name, generators in SYMMETRIES:
+        gens = [_generator(model, x, g) for g in generators]
+        if any(g is None for g in gens):
+            continue
+        if top == 0 or all(np.linalg.norm(Os @ (g * scale)) <= SYMMETRY_RTOL * top * np.linalg.norm(g * scale)
+                           for g in gens):  # fmt: skip
+            moved = [s for j, s in enumerate(model.states) if any(abs(g[j]) > 1e-9 for g in gens)]
+            found.append({"name": name, "states": moved})
+    return tuple(found)
 
 
 def emission_verdicts(layout: Layout, states: tuple) -> dict:
@@ -204,9 +292,14 @@ def _report(view, layout, model, x, st, generic: int, seed: int, ambiguities: bo
             drops.append({"at": name, "rank": sst.rank, "lost": [s for s in states if there[s] < here[s]]})
     local_obs = ()
     window = {}
+    tier, symmetries = {}, ()
     if view.over_time:
         local_obs, _, _, _ = verdicts(states, structure(local_matrix(model, x)))
         window = {"steps": WINDOW_STEPS, "dt": WINDOW_DT}
+        _, O = dynamic_matrices(model, x)
+        smooth, _, _, _ = verdicts(states, structure(O))
+        tier = {s: "any_motion" if s in observable else "smooth_motion" if s in smooth else "never" for s in states}
+        symmetries = hidden_symmetries(model, x, O)
     found = None
     if ambiguities:
         from observa.analysis.ambiguity import find_ambiguities
@@ -231,6 +324,8 @@ def _report(view, layout, model, x, st, generic: int, seed: int, ambiguities: bo
         local_observable=local_obs,
         window=window,
         ambiguities=found,
+        tier=tier,
+        symmetries=symmetries,
     )
 
 

@@ -1,0 +1,56 @@
+"""Tiers over time: observable whatever the motion, only through smooth
+motion, or never, with the symmetry that hides it named."""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+import pytest
+
+from observa.analysis.views import analyze
+from observa.layout import load_layout
+
+LAYOUTS = Path(__file__).parents[2] / "layouts"
+
+
+def tiers(name: str) -> tuple[dict, dict]:
+    r = analyze(load_layout(LAYOUTS / f"{name}.toml"), "dynamic")
+    by_tier: dict = {}
+    for state, tier in r.tier.items():
+        by_tier.setdefault(tier, set()).add(state)
+    assert by_tier.get("any_motion", set()) == set(r.observable)  # observable keeps its meaning
+    return by_tier, {d["name"]: set(d["states"]) for d in r.symmetries}
+
+
+def test_four_depth_sensors_learn_rates_only_through_smooth_motion():
+    by_tier, symmetries = tiers("depth4")
+    assert by_tier["any_motion"] == {"p_z", "v_z", "a_z", "roll", "pitch"}
+    assert by_tier["smooth_motion"] == {"w_x", "w_y", "w_z", "alpha_x", "alpha_y", "alpha_z"}
+    assert by_tier["never"] == {"p_x", "p_y", "v_x", "v_y", "a_x", "a_y", "yaw"}
+    assert "yaw" in symmetries["turning about the vertical"]
+    assert symmetries["moving the whole path horizontally"] == {"p_x", "p_y"}
+    assert "moving the whole path vertically" not in symmetries  # depth sees it
+
+
+def test_accelerometers_cannot_tell_tilt_from_acceleration():
+    by_tier, symmetries = tiers("accelerometers4_full")
+    assert {"roll", "pitch", "a_x", "a_y"} <= by_tier["never"]
+    assert {"roll", "pitch"} <= symmetries["tilting, with an acceleration standing in for gravity"]
+    assert "turning about a horizontal axis" not in symmetries  # gravity alone would break that
+
+
+def test_a_magnetometer_leaves_the_turn_about_its_field():
+    by_tier, symmetries = tiers("gyroscope_magnetometer")
+    assert {"b_gyro_x", "b_gyro_y", "b_gyro_z"} <= by_tier["any_motion"]
+    assert {"roll", "pitch", "yaw"} <= symmetries["turning about the magnetic field"]
+    assert "turning about the vertical" not in symmetries
+
+
+@pytest.mark.parametrize("path", sorted(LAYOUTS.glob("*.toml")), ids=lambda p: p.stem)
+def test_every_never_state_is_hidden_by_a_named_symmetry_or_a_combination(path):
+    r = analyze(load_layout(path), "dynamic")
+    named = {s for d in r.symmetries for s in d["states"]}
+    combined = {s for g in r.groups for s in g.states}
+    for state, tier in r.tier.items():
+        if tier == "never":
+            assert state in named or state in combined, state
