@@ -41,6 +41,7 @@ from __future__ import annotations
 import argparse
 import json
 import os
+import resource
 import statistics
 import subprocess
 import sys
@@ -145,6 +146,12 @@ def probe(group: str, tree: Path, cap: float) -> dict:
         out["rss_import"] = b.peak_rss_mb("import numpy, sympy")
     else:
         raise SystemExit(f"unknown group {group}")
+    # An editable install's finder serves a submodule the tree lacks from the
+    # installed checkout: every observa module must have come from ``tree``.
+    leaked = sorted(name for name, m in list(sys.modules.items()) if name.split(".")[0] == "observa"
+                    and getattr(m, "__file__", None) and not Path(m.__file__).resolve().is_relative_to(tree.resolve()))
+    if leaked:
+        raise SystemExit(f"modules from outside {tree}: {leaked}")
     return out
 
 
@@ -163,10 +170,17 @@ def run_child(group: str, tree: Path, cap: float) -> dict:
     return json.loads(out.stdout.strip().splitlines()[-1])
 
 
-def timed(cmd, cwd, env) -> float:
-    start = time.perf_counter()
+def cpu_children() -> float:
+    r = resource.getrusage(resource.RUSAGE_CHILDREN)
+    return r.ru_utime + r.ru_stime
+
+
+def timed(cmd, cwd, env) -> dict:
+    """Wall seconds (the figure) and the child's CPU seconds (user + system:
+    less at the mercy of a loaded machine's scheduler, to tell noise from cause)."""
+    cpu, start = cpu_children(), time.perf_counter()
     subprocess.run(cmd, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL, check=True, cwd=cwd, env=env)
-    return time.perf_counter() - start
+    return {"wall": time.perf_counter() - start, "cpu": cpu_children() - cpu}
 
 
 def rounds(jobs: dict, n: int, warm: bool = True) -> dict:
@@ -250,10 +264,11 @@ def main() -> int:
                         jobs["base"] = lambda base=base: timed([sys.executable, "-c", base], trees["after"], BASE_ENV)
                     s = rounds(jobs, n)
                     record[f"process:{name}"] = s
-                    row(f"`observa {name}`, whole process", med(s["before"]), med(s["after"]))
+                    row(f"`observa {name}`, whole process", med(s["before"], "wall"), med(s["after"], "wall"))
+                    row("  ... CPU (user + system)", med(s["before"], "cpu"), med(s["after"], "cpu"))
                     if base:
-                        row(f"  ... / `python -c \"{base}\"`", med(s["before"]) / med(s["base"]),
-                            med(s["after"]) / med(s["base"]), "x")  # fmt: skip
+                        row(f"  ... / `python -c \"{base}\"`", med(s["before"], "wall") / med(s["base"], "wall"),
+                            med(s["after"], "wall") / med(s["base"], "wall"), "x")  # fmt: skip
         elif group in ("core", "why", "verify", "rss", "sympy"):
             n = args.n or {"core": 5, "why": 5, "verify": 5, "rss": 3, "sympy": 1}[group]
             s = rounds({k: (lambda t=t: run_child(group, t, args.sympy_cap)) for k, t in trees.items()}, n,
@@ -307,10 +322,10 @@ def main() -> int:
                 def verify(t, k):
                     cache = Path(tempfile.mkdtemp(dir=tmp)) if cold else caches[k]
                     cmd = [sys.executable, "-m", "observa", "verify", "layouts/robosub.toml", "--quiet"]
-                    start = time.perf_counter()
+                    cpu, start = cpu_children(), time.perf_counter()
                     out = subprocess.run(cmd, cwd=t, env=tree_env(t, NUMBA_CACHE_DIR=str(cache)),
                                          capture_output=True, text=True)  # fmt: skip
-                    took = time.perf_counter() - start
+                    took = {"wall": time.perf_counter() - start, "cpu": cpu_children() - cpu}
                     if out.returncode not in (0, 1):
                         raise RuntimeError(f"verify in {t}: exit {out.returncode}\n{out.stderr[-2000:]}")
                     return took
@@ -318,7 +333,8 @@ def main() -> int:
                 s = rounds({k: (lambda t=t, k=k: verify(t, k)) for k, t in trees.items()}, n, warm=not cold)
             record[f"verify:{'cold' if cold else 'warm'}"] = s
             what = "first run of an installation (empty numba cache)" if cold else "warm"
-            row(f"`observa verify robosub`, {what}", med(s["before"]), med(s["after"]))
+            row(f"`observa verify robosub`, {what}", med(s["before"], "wall"), med(s["after"], "wall"))
+            row("  ... CPU (user + system)", med(s["before"], "cpu"), med(s["after"], "cpu"))
         record[f"load:{group}"] = [load0, loadavg()]
         print(f"[{group}] {time.perf_counter() - t0:.0f} s, load {load0} -> {loadavg()}", flush=True)
     record["rows"] = rows
