@@ -32,7 +32,7 @@ from observa.filter.ekf import ekf_predict, ekf_update, process_noise, run_filte
 from observa.layout import load_layout  # noqa: E402
 from observa.model.physical import PhysicalModel  # noqa: E402
 from observa.filter.simulate import Motion, record  # noqa: E402
-from observa.filter.verify import prior_sigma  # noqa: E402
+from observa.filter.stochastic import prior_sigma  # noqa: E402
 from observa.analysis.views import analyze as analyze_view  # noqa: E402
 
 

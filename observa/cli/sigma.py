@@ -30,8 +30,8 @@ def parse_targets(pairs: tuple) -> dict:
               help="The simulated trajectory the bound is taken along.")
 @click.option("--duration", type=click.FloatRange(min=0, min_open=True), default=60.0, show_default=True,
               help="Seconds of motion.")
-@click.option("--rate", type=click.FloatRange(min=0, min_open=True), default=100.0, show_default=True,
-              help="Samples per second.")
+@click.option("--rate", type=click.FloatRange(min=0, min_open=True), default=None,
+              help="Samples per second  [default: the layout's [model] rate, 100 Hz unless set].")
 @click.option("--seed", type=int, default=0, show_default=True, help="Seed of the motion.")
 @click.option("--target", "targets", multiple=True, metavar="STATE=VALUE",
               help="Report when STATE's σ first reaches VALUE (SI; angles in degrees).")
@@ -51,6 +51,7 @@ def sigma(layout: str, motion: str, duration: float, rate: float, seed: int, tar
     from observa.render.sigma import render_sigma
 
     lay = load_checked(layout)
+    rate = rate or lay.rate
     try:
         report = bound_over_time(lay, motion, duration, rate, seed, parse_targets(targets))
     except InputError as exc:

@@ -28,8 +28,8 @@ from observa.cli.options import (
               show_default=True, help="The simulated trajectory.")
 @click.option("--duration", type=click.FloatRange(min=0, min_open=True), default=60.0, show_default=True,
               help="Seconds of motion.")
-@click.option("--rate", type=click.FloatRange(min=0, min_open=True), default=100.0, show_default=True,
-              help="Samples per second.")
+@click.option("--rate", type=click.FloatRange(min=0, min_open=True), default=None,
+              help="Samples per second  [default: the layout's [model] rate, 100 Hz unless set].")
 @click.option("--seed", type=int, default=0, show_default=True, help="Seed of motion, noise and start.")
 @click.option("--plot", "plot_path", default=None, metavar="FILE.png", help="Error and ±3σ per state.")
 @click.option("-v", "--verbose", is_flag=True, help="Also how each state was judged (priors, a 10× wider prior).")
@@ -53,6 +53,7 @@ def verify(layout: str, view: str, centripetal: str | None, as_json: bool, quiet
 
     from observa.errors import ResourceError
 
+    rate = rate or lay.rate
     for flag, value in (("--duration", duration), ("--rate", rate)):
         if not math.isfinite(value):
             raise UsageError(f"{flag} {value}: not a finite number")

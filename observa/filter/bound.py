@@ -89,7 +89,7 @@ def bound_over_time(layout: Layout, motion: str = "excite", duration: float = 60
     >>> bool(b.sigma[-1, b.states.index("b_gyroscope1_z")] < 0.1 * b.prior[b.states.index("b_gyroscope1_z")])
     True
     """
-    from observa.filter.verify import prior_sigma
+    from observa.filter.stochastic import prior_sigma, process_model
     from observa.report.units import state_units
 
     if motion not in MOTIONS:
@@ -106,7 +106,7 @@ def bound_over_time(layout: Layout, motion: str = "excite", duration: float = 60
     rec = record(layout, Motion.named(motion, seed), duration, rate, seed)
     sigma0 = prior_sigma(model)
     run = run_filter(model, rec.times, np.zeros_like(rec.readings), rec.noise, rec.truth, rec.truth[0],
-                     np.diag(sigma0**2), ideal=True)  # fmt: skip
+                     np.diag(sigma0**2), process_model(layout), ideal=True)  # fmt: skip
     sig = run.sigmas
     tail = sig[int(0.8 * (len(sig) - 1))]
     steady = {}

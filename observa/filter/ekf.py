@@ -152,8 +152,21 @@ def _run(model, times, readings, noise, truth, x0, P0, process, ideal, read):
     arrays = [np.ascontiguousarray(a, float) for a in (times, readings, np.asarray(noise, float) ** 2, truth, x0, P0)]
     if not model.compiled:  # a kind that gives h(x) itself: the same loop, stepped from Python
         return _run_stepped(model, *arrays, np.array(_intensities(process)), ideal, read)
+    ready(model)
     He, Hb = model.linear_rows
     return kernels.run_filter(*arrays, He, Hb, np.array(_intensities(process)), ideal, read)
+
+
+def ready(model: PhysicalModel) -> None:
+    """Compile, or load from numba's cache, what a filter run of ``model``
+    needs (the motion model and the measurement function too), saying so on
+    stderr when the cache lacks it (:func:`observa.model.kernels.ready`).
+    A run calls it; a command that calls it before anything else compiled
+    gets one such line instead of one for the physical model, then one for
+    the filter."""
+    from observa.model import kernels
+
+    kernels.ready("filter" if model.compiled else "stepped")
 
 
 def _run_stepped(model, times, readings, r, truth, x0, P0, q, ideal, read):
@@ -161,6 +174,7 @@ def _run_stepped(model, times, readings, r, truth, x0, P0, q, ideal, read):
     called from Python (a non-linear kind's ``measure``), compiled steps inside."""
     from observa.model import kernels
 
+    ready(model)
     T, n = len(times), len(x0)
     x, P = x0.copy(), P0.copy()
     est, sig = np.empty((T, n)), np.empty((T, n))

@@ -156,7 +156,7 @@ class Recording:
     truth: np.ndarray  # (T, n)
     readings: np.ndarray  # (T, m)
     noise: np.ndarray  # (m,) standard deviations used
-    biases: dict  # state name -> constant value
+    biases: dict  # state name -> turn-on value (the track, drifting with bias_random_walk, is in truth)
 
 
 @dataclass(frozen=True)
@@ -225,13 +225,20 @@ def record(layout, motion: Motion, duration: float, rate: float, seed: int = 0, 
         cols = [0] if s.axes == ("",) else ["xyz".index(a) for a in s.axes]
         body = kind.simulate(s, traj)[:, cols]
         if s.bias:
-            b = rng.normal(0.0, kind.bias_spread, len(cols))
-            biases.update({f"b_{s.name}_{a}": v for a, v in zip(s.axes, b)})
-            body = body + b
+            spread = s.option("bias_sigma", kind.bias_spread)  # the turn-on bias, drawn once
+            b = rng.normal(0.0, spread, len(cols))
+            walk = s.option("bias_random_walk", 0.0)  # then its drift: a Wiener process, per √s
+            drift = np.cumsum(rng.normal(0.0, walk * np.sqrt(np.diff(times, prepend=times[0]))[:, None],
+                                         (len(times), len(cols))), axis=0) if walk else 0.0  # fmt: skip
+            track = b + drift
+            biases.update({f"b_{s.name}_{a}": np.broadcast_to(track, (len(times), len(cols)))[:, k]
+                           for k, a in enumerate(s.axes)})  # fmt: skip
+            body = body + track
         readings.append(body + rng.normal(0.0, sd, body.shape))
         noise += [sd] * body.shape[1]
-    truth = np.hstack([pos[4], vel, acc, coords[4][:, 3:6], w, alpha,
-                       np.tile(list(biases.values()), (len(times), 1))])  # fmt: skip
+    bias_track = np.stack(list(biases.values()), axis=1) if biases else np.zeros((len(times), 0))
+    truth = np.hstack([pos[4], vel, acc, coords[4][:, 3:6], w, alpha, bias_track])
+    biases = {name: float(track[0]) for name, track in biases.items()}  # the turn-on values
     return Recording(times, truth, np.hstack(readings), np.array(noise), biases)
 
 

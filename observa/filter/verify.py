@@ -43,6 +43,7 @@ import numpy as np
 from observa.filter.ekf import prior_only_covariance, run_filter
 from observa.errors import InputError, ResourceError
 from observa.layout import Layout
+from observa.filter.stochastic import prior_sigma, process_model
 from observa.sensors import REGISTRY
 from observa.vocabulary import MOTIONS
 from observa.analysis.linalg import orthonormal
@@ -57,24 +58,6 @@ MAX_SAMPLES = 1_000_000
 MAX_STATE_SAMPLES = 30_000_000
 WIDEN = 10.0
 SHRINK = 0.3
-PRIOR = {"p": 1.0, "v": 0.5, "a": 3.0, "angle": np.radians(20.0), "w": 0.5, "alpha": 1.0,
-         "bias": 0.05}  # fmt: skip
-
-
-def prior_sigma(model: PhysicalModel) -> np.ndarray:
-    out = []
-    kinds = {s.name: REGISTRY[s.type] for s in model.layout.sensors}
-    for s in model.states:
-        if s.startswith("b_"):
-            sensor = s[2:].rsplit("_", 1)[0]
-            out.append(kinds[sensor].bias_prior if sensor in kinds else PRIOR["bias"])
-        elif s in ("roll", "pitch", "yaw"):
-            out.append(PRIOR["angle"])
-        else:
-            out.append(PRIOR[s.split("_")[0]])
-    return np.array(out)
-
-
 @dataclass(frozen=True)
 class Judged:
     """Sigmas along one direction: the filter's, with a 10x prior, the
@@ -181,12 +164,15 @@ def verify(layout: Layout, motion: str = "excite", duration: float = 60.0, rate:
     x0 = rec.truth[0] + unit * sigma0  # one start; only the stated prior widens
     P0 = np.diag(sigma0**2)
 
+    process = process_model(layout)
+
     def run(scale: float, ideal: bool):
-        return run_filter(model, rec.times, rec.readings, rec.noise, rec.truth, x0, P0 * scale**2, ideal=ideal)
+        return run_filter(model, rec.times, rec.readings, rec.noise, rec.truth, x0, P0 * scale**2, process,
+                          ideal=ideal)
 
     narrow, wide = run(1.0, True), run(WIDEN, True)
     standard, standard_wide = run(1.0, False), run(WIDEN, False)
-    free = prior_only_covariance(model, rec.times, rec.truth, P0)
+    free = prior_only_covariance(model, rec.times, rec.truth, P0, process)
     basis = orthonormal((hidden.directions / sigma0).T) if len(hidden.directions) else np.zeros((len(sigma0), 0))
 
     def along(d, runs=(narrow, wide)) -> Judged:

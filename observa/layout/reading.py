@@ -26,7 +26,10 @@ from observa.vocabulary import FRAMES, VIEWS  # noqa: E402
 #: Shared sensor keys are read in this order, then a kind's own keys.
 _KEY_ORDER = ("position", "rotation", "axes", "bias")
 TOP_KEYS = ("name", "frame", "gravity", "units_checked", "model", "sensors", "requirements", "mounting")
-MODEL_KEYS = ("centripetal",)
+MODEL_KEYS = ("centripetal", "rate", "a_random_walk", "alpha_random_walk")
+#: The motion model's defaults: the random walks of a (m/s² per √s) and
+#: alpha (rad/s² per √s), and the sample rate (Hz) that noise densities assume.
+DEFAULT_MODEL = {"rate": 100.0, "a_random_walk": 2.0, "alpha_random_walk": 2.0}
 REQUIREMENT_KEYS = ("view", "observable", "redundancy", "max_sigma")
 MOUNTING_KEYS = ("box", "points")
 DEFAULT_GRAVITY = 9.80665
@@ -145,6 +148,9 @@ class Layout:
     frame: str = "FLU"
     gravity: float = DEFAULT_GRAVITY
     centripetal: str = "full"
+    rate: float = DEFAULT_MODEL["rate"]  # Hz: what noise_density is sampled at, unless a sensor says
+    a_random_walk: float = DEFAULT_MODEL["a_random_walk"]  # m/s² per √s
+    alpha_random_walk: float = DEFAULT_MODEL["alpha_random_walk"]  # rad/s² per √s
     source: str = "<layout>"
     requirements: Requirements | None = None
     mounting: Mounting | None = field(default=None)
@@ -268,6 +274,7 @@ class _Checker:
     def __init__(self, source: str):
         self.source = source
         self.problems: list[str] = []
+        self.model_rate = DEFAULT_MODEL["rate"]  # [model] rate, once read
 
     def fail(self, where: str, message: str) -> None:
         self.problems.append(f"{self.source}: {where}: {message}" if where else f"{self.source}: {message}")
@@ -376,6 +383,11 @@ class _Checker:
                     kwargs["centripetal"] = self.choice(
                         model["centripetal"], CENTRIPETAL_MODELS, "model.centripetal"
                     )
+                for key in DEFAULT_MODEL:
+                    if key in model:
+                        kwargs[key] = self.number(model[key], f"model.{key}", positive=key == "rate",
+                                                  minimum=0.0, limit=(1e6, "Hz" if key == "rate" else "per √s"))
+        self.model_rate = kwargs.get("rate") or DEFAULT_MODEL["rate"]
         sensors = self.sensors(data.get("sensors"), frame or "FLU")
         requirements = self.requirements(data["requirements"]) if "requirements" in data else None
         mounting = self.mounting(data["mounting"]) if "mounting" in data else None
@@ -493,14 +505,38 @@ class _Checker:
         ordered = sorted(kind.keys, key=lambda k: _KEY_ORDER.index(k.name) if k.name in _KEY_ORDER else 99)
         for key in [k for k in ordered if k.name in _KEY_ORDER[:3]]:
             self.sensor_key(key, table, where, name, kind_name, frame, kwargs, options)
-        if "noise" in table:
-            kwargs["noise"] = self.number(table["noise"], _join(where, "noise"), minimum=0.0)
+        self.sensor_noise(table, where, kwargs, options)
         for key in [k for k in ordered if k.name not in _KEY_ORDER[:3]]:
             self.sensor_key(key, table, where, name, kind_name, frame, kwargs, options)
+        for key in ("bias_sigma", "bias_random_walk"):
+            if key in options and not kwargs.get("bias"):
+                self.fail(_join(where, key), f"{key} describes the bias: it needs bias = true")
         kwargs["options"] = tuple(sorted(options.items()))
         if len(self.problems) > before:
             return None
         return Sensor(**kwargs)
+
+    def sensor_noise(self, table, where, kwargs, options) -> None:
+        """``noise`` (σ per sample) or ``noise_density`` (per √Hz) at ``rate``
+        (Hz, default the layout's ``[model] rate``): σ = density·√rate."""
+        if "noise" in table and "noise_density" in table:
+            self.fail(where, "give noise (σ per sample) or noise_density (per √Hz), not both")
+            return
+        if "rate" in table and "noise_density" not in table:
+            self.fail(_join(where, "rate"), "rate is the sample rate of noise_density; give noise_density too")
+            return
+        if "noise" in table:
+            kwargs["noise"] = self.number(table["noise"], _join(where, "noise"), minimum=0.0)
+        elif "noise_density" in table:
+            density = self.number(table["noise_density"], _join(where, "noise_density"), minimum=0.0)
+            rate = self.model_rate
+            if "rate" in table:
+                rate = self.number(table["rate"], _join(where, "rate"), positive=True, limit=(1e6, "Hz"))
+            if density is not None and rate is not None:
+                kwargs["noise"] = density * rate**0.5
+                options["noise_density"], options["rate"] = density, rate
+            else:
+                kwargs["noise"] = None
 
     def sensor_key(self, key, table, where, name, kind_name, frame, kwargs, options) -> None:
         """Read one key a kind declares (:class:`observa.sensors.keys.Key`)."""

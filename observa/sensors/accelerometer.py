@@ -23,7 +23,7 @@ from observa.sensors.base import (
 )
 from observa.model.symbols import AXES, Sym, group_states
 from observa.sensors.kind import SensorKind
-from observa.sensors.keys import AXES as AXES_KEY, BIAS, POSITION, ROTATION
+from observa.sensors.keys import AXES as AXES_KEY, BIAS, BIAS_RANDOM_WALK, BIAS_SIGMA, POSITION, ROTATION
 
 
 def derive(centripetal: str, bias: bool):
@@ -61,7 +61,7 @@ def geometry(sensors) -> list:
 KIND = SensorKind(
     name="accelerometer",
     measures="specific force at its point: a + alpha x p + w x (w x p) + gravity term",
-    keys=(POSITION, ROTATION, AXES_KEY, BIAS),
+    keys=(POSITION, ROTATION, AXES_KEY, BIAS, BIAS_SIGMA, BIAS_RANDOM_WALK),
     brings=("a", "alpha", "products", "R"),
     derive=derive,
     simulate=simulate,

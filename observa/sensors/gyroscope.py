@@ -9,7 +9,7 @@ that any number of biased gyroscopes stays three equations short.
 from __future__ import annotations
 
 from observa.sensors.base import add, bias_states, make_template, matvec, transpose
-from observa.sensors.keys import AXES as AXES_KEY, BIAS, ROTATION
+from observa.sensors.keys import AXES as AXES_KEY, BIAS, BIAS_RANDOM_WALK, BIAS_SIGMA, ROTATION
 from observa.sensors.kind import SensorKind
 from observa.model.symbols import AXES, Sym, group_states
 
@@ -31,7 +31,7 @@ def simulate(sensor, traj):
 KIND = SensorKind(
     name="gyroscope",
     measures="angular rate w (+ bias when bias = true)",
-    keys=(ROTATION, AXES_KEY, BIAS),
+    keys=(ROTATION, AXES_KEY, BIAS, BIAS_SIGMA, BIAS_RANDOM_WALK),
     brings=("w",),
     derive=derive,
     simulate=simulate,

@@ -65,6 +65,17 @@ ROTATION = Key("rotation", "triple", "mounting rotation roll, pitch, yaw in degr
 AXES = Key("axes", "axes", "the measured axes, a subset of x, y, z")
 BIAS = Key("bias", "boolean", "estimate a constant bias per measured axis")
 
+
+def _non_negative(value) -> str | None:
+    return f"must be at least 0, got {value:g}" if value < 0 else None
+
+
+BIAS_SIGMA = Key("bias_sigma", "number", "turn-on uncertainty of the bias (σ, the reading's unit; with bias = true)",
+                 check=_non_negative)  # fmt: skip
+BIAS_RANDOM_WALK = Key("bias_random_walk", "number",
+                       "drift of the bias, the reading's unit per √s (Kalibr's *_random_walk; with bias = true)",
+                       check=_non_negative)  # fmt: skip
+
 #: Sensor attributes with a field of their own on :class:`observa.layout.Sensor`;
 #: any other key a kind declares is kept in ``Sensor.options``.
 SENSOR_FIELDS = ("position", "rotation", "axes", "bias")

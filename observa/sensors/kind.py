@@ -16,7 +16,7 @@ from typing import Callable
 from observa.sensors.keys import AXES, POSITION, Key
 
 #: Layout keys every kind accepts.
-COMMON_KEYS = ("type", "name", "noise")
+COMMON_KEYS = ("type", "name", "noise", "noise_density", "rate")
 
 
 @dataclass(frozen=True)

@@ -16,7 +16,8 @@ from observa.model.kinematics import rotation_zyx_rad
 from observa.layout import load_layout
 from observa.model.physical import PhysicalModel, euler_to_body, motion_step, random_state, zyx_angles
 from observa.filter.simulate import Motion, gravity_world, record
-from observa.filter.verify import prior_sigma, verify
+from observa.filter.stochastic import prior_sigma
+from observa.filter.verify import verify
 from observa.analysis.views import analyze as analyze_view
 
 from helpers import layout, run_cli
@@ -390,3 +391,30 @@ def test_physical_views_say_where_they_differ_from_the_page_model():
     assert data["emission_differs"] == [{"state": "p_z", "here": "observable", "emission": "confounded"}]
     data = json.loads(run_cli("rank", str(LAYOUTS / "depth4.toml"), "--view", "local", "--json").stdout)
     assert data["emission_differs"] == []  # four non-coplanar sensors: p_z in both
+
+
+@pytest.mark.slow
+def test_a_cold_cache_says_once_that_it_compiles(tmp_path):
+    """A first verify (an empty numba cache) says on stderr that it compiles,
+    once per part; the next run, and a dynamic view after it, say nothing;
+    --json stdout stays JSON either way."""
+    import os
+    import subprocess
+    import sys
+
+    env = {**os.environ, "NUMBA_CACHE_DIR": str(tmp_path / "numba")}
+
+    def observa(*args):
+        return subprocess.run([sys.executable, "-m", "observa", *args], capture_output=True, text=True, env=env)
+
+    verify_args = ("verify", str(LAYOUTS / "robosub.toml"), "--duration", "2", "--json")
+    cold = observa(*verify_args)
+    assert cold.returncode == 0, cold.stderr
+    notices = [line for line in cold.stderr.splitlines() if "compiling" in line]
+    assert notices and all(line.startswith("observa: compiling ") and "once for this installation (about " in line
+                           for line in notices), cold.stderr  # fmt: skip
+    assert "the filter" in cold.stderr and json.loads(cold.stdout)["view"] == "dynamic"
+    warm = observa(*verify_args)
+    assert warm.returncode == 0 and "compiling" not in warm.stderr and json.loads(warm.stdout) == json.loads(cold.stdout)
+    rank = observa("rank", str(LAYOUTS / "robosub.toml"), "--view", "dynamic", "--quiet")
+    assert rank.returncode == 0 and "compiling" not in rank.stderr

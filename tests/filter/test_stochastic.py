@@ -1,0 +1,46 @@
+"""Noise as datasheets give it: the layout's numbers reach the simulator,
+the filter's prior and process noise, and the bounds alike."""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+
+from helpers import layout
+from observa.filter.bound import bound_over_time
+from observa.filter.simulate import Motion, record
+from observa.filter.stochastic import prior_sigma, process_model
+from observa.model.physical import PhysicalModel
+
+
+def test_noise_density_is_sigma_per_sample_at_its_rate():
+    lay = layout({"type": "gyroscope", "noise_density": 1e-4},
+                 {"type": "depth", "position": [0, 0, 0], "noise_density": 0.01, "rate": 25}, model={"rate": 400})
+    assert lay.sensors[0].noise == pytest.approx(1e-4 * 20)  # the layout's rate, 400 Hz
+    assert lay.sensors[1].noise == pytest.approx(0.01 * 5)  # its own, 25 Hz
+
+
+def test_bias_sigma_is_the_prior_and_the_simulated_spread():
+    tables = [{"type": "gyroscope", "name": f"g{i}", "bias": True, "bias_sigma": 0.2, "noise": 1e-3} for i in range(60)]
+    lay = layout(*tables)
+    model = PhysicalModel.of(lay)
+    sigma = dict(zip(model.states, prior_sigma(model)))
+    assert sigma["b_g7_y"] == 0.2 and sigma["w_x"] == 0.5
+    rec = record(lay, Motion.named("still", 0), 1.0, 20.0, seed=3)
+    assert np.std(rec.truth[0, 18:]) == pytest.approx(0.2, rel=0.15)  # 180 draws
+
+
+def test_bias_random_walk_drifts_the_simulated_bias():
+    lay = layout(*[{"type": "accelerometer", "name": f"a{i}", "position": [0.1, 0, 0], "bias": True,
+                    "bias_random_walk": 0.01} for i in range(10)])  # fmt: skip
+    rec = record(lay, Motion.named("still", 0), 50.0, 20.0, seed=1)
+    steps = np.diff(rec.truth[:, 18:], axis=0)  # 30 axes x 1000 increments
+    assert steps.std() == pytest.approx(0.01 * np.sqrt(1 / 20), rel=0.05)
+
+
+def test_the_motion_models_random_walks_set_the_process_noise_and_the_bound():
+    calm = layout({"type": "depth", "position": [0.2, 0.1, 0]}, model={"a_random_walk": 0.5})
+    rough = layout({"type": "depth", "position": [0.2, 0.1, 0]}, model={"a_random_walk": 5.0})
+    assert process_model(calm)["a"] == 0.25 and process_model(rough)["a"] == 25.0
+    z = [b.sigma[-1, b.states.index("a_z")] for b in (bound_over_time(lay, duration=5, rate=20) for lay in (calm, rough))]
+    assert z[0] < 0.5 * z[1]
