@@ -26,15 +26,16 @@ view_option = click.option(
     type=click.Choice(VIEWS),
     default="emission",
     show_default=True,
-    help="emission: the seed page's linear matrix in feature states; local: the Jacobian of the "
-    "readings in physical states at one operating point; dynamic: local observability over time "
-    "under the motion model.",
+    help="emission: the linear matrix of the Palouse RoboSub page, readings linear in feature states; "
+    "local: the Jacobian of the readings in physical states at one operating point; dynamic: "
+    "observability over a window of time under the motion model.",
 )
 centripetal_option = click.option(
     "--centripetal",
     type=click.Choice(CENTRIPETAL),
     default=None,
-    help="Override the layout's [model] centripetal (full physics, or the page's diagonal model).",
+    help="Override the layout's [model] centripetal: full (all of w×(w×p)) or diagonal (the squares "
+    "w_i² only, as the RoboSub page writes it).",
 )
 json_option = click.option("--json", "as_json", is_flag=True, help="Machine output on stdout, nothing else.")
 quiet_option = click.option("--quiet", is_flag=True, help="One summary line.")
@@ -116,7 +117,9 @@ def parse_with(pairs: tuple) -> dict:
 
 
 def parse_at(text: str | None, states: tuple) -> dict:
-    """``--at roll=10,w_z=0`` -> ``{"roll": 10.0, "w_z": 0.0}`` (angles in degrees).
+    """``--at roll=10,w_z=0`` -> ``{"roll": 10.0, "w_z": 0.0}`` (angles in
+    degrees); the view checks the names and values
+    (:func:`observa.analysis.views.physical.check_point`).
 
     >>> parse_at("roll=10, w_z=0", ("roll", "pitch", "w_z"))
     {'roll': 10.0, 'w_z': 0.0}
@@ -125,28 +128,19 @@ def parse_at(text: str | None, states: tuple) -> dict:
     ...
     observa.cli.options.UsageError: --at rol: not a state of this view; did you mean 'roll'?
     """
-    import difflib
-    import math
+    from observa.analysis.views.physical import check_point
+    from observa.errors import InputError
 
     out: dict = {}
-    if not text:
-        return out
-    for item in text.split(","):
+    for item in text.split(",") if text else ():
         name, sep, value = item.partition("=")
-        name = name.strip()
         if not sep:
             raise UsageError(f"--at {item!r}: expected name=value, e.g. --at roll=10,w_z=0")
-        if name not in states:
-            hint = difflib.get_close_matches(name, list(states), n=1, cutoff=0.6)
-            extra = f"; did you mean {hint[0]!r}?" if hint else f"; states: {' '.join(states)}"
-            raise UsageError(f"--at {name}: not a state of this view{extra}")
         try:
-            number = float(value)
+            out[name.strip()] = float(value)
         except ValueError:
-            raise UsageError(f"--at {name}={value}: not a number") from None
-        if not math.isfinite(number):
-            raise UsageError(f"--at {name}={value}: not a finite number")
-        if name == "pitch" and abs(number) >= 89.0:
-            raise UsageError("--at pitch: within ±89 degrees (the Z-Y-X chart is singular at ±90)")
-        out[name] = number
-    return out
+            raise UsageError(f"--at {name.strip()}={value}: not a number") from None
+    try:
+        return check_point(out, states)
+    except InputError as exc:
+        raise UsageError("--at " + str(exc).removeprefix("operating point ")) from None

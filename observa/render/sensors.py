@@ -1,27 +1,29 @@
-"""``observa sensors``: the sensor types."""
+"""``observa sensors``: the sensor types, one block each."""
 
 from __future__ import annotations
 
 from observa.render.terminal import out
+from observa.render.text import escape, wrap_items
 
 
 def render_sensors(kinds) -> None:
-    from rich.table import Table
-
     from observa.report import sensors_json
 
-    table = Table(title="sensor types", title_justify="left", show_lines=True)
-    for col in ("type", "measures", "position", "parameters", "states it brings"):
-        table.add_column(col, no_wrap=col in ("type", "position"), ratio=None if col in ("type", "position") else 1)
+    con = out()
+    width = con.width
+    kinds = list(kinds)
+    by_name = {k.name: k for k in kinds}
     for item in sensors_json(kinds)["sensors"]:
-        states = " ".join(item["states"]["full"]) + (" + a bias per axis" if item["bias_states"] else "")
-        table.add_row(
-            item["type"],
-            item["measures"],
-            "matters" if item["position_matters"] else "no",
-            ", ".join(item["parameters"]),
-            states,
-        )
-    out().print(table)
-    out().print("states: those of the emission view; under centripetal = \"diagonal\" only w_xx w_yy w_zz of the "
-                "products; a bias is b_<name>_<axis>. position: whether the sensor's position enters its reading")
+        kind = by_name[item["type"]]
+        con.print(f"[bold]{escape(item['type'])}[/bold]: {escape(item['measures'])}")
+        where = "its position matters" if item["position_matters"] else "reads the same anywhere on the body"
+        linear = "" if kind.linear else "; not linear in the emission view's states (physical views only)"
+        con.print(f"  reading in {escape(kind.unit)}; {where}{linear}")
+        for line in wrap_items("  keys:", item["parameters"], width, sep=", ", indent=4):
+            con.print(escape(line))
+        states = item["states"]["full"] + (["+ a bias per axis"] if item["bias_states"] else [])
+        if states:
+            for line in wrap_items("  states:", states, width, indent=4):
+                con.print(escape(line))
+    con.print("states: those of the emission view; under centripetal = \"diagonal\" only w_xx w_yy w_zz of the "
+              "products; a bias is b_<name>_<axis>.")  # fmt: skip

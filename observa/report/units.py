@@ -3,7 +3,7 @@ as a person reads it (angles in degrees).
 
 A bias is in the unit of its sensor's reading; the sensor is found by the
 bias's name, ``b_<sensor>_<axis>``, in the layout, and its kind gives the
-unit (:data:`READING_UNITS`, or a kind's own ``unit`` attribute).
+unit (:attr:`observa.sensors.kind.SensorKind.unit`).
 
 >>> state_unit("v_x"), state_unit("roll"), shown_unit("roll"), state_unit("w_xy")
 ('m/s', 'rad', 'deg', 'rad²/s²')
@@ -15,20 +15,6 @@ from __future__ import annotations
 
 import math
 
-#: the reading unit of each bundled kind (a kind may declare ``unit`` itself)
-READING_UNITS = {
-    "accelerometer": "m/s²",
-    "gyroscope": "rad/s",
-    "zero_rate": "rad/s",
-    "magnetometer": "T",
-    "depth": "m",
-    "barometer": "m",
-    "rangefinder": "m",
-    "range": "m",
-    "gnss": "m",
-    "dvl": "m/s",
-    "landmark": "1",
-}
 #: unit of a state by the name before its axis (``p`` of ``p_x``)
 PREFIX_UNITS = {"p": "m", "v": "m/s", "a": "m/s²", "w": "rad/s", "alpha": "rad/s²"}
 ANGLES = ("roll", "pitch", "yaw")
@@ -44,7 +30,7 @@ def bias_units(layout) -> dict:
     units = {}
     for sensor in layout.sensors:
         kind = REGISTRY.get(sensor.type)
-        units[sensor.name] = getattr(kind, "unit", None) or READING_UNITS.get(sensor.type, BIAS_UNKNOWN)
+        units[sensor.name] = kind.unit if kind is not None else BIAS_UNKNOWN
     return units
 
 

@@ -29,6 +29,7 @@ def simulate(sensor, traj):
 
 KIND = SensorKind(
     name="depth",
+    unit="m",
     measures="vertical world position of its point, p_z + (R p)_z",
     keys=(POSITION,),
     brings=("R", "p_z"),

@@ -49,6 +49,8 @@ class SensorKind:
         (:func:`observa.model.physical.reading_and_jacobian`).
     jacobian : Callable[[Sensor, Layout, ndarray], ndarray] or None
         ``dh/dx`` ``(rows, 18)``, when the kind gives it in closed form.
+    unit : str
+        The unit of its reading (and of its biases), SI.
     rows : tuple of str
         Axis labels of its readings (``("",)`` for a scalar).
     simulate : Callable[[Sensor, Trajectory], ndarray]
@@ -71,6 +73,7 @@ class SensorKind:
 
     name: str
     measures: str
+    unit: str = "1"
     keys: tuple = ()
     brings: tuple = ()
     derive: Callable | None = None

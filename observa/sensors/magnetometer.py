@@ -47,6 +47,7 @@ def geometry(sensors) -> list:
 
 KIND = SensorKind(
     name="magnetometer",
+    unit="T",
     measures="Earth field in the body frame, R^T m",
     keys=(FIELD, ROTATION, AXES_KEY),
     brings=("R",),
