@@ -8,148 +8,201 @@ first run of an installation compiles them, later runs load them) and are
 the only implementation: :mod:`observa.model.physical` and :mod:`observa.filter.ekf` call
 them from Python, and the filter loop calls them compiled.
 
+Written for a short first compile as much as for speed.  Every compiled
+caller has LLVM optimise its callees' code again, inside itself, and numba's
+small arrays (``np.array([...])``, ``np.eye``, array arithmetic) each bring
+allocation and reference-counting code, and a ufunc loop, to optimise.  So
+the 3 x 3 rotation algebra is scalar: a matrix is a tuple of its nine
+entries, row by row (``_mul``, ``_rot`` ...), which LLVM keeps in
+registers; each step is one ``_..._into`` function writing into arrays its
+caller owns (the filter loop allocates its work arrays once); the functions
+called from Python (:func:`motion_step`, :func:`h_and_jacobian`,
+:func:`run_filter` ...) only allocate and call them; and a boolean that
+would be a compile-time constant in a caller (numba compiles one version per
+literal) is passed as numbers instead.  The first ``verify`` compiles in a
+third of the time it took with small arrays and generic products, and the
+loop runs as fast.  :func:`ready` compiles a command's kernels up front and
+says so on stderr when the cache does not have them.
+
 Small dense products are plain loops; numba's ``@`` would need SciPy's BLAS,
-a dependency this does not justify.  numpy's error model: a division by
-zero (``1/cos(pitch)`` at the chart's singularity) gives inf or NaN, which
-the loop reports as divergence, not an exception; it also compiles about a
-third faster.  The state layout is fixed: the 18
-kinematic states (:data:`observa.model.physical.KINEMATIC`), then the biases.
+a dependency this does not justify.  Products with ``F`` or ``H`` on the
+left skip its zeros.  numpy's error model: a division by zero
+(``1/cos(pitch)`` at the chart's singularity) gives inf or NaN, which the
+loop reports as divergence, not an exception; it also compiles faster.  The
+state layout is fixed: the 18 kinematic states
+(:data:`observa.model.physical.KINEMATIC`), then the biases.
 """
 
 from __future__ import annotations
 
 import math
+import sys
 
 import numpy as np
 from numba import njit
 
 from observa.model import _features
-from observa.model.kinematics import rotation_zyx_rad
 
-_jit = njit(cache=True, fastmath={"reassoc", "contract"}, error_model="numpy")
+_OPTIONS = dict(cache=True, fastmath={"reassoc", "contract"}, error_model="numpy")
+_jit = njit(**_OPTIONS)  # called from Python
+#: Called from compiled code only: no wrappers for Python or C to build and optimise.
+_inner = njit(**_OPTIONS, no_cpython_wrapper=True, no_cfunc_wrapper=True)
 
-features_into = _jit(_features.features_into)
-rotation = _jit(rotation_zyx_rad)
-
-
-@_jit
-def mm(A, B):
-    """``A @ B`` for small matrices (skips the zeros of ``A``)."""
-    n, k = A.shape
-    m = B.shape[1]
-    out = np.zeros((n, m))
-    for i in range(n):
-        for l in range(k):
-            a = A[i, l]
-            if a != 0.0:
-                for j in range(m):
-                    out[i, j] += a * B[l, j]
-    return out
+features_into = _inner(_features.features_into)
 
 
-@_jit
-def skew(v):
-    return np.array([[0.0, -v[2], v[1]], [v[2], 0.0, -v[0]], [-v[1], v[0], 0.0]])
+# -- 3 x 3 algebra on tuples of nine entries, row by row ---------------------------
 
 
-@_jit
-def euler_to_body(roll, pitch):
+@_inner
+def _mul(a, b):
+    """``a @ b``."""
+    return (
+        a[0] * b[0] + a[1] * b[3] + a[2] * b[6], a[0] * b[1] + a[1] * b[4] + a[2] * b[7],
+        a[0] * b[2] + a[1] * b[5] + a[2] * b[8],
+        a[3] * b[0] + a[4] * b[3] + a[5] * b[6], a[3] * b[1] + a[4] * b[4] + a[5] * b[7],
+        a[3] * b[2] + a[4] * b[5] + a[5] * b[8],
+        a[6] * b[0] + a[7] * b[3] + a[8] * b[6], a[6] * b[1] + a[7] * b[4] + a[8] * b[7],
+        a[6] * b[2] + a[7] * b[5] + a[8] * b[8],
+    )  # fmt: skip
+
+
+@_inner
+def _tr(a):
+    """``a.T``."""
+    return (a[0], a[3], a[6], a[1], a[4], a[7], a[2], a[5], a[8])
+
+
+@_inner
+def _skew(v0, v1, v2):
+    return (0.0, -v2, v1, v2, 0.0, -v0, -v1, v0, 0.0)
+
+
+@_inner
+def _rot(roll, pitch, yaw):
+    """``Rz(yaw) Ry(pitch) Rx(roll)`` (:func:`observa.model.kinematics.rotation_zyx_rad`)."""
+    cr, sr, cp, sp = math.cos(roll), math.sin(roll), math.cos(pitch), math.sin(pitch)
+    cy, sy = math.cos(yaw), math.sin(yaw)
+    return (
+        cy * cp, cy * sp * sr - sy * cr, cy * sp * cr + sy * sr,
+        sy * cp, sy * sp * sr + cy * cr, sy * sp * cr - cy * sr,
+        -sp, cp * sr, cp * cr,
+    )  # fmt: skip
+
+
+@_inner
+def _euler_to_body(roll, pitch):
     """``E`` with ``w_body = E @ (roll', pitch', yaw')`` for Z-Y-X angles."""
     cr, sr, cp, sp = math.cos(roll), math.sin(roll), math.cos(pitch), math.sin(pitch)
-    return np.array([[1.0, 0.0, -sp], [0.0, cr, sr * cp], [0.0, -sr, cr * cp]])
+    return (1.0, 0.0, -sp, 0.0, cr, sr * cp, 0.0, -sr, cr * cp)
 
 
-@_jit
-def body_to_euler(roll, pitch):
+@_inner
+def _body_to_euler(roll, pitch):
     """``E^-1`` in closed form (singular at pitch = +-90 degrees)."""
     cr, sr, cp, tp = math.cos(roll), math.sin(roll), math.cos(pitch), math.tan(pitch)
-    return np.array([[1.0, sr * tp, cr * tp], [0.0, cr, -sr], [0.0, sr / cp, cr / cp]])
+    return (1.0, sr * tp, cr * tp, 0.0, cr, -sr, 0.0, sr / cp, cr / cp)
 
 
-@_jit
-def zyx_angles(R):
-    """Z-Y-X angles (radians) of a rotation matrix."""
-    return np.array(
-        [math.atan2(R[2, 1], R[2, 2]), -math.asin(min(1.0, max(-1.0, R[2, 0]))), math.atan2(R[1, 0], R[0, 0])]
-    )
-
-
-@_jit
-def so3_exp(phi):
+@_inner
+def _so3_exp(p0, p1, p2):
     """``(Exp(phi), J_r(phi))``: the rotation of the vector ``phi`` and its
     right Jacobian, with series near zero."""
-    theta = math.sqrt(phi[0] ** 2 + phi[1] ** 2 + phi[2] ** 2)
-    K = skew(phi)
+    theta = math.sqrt(p0**2 + p1**2 + p2**2)
     if theta < 1e-5:
         a, b, c = 1.0 - theta**2 / 6, 0.5 - theta**2 / 24, 1 / 6 - theta**2 / 120
     else:
         a = math.sin(theta) / theta
         b = (1 - math.cos(theta)) / theta**2
         c = (theta - math.sin(theta)) / theta**3
-    K2 = mm(K, K)
-    return np.eye(3) + a * K + b * K2, np.eye(3) - b * K + c * K2
+    K = _skew(p0, p1, p2)
+    K2 = _mul(K, K)
+    return (
+        (1.0 + a * K[0] + b * K2[0], a * K[1] + b * K2[1], a * K[2] + b * K2[2],
+         a * K[3] + b * K2[3], 1.0 + a * K[4] + b * K2[4], a * K[5] + b * K2[5],
+         a * K[6] + b * K2[6], a * K[7] + b * K2[7], 1.0 + a * K[8] + b * K2[8]),
+        (1.0 - b * K[0] + c * K2[0], -b * K[1] + c * K2[1], -b * K[2] + c * K2[2],
+         -b * K[3] + c * K2[3], 1.0 - b * K[4] + c * K2[4], -b * K[5] + c * K2[5],
+         -b * K[6] + c * K2[6], -b * K[7] + c * K2[7], 1.0 - b * K[8] + c * K2[8]),
+    )  # fmt: skip
 
 
-@_jit
-def motion_step(x, dt, euler):
-    """The discrete motion model and its exact Jacobian: see
-    :func:`observa.model.physical.motion_step`."""
+@_inner
+def _zyx(R):
+    """Z-Y-X angles (radians) of a rotation."""
+    return math.atan2(R[7], R[8]), -math.asin(min(1.0, max(-1.0, R[6]))), math.atan2(R[3], R[0])
+
+
+# -- the steps, into arrays the caller owns ----------------------------------------
+
+
+@_inner
+def _motion_into(x, dt, half, h2, new, F):
+    """The motion step of ``x`` into ``new`` and its Jacobian into ``F``:
+    ``half = h2 = 0`` for forward Euler, ``half = dt / 2``, ``h2 = dt^2 / 2``
+    for the midpoint step (numbers, not a flag: see the module's notes)."""
     n = x.shape[0]
-    new = x.copy()
-    h2 = 0.0 if euler else 0.5 * dt * dt
-    turn = np.empty(3)
+    for i in range(n):
+        new[i] = x[i]
+        for j in range(n):
+            F[i, j] = 0.0
+        F[i, i] = 1.0
     for i in range(3):
         new[i] = x[i] + dt * x[3 + i] + h2 * x[6 + i]
         new[3 + i] = x[3 + i] + dt * x[6 + i]
         new[12 + i] = x[12 + i] + dt * x[15 + i]
-        turn[i] = dt * x[12 + i] if euler else dt * (x[12 + i] + 0.5 * dt * x[15 + i])
-    Exp, Jr = so3_exp(turn)
-    new[9:12] = zyx_angles(mm(rotation(x[9], x[10], x[11]), Exp))
-    F = np.eye(n)
-    for i in range(3):
         F[i, i + 3] = dt
         F[i, i + 6] = h2
         F[i + 3, i + 6] = dt
         F[i + 12, i + 15] = dt
+    Exp, Jr = _so3_exp(dt * (x[12] + half * x[15]), dt * (x[13] + half * x[16]), dt * (x[14] + half * x[17]))
+    new[9], new[10], new[11] = _zyx(_mul(_rot(x[9], x[10], x[11]), Exp))
     # Body-frame perturbations: d(theta') = Exp^T E d(rpy) + Jr d(phi);
     # back to angles through E(rpy')^-1.
-    E_inv_next = body_to_euler(new[9], new[10])
-    A = mm(mm(E_inv_next, Exp.T.copy()), euler_to_body(x[9], x[10]))
-    B = mm(E_inv_next, Jr)
-    for i in range(3):
-        for j in range(3):
-            F[9 + i, 9 + j] = A[i, j]
-            F[9 + i, 12 + j] = B[i, j] * dt
-            F[9 + i, 15 + j] = 0.0 if euler else B[i, j] * h2
-    return new, F
+    E_inv_next = _body_to_euler(new[9], new[10])
+    A = _mul(_mul(E_inv_next, _tr(Exp)), _euler_to_body(x[9], x[10]))
+    B = _mul(E_inv_next, Jr)
+    F[9, 9], F[9, 10], F[9, 11] = A[0], A[1], A[2]
+    F[10, 9], F[10, 10], F[10, 11] = A[3], A[4], A[5]
+    F[11, 9], F[11, 10], F[11, 11] = A[6], A[7], A[8]
+    F[9, 12], F[9, 13], F[9, 14] = B[0] * dt, B[1] * dt, B[2] * dt
+    F[10, 12], F[10, 13], F[10, 14] = B[3] * dt, B[4] * dt, B[5] * dt
+    F[11, 12], F[11, 13], F[11, 14] = B[6] * dt, B[7] * dt, B[8] * dt
+    F[9, 15], F[9, 16], F[9, 17] = B[0] * h2, B[1] * h2, B[2] * h2
+    F[10, 15], F[10, 16], F[10, 17] = B[3] * h2, B[4] * h2, B[5] * h2
+    F[11, 15], F[11, 16], F[11, 17] = B[6] * h2, B[7] * h2, B[8] * h2
 
 
-@_jit
-def ideal_transition(before, after, dt):
-    """``(f(before), F)`` for the filter linearised about the true trajectory,
-    with the step's process noise held in the body frame: see
+@_inner
+def _ideal_into(before, after, dt, ref, F):
+    """``f(before)`` into ``ref`` and the ideal filter's ``F`` into ``F``: see
     :func:`observa.filter.ekf.ideal_transition`."""
-    ref, F = motion_step(before, dt, False)
-    RE = mm(rotation(before[9], before[10], before[11]), euler_to_body(before[9], before[10]))
-    for i in (0, 3, 6):  # p, v, a
-        F[i : i + 3, 9:12] -= mm(skew(after[i : i + 3] - ref[i : i + 3]), RE)
+    _motion_into(before, dt, 0.5 * dt, 0.5 * dt * dt, ref, F)
+    RE = _mul(_rot(before[9], before[10], before[11]), _euler_to_body(before[9], before[10]))
+    for i in range(0, 9, 3):  # p, v, a
+        C = _mul(_skew(after[i] - ref[i], after[i + 1] - ref[i + 1], after[i + 2] - ref[i + 2]), RE)
+        F[i, 9], F[i, 10], F[i, 11] = F[i, 9] - C[0], F[i, 10] - C[1], F[i, 11] - C[2]
+        F[i + 1, 9], F[i + 1, 10], F[i + 1, 11] = F[i + 1, 9] - C[3], F[i + 1, 10] - C[4], F[i + 1, 11] - C[5]
+        F[i + 2, 9], F[i + 2, 10], F[i + 2, 11] = F[i + 2, 9] - C[6], F[i + 2, 10] - C[7], F[i + 2, 11] - C[8]
     # the attitude's own residual, R_after = R_ref D, likewise held in the body frame
-    D = mm(rotation(ref[9], ref[10], ref[11]).T.copy(), rotation(after[9], after[10], after[11]))
-    M = mm(mm(body_to_euler(after[9], after[10]), D.T.copy()), euler_to_body(ref[9], ref[10]))
-    F[9:12] = mm(M, F[9:12].copy())
-    return ref, F
+    D = _mul(_tr(_rot(ref[9], ref[10], ref[11])), _rot(after[9], after[10], after[11]))
+    M = _mul(_mul(_body_to_euler(after[9], after[10]), _tr(D)), _euler_to_body(ref[9], ref[10]))
+    for j in range(F.shape[1]):
+        f0, f1, f2 = F[9, j], F[10, j], F[11, j]
+        F[9, j] = M[0] * f0 + M[1] * f1 + M[2] * f2
+        F[10, j] = M[3] * f0 + M[4] * f1 + M[5] * f2
+        F[11, j] = M[6] * f0 + M[7] * f1 + M[8] * f2
 
 
-@_jit
-def h_and_jacobian(x, He, Hb):
-    """``h = He phi(x) + Hb b`` and ``dh/dx = [He dphi/dx, Hb]``."""
-    phi = np.empty(He.shape[1])
-    dphi = np.zeros((He.shape[1], 18))
+@_inner
+def _measure_into(x, He, Hb, phi, dphi, h, H):
+    """``h = He phi(x) + Hb b`` and ``H = dh/dx = [He dphi/dx, Hb]``
+    (``dphi`` zeroed once: the feature map writes the same entries every time)."""
     features_into(x, phi, dphi)
     m, nf, nb = He.shape[0], He.shape[1], Hb.shape[1]
-    h = np.zeros(m)
-    H = np.zeros((m, 18 + nb))
     for i in range(m):
+        for j in range(18):
+            H[i, j] = 0.0
         s = 0.0
         for k in range(nf):
             c = He[i, k]
@@ -161,36 +214,47 @@ def h_and_jacobian(x, He, Hb):
             s += Hb[i, b] * x[18 + b]
             H[i, 18 + b] = Hb[i, b]
         h[i] = s
-    return h, H
 
 
-@_jit
-def process_noise(n, dt, q_a, q_alpha, q_bias, floor):
+@_inner
+def _noise_into(Q, dt, q_a, q_alpha, q_bias, floor):
     """``Q`` of one step of the white-jerk model: see :func:`observa.filter.ekf.process_noise`."""
-    Q = np.zeros((n, n))
+    n = Q.shape[0]
     for i in range(n):
+        for j in range(n):
+            Q[i, j] = 0.0
         Q[i, i] = floor * dt + (q_bias * dt if i >= 18 else 0.0)
-    c3 = np.array([[dt**5 / 20, dt**4 / 8, dt**3 / 6], [dt**4 / 8, dt**3 / 3, dt**2 / 2],
-                   [dt**3 / 6, dt**2 / 2, dt]])  # fmt: skip
-    c2 = np.array([[dt**3 / 3, dt**2 / 2], [dt**2 / 2, dt]])
+    a5, a4, a3, a2 = q_a * (dt**5 / 20), q_a * (dt**4 / 8), q_a * (dt**3 / 6), q_a * (dt**2 / 2)
     for axis in range(3):
-        chain = (axis, 3 + axis, 6 + axis)  # p, v, a
-        for r in range(3):
-            for c in range(3):
-                Q[chain[r], chain[c]] += q_a * c3[r, c]
-        spin = (12 + axis, 15 + axis)  # w, alpha
-        for r in range(2):
-            for c in range(2):
-                Q[spin[r], spin[c]] += q_alpha * c2[r, c]
-    return Q
+        p, v, a = axis, 3 + axis, 6 + axis
+        Q[p, p] += a5
+        Q[p, v] += a4
+        Q[p, a] += a3
+        Q[v, p] += a4
+        Q[v, v] += q_a * (dt**3 / 3)
+        Q[v, a] += a2
+        Q[a, p] += a3
+        Q[a, v] += a2
+        Q[a, a] += q_a * dt
+        w, al = 12 + axis, 15 + axis
+        Q[w, w] += q_alpha * (dt**3 / 3)
+        Q[w, al] += q_alpha * (dt**2 / 2)
+        Q[al, w] += q_alpha * (dt**2 / 2)
+        Q[al, al] += q_alpha * dt
 
 
-@_jit
-def _propagate(F, P, Q):
-    """``F P F^T + Q``, symmetric."""
-    FP = mm(F, P)
+@_inner
+def _propagate_into(F, P, Q, FP, out):
+    """``out = F P F^T + Q``, symmetric (``FP`` work space)."""
     n = P.shape[0]
-    out = np.empty((n, n))
+    for i in range(n):
+        for j in range(n):
+            FP[i, j] = 0.0
+        for k in range(n):
+            a = F[i, k]
+            if a != 0.0:
+                for j in range(n):
+                    FP[i, j] += a * P[k, j]
     for i in range(n):
         for j in range(i, n):
             s = Q[i, j]
@@ -198,44 +262,40 @@ def _propagate(F, P, Q):
                 s += FP[i, k] * F[j, k]
             out[i, j] = s
             out[j, i] = s
-    return out
 
 
-@_jit
-def _substitute(L, X, transposed):
-    """Solve ``L Y = X`` (or ``L^T Y = X``) in place, ``L`` lower triangular,
-    row by row (each row of ``X`` a contiguous run)."""
-    m, n = X.shape
-    for step in range(m):
-        i = m - 1 - step if transposed else step
-        for k in range(i + 1, m) if transposed else range(i):
-            c = L[k, i] if transposed else L[i, k]
-            for j in range(n):
-                X[i, j] -= c * X[k, j]
-        c = 1.0 / L[i, i]
-        for j in range(n):
-            X[i, j] *= c
-
-
-@_jit
-def joseph_update(x, P, y, r, H):
+@_inner
+def _joseph_into(x, P, y, r, H, HP, S, L, IKHt, A, x_new, P_new):
     """Kalman update with innovation ``y``, diagonal noise variances ``r``
-    and Jacobian ``H``; Joseph form ``(I-KH) P (I-KH)^T + K R K^T``,
-    symmetric.  ``S`` is solved by Cholesky; returns ``ok=False`` when it is
-    not positive definite.  Products with ``H`` put it on the left, where
-    :func:`mm` skips its zeros."""
+    and Jacobian ``H`` into ``x_new`` and ``P_new``; Joseph form
+    ``(I-KH) P (I-KH)^T + K R K^T``, symmetric.  ``S`` is solved by Cholesky;
+    returns False (and writes nothing) when it is not positive definite.
+    Products with ``H`` put it on the left, where its zeros are skipped.
+    ``HP`` (m x n), ``S``, ``L`` (m x m), ``IKHt`` and ``A`` (n x n): work space."""
     n, m = P.shape[0], H.shape[0]
-    Ht = H.T.copy()
-    HP = mm(H, P)  # (P H^T)^T, as P is symmetric
-    S = mm(H, HP.T.copy())
-    L = np.zeros((m, m))
-    for j in range(m):
+    for i in range(m):  # HP = H P = (P H^T)^T, as P is symmetric
+        for j in range(n):
+            HP[i, j] = 0.0
+        for k in range(n):
+            a = H[i, k]
+            if a != 0.0:
+                for j in range(n):
+                    HP[i, j] += a * P[k, j]
+    for i in range(m):  # S = H (HP)^T + diag(r)
+        for j in range(m):
+            s = 0.0
+            for k in range(n):
+                a = H[i, k]
+                if a != 0.0:
+                    s += a * HP[j, k]
+            S[i, j] = s
+    for j in range(m):  # Cholesky: S = L L^T
         S[j, j] += r[j]
         d = S[j, j]
         for k in range(j):
             d -= L[j, k] * L[j, k]
         if not d > 0.0:
-            return x, P, False
+            return False
         d = math.sqrt(d)
         L[j, j] = d
         for i in range(j + 1, m):
@@ -243,28 +303,131 @@ def joseph_update(x, P, y, r, H):
             for k in range(j):
                 s -= L[i, k] * L[j, k]
             L[i, j] = s / d
-    Kt = HP  # solve S K^T = H P in place: L z = HP, then L^T K^T = z
-    _substitute(L, Kt, False)
-    _substitute(L, Kt, True)
-    x_new = x.copy()
-    for k in range(m):
-        c = y[k]
-        for i in range(n):
-            x_new[i] += Kt[k, i] * c
-    IKHt = -mm(Ht, Kt)  # (I - K H)^T
-    for i in range(n):
-        IKHt[i, i] += 1.0
-    A = mm(P, IKHt)  # ((I - K H) P)^T
-    KR = Kt.copy()
-    for k in range(m):
+    Kt = HP  # solve S K^T = H P in place: L z = HP, then L^T K^T = z, row by row
+    for i in range(m):
+        for k in range(i):
+            c = L[i, k]
+            for j in range(n):
+                Kt[i, j] -= c * Kt[k, j]
+        c = 1.0 / L[i, i]
         for j in range(n):
-            KR[k, j] *= r[k]
-    P_new = mm(IKHt.T.copy(), A) + mm(KR.T.copy(), Kt)
+            Kt[i, j] *= c
+    for i in range(m - 1, -1, -1):
+        for k in range(i + 1, m):
+            c = L[k, i]
+            for j in range(n):
+                Kt[i, j] -= c * Kt[k, j]
+        c = 1.0 / L[i, i]
+        for j in range(n):
+            Kt[i, j] *= c
+    for i in range(n):
+        s = x[i]
+        for k in range(m):
+            s += Kt[k, i] * y[k]
+        x_new[i] = s
+    for i in range(n):  # IKHt = (I - K H)^T = I - H^T K^T
+        for j in range(n):
+            IKHt[i, j] = 0.0
+        for k in range(m):
+            a = H[k, i]
+            if a != 0.0:
+                for j in range(n):
+                    IKHt[i, j] -= a * Kt[k, j]
+        IKHt[i, i] += 1.0
+    for i in range(n):  # A = P IKHt = ((I - K H) P)^T
+        for j in range(n):
+            A[i, j] = 0.0
+        for k in range(n):
+            a = P[i, k]
+            if a != 0.0:
+                for j in range(n):
+                    A[i, j] += a * IKHt[k, j]
+    for i in range(n):  # P_new = IKHt^T A, then + (K R) K^T
+        for j in range(n):
+            P_new[i, j] = 0.0
+        for k in range(n):
+            a = IKHt[k, i]
+            if a != 0.0:
+                for j in range(n):
+                    P_new[i, j] += a * A[k, j]
+    for i in range(n):
+        for j in range(n):
+            A[i, j] = 0.0
+        for k in range(m):
+            a = Kt[k, i] * r[k]
+            if a != 0.0:
+                for j in range(n):
+                    A[i, j] += a * Kt[k, j]
+        for j in range(n):
+            P_new[i, j] += A[i, j]
     for i in range(n):
         for j in range(i + 1, n):
             s = 0.5 * (P_new[i, j] + P_new[j, i])
             P_new[i, j] = s
             P_new[j, i] = s
+    return True
+
+
+# -- called from Python ------------------------------------------------------------
+
+
+@_jit
+def features(x, phi, jac):
+    """The generated feature map into ``phi`` and its Jacobian into ``jac`` (zeroed)."""
+    features_into(x, phi, jac)
+
+
+@_jit
+def motion_step(x, dt, euler):
+    """The discrete motion model and its exact Jacobian: see
+    :func:`observa.model.physical.motion_step`."""
+    n = x.shape[0]
+    new, F = np.empty(n), np.empty((n, n))
+    if euler:
+        _motion_into(x, dt, 0.0, 0.0, new, F)
+    else:
+        _motion_into(x, dt, 0.5 * dt, 0.5 * dt * dt, new, F)
+    return new, F
+
+
+@_jit
+def ideal_transition(before, after, dt):
+    """``(f(before), F)`` for the filter linearised about the true trajectory,
+    with the step's process noise held in the body frame: see
+    :func:`observa.filter.ekf.ideal_transition`."""
+    n = before.shape[0]
+    ref, F = np.empty(n), np.empty((n, n))
+    _ideal_into(before, after, dt, ref, F)
+    return ref, F
+
+
+@_jit
+def h_and_jacobian(x, He, Hb):
+    """``h = He phi(x) + Hb b`` and ``dh/dx = [He dphi/dx, Hb]``."""
+    m = He.shape[0]
+    h, H = np.empty(m), np.empty((m, 18 + Hb.shape[1]))
+    _measure_into(x, He, Hb, np.empty(He.shape[1]), np.zeros((He.shape[1], 18)), h, H)
+    return h, H
+
+
+@_jit
+def process_noise(n, dt, q_a, q_alpha, q_bias, floor):
+    """``Q`` of one step of the white-jerk model: see :func:`observa.filter.ekf.process_noise`."""
+    Q = np.empty((n, n))
+    _noise_into(Q, dt, q_a, q_alpha, q_bias, floor)
+    return Q
+
+
+@_jit
+def joseph_update(x, P, y, r, H):
+    """``(x, P, ok)`` after the Kalman update (see :func:`_joseph_into`);
+    ``(x, P, False)`` unchanged when ``S`` is not positive definite."""
+    n, m = P.shape[0], H.shape[0]
+    x_new, P_new = np.empty(n), np.empty((n, n))
+    ok = _joseph_into(x, P, y, r, H, np.empty((m, n)), np.empty((m, m)), np.zeros((m, m)), np.empty((n, n)),
+                      np.empty((n, n)), x_new, P_new)  # fmt: skip
+    if not ok:
+        return x, P, False
     return x_new, P_new, True
 
 
@@ -276,52 +439,125 @@ def run_filter(times, readings, r, truth, x0, P0, He, Hb, q, ideal, read):
 
     ``ideal`` linearises about ``truth``; ``read=False`` skips the updates
     (a filter that reads nothing).  ``q``: ``(q_a, q_alpha, q_bias, floor)``.
+    Every work array is allocated here, once.
     """
-    T, n = times.shape[0], x0.shape[0]
+    T, n, m = times.shape[0], x0.shape[0], He.shape[0]
     x, P = x0.copy(), P0.copy()
+    x_next, P_next = np.empty(n), np.empty((n, n))
     est, sig = np.empty((T, n)), np.empty((T, n))
+    Q, F, FP = np.zeros((n, n)), np.empty((n, n)), np.empty((n, n))
+    ref = np.empty(n)
+    phi, dphi, hx, H = np.empty(He.shape[1]), np.zeros((He.shape[1], 18)), np.empty(m), np.empty((m, n))
+    y, HP, S, L = np.empty(m), np.empty((m, n)), np.empty((m, m)), np.zeros((m, m))
+    IKHt, A = np.empty((n, n)), np.empty((n, n))
     dt_prev = -1.0
-    Q = np.zeros((n, n))
+    bad = -1
     for k in range(T):
         if k:
             dt = times[k] - times[k - 1]
             if abs(dt - dt_prev) > 1e-9 * dt:  # sample clocks jitter by rounding
-                Q, dt_prev = process_noise(n, dt, q[0], q[1], q[2], q[3]), dt
+                _noise_into(Q, dt, q[0], q[1], q[2], q[3])
+                dt_prev = dt
             if ideal:
-                ref, F = ideal_transition(truth[k - 1], truth[k], dt)
-                x = ref + _mv(F, x - truth[k - 1])
+                _ideal_into(truth[k - 1], truth[k], dt, ref, F)
+                for i in range(n):  # x = f(truth) + F (x - truth)
+                    s = 0.0
+                    for j in range(n):
+                        s += F[i, j] * (x[j] - truth[k - 1, j])
+                    x_next[i] = ref[i] + s
             else:
-                x, F = motion_step(x, dt, False)
-            P = _propagate(F, P, Q)
+                _motion_into(x, dt, 0.5 * dt, 0.5 * dt * dt, x_next, F)
+            x, x_next = x_next, x
+            _propagate_into(F, P, Q, FP, P_next)
+            P, P_next = P_next, P
         if read:
             if ideal:
-                hx, H = h_and_jacobian(truth[k], He, Hb)
-                y = readings[k] - hx - _mv(H, x - truth[k])
+                _measure_into(truth[k], He, Hb, phi, dphi, hx, H)
+                for i in range(m):  # y = z - h(truth) - H (x - truth)
+                    s = 0.0
+                    for j in range(n):
+                        s += H[i, j] * (x[j] - truth[k, j])
+                    y[i] = readings[k, i] - hx[i] - s
             else:
-                hx, H = h_and_jacobian(x, He, Hb)
-                y = readings[k] - hx
-            x, P, ok = joseph_update(x, P, y, r, H)
-            if not ok:
-                est[k:], sig[k:] = np.nan, np.inf
-                return est, sig, k, P
+                _measure_into(x, He, Hb, phi, dphi, hx, H)
+                for i in range(m):
+                    y[i] = readings[k, i] - hx[i]
+            if not _joseph_into(x, P, y, r, H, HP, S, L, IKHt, A, x_next, P_next):
+                bad = k
+                break
+            x, x_next = x_next, x
+            P, P_next = P_next, P
         total = 0.0
         for i in range(n):
             total += x[i] + P[i, i]
         if not math.isfinite(total):  # a NaN or inf anywhere in x or diag(P)
-            est[k:], sig[k:] = np.nan, np.inf
-            return est, sig, k, P
+            bad = k
+            break
         for i in range(n):
             est[k, i] = x[i]
             sig[k, i] = math.sqrt(max(P[i, i], 0.0))
-    return est, sig, -1, P
+    if bad >= 0:
+        for k in range(bad, T):
+            for i in range(n):
+                est[k, i] = np.nan
+                sig[k, i] = np.inf
+    return est, sig, bad, P
 
 
-@_jit
-def _mv(A, v):
-    out = np.zeros(A.shape[0])
-    for i in range(A.shape[0]):
-        s = 0.0
-        for j in range(A.shape[1]):
-            s += A[i, j] * v[j]
-        out[i] = s
-    return out
+# -- compiling up front --------------------------------------------------------------
+
+#: What each group compiles (the compiled functions' argument types as the
+#: Python callers pass them: C-contiguous float64 arrays), and about how many
+#: seconds of an idle 2-core machine each takes to compile.
+_A1, _A2 = "float64[::1]", "float64[:, ::1]"
+_GROUPS = {
+    "model": (("h_and_jacobian", (_A1, _A2, _A2), 1.0), ("motion_step", (_A1, "float64", "boolean"), 0.6)),
+    "filter": (("run_filter", (_A1, _A2, _A1, _A2, _A1, _A2, _A2, _A2, _A1, "boolean", "boolean"), 2.6),),
+    "stepped": (("process_noise", ("int64", "float64", "float64", "float64", "float64", "float64"), 0.3),
+                ("ideal_transition", (_A1, _A1, "float64"), 0.6), ("joseph_update", (_A1, _A2, _A1, _A1, _A2), 1.0)),
+}  # fmt: skip
+#: Groups a command names, and what the notice calls them.
+NEEDS = {"model": (("model",), "the physical model"), "filter": (("model", "filter"), "the filter"),
+         "stepped": (("model", "stepped"), "the filter")}  # fmt: skip
+_ready: set = set()
+
+
+def ready(need: str) -> None:
+    """Compile (or load from the cache) the kernels ``need`` names
+    (:data:`NEEDS`), and when any of them is not in numba's cache, say on
+    stderr that this installation compiles them once, before it does.  Cheap
+    after the first call; the functions called with other argument types
+    would still compile on first use, silently."""
+    if need in _ready:
+        return
+    groups, what = NEEDS[need]
+    todo = [(globals()[name], tuple(_numba_type(t) for t in types), seconds)
+            for group in groups if group not in _ready for name, types, seconds in _GROUPS[group]]  # fmt: skip
+    if all(hasattr(d, "overloads") for d, _, _ in todo):  # not under NUMBA_DISABLE_JIT
+        cold = [seconds for d, sig, seconds in todo if sig not in d.overloads and not _cached(d, sig)]
+        if cold:
+            print(f"observa: compiling {what} once for this installation (about {max(1, round(sum(cold)))} s)...",
+                  file=sys.stderr, flush=True)  # fmt: skip
+        for d, sig, _ in todo:
+            d.compile(sig)
+    _ready.update(groups)
+    _ready.add(need)
+
+
+def _numba_type(name: str):
+    from numba import types
+
+    if name.startswith("float64["):
+        return types.float64[::1] if name == _A1 else types.float64[:, ::1]
+    return getattr(types, name)
+
+
+def _cached(dispatcher, sig) -> bool:
+    """Whether numba's cache holds ``dispatcher`` compiled for ``sig`` (its
+    index file lists the signature for this source and machine).  True when
+    it cannot tell: then nothing is said."""
+    try:
+        cache = dispatcher._cache
+        return cache._index_key(sig, dispatcher.targetctx.codegen()) in cache._cache_file._load_index()
+    except Exception:  # noqa: BLE001 - numba's private cache API changed, or no cache
+        return True

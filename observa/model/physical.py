@@ -22,6 +22,7 @@ the body rotates.
 
 from __future__ import annotations
 
+import math
 from dataclasses import dataclass
 from functools import cached_property
 
@@ -47,7 +48,7 @@ def phi_and_jacobian(x: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
     from observa.model import kernels
 
     out, jac = np.empty(len(FEATURES)), np.zeros((len(FEATURES), 18))
-    kernels.features_into(np.asarray(x[:18], float), out, jac)
+    kernels.features(np.ascontiguousarray(x[:18], float), out, jac)
     return out, jac
 
 
@@ -102,7 +103,7 @@ class PhysicalModel:
         for k in feature_cols:
             He[:, k] = H[:, index[FEATURES[k]]]
         Hb = np.stack([H[:, index[b]] for b in self.biases], axis=1) if self.biases else np.zeros((H.shape[0], 0))
-        return He, Hb
+        return np.ascontiguousarray(He), np.ascontiguousarray(Hb)  # the compiled kernels' argument types
 
     def h(self, x: np.ndarray) -> np.ndarray:
         """Noise-free readings at the physical state ``x``."""
@@ -115,6 +116,7 @@ class PhysicalModel:
         x = np.ascontiguousarray(x, float)
         if x.shape != (len(self.states),):  # the compiled code does not check bounds
             raise ValueError(f"state of shape {x.shape}: this layout has {len(self.states)} states")
+        kernels.ready("model")
         h, H = kernels.h_and_jacobian(x, *self.linear_rows)
         if not self.nonlinear:
             return h, H
@@ -185,21 +187,21 @@ def motion_step(x: np.ndarray, dt: float, scheme: str = "midpoint") -> tuple[np.
     x = np.ascontiguousarray(x, float)
     if x.ndim != 1 or len(x) < 18:  # the compiled code does not check bounds
         raise ValueError(f"state of shape {x.shape}: the 18 kinematic states, then biases")
+    kernels.ready("model")
     return kernels.motion_step(x, float(dt), scheme == "euler")
 
 
 def zyx_angles(R: np.ndarray) -> np.ndarray:
-    """Z-Y-X angles (radians) of a rotation matrix."""
-    from observa.model import kernels
-
-    return kernels.zyx_angles(np.ascontiguousarray(R, float))
+    """Z-Y-X angles (radians) of a rotation matrix (numpy: nothing to compile)."""
+    R = np.asarray(R, float)
+    return np.array([math.atan2(R[2, 1], R[2, 2]), -math.asin(min(1.0, max(-1.0, R[2, 0]))),
+                     math.atan2(R[1, 0], R[0, 0])])  # fmt: skip
 
 
 def euler_to_body(roll: float, pitch: float) -> np.ndarray:
     """``E`` with ``w_body = E @ (roll', pitch', yaw')`` for Z-Y-X angles."""
-    from observa.model import kernels
-
-    return kernels.euler_to_body(float(roll), float(pitch))
+    cr, sr, cp, sp = math.cos(roll), math.sin(roll), math.cos(pitch), math.sin(pitch)
+    return np.array([[1.0, 0.0, -sp], [0.0, cr, sr * cp], [0.0, -sr, cr * cp]])
 
 
 def random_state(model: PhysicalModel, seed: int = 0, overrides: dict | None = None) -> np.ndarray:
