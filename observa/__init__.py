@@ -3,6 +3,24 @@
 The import package and the command are ``observa``; the distribution on an
 index is ``observa-sensors`` (the name ``observa`` belongs to an unrelated
 project).
+
+Importing observa before numpy pins BLAS to one thread (see
+:mod:`observa.threads`) unless the environment already sets a count.
 """
 
+import os as _os
+import sys as _sys
+
 __version__ = "0.1.0"
+
+#: The thread-count variables the BLAS builds numpy ships with read once, when
+#: they load.
+BLAS_THREAD_VARIABLES = ("OPENBLAS_NUM_THREADS", "OMP_NUM_THREADS", "MKL_NUM_THREADS")
+
+# observa's matrices are tens of rows: a second BLAS thread has nothing to
+# do, and on a busy machine its spinning made the suite 3x slower.  Set
+# before numpy loads or not at all: afterwards the variables no longer act
+# and would only leak into child processes.  A value the user set stays.
+if "numpy" not in _sys.modules:
+    for _name in BLAS_THREAD_VARIABLES:
+        _os.environ.setdefault(_name, "1")

@@ -7,6 +7,11 @@ import os
 import sys
 from pathlib import Path
 
+# One BLAS thread for the suite, set before anything imports numpy: the
+# matrices are small, and extra threads spin when the machine is busy.
+for _name in ("OPENBLAS_NUM_THREADS", "OMP_NUM_THREADS", "MKL_NUM_THREADS"):
+    os.environ.setdefault(_name, "1")
+
 sys.path.insert(0, str(Path(__file__).parent))  # tests/helpers.py from every folder
 
 from hypothesis import settings  # noqa: E402
