@@ -103,10 +103,10 @@ def test_commands_nobody_runs_are_refused(tmp_path):
 
 
 def test_inline_commands_must_exist(tmp_path):
-    path = page(tmp_path, "Try `observa rank LAYOUT --view local` or `observa rnak x` or `observa rank x --sigma`.\n")
+    path = page(tmp_path, "Try `observa rank LAYOUT --view local` or `observa rnak x` or `observa rank x --sigmas`.\n")
     problems = docs.process([path], update=False)
     assert len(problems) == 2
-    assert "`observa rnak x` does not parse" in problems[0] and "--sigma" in problems[1]
+    assert "`observa rnak x` does not parse" in problems[0] and "--sigmas" in problems[1]
 
 
 @pytest.mark.parametrize("line, argv, head, echo", [
