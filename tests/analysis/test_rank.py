@@ -182,11 +182,12 @@ sensor_lists = st.lists(sensors(), min_size=1, max_size=5).map(named)
 FAST = settings(max_examples=int(os.environ.get("OBSERVA_EXAMPLES", "40")), deadline=None)
 
 
+# the exact degeneracy condition (condition_seconds=0: skipped) is not what these properties are about
 @FAST
 @given(sensor_lists, sensors(), st.sampled_from(["full", "diagonal"]))
 def test_adding_a_sensor_never_lowers_the_rank(tables, extra, centripetal):
-    before = analyze_rank(layout(*tables), centripetal)
-    after = analyze_rank(layout(*tables, {**extra, "name": "extra"}), centripetal)
+    before = analyze_rank(layout(*tables), centripetal, 0)
+    after = analyze_rank(layout(*tables, {**extra, "name": "extra"}), centripetal, 0)
     assert after.rank >= before.rank
     assert after.generic_rank >= before.generic_rank
 
@@ -196,7 +197,7 @@ def test_adding_a_sensor_never_lowers_the_rank(tables, extra, centripetal):
 def test_permuting_sensors_changes_nothing(tables, rnd):
     shuffled = list(tables)
     rnd.shuffle(shuffled)
-    a, b = analyze_rank(layout(*tables)), analyze_rank(layout(*shuffled))
+    a, b = analyze_rank(layout(*tables), condition_seconds=0), analyze_rank(layout(*shuffled), condition_seconds=0)
     assert (a.rank, a.generic_rank) == (b.rank, b.generic_rank)
     assert set(a.observable) == set(b.observable) and set(a.unseen) == set(b.unseen)
     assert {frozenset(g) for g in a.confounded} == {frozenset(g) for g in b.confounded}
@@ -205,7 +206,7 @@ def test_permuting_sensors_changes_nothing(tables, rnd):
 @FAST
 @given(sensor_lists)
 def test_rank_at_numbers_never_exceeds_generic_rank(tables):
-    r = analyze_rank(layout(*tables))
+    r = analyze_rank(layout(*tables), condition_seconds=0)
     assert r.rank <= r.generic_rank <= min(len(r.states), len(r.measurements))
 
 
@@ -224,5 +225,5 @@ def test_rotating_the_whole_body_keeps_the_rank(tables, body_angles):
         if "rotation" in t:
             t["rotation"] = list(zyx_from_matrix(Q @ rotation_zyx(*t["rotation"])))
         moved.append(t)
-    a, b = analyze_rank(layout(*tables)), analyze_rank(layout(*moved))
+    a, b = analyze_rank(layout(*tables), condition_seconds=0), analyze_rank(layout(*moved), condition_seconds=0)
     assert a.rank == b.rank and a.generic_rank == b.generic_rank

@@ -120,7 +120,7 @@ def test_condition_for_four_depth_sensors_is_the_coplanarity_determinant():
 def test_collinear_accelerometers_are_explained():
     line = [[0.1 * k, 0.05 * k, -0.02 * k] for k in range(1, 5)]
     lay = layout(*[{"type": "accelerometer", "name": f"acc{k}", "position": p} for k, p in enumerate(line)])
-    r = analyze_rank(lay)
+    r = analyze_rank(lay, condition_seconds=0)  # the exact condition of four accelerometers takes too long
     # on a line through the origin [p_i 1] has rank 2: only c + K u is seen
     assert (r.rank, r.generic_rank) == (6, 12)
     assert r.geometry == ("the accelerometer sensors acc0, acc1, acc2, acc3 are collinear",)
@@ -132,7 +132,7 @@ def test_degenerate_message_in_the_cli(tmp_path):
     path.write_text("".join(
         f'[[sensors]]\ntype = "accelerometer"\nname = "a{k}"\nposition = [{0.1 * k}, {0.05 * k}, 0.0]\n'
         for k in range(1, 5)))  # fmt: skip
-    out = run_cli("rank", str(path)).stdout
+    out = run_cli("rank", str(path), "--condition-time", "0").stdout
     assert "degenerate placement: the layout's numbers lose 6 rank against the generic 12" in out
     assert "known better in general position: alpha_x alpha_y alpha_z" in out
     assert "geometry: the accelerometer sensors a1, a2, a3, a4 are collinear" in out
