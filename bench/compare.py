@@ -205,6 +205,15 @@ def med(samples: list, key: str | None = None) -> float:
     return statistics.median([s[key] for s in samples] if key else samples)
 
 
+def paired(before: list, after: list, field: str | None = None) -> list:
+    """after_i / before_i of the samples taken in the same round."""
+    get = (lambda x: x[field]) if field else (lambda x: x)
+    try:
+        return [get(a) / get(b) for a, b in zip(after, before) if not isinstance(get(b), (bool, str, list))]
+    except (TypeError, ZeroDivisionError):
+        return []
+
+
 def loadavg() -> str:
     return "/".join(f"{v:.2f}" for v in os.getloadavg())
 
@@ -215,6 +224,7 @@ def main() -> int:
     p.add_argument("--after", type=Path, default=ROOT)
     p.add_argument("--groups", default=",".join(g for g in GROUPS if g not in ("cold", "sympy")))
     p.add_argument("-n", type=int, default=0, help="rounds (default: per group)")
+    p.add_argument("--cases", default="", help="process group only: these commands (e.g. '--help,--version')")
     p.add_argument("--sympy-cap", type=float, default=60.0)
     p.add_argument("--json", type=Path, default=None, help="append the raw samples here")
     p.add_argument("--probe", default=None, help=argparse.SUPPRESS)
@@ -258,6 +268,8 @@ def main() -> int:
                     ("rank symbolic layout", ["rank", str(sym)], "import numpy, sympy"),
                     ("minimum depth", ["minimum", "depth"], "import numpy, sympy"),
                 ]
+                if args.cases:
+                    cases = [c for c in cases if c[0] in args.cases.split(",")]
                 for name, argv, base in cases:
                     jobs = {k: (lambda t=t: timed(obs + argv, t, tree_env(t))) for k, t in trees.items()}
                     if base:
@@ -338,6 +350,15 @@ def main() -> int:
         record[f"load:{group}"] = [load0, loadavg()]
         print(f"[{group}] {time.perf_counter() - t0:.0f} s, load {load0} -> {loadavg()}", flush=True)
     record["rows"] = rows
+    print("\nafter / before paired within each round (the two trees run back to back: a load that drifts"
+          " between rounds cancels), median and range:")
+    for key, s in record.items():
+        if isinstance(s, dict) and isinstance(s.get("before"), list):
+            for field in s["before"][0] if isinstance(s["before"][0], dict) else [None]:
+                pr = paired(s["before"], s["after"], field)
+                if pr:
+                    print(f"  {key + (':' + field if field else ''):50s} {statistics.median(pr):6.3f}"
+                          f"  ({min(pr):.2f}-{max(pr):.2f}, n={len(pr)})")
     if args.json:
         with args.json.open("a") as f:
             f.write(json.dumps(record) + "\n")
