@@ -95,6 +95,20 @@ def without_negligible(H: np.ndarray, rtol: float = RTOL) -> tuple[np.ndarray, t
     return H, zero
 
 
+def right_svd(M: np.ndarray):
+    """``(None, singular values, V^T with every right singular vector)``.
+
+    A tall matrix is first reduced to its triangular factor (``M = Q R``:
+    the same singular values and right vectors, by an orthogonal change of
+    the rows), so that the rows of a long window cost one QR, not an SVD
+    that builds their left vectors."""
+    m, n = M.shape
+    if m > 2 * n:
+        M = np.linalg.qr(M, mode="r")
+    _, sigma, vt = np.linalg.svd(M, full_matrices=M.shape[0] < n)
+    return None, sigma, vt
+
+
 def structure(H: np.ndarray, rtol: float = RTOL) -> Structure:
     """Rank, null directions and zero columns of ``H`` at a relative tolerance.
 
@@ -112,7 +126,7 @@ def structure(H: np.ndarray, rtol: float = RTOL) -> Structure:
         return Structure(0, rtol, np.zeros(0), tuple(range(n)), np.eye(n), tuple(range(n)))
     H, zero = without_negligible(H, rtol)
     Hs, scale = equilibrate(H)
-    _, sigma, vt = np.linalg.svd(Hs, full_matrices=True)
+    _, sigma, vt = right_svd(Hs)
     tol = rtol * sigma[0]
     rank = int(np.sum(sigma > tol)) if sigma[0] > 0 else 0
     cond = sigma[0] / sigma[rank - 1] if rank else 1.0

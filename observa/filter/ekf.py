@@ -22,7 +22,7 @@ from observa.model.physical import ANGLES, KINEMATIC, PhysicalModel
 PROCESS = {"a": 4.0, "alpha": 4.0, "bias": 1e-8, "floor": 1e-8}
 
 
-def process_noise(states: tuple, dt: float, process: dict = PROCESS) -> np.ndarray:
+def process_noise(states: tuple, dt: float, process: dict = PROCESS, bias=None) -> np.ndarray:
     """``Q`` for one step of a white-jerk model (compiled:
     :func:`observa.model.kernels.process_noise`).
 
@@ -37,11 +37,25 @@ def process_noise(states: tuple, dt: float, process: dict = PROCESS) -> np.ndarr
 
     if tuple(states[:18]) != KINEMATIC or not all(s.startswith("b_") for s in states[18:]):
         raise ValueError("states must be the kinematic states, then biases")
-    return kernels.process_noise(len(states), float(dt), *_intensities(process))
+    q_a, q_alpha, floor = _intensities(process)
+    q_bias = np.full(len(states) - 18, float(process["bias"])) if bias is None else np.asarray(bias, float)
+    return kernels.process_noise(len(states), float(dt), q_a, q_alpha, q_bias, floor)
 
 
 def _intensities(process: dict) -> tuple:
-    return float(process["a"]), float(process["alpha"]), float(process["bias"]), float(process["floor"])
+    return float(process["a"]), float(process["alpha"]), float(process["floor"])
+
+
+def bias_intensities(model: PhysicalModel, process: dict = PROCESS) -> np.ndarray:
+    """Each bias state's random-walk intensity: the process floor plus its
+    sensor's ``bias_random_walk`` squared (per second)."""
+    sensors = {s.name: s for s in model.layout.sensors}
+    out = []
+    for b in model.biases:
+        sensor = sensors.get(b[2:].rsplit("_", 1)[0])
+        walk = sensor.option("bias_random_walk", 0.0) if sensor is not None else 0.0
+        out.append(float(process["bias"]) + walk**2)
+    return np.array(out, dtype=float)
 
 
 def ekf_predict(x: np.ndarray, P: np.ndarray, dt: float, Q: np.ndarray, model: PhysicalModel):
@@ -151,10 +165,12 @@ def _run(model, times, readings, noise, truth, x0, P0, process, ideal, read):
         raise ValueError(f"run shapes {shapes} do not fit {T} samples of {n} states")  # compiled: no bounds checks
     arrays = [np.ascontiguousarray(a, float) for a in (times, readings, np.asarray(noise, float) ** 2, truth, x0, P0)]
     if not model.compiled:  # a kind that gives h(x) itself: the same loop, stepped from Python
-        return _run_stepped(model, *arrays, np.array(_intensities(process)), ideal, read)
+        return _run_stepped(model, *arrays, np.array(_intensities(process)), bias_intensities(model, process),
+                            ideal, read)  # fmt: skip
     ready(model)
     He, Hb = model.linear_rows
-    return kernels.run_filter(*arrays, He, Hb, np.array(_intensities(process)), ideal, read)
+    return kernels.run_filter(*arrays, He, Hb, np.array(_intensities(process)), bias_intensities(model, process),
+                              ideal, read)  # fmt: skip
 
 
 def ready(model: PhysicalModel) -> None:
@@ -169,7 +185,7 @@ def ready(model: PhysicalModel) -> None:
     kernels.ready("filter" if model.compiled else "stepped")
 
 
-def _run_stepped(model, times, readings, r, truth, x0, P0, q, ideal, read):
+def _run_stepped(model, times, readings, r, truth, x0, P0, q, q_bias, ideal, read):
     """:func:`observa.model.kernels.run_filter` with the measurement function
     called from Python (a non-linear kind's ``measure``), compiled steps inside."""
     from observa.model import kernels
@@ -183,7 +199,7 @@ def _run_stepped(model, times, readings, r, truth, x0, P0, q, ideal, read):
         if k:
             dt = times[k] - times[k - 1]
             if abs(dt - dt_prev) > 1e-9 * dt:
-                Q, dt_prev = kernels.process_noise(n, dt, *q), dt
+                Q, dt_prev = kernels.process_noise(n, dt, q[0], q[1], q_bias, q[2]), dt
             if ideal:
                 ref, F = kernels.ideal_transition(truth[k - 1], truth[k], dt)
                 x = ref + F @ (x - truth[k - 1])

@@ -218,12 +218,13 @@ def _measure_into(x, He, Hb, phi, dphi, h, H):
 
 @_inner
 def _noise_into(Q, dt, q_a, q_alpha, q_bias, floor):
-    """``Q`` of one step of the white-jerk model: see :func:`observa.filter.ekf.process_noise`."""
+    """``Q`` of one step of the white-jerk model: see :func:`observa.filter.ekf.process_noise`;
+    ``q_bias``: the random-walk intensity of each bias (the states after the 18)."""
     n = Q.shape[0]
     for i in range(n):
         for j in range(n):
             Q[i, j] = 0.0
-        Q[i, i] = floor * dt + (q_bias * dt if i >= 18 else 0.0)
+        Q[i, i] = floor * dt + (q_bias[i - 18] * dt if i >= 18 else 0.0)
     a5, a4, a3, a2 = q_a * (dt**5 / 20), q_a * (dt**4 / 8), q_a * (dt**3 / 6), q_a * (dt**2 / 2)
     for axis in range(3):
         p, v, a = axis, 3 + axis, 6 + axis
@@ -262,6 +263,47 @@ def _propagate_into(F, P, Q, FP, out):
                 s += FP[i, k] * F[j, k]
             out[i, j] = s
             out[j, i] = s
+
+
+@_inner
+def _sequential_into(x, P, y, lin, r, H, Ph):
+    """The readings one at a time, in place: ``y`` holds ``z - h(lin)``, and
+    reading ``i`` enters with innovation ``y_i - H_i (x - lin)`` at the
+    current ``x``.  With a diagonal noise covariance this is the batch
+    update of a linearised model to rounding (each scalar update is the
+    exact conditioning on one more reading), at ``m n²`` instead of
+    ``m² n + m³`` operations.  ``P -= (P h)(P h)^T / s`` is written once per
+    pair, so ``P`` stays symmetric.  Returns False when an innovation
+    variance is not positive.  ``Ph`` (n): work space."""
+    n, m = P.shape[0], H.shape[0]
+    for i in range(m):
+        e = y[i]
+        for j in range(n):
+            a = H[i, j]
+            if a != 0.0:
+                e -= a * (x[j] - lin[j])
+        s = r[i]
+        for a_ in range(n):
+            t = 0.0
+            for j in range(n):
+                h = H[i, j]
+                if h != 0.0:
+                    t += P[a_, j] * h
+            Ph[a_] = t
+        for j in range(n):
+            h = H[i, j]
+            if h != 0.0:
+                s += h * Ph[j]
+        if not s > 0.0:
+            return False
+        c = 1.0 / s
+        for a_ in range(n):
+            x[a_] += Ph[a_] * c * e
+            for b in range(a_, n):
+                v = P[a_, b] - Ph[a_] * Ph[b] * c
+                P[a_, b] = v
+                P[b, a_] = v
+    return True
 
 
 @_inner
@@ -432,14 +474,16 @@ def joseph_update(x, P, y, r, H):
 
 
 @_jit
-def run_filter(times, readings, r, truth, x0, P0, He, Hb, q, ideal, read):
+def run_filter(times, readings, r, truth, x0, P0, He, Hb, q, q_bias, ideal, read):
     """The filter over a recording: estimates and sigmas per sample, the
     index of the first non-finite sample (``-1``: none) and the last
     covariance.
 
     ``ideal`` linearises about ``truth``; ``read=False`` skips the updates
-    (a filter that reads nothing).  ``q``: ``(q_a, q_alpha, q_bias, floor)``.
-    Every work array is allocated here, once.
+    (a filter that reads nothing).  ``q``: ``(q_a, q_alpha, floor)``;
+    ``q_bias``: each bias's random-walk intensity.  The readings enter one
+    at a time (:func:`_sequential_into`), so a step costs in proportion to
+    their number.  Every work array is allocated here, once.
     """
     T, n, m = times.shape[0], x0.shape[0], He.shape[0]
     x, P = x0.copy(), P0.copy()
@@ -448,15 +492,14 @@ def run_filter(times, readings, r, truth, x0, P0, He, Hb, q, ideal, read):
     Q, F, FP = np.zeros((n, n)), np.empty((n, n)), np.empty((n, n))
     ref = np.empty(n)
     phi, dphi, hx, H = np.empty(He.shape[1]), np.zeros((He.shape[1], 18)), np.empty(m), np.empty((m, n))
-    y, HP, S, L = np.empty(m), np.empty((m, n)), np.empty((m, m)), np.zeros((m, m))
-    IKHt, A = np.empty((n, n)), np.empty((n, n))
+    y, lin, Pq = np.empty(m), np.empty(n), np.empty(n)
     dt_prev = -1.0
     bad = -1
     for k in range(T):
         if k:
             dt = times[k] - times[k - 1]
             if abs(dt - dt_prev) > 1e-9 * dt:  # sample clocks jitter by rounding
-                _noise_into(Q, dt, q[0], q[1], q[2], q[3])
+                _noise_into(Q, dt, q[0], q[1], q_bias, q[2])
                 dt_prev = dt
             if ideal:
                 _ideal_into(truth[k - 1], truth[k], dt, ref, F)
@@ -471,22 +514,14 @@ def run_filter(times, readings, r, truth, x0, P0, He, Hb, q, ideal, read):
             _propagate_into(F, P, Q, FP, P_next)
             P, P_next = P_next, P
         if read:
-            if ideal:
-                _measure_into(truth[k], He, Hb, phi, dphi, hx, H)
-                for i in range(m):  # y = z - h(truth) - H (x - truth)
-                    s = 0.0
-                    for j in range(n):
-                        s += H[i, j] * (x[j] - truth[k, j])
-                    y[i] = readings[k, i] - hx[i] - s
-            else:
-                _measure_into(x, He, Hb, phi, dphi, hx, H)
-                for i in range(m):
-                    y[i] = readings[k, i] - hx[i]
-            if not _joseph_into(x, P, y, r, H, HP, S, L, IKHt, A, x_next, P_next):
+            for i in range(n):  # the point the readings are linearised at
+                lin[i] = truth[k, i] if ideal else x[i]
+            _measure_into(lin, He, Hb, phi, dphi, hx, H)
+            for i in range(m):
+                y[i] = readings[k, i] - hx[i]
+            if not _sequential_into(x, P, y, lin, r, H, Pq):
                 bad = k
                 break
-            x, x_next = x_next, x
-            P, P_next = P_next, P
         total = 0.0
         for i in range(n):
             total += x[i] + P[i, i]
@@ -512,8 +547,8 @@ def run_filter(times, readings, r, truth, x0, P0, He, Hb, q, ideal, read):
 _A1, _A2 = "float64[::1]", "float64[:, ::1]"
 _GROUPS = {
     "model": (("h_and_jacobian", (_A1, _A2, _A2), 1.0), ("motion_step", (_A1, "float64", "boolean"), 0.6)),
-    "filter": (("run_filter", (_A1, _A2, _A1, _A2, _A1, _A2, _A2, _A2, _A1, "boolean", "boolean"), 2.6),),
-    "stepped": (("process_noise", ("int64", "float64", "float64", "float64", "float64", "float64"), 0.3),
+    "filter": (("run_filter", (_A1, _A2, _A1, _A2, _A1, _A2, _A2, _A2, _A1, _A1, "boolean", "boolean"), 2.6),),
+    "stepped": (("process_noise", ("int64", "float64", "float64", "float64", _A1, "float64"), 0.3),
                 ("ideal_transition", (_A1, _A1, "float64"), 0.6), ("joseph_update", (_A1, _A2, _A1, _A1, _A2), 1.0)),
 }  # fmt: skip
 #: Groups a command names, and what the notice calls them.

@@ -27,7 +27,7 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from observa.analysis.linalg import RTOL, equilibrate, orthonormal, structure, without_negligible
+from observa.analysis.linalg import RTOL, equilibrate, orthonormal, right_svd, structure, without_negligible
 from observa.analysis.verdicts import GroupedVerdicts, levels, verdict_map, verdicts
 from observa.analysis.views.base import View
 from observa.errors import InputError
@@ -122,13 +122,20 @@ def dynamic_matrices(model: PhysicalModel, x: np.ndarray, steps: int = WINDOW_ST
     holding the inputs constant reads)."""
     from observa.model.physical import motion_step
 
-    n, m = len(x), len(model.measurements)
+    n = len(x)
     inputs = [model.states.index(s) for s in ("a_x", "a_y", "a_z", "alpha_x", "alpha_y", "alpha_z")]
     J, F = [], []
     for _ in range(steps):
-        J.append(model.jacobian(x))
+        Jk = model.jacobian(x)
+        if Jk.shape[0] > 2 * n:
+            # Many readings, few states: the triangular factor of J_k (J_k = Q R) has the same
+            # null space, so every product below and the hidden directions are the same, with
+            # n rows a step instead of one per reading.
+            Jk = np.linalg.qr(Jk, mode="r")
+        J.append(Jk)
         x, Fk = motion_step(x, dt, scheme="euler")
         F.append(Fk)
+    m = J[0].shape[0]
     O = np.zeros((steps * m, n))
     T = np.zeros((steps * m, len(inputs) * (steps - 1)))
     Phi = np.eye(n)
@@ -160,7 +167,7 @@ def modulo_inputs(O: np.ndarray, T: np.ndarray, rtol: float = RTOL) -> np.ndarra
     M, _ = without_negligible(np.hstack([O, T]), rtol)
     M, scale = equilibrate(M)
     # every right singular vector, and no more left ones than needed (U of a tall M is big)
-    _, sv, vt = np.linalg.svd(M, full_matrices=M.shape[0] < M.shape[1])
+    _, sv, vt = right_svd(M)
     rank = int(np.sum(sv > rtol * sv[0])) if sv.size and sv[0] > 0 else 0
     hidden = vt[rank:, :n].T  # state parts of unit null vectors, in scaled coordinates
     if hidden.size == 0:
