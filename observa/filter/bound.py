@@ -32,8 +32,10 @@ from observa.vocabulary import MOTIONS
 
 #: Times (s) the table shows, when the run is that long; the end is always shown.
 SHOWN_TIMES = (1.0, 10.0, 60.0)
-#: A steady state: the last fifth of the run changed σ by less than this, relatively.
-STEADY = 0.01
+#: A steady state: over the last half of the run σ grows or shrinks no faster
+#: than t to this power (a constant being learnt shrinks as t^-0.5, a drift
+#: left unobserved grows as t^0.5 or faster; the motion makes σ wobble).
+STEADY = 0.05
 
 
 @dataclass(frozen=True)
@@ -50,8 +52,9 @@ class BoundOverTime:
     prior : ndarray ``(n,)``
         σ at the start (the filter's prior).
     steady_state : dict
-        ``{state: σ or None}``: σ at the end when the last fifth of the run
-        changed it by less than :data:`STEADY`; ``None`` while it still moves.
+        ``{state: σ or None}``: σ at the end when, over the last half of
+        the run, it follows ``t^k`` with ``|k| <`` :data:`STEADY` (fitted on
+        log axes); ``None`` while it still grows or shrinks.
     reached : dict
         ``{state: seconds or None}`` for each ``--target``: when σ first fell
         to the target (``None``: not within the run).
@@ -108,12 +111,13 @@ def bound_over_time(layout: Layout, motion: str = "excite", duration: float = 60
     run = run_filter(model, rec.times, np.zeros_like(rec.readings), rec.noise, rec.truth, rec.truth[0],
                      np.diag(sigma0**2), process_model(layout), ideal=True)  # fmt: skip
     sig = run.sigmas
-    tail = sig[int(0.8 * (len(sig) - 1))]
+    half = slice(len(sig) // 2, None)
     steady = {}
     for j, s in enumerate(model.states):
-        end = sig[-1, j]
-        moved = abs(end - tail[j]) / max(end, 1e-300)
-        steady[s] = float(end) if np.isfinite(end) and moved < STEADY else None
+        end, track = sig[-1, j], sig[half, j]
+        ok = np.isfinite(end) and np.all(track > 0) and np.all(np.isfinite(track)) and len(track) > 2
+        k = np.polyfit(np.log(rec.times[half]), np.log(track), 1)[0] if ok else np.inf
+        steady[s] = float(end) if abs(k) < STEADY else None
     reached = {}
     for name, value in targets.items():
         below = np.flatnonzero(sig[:, model.states.index(name)] <= value)

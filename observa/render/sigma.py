@@ -33,7 +33,8 @@ def render_sigma(b) -> None:
         cells.append(_number(shown_value(s, b.steady_state[s])) if b.steady_state[s] is not None else "—")
         table.add_row(escape(s), escape(unit), *cells)
     con.print(table)
-    con.print("steady: σ where the last fifth of the run changed it by under 1 %; — while it still moves")
+    con.print("steady: σ where, over the last half of the run, it changes slower than t^0.05; — while it "
+              "still grows or shrinks")
     for name, t in b.reached.items():
         target = _number(shown_value(name, b.targets[name]))
         when = f"after {t:g} s" if t is not None else f"not within {b.duration:g} s"

@@ -44,3 +44,16 @@ def test_the_motion_models_random_walks_set_the_process_noise_and_the_bound():
     assert process_model(calm)["a"] == 0.25 and process_model(rough)["a"] == 25.0
     z = [b.sigma[-1, b.states.index("a_z")] for b in (bound_over_time(lay, duration=5, rate=20) for lay in (calm, rough))]
     assert z[0] < 0.5 * z[1]
+
+
+def test_a_drifting_bias_is_known_less_well_and_stops_being_learnt():
+    tables = [{"type": "gyroscope", "bias": True}, {"type": "magnetometer"}]
+    still = bound_over_time(layout(*tables), duration=60.0, rate=20.0)
+    drifting = bound_over_time(layout({**tables[0], "bias_random_walk": 1e-3}, tables[1]), duration=60.0, rate=20.0)
+    for axis in "xyz":
+        j = still.states.index(f"b_gyroscope1_{axis}")
+        assert drifting.sigma[-1, j] > 1.5 * still.sigma[-1, j]
+    model = PhysicalModel.of(layout({**tables[0], "bias_random_walk": 1e-3}, tables[1]))
+    from observa.filter.ekf import bias_intensities
+
+    assert bias_intensities(model, process_model(model.layout)) == pytest.approx([1e-6 + 1e-8] * 3)
