@@ -6,6 +6,15 @@ project).
 
 Importing observa before numpy pins BLAS to one thread (see
 :mod:`observa.threads`) unless the environment already sets a count.
+
+The names scripts and notebooks need most are here, loaded on first use
+(so that ``import observa`` stays light):
+
+>>> import observa
+>>> lay = observa.layout_from_dict({"sensors": [{"type": "gyroscope", "bias": True},
+...                                            {"type": "magnetometer"}]})
+>>> observa.analyze(lay, "dynamic").tier["b_gyroscope1_z"]
+'any_motion'
 """
 
 import os as _os
@@ -24,3 +33,32 @@ BLAS_THREAD_VARIABLES = ("OPENBLAS_NUM_THREADS", "OMP_NUM_THREADS", "MKL_NUM_THR
 if "numpy" not in _sys.modules:
     for _name in BLAS_THREAD_VARIABLES:
         _os.environ.setdefault(_name, "1")
+
+
+#: ``observa.NAME`` -> the module that holds it (imported on first use).
+_API = {
+    "load_layout": "observa.layout",
+    "layout_from_dict": "observa.layout",
+    "Layout": "observa.layout",
+    "analyze": "observa.analysis.views",
+    "VIEWS": "observa.analysis.views",
+    "analyze_deps": "observa.analysis.deps",
+    "minimum_for_type": "observa.analysis.minimum",
+    "minimum_for_layout": "observa.analysis.minimum",
+    "verify": "observa.filter.verify",
+    "bound_over_time": "observa.filter.bound",
+    "to_json": "observa.report",
+    "schema": "observa.report",
+}
+
+
+def __getattr__(name: str):
+    if name in _API:
+        import importlib
+
+        return getattr(importlib.import_module(_API[name]), name)
+    raise AttributeError(f"module 'observa' has no attribute {name!r}")
+
+
+def __dir__():
+    return sorted([*globals(), *_API])
