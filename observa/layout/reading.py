@@ -25,7 +25,8 @@ IDENTIFIER = re.compile(r"[A-Za-z_][A-Za-z0-9_]*\Z")
 from observa.vocabulary import FRAMES, VIEWS  # noqa: E402
 #: Shared sensor keys are read in this order, then a kind's own keys.
 _KEY_ORDER = ("position", "rotation", "axes", "bias")
-TOP_KEYS = ("name", "frame", "gravity", "units_checked", "model", "sensors", "requirements", "mounting")
+TOP_KEYS = ("name", "frame", "gravity", "units_checked", "urdf", "base_link", "model", "sensors", "requirements",
+            "mounting")  # fmt: skip
 MODEL_KEYS = ("centripetal", "rate", "a_random_walk", "alpha_random_walk")
 #: The motion model's defaults: the random walks of a (m/s² per √s) and
 #: alpha (rad/s² per √s), and the sample rate (Hz) that noise densities assume.
@@ -186,6 +187,12 @@ def load_layout(path: str | Path) -> Layout:
     LayoutError
         With every problem found, each prefixed by the file name.
     """
+    return layout_from_dict(read_table(path), str(path))
+
+
+def read_table(path: str | Path) -> dict:
+    """A layout file's TOML, parsed but not yet checked (``observa resolve``
+    rewrites it)."""
     source = str(path)
     try:
         raw = Path(path).read_bytes()
@@ -200,7 +207,7 @@ def load_layout(path: str | Path) -> Layout:
         data = tomllib.loads(text)
     except tomllib.TOMLDecodeError as exc:
         raise LayoutError([f"{source}: TOML syntax error: {exc}"]) from None
-    return layout_from_dict(data, source)
+    return data
 
 
 #: Byte-order marks of encodings a text editor may save a layout in, longest first.
@@ -260,7 +267,9 @@ def _legacy_encoding(raw: bytes) -> str:
 
 
 def layout_from_dict(data: dict, source: str = "<layout>") -> Layout:
-    """Validate an already-parsed layout table (as ``tomllib`` returns it)."""
+    """Validate an already-parsed layout table (as ``tomllib`` returns it).
+
+    A relative ``urdf`` is read from the folder of ``source``."""
     checker = _Checker(source)
     layout = checker.layout(data)
     if checker.problems:
@@ -275,6 +284,9 @@ class _Checker:
         self.source = source
         self.problems: list[str] = []
         self.model_rate = DEFAULT_MODEL["rate"]  # [model] rate, once read
+        self.robot = _NO_URDF  # the URDF poses come from; None once it failed
+        self.base_link = ""
+        self.linked_sensors = 0
 
     def fail(self, where: str, message: str) -> None:
         self.problems.append(f"{self.source}: {where}: {message}" if where else f"{self.source}: {message}")
@@ -388,7 +400,10 @@ class _Checker:
                         kwargs[key] = self.number(model[key], f"model.{key}", positive=key == "rate",
                                                   minimum=0.0, limit=(1e6, "Hz" if key == "rate" else "per √s"))
         self.model_rate = kwargs.get("rate") or DEFAULT_MODEL["rate"]
+        self.robot = self.urdf(data)
         sensors = self.sensors(data.get("sensors"), frame or "FLU")
+        if self.robot not in (None, _NO_URDF) and not self.linked_sensors and sensors:
+            self.fail("urdf", 'no sensor names a link; give a sensor link = "..." or remove urdf and base_link')
         requirements = self.requirements(data["requirements"]) if "requirements" in data else None
         mounting = self.mounting(data["mounting"]) if "mounting" in data else None
         if self.problems or frame is None or None in kwargs.values():
@@ -415,6 +430,74 @@ class _Checker:
                                f"did you mean {value.upper()!r}?")  # fmt: skip
             return None
         return self.choice(value, FRAMES, "frame")
+
+    def urdf(self, data: dict):
+        """``urdf`` and ``base_link``: the :class:`observa.layout.urdf.Robot`
+        sensors' links are found in, ``_NO_URDF``, or None after a problem."""
+        from observa.layout.urdf import UrdfProblem, read_urdf
+
+        if "urdf" not in data:
+            if "base_link" in data:
+                self.fail("base_link", 'base_link names a link of a URDF: give urdf = "robot.urdf" too')
+                return None
+            return _NO_URDF
+        name, base = data["urdf"], data.get("base_link")
+        if not isinstance(name, str) or not name:
+            self.fail("urdf", f"expected the path of a URDF file, got {_describe(name)}")
+            return None
+        if base is None:
+            self.fail("urdf", 'give base_link = "..." too: the link whose frame is the body frame')
+            return None
+        if not isinstance(base, str) or not base:
+            self.fail("base_link", f"expected the name of a URDF link, got {_describe(base)}")
+            return None
+        try:
+            robot = read_urdf(Path(self.source).parent / name, name)
+        except UrdfProblem as exc:
+            for problem in exc.problems:
+                self.fail("urdf", problem)
+            return None
+        try:
+            robot.check_link(base, "base_link")
+        except UrdfProblem as exc:
+            self.fail("base_link", str(exc))
+            return None
+        self.base_link = base
+        return robot
+
+    def linked(self, table: dict, where: str, kind, name) -> dict:
+        """A sensor table whose ``link`` became ``position`` and ``rotation``
+        (those of them the kind takes) from the URDF's fixed joints."""
+        from observa.layout.urdf import UrdfProblem
+
+        at = _join(where, "link")
+        link = table["link"]
+        out = {k: v for k, v in table.items() if k != "link"}
+        takes = [k for k in ("position", "rotation") if k in kind.key_names]
+        given = [k for k in ("position", "rotation") if k in table]
+        self.linked_sensors += 1
+        if given:
+            self.fail(where, f"sensor {name!r}: give link (its pose from the URDF) or {' and '.join(given)}, not both")
+            return out
+        if not takes:
+            self.fail(at, f"sensor {name!r}: {_article(kind.name)} reads the same anywhere and in any "
+                          "orientation, so it takes no pose from a link; remove 'link'")  # fmt: skip
+            return out
+        pose = None
+        if not isinstance(link, str) or not link:
+            self.fail(at, f"expected the name of a URDF link, got {_describe(link)}")
+        elif self.robot is _NO_URDF:
+            self.fail(at, f"sensor {name!r} names link {link!r}, but the layout names no URDF: "
+                          'add urdf = "robot.urdf" and base_link = "base_link" at the top')  # fmt: skip
+        elif self.robot is not None:  # else the URDF's problem is reported once, at urdf
+            try:
+                pose = self.robot.pose(link, self.base_link)
+            except UrdfProblem as exc:
+                self.fail(at, f"sensor {name!r}: {exc}")
+        for key, value in zip(("position", "rotation"), pose or ((0.0, 0.0, 0.0),) * 2):
+            if key in takes:  # zeros after a problem: the other keys are still checked, the sensor is not made
+                out[key] = list(value)
+        return out
 
     def unit_warnings(self, tables: list, sensors: tuple) -> tuple:
         """Values that read like another unit: a field in microtesla or gauss,
@@ -479,6 +562,8 @@ class _Checker:
             self.fail(_join(where, "type"), f"unknown sensor type {kind_name!r}{extra}")
             return None
         kind = REGISTRY[kind_name]
+        if "link" in table:
+            table = self.linked(table, where, kind, table.get("name", f"{kind_name}{counts.get(kind_name, 0) + 1}"))
         for key in table:
             if key in kind.allowed_keys:
                 continue
@@ -498,8 +583,6 @@ class _Checker:
                 f"expected a plain identifier (letters, digits, '_'), got {_describe(name)}",
             )
         kwargs["name"] = name
-        if not kind.selectable_axes:
-            kwargs["axes"] = kind.rows
         options = {}
         # shared keys first, in a fixed order, so that messages come in the order of a table
         ordered = sorted(kind.keys, key=lambda k: _KEY_ORDER.index(k.name) if k.name in _KEY_ORDER else 99)
@@ -512,6 +595,8 @@ class _Checker:
             if key in options and not kwargs.get("bias"):
                 self.fail(_join(where, key), f"{key} describes the bias: it needs bias = true")
         kwargs["options"] = tuple(sorted(options.items()))
+        if not kind.selectable_axes:
+            kwargs["axes"] = kind.row_labels(options)
         if len(self.problems) > before:
             return None
         return Sensor(**kwargs)
@@ -652,6 +737,10 @@ class _Checker:
             return None
         out = [self.triple(p, f"mounting.points[{i}]") for i, p in enumerate(pts)]
         return None if None in out else Mounting(points=tuple(out))
+
+
+#: A layout without ``urdf``: no sensor may name a link.
+_NO_URDF = object()
 
 
 def _reserved(name: str) -> str | None:
