@@ -21,10 +21,10 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from observa.model.kinematics import rotation_zyx_rad
+from observa.model.kinematics import rotation_zyx_rad, zyx_from_matrix
 from observa.layout import Layout
 from observa.model.physical import ANGLES, PhysicalModel, random_state
-from observa.sensors import REGISTRY
+from observa.sensors import REGISTRY, measurement_order
 
 STARTS = 24
 ITERATIONS = 80
@@ -38,10 +38,33 @@ class Ambiguity:
 
 def _weights(layout: Layout, model: PhysicalModel) -> np.ndarray:
     w = []
-    for s in layout.sensors:
+    for s in measurement_order(layout):  # the order of the model's rows
         sd = s.noise_sd or REGISTRY[s.type].noise  # a zero noise still needs a finite weight
         w += [1.0 / sd] * len(s.axes)
     return np.array(w)
+
+
+def _world_scale(layout: Layout, truth: np.ndarray) -> float | None:
+    """How far the known world points of the layout (a beacon, landmarks:
+    keys in metres) lie from the true position; ``None`` without any.  A
+    second pose that sees them alike (perspective-three-point) is that far
+    off, beyond the reach of starts near the truth."""
+    points = []
+    for s in layout.sensors:
+        for key in REGISTRY[s.type].keys:
+            value = s.option(key.name)
+            if key.form in ("triple", "points") and key.limit and key.limit[1] == "m" and value is not None:
+                points += [value] if key.form == "triple" else list(value)
+    if not points:
+        return None
+    return float(np.linalg.norm(np.array(points, float) - truth[:3], axis=1).max())
+
+
+def _readable(layout: Layout, x: np.ndarray) -> bool:
+    """Every sensor has a reading at ``x`` (a camera's landmarks in front of
+    it, a rangefinder's ray on the floor): a state where one has none is no
+    ambiguity, even if the formula agrees."""
+    return all(REGISTRY[s.type].valid is None or REGISTRY[s.type].valid(s, layout, x[:18]) for s in layout.sensors)
 
 
 def _solve(model, x, free, z, weights) -> tuple[np.ndarray, float]:
@@ -90,18 +113,21 @@ def find_ambiguities(layout: Layout, observable: tuple, seed: int = 0, starts: i
     rng = np.random.default_rng(seed + 11)
     names = [model.states[j] for j in free]
     reference = _meaning(model, truth, names)
+    scale = _world_scale(layout, truth)
     found: list = []
-    for _ in range(starts):
+    for k in range(starts):
         start = truth.copy()
         for j, s in zip(free, names):
             if s == "pitch":
                 start[j] = rng.uniform(-1.4, 1.4)
             elif s in ANGLES:
                 start[j] = rng.uniform(-np.pi, np.pi)
+            elif s in ("p_x", "p_y", "p_z") and scale is not None and k % 2:  # every other start: as far as the world points
+                start[j] = truth[j] + rng.normal(0, scale)
             else:
                 start[j] = truth[j] + rng.normal(0, 1.0 + abs(truth[j]))
         x, cost = _solve(model, start, free, z, weights)
-        if cost > 1e-16 * max(1.0, float((weights * z) @ (weights * z))):
+        if cost > 1e-16 * max(1.0, float((weights * z) @ (weights * z))) or not _readable(layout, x):
             continue
         meaning = _meaning(model, x, names)
         differs = tuple(k for k in reference if np.abs(np.asarray(meaning[k]) - reference[k]).max() > 1e-4)
@@ -112,7 +138,11 @@ def find_ambiguities(layout: Layout, observable: tuple, seed: int = 0, starts: i
         found.append((x, meaning, differs))
     out = []
     for x, _, differs in found:
-        state = {s: float(np.degrees(x[j])) if s in ANGLES else float(x[j]) for j, s in zip(free, names)}
+        state = {s: float(x[j]) for j, s in zip(free, names)}
+        if all(a in names for a in ANGLES):  # the chart's own angles (pitch within 90 degrees), not an alias
+            state.update(zip(ANGLES, zyx_from_matrix(rotation_zyx_rad(*x[9:12]))))
+        else:  # the angles not searched stay at the truth: only turns of 360 degrees are aliases
+            state.update({a: float((np.degrees(state[a]) + 180.0) % 360.0 - 180.0) for a in ANGLES if a in state})
         pretty = tuple("attitude" if k in ("R", "R3") else k for k in differs)
         out.append(Ambiguity(state, pretty))
     return tuple(out)

@@ -170,6 +170,7 @@ class Trajectory:
     rate: np.ndarray  # (T, 3) body rates
     gravity: np.ndarray  # (3,) world gravity
     h: float
+    frame: str = "FLU"  # the layout's body frame: its world is ENU (z up) or NED (z down)
 
     @property
     def attitude(self) -> np.ndarray:
@@ -215,14 +216,14 @@ def record(layout, motion: Motion, duration: float, rate: float, seed: int = 0, 
     alpha = np.tensordot(_D1, w_grid, axes=1) / h
     vel = np.tensordot(_D1, pos, axes=1) / h
     acc = np.tensordot(_D2, pos, axes=1) / h**2
-    traj = Trajectory(pos, R, w, gravity_world(layout.frame, layout.gravity), h)
+    traj = Trajectory(pos, R, w, gravity_world(layout.frame, layout.gravity), h, layout.frame)
     readings, noise, biases = [], [], {}
     for s in measurement_order(layout):
         kind = REGISTRY[s.type]
         if kind.simulate is None:
             raise NotImplementedError(f"sensor kind {s.type!r} has no simulate()")
         sd = s.noise_sd
-        cols = [0] if s.axes == ("",) else ["xyz".index(a) for a in s.axes]
+        cols = kind.columns(s)
         body = kind.simulate(s, traj)[:, cols]
         if s.bias:
             spread = s.option("bias_sigma", kind.bias_spread)  # the turn-on bias, drawn once

@@ -123,7 +123,7 @@ class PhysicalModel:
         parts, jacobians = [h], [H]
         for s in self.nonlinear:
             z, J = reading_and_jacobian(s, self.layout, x[:18])
-            rows = [0] if s.axes == ("",) else ["xyz".index(a) for a in s.axes]
+            rows = REGISTRY[s.type].columns(s)
             full = np.zeros((len(rows), len(self.states)))
             full[:, :18] = np.asarray(J, float)[rows]
             parts.append(np.asarray(z, float)[rows])

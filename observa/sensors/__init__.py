@@ -11,12 +11,19 @@ from __future__ import annotations
 from functools import lru_cache, partial
 
 from observa.sensors import accelerometer, depth, gyroscope, magnetometer, zero_rate
+from observa.sensors import landmark, range, rangefinder  # noqa: A004 (range the kind; no builtin range() here)
 from observa.sensors.base import Derivation
 from observa.sensors.kind import SensorKind
 from observa.sensors.tables import Template
 
 REGISTRY: dict[str, SensorKind] = {
-    m.KIND.name: m.KIND for m in (accelerometer, gyroscope, magnetometer, depth, zero_rate)
+    m.KIND.name: m.KIND
+    for m in (
+        accelerometer, gyroscope, magnetometer, depth, zero_rate,
+        rangefinder,
+        range,
+        landmark,
+    )  # fmt: skip
 }
 
 

@@ -53,6 +53,10 @@ class SensorKind:
         The unit of its reading (and of its biases), SI.
     rows : tuple of str
         Axis labels of its readings (``("",)`` for a scalar).
+    rows_for : Callable[[dict], tuple] or None
+        For a kind whose number of readings depends on its keys (a camera's
+        two per landmark): a sensor's row labels from its options; ``rows``
+        is then their pattern.  ``reading`` and ``simulate`` give them all.
     simulate : Callable[[Sensor, Trajectory], ndarray]
         Its full reading ``(T, rows)`` computed from a simulated trajectory
         (:class:`observa.filter.simulate.Trajectory`: finite differences of
@@ -69,6 +73,11 @@ class SensorKind:
         shared point, line, plane and parallel-axes checks), as sentences.
     needs_rest : bool
         Its reading is only true at rest (a calibration pseudo-sensor).
+    valid : Callable[[Sensor, Layout, ndarray], bool] or None
+        Whether a reading exists at the kinematic states (a rangefinder's
+        ray meets the floor, a camera's landmarks are in front of it), for
+        a kind whose ``h`` is defined beyond them; the ambiguity search
+        keeps only states where every reading exists.
     """
 
     name: str
@@ -80,12 +89,14 @@ class SensorKind:
     reading: Callable | None = None
     jacobian: Callable | None = None
     rows: tuple = ("x", "y", "z")
+    rows_for: Callable | None = None
     simulate: Callable | None = None
     noise: float = 0.01
     bias_spread: float = 0.01
     bias_prior: float = 0.05
     geometry: Callable | None = None
     needs_rest: bool = False
+    valid: Callable | None = None
 
     def __post_init__(self):
         if (self.derive is None) == (self.reading is None):
@@ -107,6 +118,17 @@ class SensorKind:
     @property
     def selectable_axes(self) -> bool:
         return AXES in self.keys
+
+    def row_labels(self, options: dict) -> tuple:
+        """The row labels of one sensor of this kind with these options."""
+        return self.rows if self.rows_for is None else tuple(self.rows_for(options))
+
+    def columns(self, sensor) -> list:
+        """Where ``sensor``'s readings sit among the kind's full reading
+        (``reading`` and ``simulate`` give every row; ``axes`` may keep some)."""
+        if self.selectable_axes:
+            return [self.rows.index(a) for a in sensor.axes]
+        return list(range(len(sensor.axes)))
 
     @property
     def key_names(self) -> tuple:

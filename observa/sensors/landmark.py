@@ -1,0 +1,86 @@
+"""Landmark camera: bearings to known world points, as normalised image
+coordinates.
+
+The camera sits at its point ``r + R p`` and looks along the **+x axis of
+its own frame** (turned by the mounting rotation ``M``, so by default it
+looks forward; this is observa's x-forward convention, not the z-forward
+one of OpenCV).  A landmark ``l`` (layout key ``landmarks``, world metres:
+ENU for FLU layouts, NED for FRD ones) is at
+
+    c = M^T R^T (l - (r + R p))
+
+in the camera frame, and the camera reads ``u = c_y / c_x``,
+``v = c_z / c_x``: two rows per landmark, ``u0 v0 u1 v1 ...`` in the
+order of the list (the tangents of the bearing, dimensionless; at a focal
+length of f pixels, one pixel is 1/f).
+
+A landmark behind the camera (``c_x < 0``) or beside it (``c_x = 0``) is
+not seen by a real camera; the layout may still place one there at the
+default state (the operating point moves the body anyway), and the model
+then reads the point reflected through the camera centre, ``-c``, which
+has the same ratios.  Use layouts and motions that keep the landmarks in
+front.  Not polynomial in the emission view's feature states (quotients):
+the kind gives ``h`` itself and the emission view leaves it out.
+
+Three known points fix the camera's position and attitude locally, but not
+globally: perspective-three-point has up to four solutions, and
+``observa rank --view local --ambiguities`` finds the others.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+from observa.model.kinematics import rotation_zyx, rotation_zyx_array
+from observa.sensors.keys import POSITION, POSITION_LIMIT, ROTATION, Key
+from observa.sensors.kind import SensorKind
+
+LANDMARKS = Key("landmarks", "points", "the known world points it sees, [[x, y, z], ...], metres",
+                required=True, limit=POSITION_LIMIT)  # fmt: skip
+
+
+def rows_for(options: dict) -> tuple:
+    """``u0 v0 u1 v1 ...``: two rows per landmark."""
+    return tuple(f"{c}{i}" for i in range(len(options.get("landmarks") or ())) for c in "uv")
+
+
+def reading(sensor, layout, x):
+    """``(c_y / c_x, c_z / c_x)`` per landmark at the kinematic states ``x``
+    (numpy, complex-safe)."""
+    R = rotation_zyx_array(x[9], x[10], x[11])
+    camera = x[0:3] + R @ np.array(sensor.numeric_position(), float)
+    c = (np.array(sensor.option("landmarks"), float) - camera) @ R @ rotation_zyx(*sensor.rotation)  # rows: c^T
+    return (c[:, 1:3] / c[:, 0:1]).ravel()
+
+
+def valid(sensor, layout, x) -> bool:
+    """Every landmark is in front of the camera (``c_x > 0``)."""
+    R = rotation_zyx_array(x[9], x[10], x[11])
+    camera = x[0:3] + R @ np.array(sensor.numeric_position(), float)
+    c = (np.array(sensor.option("landmarks"), float) - camera) @ R @ rotation_zyx(*sensor.rotation)
+    return bool(np.all(c[:, 0] > 0))
+
+
+def simulate(sensor, traj):
+    """Each landmark's offset from the simulated camera point, into the
+    camera frame, divided by its depth along the camera's axis."""
+    camera = traj.point_position(traj.body_point(sensor))
+    out = []
+    for landmark in sensor.option("landmarks"):
+        c = traj.to_sensor(sensor, np.asarray(landmark, float) - camera)
+        out += [c[:, 1] / c[:, 0], c[:, 2] / c[:, 0]]
+    return np.stack(out, axis=1)
+
+
+KIND = SensorKind(
+    name="landmark",
+    unit="1",
+    measures="bearings to known world points: normalised image coordinates (looking along +x)",
+    keys=(POSITION, ROTATION, LANDMARKS),
+    reading=reading,
+    rows=("u", "v"),
+    rows_for=rows_for,
+    simulate=simulate,
+    valid=valid,
+    noise=2e-3,
+)
