@@ -17,7 +17,7 @@ import sys
 import click
 
 from observa import __version__
-from observa.cli import deps, matrix, minimum, rank, schema, sensors, sigma, verify
+from observa.cli import deps, matrix, minimum, rank, resolve, schema, sensors, sigma, verify
 
 EXIT_BUG = 70  # EX_SOFTWARE: anything we did not mean to raise
 
@@ -35,7 +35,7 @@ def cli(debug: bool) -> None:
 
 
 for _command in (rank.rank, deps.deps, verify.verify, sigma.sigma, minimum.minimum, matrix.matrix,
-                 sensors.sensors, schema.schema):  # fmt: skip
+                 resolve.resolve, sensors.sensors, schema.schema):  # fmt: skip
     cli.add_command(_command)
 
 

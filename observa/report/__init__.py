@@ -20,7 +20,7 @@ import json
 from observa.render.text import linear_text
 
 #: the commands whose output has a schema (``observa schema --list``)
-COMMANDS = ("rank", "deps", "minimum", "verify", "sigma", "matrix", "sensors")
+COMMANDS = ("rank", "deps", "minimum", "verify", "sigma", "matrix", "sensors", "resolve")
 
 
 def to_json(command: str, result, **context) -> dict:
@@ -290,6 +290,26 @@ def sigma_json(b) -> dict:
     }
 
 
+def resolve_json(r) -> dict:
+    """``observa resolve``: each sensor's pose in numbers, position in metres
+    (a symbol stays its name), rotation in degrees (roll, pitch, yaw, sensor
+    to body); ``null`` for what its kind does not take; ``link``: the URDF
+    link the pose came from."""
+    from observa.sensors import REGISTRY
+
+    def pose(sensor, key):
+        return list(getattr(sensor, key)) if key in REGISTRY[sensor.type].key_names else None
+
+    return {
+        "layout": r.layout.source,
+        "frame": r.layout.frame,
+        "urdf": r.urdf,
+        "base_link": r.base_link,
+        "sensors": [{"name": s.name, "type": s.type, "position": pose(s, "position"), "rotation": pose(s, "rotation"),
+                     "link": link} for s, link in zip(r.layout.sensors, r.links)],  # fmt: skip
+    }
+
+
 _BUILDERS = {
     "rank": _rank,
     "sigma": sigma_json,
@@ -298,4 +318,5 @@ _BUILDERS = {
     "verify": verify_json,
     "matrix": matrix_json,
     "sensors": sensors_json,
+    "resolve": resolve_json,
 }

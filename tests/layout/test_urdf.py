@@ -61,7 +61,7 @@ def test_bad_urdf_layout_problems(name):
 
 
 @pytest.mark.parametrize("name", sorted(EXPECTED))
-@pytest.mark.parametrize("command", ["rank"])
+@pytest.mark.parametrize("command", ["rank", "resolve"])
 def test_bad_urdf_layout_is_exit_2_with_the_message(name, command):
     path = BAD / name
     result = run_cli(command, str(path))

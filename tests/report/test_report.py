@@ -31,6 +31,7 @@ CONTRACT = {
     "matrix": ("states", "measurements", "matrix"),
     "sensors": ("sensors",),
     "sigma": ("states", "times", "sigma", "steady_state", "units"),
+    "resolve": ("sensors",),
 }
 
 
@@ -113,6 +114,13 @@ def test_matrix_output_follows_its_schema(name):
     assert_valid("matrix", output("matrix", layout(name)))
 
 
+@pytest.mark.parametrize("name", LAYOUTS + ["urdf/imu_dvl"])
+def test_resolve_output_follows_its_schema(name):
+    data = output("resolve", layout(name))
+    assert_valid("resolve", data)
+    assert not validator("resolve").is_valid({**data, "sensors": [{**data["sensors"][0], "position": [1, 2]}]})
+
+
 def test_sensors_output_follows_its_schema():
     assert_valid("sensors", output("sensors"))
 
@@ -152,6 +160,7 @@ CASES = {
     "matrix": ("matrix", "depth3"),
     "sensors": ("sensors",),
     "sigma": ("sigma", "depth4", "--duration", "2", "--rate", "20"),
+    "resolve": ("resolve", "robosub"),
 }
 
 
