@@ -58,6 +58,12 @@ MAX_SAMPLES = 1_000_000
 MAX_STATE_SAMPLES = 30_000_000
 WIDEN = 10.0
 SHRINK = 0.3
+#: The standard EKF may sit above the bound (it wastes information) but not
+#: more than this far below it (it would be inconsistent).
+BAND = 3.0
+#: A bound within this factor of the learnt line is borderline: the filter
+#: may fall on either side of the line without disagreeing.
+NEAR = 1.5
 @dataclass(frozen=True)
 class Judged:
     """Sigmas along one direction: the filter's, with a 10x prior, the
@@ -92,6 +98,26 @@ class StateCheck:
     standard_converged: bool  # the standard EKF (linearised at its estimates) learnt along the same direction
     judged: "Judged"  # what the judgement read: the state's own sigmas, or those along `hidden`
     hidden: dict | None = None  # for a state not observable: the hidden direction judged, {state: coefficient}
+    tier: str = ""  # the dynamic view's tier: any_motion, smooth_motion or never
+    standard: "Judged | None" = None  # the standard EKF's sigmas along the same direction
+
+    @property
+    def expected(self) -> bool:
+        """The bound says it is learnt within the run: the Cramér–Rao σ (the
+        filter linearised about the truth) falls well below its prior and
+        does not follow a wider one."""
+        return self.judged.learnt
+
+    @property
+    def consistent(self) -> bool:
+        """The standard EKF's σ is not far below the bound: a filter more
+        confident than the bound allows is fooling itself."""
+        return self.standard is None or self.standard.sigma >= self.judged.sigma / BAND
+
+    @property
+    def slow(self) -> bool:
+        """Observable whatever the motion, but not learnt within this run."""
+        return self.tier == "any_motion" and not self.expected
 
     @property
     def within_3_sigma(self) -> bool:
@@ -196,12 +222,19 @@ def verify(layout: Layout, motion: str = "excite", duration: float = 60.0, rate:
             d = d / d[j]
             direction = {model.states[i]: float(c) for i, c in enumerate(d) if abs(c) > 1e-9}
             judged = along(d)
-        converged = judged.learnt
         em = predicted.emission.get(s)
-        standard_ok = along(d, (standard, standard_wide)).learnt  # the same judgement of the standard EKF
-        checks.append(StateCheck(s, verdict, em, converged, converged == (verdict == "observable"),
+        std = along(d, (standard, standard_wide))  # the same judgement of the standard EKF
+        tier = predicted.tier.get(s, "")
+        # The prediction is the bound's, by the number (whatever the tier); the evidence is
+        # the standard EKF, linearised at its own estimates, learning it and staying consistent
+        # with the bound; a tier of never must not be contradicted by the bound.
+        converged = std.learnt and std.sigma >= judged.sigma / BAND
+        line = SHRINK * min(judged.prior, judged.uninformed)
+        borderline = line / NEAR <= judged.sigma <= line * NEAR  # the bound sits at the line: either is fair
+        agrees = (converged == judged.learnt or borderline) and not (tier == "never" and judged.learnt)
+        checks.append(StateCheck(s, verdict, em, converged, agrees,
                                  float(narrow.errors[0, j]), float(narrow.errors[-1, j]),
                                  float(narrow.sigmas[-1, j]), float(wide.sigmas[-1, j]), float(sigma0[j]),
-                                 float(np.sqrt(free[j, j])), standard_ok, judged, direction))  # fmt: skip
+                                 float(np.sqrt(free[j, j])), std.learnt, judged, direction, tier, std))  # fmt: skip
     return VerifyReport(layout.name or layout.source, motion, duration, rate, seed, tuple(checks),
                         narrow.times, narrow.errors, narrow.sigmas)  # fmt: skip

@@ -19,6 +19,13 @@ def number(x) -> str:
     return f"{x:.2g}"
 
 
+def print_lines_plain(con, head: str, items) -> None:
+    from observa.render.text import wrap_items
+
+    for line in wrap_items(head, list(items), con.width):
+        con.print(escape(line))
+
+
 def render_verify(v, quiet: bool = False, verbose: bool = False, units: dict | None = None) -> None:
     from rich import box
     from rich.table import Table
@@ -26,7 +33,7 @@ def render_verify(v, quiet: bool = False, verbose: bool = False, units: dict | N
     from observa.report.units import shown_unit, shown_value
 
     con = out()
-    summary = f"{sum(c.agrees for c in v.checks)} of {len(v.checks)} states agree with the dynamic view"
+    summary = f"{sum(c.agrees for c in v.checks)} of {len(v.checks)} states: the filter learns what the bound predicts"
     if quiet:
         con.print(f"{escape(v.layout)}: {summary}", soft_wrap=True)  # --quiet: one line, for scripts
         return
@@ -39,31 +46,42 @@ def render_verify(v, quiet: bool = False, verbose: bool = False, units: dict | N
               f"seed {v.seed}")  # fmt: skip
     con.print(f"[bold]{summary}[/bold] ({v.agreement:.0%})")
     table = Table(box=box.SIMPLE_HEAD, padding=(0, 1), pad_edge=False)
+    tiers = {"any_motion": "any", "smooth_motion": "smooth", "never": "never", "": "—"}
     table.add_column("state", no_wrap=True)
-    table.add_column("view says", no_wrap=True)
-    table.add_column("learnt", no_wrap=True)
-    table.add_column("agrees", no_wrap=True)
-    for col in ("error", "σ"):
+    table.add_column("tier", no_wrap=True)
+    table.add_column("bound", no_wrap=True)
+    table.add_column("EKF", no_wrap=True)
+    table.add_column("ok", no_wrap=True)
+    for col in ("σ bound", "σ EKF"):
         table.add_column(col, no_wrap=True, justify="right")
     table.add_column("unit", no_wrap=True)
     for c in v.checks:
+        star = "" if c.hidden is None else "*"
+        std = c.standard.sigma if c.standard is not None else float("nan")
         table.add_row(
-            c.state, c.predicted,
-            ("yes" if c.converged else "no") + ("" if c.hidden is None else "*"),
+            c.state, tiers.get(c.tier, c.tier),
+            ("learns" if c.expected else "not") + star,
+            "learnt" if c.converged else "not",
             "[green]yes[/]" if c.agrees else "[red]NO[/]",
-            number(shown_value(c.state, c.final_error)), number(shown_value(c.state, c.sigma)), escape(unit(c.state)),
+            number(shown_value(c.state, c.judged.sigma)), number(shown_value(c.state, std)), escape(unit(c.state)),
         )  # fmt: skip
     con.print(table)
     con.print(
-        "learnt: the filter's σ fell well below its prior's; *: judged along the hidden direction the view "
-        "names through the state. error, σ: the state's own at the end of the run."
+        "tier: the dynamic view's (any motion, smooth motion only, never). bound: whether the Cramér–Rao σ "
+        "at the end falls well below the prior's; EKF: whether a standard EKF, linearised at its own "
+        "estimates, learnt it without being more confident than the bound allows (σ at most 3× below it). "
+        "*: along the hidden direction the view names through the state."
     )
+    slow = [c.state for c in v.checks if c.slow]
+    if slow:
+        print_lines_plain(con, "observable, but too slowly for this run:", slow)
     if v.false_confidence:
         con.print(
             f"[yellow]a standard EKF (linearised at its own estimates) grows confident about "
             f"{escape(' '.join(v.false_confidence))}, which the layout cannot observe[/yellow]"
         )
-    con.print("dynamic view: a and alpha may change in any way (unknown inputs); biases are constant")
+    con.print("The bound assumes the filter's motion model (random-walk a and alpha) along this trajectory; "
+              "the tiers: a and alpha may change in any way (any motion) or change smoothly.")
     if not verbose:
         return
     short = {"observable": "observable", "confounded": "confounded", "unseen": "unseen", None: "—"}

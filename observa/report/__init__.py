@@ -186,7 +186,9 @@ def verify_json(v, units: dict | None = None) -> dict:
              "sigma_uninformed": c.sigma_uninformed, "within_3_sigma": c.within_3_sigma,
              "judged_on": "state" if c.hidden is None else "hidden direction", "hidden_direction": c.hidden,
              "judged": {"sigma": c.judged.sigma, "sigma_wide_prior": c.judged.sigma_wide,
-                        "prior": c.judged.prior, "sigma_uninformed": c.judged.uninformed}}
+                        "prior": c.judged.prior, "sigma_uninformed": c.judged.uninformed},
+             "tier": c.tier or None, "expected": c.expected, "slow": c.slow, "consistent": c.consistent,
+             "standard_sigma": c.standard.sigma if c.standard is not None else None}
             for c in v.checks
         ],  # fmt: skip
         "agreement": v.agreement,
