@@ -53,10 +53,12 @@ _API = {
 
 
 def __getattr__(name: str):
-    if name in _API:
-        import importlib
+    import importlib
 
+    if name in _API:
         return getattr(importlib.import_module(_API[name]), name)
+    if name == "threads":  # observa.threads.one_blas_thread(), as the README shows
+        return importlib.import_module("observa.threads")
     raise AttributeError(f"module 'observa' has no attribute {name!r}")
 
 

@@ -78,8 +78,10 @@ def main(argv: list[str] | None = None) -> None:
         sys.stderr.write("observa: aborted\n")
         code = 1
     except ObservaError as exc:
-        if debug:
-            raise
+        if debug:  # the traceback, and still the exit code of bad input
+            import traceback
+
+            traceback.print_exc()
         from observa.render.terminal import error
 
         error(str(exc))
@@ -88,7 +90,9 @@ def main(argv: list[str] | None = None) -> None:
         code = 130
     except Exception as exc:  # a bug: say so plainly, keep the traceback for --debug
         if debug:
-            raise
+            import traceback
+
+            traceback.print_exc()
         sys.stderr.write(
             f"observa: internal error ({type(exc).__name__}: {exc}); this is a bug, "
             "run again with --debug for the traceback\n"

@@ -79,7 +79,9 @@ def warn(lines) -> None:
     import sys
 
     for line in lines:
-        sys.stderr.write(f"observa: warning: {line}\n")
+        from observa.render.terminal import wrapped
+
+        sys.stderr.write(wrapped(f"observa: warning: {line}") + "\n")
 
 
 def view_named(name: str):

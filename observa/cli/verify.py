@@ -88,8 +88,9 @@ def _check_plot(path: str) -> None:
     from pathlib import Path
 
     if importlib.util.find_spec("matplotlib") is None:
-        raise UsageError("--plot needs matplotlib: pip install matplotlib (or, in a clone of observa, "
-                         "pip install '.[plot]')")  # fmt: skip
+        from observa.render.terminal import PLOT_HINT
+
+        raise UsageError(f"--plot {PLOT_HINT}")
     folder = Path(path).resolve().parent
     if not folder.is_dir():
         raise UsageError(f"--plot {path}: no folder {folder}")

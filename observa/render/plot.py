@@ -19,7 +19,9 @@ def plot(report, states: tuple, path: str, units: dict | None = None) -> None:
         matplotlib.use("Agg")
         import matplotlib.pyplot as plt
     except ImportError:
-        raise InputError("the plot needs matplotlib: pip install 'observa-sensors[plot]'") from None
+        from observa.render.terminal import PLOT_HINT
+
+        raise InputError(f"the plot {PLOT_HINT}") from None
     n = len(states)
     cols = 3
     rows = (n + cols - 1) // cols

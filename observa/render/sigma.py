@@ -76,7 +76,9 @@ def plot_sigma(b, path: str) -> None:
         matplotlib.use("Agg")
         import matplotlib.pyplot as plt
     except ImportError:
-        raise UsageError("--plot needs matplotlib: pip install matplotlib") from None
+        from observa.render.terminal import PLOT_HINT
+
+        raise UsageError(f"--plot {PLOT_HINT}") from None
     groups = {}
     for j, s in enumerate(b.states):
         groups.setdefault(shown_unit(s) if s in ("roll", "pitch", "yaw") else b.units.get(s, ""), []).append((j, s))

@@ -42,6 +42,28 @@ def _finite(value):
     return value
 
 
+#: How to get matplotlib for ``--plot`` (not a core dependency).
+PLOT_HINT = "needs matplotlib: pip install matplotlib (or, in a clone of observa, pip install '.[plot]')"
+
+
+def wrapped(text: str) -> str:
+    """``text`` wrapped at the terminal's width when stderr is a terminal,
+    continuations indented; piped into a log or a script, each problem stays
+    one line (``file: key: message``), to be read by grep and CI annotators."""
+    import shutil
+    import textwrap
+
+    if not sys.stderr.isatty():
+        return text
+    width = shutil.get_terminal_size((80, 24)).columns
+    out = []
+    for line in text.split("\n"):
+        out.extend(textwrap.wrap(line, width, subsequent_indent="  ", break_long_words=False,
+                                 break_on_hyphens=False) or [""])  # fmt: skip
+    return "\n".join(out)
+
+
 def error(message: str) -> None:
     """A clean error on stderr (plain text: it may be piped into a CI log)."""
-    sys.stderr.write(f"observa: error: {message}\n" if "\n" not in message else f"observa: error:\n{message}\n")
+    text = f"observa: error: {message}" if "\n" not in message else f"observa: error:\n{message}"
+    sys.stderr.write(wrapped(text) + "\n")

@@ -36,10 +36,9 @@ def test_every_usage_error_is_observa_style():
 
 
 def test_debug_after_the_command_shows_the_traceback():
-    from observa.errors import LayoutError
-
-    with pytest.raises(LayoutError, match="no such file"):
-        run_cli("rank", "nope.toml", "--debug")
+    result = run_cli("rank", "nope.toml", "--debug")
+    assert result.returncode == 2  # still bad input, not a failed check
+    assert "Traceback" in result.stderr and "observa: error: nope.toml: no such file" in result.stderr
 
 
 def test_samples_beyond_memory_are_exit_2():

@@ -272,7 +272,7 @@ def test_verify_plot_errors_are_exit_2(tmp_path):
                      "--plot", str(tmp_path / "missing" / "run.png"))  # fmt: skip
     assert result.returncode == 2 and "Traceback" not in result.stderr
     # without the plot extra the message says how to get it; with it, which folder is missing
-    assert ("needs matplotlib: pip install 'observa-sensors[plot]'" in result.stderr
+    assert ("needs matplotlib: pip install matplotlib" in result.stderr
             or f"no folder {tmp_path / 'missing'}" in result.stderr)  # fmt: skip
 
 
