@@ -44,7 +44,8 @@ def feature_expressions():
 
     ``phi`` is what :data:`observa.model.physical.FEATURES` names: body
     acceleration ``R^T a``, ``alpha``, the rate products, the entries of
-    ``R(roll, pitch, yaw)`` (Z-Y-X), ``w`` and ``p_z``.
+    ``R(roll, pitch, yaw)`` (Z-Y-X), ``w``, body velocity ``R^T v`` and the
+    world position ``p_x p_y p_z``.
     """
     import sympy as sp
 
@@ -63,8 +64,9 @@ def feature_expressions():
     w = sp.Matrix([s["w_x"], s["w_y"], s["w_z"]])
     alpha = sp.Matrix([s["alpha_x"], s["alpha_y"], s["alpha_z"]])
     a_body = R.T * a_world
+    u_body = R.T * sp.Matrix([s["v_x"], s["v_y"], s["v_z"]])
     products = [w[0] ** 2, w[1] ** 2, w[2] ** 2, w[0] * w[1], w[0] * w[2], w[1] * w[2]]
-    phi = sp.Matrix([*a_body, *alpha, *products, *R, *w, s["p_z"]])
+    phi = sp.Matrix([*a_body, *alpha, *products, *R, *w, *u_body, s["p_x"], s["p_y"], s["p_z"]])
     return x, phi, phi.jacobian(x)
 
 

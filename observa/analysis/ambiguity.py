@@ -39,8 +39,8 @@ class Ambiguity:
 def _weights(layout: Layout, model: PhysicalModel) -> np.ndarray:
     w = []
     for s in measurement_order(layout):  # the order of the model's rows
-        sd = s.noise_sd or REGISTRY[s.type].noise  # a zero noise still needs a finite weight
-        w += [1.0 / sd] * len(s.axes)
+        kind = REGISTRY[s.type]
+        w += [1.0 / (sd or kind.noise) for sd in kind.noise_of(s)]  # a zero noise still needs a finite weight
     return np.array(w)
 
 

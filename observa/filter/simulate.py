@@ -222,7 +222,7 @@ def record(layout, motion: Motion, duration: float, rate: float, seed: int = 0, 
         kind = REGISTRY[s.type]
         if kind.simulate is None:
             raise NotImplementedError(f"sensor kind {s.type!r} has no simulate()")
-        sd = s.noise_sd
+        sd = np.array(kind.noise_of(s))  # per reading (a GNSS fix: horizontal and vertical)
         cols = kind.columns(s)
         body = kind.simulate(s, traj)[:, cols]
         if s.bias:
@@ -236,7 +236,7 @@ def record(layout, motion: Motion, duration: float, rate: float, seed: int = 0, 
                            for k, a in enumerate(s.axes)})  # fmt: skip
             body = body + track
         readings.append(body + rng.normal(0.0, sd, body.shape))
-        noise += [sd] * body.shape[1]
+        noise += list(sd)
     bias_track = np.stack(list(biases.values()), axis=1) if biases else np.zeros((len(times), 0))
     truth = np.hstack([pos[4], vel, acc, coords[4][:, 3:6], w, alpha, bias_track])
     biases = {name: float(track[0]) for name, track in biases.items()}  # the turn-on values

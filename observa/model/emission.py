@@ -71,7 +71,7 @@ class EmissionModel:
     @property
     def noise(self) -> np.ndarray:
         """Standard deviation of each row's reading (the layout's, or the kind's default)."""
-        return np.array([b.sensor.noise_sd for b in self.blocks for _ in b.rows], dtype=float)
+        return np.array([sd for b in self.blocks for sd in REGISTRY[b.sensor.type].noise_of(b.sensor)], dtype=float)
 
     @property
     def symbols(self) -> tuple:
@@ -276,7 +276,7 @@ def build_emission(layout: Layout, centripetal: str | None = None) -> EmissionMo
         columns = []
         for name in tpl.states:
             if name in LOCAL_BIAS:
-                axis = name[-1]
+                axis = name[-1] if s.axes != ("",) else ""  # a scalar's one bias is b_<sensor>
                 columns.append(index[bias_state(s.name, axis)] if axis in s.axes else -1)
             else:
                 columns.append(index[name])

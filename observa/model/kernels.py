@@ -596,3 +596,36 @@ def _cached(dispatcher, sig) -> bool:
         return cache._index_key(sig, dispatcher.targetctx.codegen()) in cache._cache_file._load_index()
     except Exception:  # noqa: BLE001 - numba's private cache API changed, or no cache
         return True
+
+
+def _forget_an_old_feature_map() -> None:
+    """Drop this module's cached compilations when the feature map changed.
+
+    numba keys a cached function by the source of its own file, and the
+    kernels here inline :func:`features_into` from the generated
+    ``_features.py``: after ``tools/generate.py`` (or a checkout) changes
+    that file, they would go on loading the old map from the cache, silently
+    (a new feature group moved ``p_z``, and the local view lost it).  A note
+    of the map's hash beside the cache tells; when it differs, this module's
+    cache indexes are removed and the kernels compile afresh, once.
+    """
+    import hashlib
+    from pathlib import Path
+
+    try:
+        cache_dir = Path(h_and_jacobian._cache._cache_path)
+    except AttributeError:  # NUMBA_DISABLE_JIT, or numba's private cache API changed
+        return
+    digest = hashlib.sha256(Path(_features.__file__).read_bytes()).hexdigest()
+    note = cache_dir / "kernels.feature-map.sha256"
+    try:
+        if note.exists() and note.read_text() == digest:
+            return
+        for index in cache_dir.glob("kernels.*.nbi"):
+            index.unlink(missing_ok=True)
+        note.write_text(digest)
+    except OSError:  # a read-only cache: numba then keeps its own elsewhere
+        return
+
+
+_forget_an_old_feature_map()

@@ -8,7 +8,8 @@ SO(3) through its Euler chart; R's nine entries are never free here.
 Every reading is the emission row (derived and checked in
 :mod:`observa.sensors`, full physics) times the *feature map* ``phi(x)``:
 body acceleration ``R^T a``, ``alpha``, the rate products ``w_i w_j``, the
-entries of ``R(roll, pitch, yaw)``, ``w``, ``p_z`` and the biases.  So
+entries of ``R(roll, pitch, yaw)``, ``w``, body velocity ``u = R^T v``, the
+world position ``p`` and the biases.  So
 ``h(x) = H_e phi(x)`` and ``dh/dx = H_e dphi/dx``; ``phi`` and its Jacobian
 are derived with sympy by ``tools/generate.py``, which writes them out as
 :mod:`observa.model._features` (compiled with numba; no sympy at run time).
@@ -39,7 +40,8 @@ KINEMATIC = (
 )  # fmt: skip
 ANGLES = ("roll", "pitch", "yaw")
 #: Emission features that phi computes, in order (the full model's groups).
-FEATURES = GROUPS["a"] + GROUPS["alpha"] + GROUPS["products"] + GROUPS["R"] + GROUPS["w"] + GROUPS["p_z"]
+FEATURES = (GROUPS["a"] + GROUPS["alpha"] + GROUPS["products"] + GROUPS["R"] + GROUPS["w"] + GROUPS["u"]
+            + GROUPS["p_xy"] + GROUPS["p_z"])  # fmt: skip
 
 
 def phi_and_jacobian(x: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
@@ -85,7 +87,7 @@ class PhysicalModel:
     @property
     def noise(self) -> np.ndarray:
         """Standard deviation of each reading, in :attr:`measurements` order."""
-        extra = [s.noise_sd for s in self.nonlinear for _ in s.axes]
+        extra = [sd for s in self.nonlinear for sd in REGISTRY[s.type].noise_of(s)]
         return np.concatenate([self.emission.noise, np.array(extra, dtype=float)])
 
     @property

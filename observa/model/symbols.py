@@ -11,13 +11,19 @@ AXES = ("x", "y", "z")
 
 #: Emission state groups in canonical column order.  ``products`` depends on
 #: the centripetal model: ``full`` keeps all six products w_i*w_j, the seed's
-#: ``diagonal`` model only the squares.
+#: ``diagonal`` model only the squares.  ``u`` is the body-frame velocity
+#: ``R^T v`` (a DVL's), ``p_xy`` the world horizontal position (a GNSS
+#: fix's), which joins ``p_z`` so that the three read ``p_x p_y p_z``.  A
+#: layout's columns hold only the groups its sensors bring, so a group added
+#: here changes no column of a layout that does not use it.
 GROUPS = {
     "a": ("a_x", "a_y", "a_z"),
     "alpha": ("alpha_x", "alpha_y", "alpha_z"),
     "products": ("w_xx", "w_yy", "w_zz", "w_xy", "w_xz", "w_yz"),
     "R": tuple(f"R{i}{j}" for i in (1, 2, 3) for j in (1, 2, 3)),
     "w": ("w_x", "w_y", "w_z"),
+    "u": ("u_x", "u_y", "u_z"),
+    "p_xy": ("p_x", "p_y"),
     "p_z": ("p_z",),
 }
 GROUP_ORDER = tuple(GROUPS)
@@ -77,6 +83,8 @@ class Sym:
             c["a"] = vec(*GROUPS["a"])
             c["alpha"] = vec(*GROUPS["alpha"])
             c["w"] = vec(*GROUPS["w"])
+            c["u"] = vec(*GROUPS["u"])
+            c["p"] = vec(*GROUPS["p_xy"], *GROUPS["p_z"])
             c["R"] = [vec(*GROUPS["R"][3 * i : 3 * i + 3]) for i in range(3)]
             c["position"] = vec(*PARAMS["position"])
             c["rotation"] = [vec(*PARAMS["rotation"][3 * i : 3 * i + 3]) for i in range(3)]

@@ -64,6 +64,10 @@ class SensorKind:
         independent side of every cross-check.
     noise : float
         Default standard deviation when the layout gives none.
+    row_noise : Callable[[Sensor], list] or None
+        For a kind whose readings differ in noise (a GNSS fix: horizontal
+        and vertical): the σ of each of a sensor's kept rows.  Read through
+        :meth:`noise_of`.
     bias_spread : float
         Standard deviation of the constant biases the simulator draws.
     bias_prior : float
@@ -92,6 +96,7 @@ class SensorKind:
     rows_for: Callable | None = None
     simulate: Callable | None = None
     noise: float = 0.01
+    row_noise: Callable | None = None
     bias_spread: float = 0.01
     bias_prior: float = 0.05
     geometry: Callable | None = None
@@ -129,6 +134,12 @@ class SensorKind:
         if self.selectable_axes:
             return [self.rows.index(a) for a in sensor.axes]
         return list(range(len(sensor.axes)))
+
+    def noise_of(self, sensor) -> list:
+        """The standard deviation of each of ``sensor``'s readings (its axes' order)."""
+        if self.row_noise is not None:
+            return [float(v) for v in self.row_noise(sensor)]
+        return [sensor.noise_sd] * len(sensor.axes)
 
     @property
     def key_names(self) -> tuple:
