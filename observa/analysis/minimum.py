@@ -43,8 +43,14 @@ class MinimumReport:
     view: str = "emission"
 
 
-def type_layout(kind: str, n: int, options: dict, centripetal: str, source: str = "--with") -> Layout:
-    """``n`` generic sensors of one type with the given layout keys."""
+def type_layout(kind: str, n: int, options: dict, centripetal: str, source: str = "the sensor keys") -> Layout:
+    """``n`` generic sensors of one type with the given layout keys (not
+    ``type`` or ``name``: the analysis sets those)."""
+    from observa.errors import InputError
+
+    fixed = sorted(set(options) & {"type", "name"})
+    if fixed:
+        raise InputError(f"{', '.join(fixed)}: set by the analysis for each sensor, not a key to give")
     sensors = []
     for i in range(1, n + 1):
         table = {"type": kind, "name": f"{kind}{i}", **options}

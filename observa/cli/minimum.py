@@ -42,7 +42,10 @@ def minimum(target: str, view: str, centripetal: str | None, with_: tuple, max_c
 
         chosen = view_named(view)
         full_physics(chosen, centripetal)
-        report = minimum_for_type(target, parse_with(with_), centripetal or "full", max_count, chosen)
+        options = parse_with(with_)
+        if {"type", "name"} & set(options):
+            raise UsageError("--with type=... and --with name=...: minimum TYPE sets each sensor's type and name")
+        report = minimum_for_type(target, options, centripetal or "full", max_count, chosen)
         return emit(report, as_json, "minimum", render_minimum, quiet=quiet, verbose=verbose)
     if not Path(target).exists():
         hint = difflib.get_close_matches(target, list(REGISTRY), n=1, cutoff=0.5)

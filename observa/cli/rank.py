@@ -11,7 +11,7 @@ from observa.cli.options import VIEWS, UsageError, emit, full_physics, load_chec
 
 @click.command()
 @layout_options
-@click.option("--condition-time", type=click.FloatRange(0), default=CONDITION_SECONDS, show_default=True,
+@click.option("--condition-time", type=click.FloatRange(0, 3600), default=CONDITION_SECONDS, show_default=True,
               metavar="SECONDS", help="Time for the exact degeneracy condition (0: skip it).")
 @click.option("--at", "at", default=None, metavar="NAME=VALUE,...",
               help="local/dynamic: the operating point (angles in degrees), e.g. roll=10,w_z=0.")

@@ -11,6 +11,8 @@ def parse_targets(pairs: tuple) -> dict:
     """``STATE=VALUE`` targets (SI units; angles in degrees, as people read them)."""
     import math
 
+    from observa.report.units import ANGLES
+
     out = {}
     for pair in pairs:
         name, sep, value = pair.partition("=")
@@ -20,7 +22,9 @@ def parse_targets(pairs: tuple) -> dict:
             number = math.nan
         if not sep or not name.strip() or not math.isfinite(number):
             raise UsageError(f"--target {pair!r}: expected STATE=VALUE, e.g. --target yaw=0.5")
-        out[name.strip()] = math.radians(number) if name.strip() in ("roll", "pitch", "yaw") else number
+        if not number > 0:
+            raise UsageError(f"--target {pair}: a standard deviation above zero")
+        out[name.strip()] = math.radians(number) if name.strip() in ANGLES else number
     return out
 
 
@@ -55,9 +59,12 @@ def sigma(layout: str, motion: str, duration: float, rate: float, seed: int, tar
     try:
         report = bound_over_time(lay, motion, duration, rate, seed, parse_targets(targets))
     except InputError as exc:
-        raise UsageError(str(exc)) from None
+        raise UsageError(f"--duration {duration:g}, --rate {rate:g}: {exc}" if "sample" in str(exc) else str(exc)) from None
     if plot_path:
         from observa.render.sigma import plot_sigma
 
-        plot_sigma(report, plot_path)
+        try:
+            plot_sigma(report, plot_path)
+        except InputError as exc:
+            raise UsageError(f"--plot {exc}") from None
     return emit(report, as_json, "sigma", render_sigma)

@@ -10,7 +10,12 @@ Riccati recursion of a Kalman filter linearised about the truth:
     J₀ = P₀⁻¹,   J_{k+1} = (Q + F_k J_k⁻¹ F_kᵀ)⁻¹ + H_{k+1}ᵀ R⁻¹ H_{k+1},
 
 so it is computed by the compiled filter loop in its ideal mode, which
-never reads the readings' values for its covariance.  σ(t) is the square
+never reads the readings' values for its covariance.  That mode holds
+each step's process noise in the body frame
+(:func:`observa.filter.ekf.ideal_transition`), which keeps the symmetries
+of the physics in the linearisation: the recursion is the bound of that
+linearised model along this trajectory, the filter's own best case, not a
+bound proven for every estimator of the nonlinear system.  σ(t) is the square
 root of the diagonal of ``J⁻¹``: a bound for each state with every other
 state a nuisance.  It is an answer for *this* trajectory (seeded), and, as
 the filter's, for the process model's smoothness: what the dynamic view's
@@ -97,9 +102,12 @@ def bound_over_time(layout: Layout, motion: str = "excite", duration: float = 60
 
     if motion not in MOTIONS:
         raise InputError(f"motion {motion!r}: one of {', '.join(MOTIONS)}")
-    if duration <= 0 or rate <= 0 or duration * rate < 10:
-        raise InputError("duration times rate must give at least 10 samples")
+    if not (np.isfinite(duration) and np.isfinite(rate)) or duration <= 0 or rate <= 0 or duration * rate < 10:
+        raise InputError("duration and rate: finite, and their product at least 10 samples")
     model = PhysicalModel.of(layout)
+    from observa.filter.verify import check_size
+
+    check_size(len(model.states), duration, rate)
     targets = dict(targets or {})
     for name, value in targets.items():
         if name not in model.states:

@@ -3,8 +3,10 @@
 ``ekf_predict`` and ``ekf_update`` are the numpy reference: pure functions
 of arrays, readable, and run beside the compiled loop in a test.  A run
 (:func:`run_filter`) is that loop compiled (:mod:`observa.model.kernels`): the
-same motion step, measurement function and Joseph-form update, which in
-numpy would spend its time in call overhead.  The measurement function and
+same motion step and measurement function, the readings taken one at a
+time (a scalar update each: the batch Joseph update of the reference, to
+rounding, at a cost linear in the readings), which in numpy would spend its
+time in call overhead.  The measurement function and
 its Jacobian are the derived ones of :mod:`observa.model.physical`; the motion
 model is its exact SO(3) step.
 """
@@ -137,7 +139,7 @@ def run_filter(model: PhysicalModel, times, readings, noise, truth, x0, P0, proc
     """Filter a recording from ``(x0, P0)``; returns estimates, sigmas, errors.
 
     The loop is compiled (:func:`observa.model.kernels.run_filter`): the same
-    motion step, measurement function and Joseph-form update as
+    motion step and measurement function as
     :func:`ekf_predict` and :func:`ekf_update`, which a test runs beside it.
 
     ``ideal`` runs the filter linearised about the true trajectory (the

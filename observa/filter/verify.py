@@ -78,8 +78,10 @@ class Judged:
     def learnt(self) -> bool:
         """Well below both the prior and the uninformed filter, and not
         following a wider prior."""
+        # an exact reading (noise 0) gives sigma 0 in both runs: rounding, not a prior it follows
+        floor = 1e-12 * self.prior
         return bool(self.sigma <= SHRINK * min(self.prior, self.uninformed)
-                    and self.sigma_wide <= np.sqrt(WIDEN) * self.sigma)  # fmt: skip
+                    and self.sigma_wide <= np.sqrt(WIDEN) * self.sigma + floor)  # fmt: skip
 
 
 @dataclass(frozen=True)

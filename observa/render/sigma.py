@@ -4,7 +4,7 @@ from __future__ import annotations
 
 from observa.render.terminal import out
 from observa.render.text import escape
-from observa.report.units import shown_unit, shown_value
+from observa.report.units import ANGLES, shown_unit, shown_value
 
 
 def _number(value) -> str:
@@ -27,7 +27,7 @@ def render_sigma(b) -> None:
     table.add_column("steady", justify="right", no_wrap=True)
     for j, s in enumerate(b.states):
         unit = b.units.get(s, "")
-        unit = shown_unit(s) if s in ("roll", "pitch", "yaw") else unit
+        unit = shown_unit(s) if s in ANGLES else unit
         cells = [_number(shown_value(s, float(b.prior[j])))]
         cells += [_number(shown_value(s, float(b.sigma[k, j]))) for k in picks]
         cells.append(_number(shown_value(s, b.steady_state[s])) if b.steady_state[s] is not None else "—")
@@ -38,7 +38,7 @@ def render_sigma(b) -> None:
     for name, t in b.reached.items():
         target = _number(shown_value(name, b.targets[name]))
         when = f"after {t:g} s" if t is not None else f"not within {b.duration:g} s"
-        unit = shown_unit(name) if name in ("roll", "pitch", "yaw") else b.units.get(name, "")
+        unit = shown_unit(name) if name in ANGLES else b.units.get(name, "")
         con.print(f"{escape(name)} reaches σ = {target} {escape(unit)} {when}")
     con.print("The bound assumes the filter's motion model (random-walk a and alpha) and this one trajectory.")
 
@@ -57,7 +57,7 @@ def render_snapshot(r, units: dict) -> None:
     table.add_column("unit", no_wrap=True)
     for s in r.states:
         if r.sigma.get(s) is not None:
-            unit = shown_unit(s) if s in ("roll", "pitch", "yaw") else units.get(s, "")
+            unit = shown_unit(s) if s in ANGLES else units.get(s, "")
             table.add_row(escape(s), _number(shown_value(s, r.sigma[s])), escape(unit))
     for c, value in zip(r.combinations, r.combination_sigma):
         table.add_row(escape(linear_text(c)), _number(value), "")
@@ -68,7 +68,7 @@ def render_snapshot(r, units: dict) -> None:
 
 def plot_sigma(b, path: str) -> None:
     """σ(t) on log axes, one line per state, angles in degrees."""
-    from observa.cli.options import UsageError
+    from observa.errors import InputError
 
     try:
         import matplotlib
@@ -78,10 +78,10 @@ def plot_sigma(b, path: str) -> None:
     except ImportError:
         from observa.render.terminal import PLOT_HINT
 
-        raise UsageError(f"--plot {PLOT_HINT}") from None
+        raise InputError(PLOT_HINT) from None
     groups = {}
     for j, s in enumerate(b.states):
-        groups.setdefault(shown_unit(s) if s in ("roll", "pitch", "yaw") else b.units.get(s, ""), []).append((j, s))
+        groups.setdefault(shown_unit(s) if s in ANGLES else b.units.get(s, ""), []).append((j, s))
     fig, axes = plt.subplots(len(groups), 1, figsize=(8, 2.6 * len(groups)), sharex=True, squeeze=False)
     for ax, (unit, members) in zip(axes[:, 0], groups.items()):
         for j, s in members:
@@ -94,6 +94,6 @@ def plot_sigma(b, path: str) -> None:
     try:
         fig.savefig(path, dpi=90)
     except (OSError, ValueError) as exc:
-        raise UsageError(f"--plot {path}: cannot write it ({exc})") from None
+        raise InputError(f"{path}: cannot write it ({exc})") from None
     finally:
         plt.close(fig)

@@ -54,3 +54,19 @@ def test_every_never_state_is_hidden_by_a_named_symmetry_or_a_combination(path):
     for state, tier in r.tier.items():
         if tier == "never":
             assert state in named or state in combined, state
+
+
+def test_symmetries_hold_at_a_heading_of_180_degrees():
+    lay = load_layout(LAYOUTS / "accelerometers4_full.toml")
+    names = {d["name"] for d in analyze(lay, "dynamic", at={"yaw": 180.0}).symmetries}
+    assert {"turning about the vertical", "tilting, with an acceleration standing in for gravity"} <= names
+
+
+def test_json_never_is_the_never_tier():
+    import json
+
+    from helpers import run_cli
+
+    data = json.loads(run_cli("rank", str(LAYOUTS / "depth4.toml"), "--view", "dynamic", "--json").stdout)
+    assert data["never"] == [s for s in data["states"] if data["tier"][s] == "never"]
+    assert "w_x" not in data["never"] and data["tier"]["w_x"] == "smooth_motion"

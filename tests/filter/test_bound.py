@@ -57,7 +57,7 @@ def test_sigma_json_follows_its_schema_and_names_units():
 @pytest.mark.parametrize("args, message", [
     (["--target", "yaw"], "--target 'yaw': expected STATE=VALUE"),
     (["--target", "yw=1"], "target yw: not a state of this layout"),
-    (["--target", "yaw=0"], "target yaw=0.0: a standard deviation above zero"),
+    (["--target", "yaw=0"], "--target yaw=0: a standard deviation above zero"),
 ])  # fmt: skip
 def test_bad_targets_are_usage_errors(args, message):
     result = run_cli("sigma", str(LAYOUTS / "depth4.toml"), "--duration", "1", "--rate", "20", *args)

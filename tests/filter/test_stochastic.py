@@ -18,6 +18,9 @@ def test_noise_density_is_sigma_per_sample_at_its_rate():
                  {"type": "depth", "position": [0, 0, 0], "noise_density": 0.01, "rate": 25}, model={"rate": 400})
     assert lay.sensors[0].noise == pytest.approx(1e-4 * 20)  # the layout's rate, 400 Hz
     assert lay.sensors[1].noise == pytest.approx(0.01 * 5)  # its own, 25 Hz
+    # the simulator reads it: a still gyroscope's samples spread by density * sqrt(rate)
+    rec = record(lay, Motion.named("still", 0), 10.0, 400.0, seed=5)
+    assert rec.readings[:, :3].std() == pytest.approx(2e-3, rel=0.05)
 
 
 def test_bias_sigma_is_the_prior_and_the_simulated_spread():

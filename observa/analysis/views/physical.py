@@ -43,6 +43,8 @@ SPECIAL_POINTS = {
     "level (roll = pitch = 0)": ("roll", "pitch"),
 }
 WINDOW_STEPS = 30
+#: Operating-point values past this overflow the window's products.
+POINT_LIMIT = 1e4
 WINDOW_DT = 0.1
 
 
@@ -81,6 +83,10 @@ class ViewReport(GroupedVerdicts):
 
     @property
     def never(self) -> tuple:
+        """Over time: the states no motion reveals (tier ``never``); at an
+        instant: every state not observable."""
+        if self.tier:
+            return tuple(s for s in self.states if self.tier[s] == "never")
         return tuple(s for s in self.states if s not in self.observable)
 
 
@@ -98,6 +104,8 @@ def check_point(at: dict, states: tuple) -> dict:
         number = float(value)
         if not np.isfinite(number):
             raise InputError(f"operating point {name}={value}: not a finite number")
+        if abs(number) > POINT_LIMIT:
+            raise InputError(f"operating point {name}={value}: beyond ±{POINT_LIMIT:g} (SI units; degrees for angles)")
         if name == "pitch" and abs(number) >= 89.0:
             raise InputError("operating point pitch: within ±89 degrees (the Z-Y-X chart is singular at ±90)")
         out[name] = number
@@ -232,7 +240,8 @@ def _generator(model: PhysicalModel, x: np.ndarray, name: str) -> np.ndarray | N
         return np.radians(zyx_from_matrix((np.eye(3) + np.sin(t) * K + (1 - np.cos(t)) * K @ K) @ R))
 
     eps = 1e-5
-    g[9:12] = (angles(eps) - angles(-eps)) / (2 * eps)  # central: error of order eps**2
+    step = angles(eps) - angles(-eps)
+    g[9:12] = ((step + np.pi) % (2 * np.pi) - np.pi) / (2 * eps)  # central, wrapped at ±180 degrees
     return g
 
 
