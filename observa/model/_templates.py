@@ -876,4 +876,44 @@ TEMPLATES = {
             ((17, 1),),
         ),
     },
+    ('gnss', 'full', False): {
+        "derivation": 'observa.sensors.gnss.derive',
+        "states": ('R11', 'R12', 'R13', 'R21', 'R22', 'R23', 'R31', 'R32', 'R33', 'p_x', 'p_y', 'p_z'),
+        "axes": ('x', 'y', 'z'),
+        "param_groups": ('position',),
+        # powers of P_x P_y P_z
+        "exponents": (
+            (1, 0, 0),
+            (0, 1, 0),
+            (0, 0, 1),
+            (0, 0, 0),
+        ),
+        # (row * len(states) + column, integer) per monomial
+        "coefficients": (
+            ((0, 1), (15, 1), (30, 1)),
+            ((1, 1), (16, 1), (31, 1)),
+            ((2, 1), (17, 1), (32, 1)),
+            ((9, 1), (22, 1), (35, 1)),
+        ),
+    },
+    ('gnss', 'diagonal', False): {
+        "derivation": 'observa.sensors.gnss.derive',
+        "states": ('R11', 'R12', 'R13', 'R21', 'R22', 'R23', 'R31', 'R32', 'R33', 'p_x', 'p_y', 'p_z'),
+        "axes": ('x', 'y', 'z'),
+        "param_groups": ('position',),
+        # powers of P_x P_y P_z
+        "exponents": (
+            (1, 0, 0),
+            (0, 1, 0),
+            (0, 0, 1),
+            (0, 0, 0),
+        ),
+        # (row * len(states) + column, integer) per monomial
+        "coefficients": (
+            ((0, 1), (15, 1), (30, 1)),
+            ((1, 1), (16, 1), (31, 1)),
+            ((2, 1), (17, 1), (32, 1)),
+            ((9, 1), (22, 1), (35, 1)),
+        ),
+    },
 }
