@@ -916,4 +916,84 @@ TEMPLATES = {
             ((9, 1), (22, 1), (35, 1)),
         ),
     },
+    ('barometer', 'full', False): {
+        "derivation": 'observa.sensors.barometer.derive',
+        "states": ('R11', 'R12', 'R13', 'R21', 'R22', 'R23', 'R31', 'R32', 'R33', 'p_z'),
+        "axes": ('',),
+        "param_groups": ('position',),
+        # powers of P_x P_y P_z
+        "exponents": (
+            (1, 0, 0),
+            (0, 1, 0),
+            (0, 0, 1),
+            (0, 0, 0),
+        ),
+        # (row * len(states) + column, integer) per monomial
+        "coefficients": (
+            ((6, 1),),
+            ((7, 1),),
+            ((8, 1),),
+            ((9, 1),),
+        ),
+    },
+    ('barometer', 'full', True): {
+        "derivation": 'observa.sensors.barometer.derive',
+        "states": ('R11', 'R12', 'R13', 'R21', 'R22', 'R23', 'R31', 'R32', 'R33', 'p_z', 'b_x'),
+        "axes": ('',),
+        "param_groups": ('position',),
+        # powers of P_x P_y P_z
+        "exponents": (
+            (1, 0, 0),
+            (0, 1, 0),
+            (0, 0, 1),
+            (0, 0, 0),
+        ),
+        # (row * len(states) + column, integer) per monomial
+        "coefficients": (
+            ((6, 1),),
+            ((7, 1),),
+            ((8, 1),),
+            ((9, 1), (10, 1)),
+        ),
+    },
+    ('barometer', 'diagonal', False): {
+        "derivation": 'observa.sensors.barometer.derive',
+        "states": ('R11', 'R12', 'R13', 'R21', 'R22', 'R23', 'R31', 'R32', 'R33', 'p_z'),
+        "axes": ('',),
+        "param_groups": ('position',),
+        # powers of P_x P_y P_z
+        "exponents": (
+            (1, 0, 0),
+            (0, 1, 0),
+            (0, 0, 1),
+            (0, 0, 0),
+        ),
+        # (row * len(states) + column, integer) per monomial
+        "coefficients": (
+            ((6, 1),),
+            ((7, 1),),
+            ((8, 1),),
+            ((9, 1),),
+        ),
+    },
+    ('barometer', 'diagonal', True): {
+        "derivation": 'observa.sensors.barometer.derive',
+        "states": ('R11', 'R12', 'R13', 'R21', 'R22', 'R23', 'R31', 'R32', 'R33', 'p_z', 'b_x'),
+        "axes": ('',),
+        "param_groups": ('position',),
+        # powers of P_x P_y P_z
+        "exponents": (
+            (1, 0, 0),
+            (0, 1, 0),
+            (0, 0, 1),
+            (0, 0, 0),
+        ),
+        # (row * len(states) + column, integer) per monomial
+        "coefficients": (
+            ((6, 1),),
+            ((7, 1),),
+            ((8, 1),),
+            ((9, 1), (10, 1)),
+        ),
+    },
 }

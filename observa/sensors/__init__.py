@@ -11,7 +11,7 @@ from __future__ import annotations
 from functools import lru_cache, partial
 
 from observa.sensors import accelerometer, depth, gyroscope, magnetometer, zero_rate
-from observa.sensors import dvl, gnss
+from observa.sensors import barometer, dvl, gnss
 from observa.sensors import landmark, range, rangefinder  # noqa: A004 (range the kind; no builtin range() here)
 from observa.sensors.base import Derivation
 from observa.sensors.kind import SensorKind
@@ -21,7 +21,7 @@ REGISTRY: dict[str, SensorKind] = {
     m.KIND.name: m.KIND
     for m in (
         accelerometer, gyroscope, magnetometer, depth, zero_rate,
-        dvl, gnss,
+        dvl, gnss, barometer,
         rangefinder,
         range,
         landmark,
