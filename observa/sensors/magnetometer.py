@@ -3,12 +3,18 @@
 ``reading = M^T R^T m`` with ``m`` the field in the world frame (layout key
 ``field``, tesla; default 20 uT north and 45 uT down).  Linear in the nine
 entries of ``R``; position does not enter (a uniform field).
+
+With ``bias = true`` each measured axis carries a constant offset state
+``b_<sensor>_<axis>``, tesla: the hard-iron field of the vehicle's own
+magnets and currents, which turns with the body and so adds to the reading
+in the sensor frame.  (Soft iron, a distortion of the field's direction,
+is not modelled.)
 """
 
 from __future__ import annotations
 
-from observa.sensors.base import make_template, matvec, transpose
-from observa.sensors.keys import AXES as AXES_KEY, ROTATION, Key
+from observa.sensors.base import add, bias_states, make_template, matvec, transpose
+from observa.sensors.keys import AXES as AXES_KEY, BIAS, BIAS_RANDOM_WALK, BIAS_SIGMA, ROTATION, Key
 from observa.sensors.kind import SensorKind
 from observa.model.symbols import AXES, Sym, group_states
 
@@ -23,7 +29,10 @@ FIELD = Key("field", "triple", "the world magnetic field, tesla (default 20 uT n
 def derive(centripetal: str, bias: bool):
     s = Sym.get()
     reading = matvec(transpose(s["rotation"]), matvec(transpose(s["R"]), s["field"]))
-    return make_template(reading, group_states("R", centripetal), ("rotation", "field"), AXES)
+    if bias:
+        reading = add(reading, s["bias"])
+    states = group_states("R", centripetal) + bias_states(bias)
+    return make_template(reading, states, ("rotation", "field"), AXES)
 
 
 def simulate(sensor, traj):
@@ -48,11 +57,13 @@ def geometry(sensors) -> list:
 KIND = SensorKind(
     name="magnetometer",
     unit="T",
-    measures="Earth field in the body frame, R^T m",
-    keys=(FIELD, ROTATION, AXES_KEY),
+    measures="Earth field in the body frame, R^T m (+ hard-iron bias when bias = true)",
+    keys=(FIELD, ROTATION, AXES_KEY, BIAS, BIAS_SIGMA, BIAS_RANDOM_WALK),
     brings=("R",),
     derive=derive,
     simulate=simulate,
     noise=2e-7,
+    bias_spread=5e-6,  # hard iron: a few microtesla
+    bias_prior=2e-5,
     geometry=geometry,
 )

@@ -114,7 +114,9 @@ def test_matrix_formats():
 def test_sensors_lists_every_kind():
     data = json.loads(run_cli("sensors", "--json").stdout)
     kinds = {s["type"]: s for s in data["sensors"]}
-    assert sorted(kinds) == ["accelerometer", "depth", "gyroscope", "magnetometer", "zero_rate"]
+    assert sorted(kinds) == ["accelerometer", "barometer", "depth", "dvl", "gnss", "gyroscope", "landmark",
+                             "magnetometer", "range", "rangefinder", "zero_rate"]  # fmt: skip
+    assert kinds["gnss"]["states"]["full"][-3:] == ["p_x", "p_y", "p_z"]
     assert kinds["depth"]["states"]["full"][-1] == "p_z" and kinds["depth"]["position_matters"]
     assert "bias" in kinds["gyroscope"]["parameters"] and "position" not in kinds["gyroscope"]["parameters"]
     assert run_cli("sensors").returncode == 0
