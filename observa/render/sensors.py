@@ -21,9 +21,10 @@ def render_sensors(kinds) -> None:
         con.print(f"  reading in {escape(kind.unit)}; {where}{linear}")
         for line in wrap_items("  keys:", item["parameters"], width, sep=", ", indent=4):
             con.print(escape(line))
-        states = item["states"]["full"] + (["+ a bias per axis"] if item["bias_states"] else [])
+        bias = "+ a bias per axis" if kind.rows != ("",) else "+ a bias"
+        states = item["states"]["full"] + ([bias] if item["bias_states"] else [])
         if states:
             for line in wrap_items("  states:", states, width, indent=4):
                 con.print(escape(line))
     con.print("states: those of the emission view; under centripetal = \"diagonal\" only w_xx w_yy w_zz of the "
-              "products; a bias is b_<name>_<axis>.")  # fmt: skip
+              "products; a bias is b_<name>_<axis> (b_<name> for a scalar reading).")  # fmt: skip
