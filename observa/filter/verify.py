@@ -117,6 +117,11 @@ class StateCheck:
         return self.standard is None or self.standard.sigma >= self.judged.sigma / BAND
 
     @property
+    def attains(self) -> bool:
+        """The standard EKF's σ sits within a factor 3 of the bound, either way."""
+        return self.standard is not None and self.judged.sigma / BAND <= self.standard.sigma <= self.judged.sigma * BAND
+
+    @property
     def slow(self) -> bool:
         """Observable whatever the motion, but not learnt within this run."""
         return self.tier == "any_motion" and not self.expected
@@ -233,7 +238,8 @@ def verify(layout: Layout, motion: str = "excite", duration: float = 60.0, rate:
         converged = std.learnt and std.sigma >= judged.sigma / BAND
         line = SHRINK * min(judged.prior, judged.uninformed)
         borderline = line / NEAR <= judged.sigma <= line * NEAR  # the bound sits at the line: either is fair
-        agrees = (converged == judged.learnt or borderline) and not (tier == "never" and judged.learnt)
+        attains = judged.sigma / BAND <= std.sigma <= judged.sigma * BAND  # the EKF sits in the bound's band
+        agrees = (converged == judged.learnt or borderline or attains) and not (tier == "never" and judged.learnt)
         checks.append(StateCheck(s, verdict, em, converged, agrees,
                                  float(narrow.errors[0, j]), float(narrow.errors[-1, j]),
                                  float(narrow.sigmas[-1, j]), float(wide.sigmas[-1, j]), float(sigma0[j]),

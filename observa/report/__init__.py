@@ -188,6 +188,7 @@ def verify_json(v, units: dict | None = None) -> dict:
              "judged": {"sigma": c.judged.sigma, "sigma_wide_prior": c.judged.sigma_wide,
                         "prior": c.judged.prior, "sigma_uninformed": c.judged.uninformed},
              "tier": c.tier or None, "expected": c.expected, "slow": c.slow, "consistent": c.consistent,
+             "attains_bound": c.attains,
              "standard_sigma": c.standard.sigma if c.standard is not None else None}
             for c in v.checks
         ],  # fmt: skip
