@@ -87,8 +87,8 @@ class Sensor:
             raise ValueError(f"unknown sensor type {self.type!r}")
         if len(self.position) != 3 or len(self.rotation) != 3:
             raise ValueError("position and rotation take three values")
-        if not kind.selectable_axes and self.axes != kind.rows:
-            raise ValueError(f"a {self.type} always reads axes {kind.rows}")
+        if not kind.selectable_axes and self.axes != kind.row_labels(dict(self.options)):
+            raise ValueError(f"a {self.type} always reads axes {kind.row_labels(dict(self.options))}")
         if self.noise is not None and not self.noise >= 0:
             raise ValueError("noise must be a non-negative number")
 

@@ -75,7 +75,7 @@ def simulate(sensor, traj):
 KIND = SensorKind(
     name="landmark",
     unit="1",
-    measures="bearings to known world points: normalised image coordinates (looking along +x)",
+    measures="camera bearings to known world points (normalised image coordinates)",
     keys=(POSITION, ROTATION, LANDMARKS),
     reading=reading,
     rows=("u", "v"),
