@@ -549,7 +549,11 @@ class _Checker:
     def sensor(self, table: dict, where: str, frame: str, counts: dict) -> Sensor | None:
         before = len(self.problems)
         if "type" not in table:
-            self.fail(where, "missing key 'type' (one of: " + ", ".join(REGISTRY) + ")")
+            near = difflib.get_close_matches("type", [k for k in table if isinstance(k, str)], n=1, cutoff=0.5)
+            if near:
+                self.fail(_join(where, near[0]), f"unknown key; did you mean 'type'? (one of: {', '.join(REGISTRY)})")
+            else:
+                self.fail(where, "missing key 'type' (one of: " + ", ".join(REGISTRY) + ")")
             return None
         kind_name = table["type"]
         if not isinstance(kind_name, str) or kind_name not in REGISTRY:

@@ -282,3 +282,12 @@ def test_symbol_values_are_seeded_by_name():
 
     assert symbol_value("px_acc1") == random.Random("20170125:px_acc1").uniform(-1.0, 1.0)
     assert symbol_value("px_acc1") != symbol_value("px_acc2")
+
+
+def test_a_mistyped_type_key_is_named_with_the_near_miss():
+    from observa.errors import LayoutError
+    from observa.layout import layout_from_dict
+
+    with pytest.raises(LayoutError) as info:
+        layout_from_dict({"sensors": [{"tpye": "depth", "position": [0, 0, 0]}]}, "t.toml")
+    assert info.value.problems[0].startswith("t.toml: sensors[0].tpye: unknown key; did you mean 'type'?")
