@@ -39,8 +39,8 @@ def verify(layout: str, view: str, centripetal: str | None, as_json: bool, quiet
 
     \b
     Examples:
-        observa verify layouts/robosub.toml
-        observa verify layouts/gyroscope_magnetometer.toml --duration 30 --plot run.png
+        observa verify layouts/robosub.toml --duration 20
+        observa verify layouts/gyroscope_magnetometer.toml --duration 10 --plot run.png
     """
     from observa.filter.verify import verify as run_verify
     from observa.render.verify import render_verify

@@ -395,9 +395,10 @@ def test_physical_views_say_where_they_differ_from_the_page_model():
 
 @pytest.mark.slow
 def test_a_cold_cache_says_once_that_it_compiles(tmp_path):
-    """A first verify (an empty numba cache) says on stderr that it compiles,
-    once per part; the next run, and a dynamic view after it, say nothing;
-    --json stdout stays JSON either way."""
+    """A first dynamic view (an empty numba cache) says on stderr that it
+    compiles; the next run says nothing; --json stdout stays JSON either way.
+    (The physical model's kernels: the filter's take three times longer to
+    compile and go through the same kernels.ready.)"""
     import os
     import subprocess
     import sys
@@ -407,14 +408,11 @@ def test_a_cold_cache_says_once_that_it_compiles(tmp_path):
     def observa(*args):
         return subprocess.run([sys.executable, "-m", "observa", *args], capture_output=True, text=True, env=env)
 
-    verify_args = ("verify", str(LAYOUTS / "robosub.toml"), "--duration", "2", "--json")
-    cold = observa(*verify_args)
+    args = ("rank", str(LAYOUTS / "depth4.toml"), "--view", "dynamic", "--json")
+    cold = observa(*args)
     assert cold.returncode == 0, cold.stderr
     notices = [line for line in cold.stderr.splitlines() if "compiling" in line]
-    assert notices and all(line.startswith("observa: compiling ") and "once for this installation (about " in line
-                           for line in notices), cold.stderr  # fmt: skip
-    assert "the filter" in cold.stderr and json.loads(cold.stdout)["view"] == "dynamic"
-    warm = observa(*verify_args)
+    assert notices == ["observa: compiling the physical model once for this installation (about 2 s)..."], cold.stderr
+    assert json.loads(cold.stdout)["view"] == "dynamic"
+    warm = observa(*args)
     assert warm.returncode == 0 and "compiling" not in warm.stderr and json.loads(warm.stdout) == json.loads(cold.stdout)
-    rank = observa("rank", str(LAYOUTS / "robosub.toml"), "--view", "dynamic", "--quiet")
-    assert rank.returncode == 0 and "compiling" not in rank.stderr

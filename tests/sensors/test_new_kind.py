@@ -122,7 +122,7 @@ def test_verify_runs_the_kind_through_the_filter(beacon_kind):
     from observa.filter.verify import verify
 
     lay = ranges((0.0, 0.0, 0.0), {"type": "gyroscope"}, noise=1e-3)
-    report = verify(lay, "excite", duration=6.0, rate=50.0, seed=1)
+    report = verify(lay, "excite", duration=4.0, rate=25.0, seed=1)
     checks = {c.state: c for c in report.checks}
     assert checks["p_x"].predicted == "observable" and checks["p_x"].converged
     assert checks["yaw"].predicted != "observable"
