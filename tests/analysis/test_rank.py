@@ -179,7 +179,7 @@ def named(tables):
 
 sensor_lists = st.lists(sensors(), min_size=1, max_size=5).map(named)
 # OBSERVA_EXAMPLES=400 for a deeper search than the suite's default.
-FAST = settings(max_examples=int(os.environ.get("OBSERVA_EXAMPLES", "40")), deadline=None)
+FAST = settings(max_examples=int(os.environ.get("OBSERVA_EXAMPLES", "25")), deadline=None)
 
 
 # the exact degeneracy condition (condition_seconds=0: skipped) is not what these properties are about

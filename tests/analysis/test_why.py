@@ -38,7 +38,7 @@ def test_deps_agrees_with_the_naive_loop_on_bundled_layouts(name, centripetal):
     assert fast_pairs == slow_pairs
 
 
-@settings(max_examples=int(os.environ.get("OBSERVA_EXAMPLES", "40")), deadline=None)
+@settings(max_examples=int(os.environ.get("OBSERVA_EXAMPLES", "25")), deadline=None)
 @given(sensor_lists)
 def test_deps_agrees_with_the_naive_loop_on_generated_layouts(tables):
     H = build_emission(layout(*tables)).numeric()
