@@ -84,8 +84,11 @@ def render_spare(s, quiet: bool = False, verbose: bool = False) -> None:
     if view.physical:
         con.print("[yellow]counted by rank only: a global ambiguity (a second state with the same readings) is "
                   "not counted; observa rank LAYOUT --view local --ambiguities looks for one[/yellow]")  # fmt: skip
-        if any(t["sensor"] == "depth" and t["minimum"] >= 3 for t in s.types):
-            con.print("[yellow]three depth sensors leave a mirror attitude (reflected in their plane) "
-                      "that a fourth, off that plane, removes[/yellow]")  # fmt: skip
+        from observa.sensors import REGISTRY
+
+        for t in s.types:
+            note = REGISTRY[t["sensor"]].count_note(t["minimum"]) if REGISTRY[t["sensor"]].count_note else None
+            if note:
+                con.print(f"[yellow]{escape(note)}[/yellow]")
     if s.centripetal == "diagonal" and not view.physical:
         con.print("[yellow]centripetal model: diagonal (squares w_i² only, cross terms dropped)[/yellow]")

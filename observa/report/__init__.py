@@ -17,7 +17,7 @@ from observa.vocabulary import CENTRIPETAL_MODELS
 
 import json
 
-from observa.render.text import linear_text
+from observa.report.text import linear_text
 
 #: the commands whose output has a schema (``observa schema --list``)
 COMMANDS = ("rank", "deps", "minimum", "verify", "sigma", "matrix", "sensors", "resolve")

@@ -27,6 +27,14 @@ def simulate(sensor, traj):
     return traj.point_position(traj.body_point(sensor))[:, 2:3]
 
 
+def count_note(count: int) -> str | None:
+    """Three depth sensors leave a second attitude with the same readings."""
+    if count >= 3:
+        return ("three depth sensors leave a mirror attitude (reflected in their plane) that a fourth, "
+                "off that plane, removes")
+    return None
+
+
 KIND = SensorKind(
     name="depth",
     unit="m",
@@ -36,5 +44,6 @@ KIND = SensorKind(
     rows=("",),
     derive=derive,
     simulate=simulate,
+    count_note=count_note,
     noise=5e-3,
 )

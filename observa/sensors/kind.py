@@ -77,6 +77,9 @@ class SensorKind:
         shared point, line, plane and parallel-axes checks), as sentences.
     needs_rest : bool
         Its reading is only true at rest (a calibration pseudo-sensor).
+    count_note : Callable[[int], str | None] or None
+        What ``count`` sensors of this kind leave that a rank does not count
+        (a global ambiguity), said where a minimum count is shown.
     valid : Callable[[Sensor, Layout, ndarray], bool] or None
         Whether a reading exists at the kinematic states (a rangefinder's
         ray meets the floor, a camera's landmarks are in front of it), for
@@ -101,6 +104,7 @@ class SensorKind:
     bias_prior: float = 0.05
     geometry: Callable | None = None
     needs_rest: bool = False
+    count_note: Callable | None = None
     valid: Callable | None = None
 
     def __post_init__(self):
