@@ -525,13 +525,21 @@ class _Checker:
             sensor = self.sensor(table, f"sensors[{i}]", frame, counts)
             if sensor is None:
                 continue
-            if sensor.name in seen:
-                self.fail(
-                    f"sensors[{i}].name",
-                    f"duplicate sensor name {sensor.name!r} (also sensors[{seen[sensor.name]}])",
-                )
-            seen.setdefault(sensor.name, i)
-            out.append((i, sensor))
+            kind = REGISTRY[sensor.type]
+            # a kind may stand for several sensors (a Janus DVL: one reading per beam)
+            try:
+                parts = kind.expand(sensor) if kind.expand is not None else (sensor,)
+            except ValueError as exc:  # the kind's own word on a combination of keys
+                self.fail(f"sensors[{i}]", str(exc))
+                continue
+            for part in parts:
+                if part.name in seen:
+                    self.fail(
+                        f"sensors[{i}].name",
+                        f"duplicate sensor name {part.name!r} (also sensors[{seen[part.name]}])",
+                    )
+                seen.setdefault(part.name, i)
+                out.append((i, part))
         self.bias_symbols(out)
         return tuple(sensor for _, sensor in out)
 
@@ -654,6 +662,8 @@ class _Checker:
             parsed = self.boolean(value, at)
         elif key.form == "axes":
             parsed = self.axes(value, at)
+        elif key.form == "table":
+            parsed = self.table_value(value, at, key)
         else:  # points: a list of three-number lists
             parsed = self.points(value, at, key.limit)
         if parsed is not None and key.check is not None:
@@ -661,6 +671,22 @@ class _Checker:
             if message:
                 self.fail(at, message)
         target[key.name] = parsed
+
+    def table_value(self, value, where: str, key):
+        """An inline table of numbers (``{ count = 4, janus = 30 }``): every field of ``key.fields``."""
+        if not isinstance(value, dict):
+            self.fail(where, f"expected a table such as {{ {', '.join(f + ' = ...' for f, *_ in key.fields)} }}, "
+                             f"got {_describe(value)}")  # fmt: skip
+            return None
+        names = [f for f, *_ in key.fields]
+        self.unknown_keys(value, names, where)
+        out = {}
+        for field in names:
+            if field not in value:
+                self.fail(where, f"missing key {field!r}")
+                continue
+            out[field] = self.number(value[field], _join(where, field))
+        return None if len(out) < len(names) or None in out.values() else tuple(sorted(out.items()))
 
     def points(self, value, where: str, limit=None):
         if not isinstance(value, list) or not value:

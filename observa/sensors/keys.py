@@ -13,7 +13,7 @@ from dataclasses import dataclass
 from typing import Callable
 
 #: The forms of value the layout reader understands.
-FORMS = ("number", "boolean", "triple", "position", "axes", "points")
+FORMS = ("number", "boolean", "triple", "position", "axes", "points", "table")
 
 
 @dataclass(frozen=True)
@@ -37,6 +37,9 @@ class Key:
         Larger magnitudes are refused as a likely unit mistake.
     check : callable, optional
         ``value -> message or None``: a further check of a parsed value.
+    fields : tuple, optional
+        For the ``table`` form: ``((field, form, doc), ...)``, each field a
+        ``number``; every field is required.
     """
 
     name: str
@@ -46,6 +49,7 @@ class Key:
     required: bool = False
     limit: tuple | None = None
     check: Callable | None = None
+    fields: tuple = ()
 
     def __post_init__(self):
         if self.form not in FORMS:

@@ -77,6 +77,9 @@ class SensorKind:
         shared point, line, plane and parallel-axes checks), as sentences.
     needs_rest : bool
         Its reading is only true at rest (a calibration pseudo-sensor).
+    expand : Callable[[Sensor], tuple of Sensor] or None
+        A sensor of this kind that stands for several (a Janus DVL's beams,
+        each a single-axis reading): the layout reader puts these in its place.
     count_note : Callable[[int], str | None] or None
         What ``count`` sensors of this kind leave that a rank does not count
         (a global ambiguity), said where a minimum count is shown.
@@ -105,6 +108,7 @@ class SensorKind:
     geometry: Callable | None = None
     needs_rest: bool = False
     count_note: Callable | None = None
+    expand: Callable | None = None
     valid: Callable | None = None
 
     def __post_init__(self):
