@@ -18,6 +18,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from observa.model.physical import ANGLES, KINEMATIC, PhysicalModel
+from observa.model.symbols import bias_owner
 
 #: Random-walk intensities (per second) of the driven states, and a small
 #: model-error floor on the integrated ones.
@@ -54,7 +55,7 @@ def bias_intensities(model: PhysicalModel, process: dict = PROCESS) -> np.ndarra
     sensors = {s.name: s for s in model.layout.sensors}
     out = []
     for b in model.biases:
-        sensor = sensors.get(b[2:].rsplit("_", 1)[0])
+        sensor = bias_owner(b, sensors)
         walk = sensor.option("bias_random_walk", 0.0) if sensor is not None else 0.0
         out.append(float(process["bias"]) + walk**2)
     return np.array(out, dtype=float)

@@ -7,6 +7,7 @@ from __future__ import annotations
 
 import numpy as np
 
+from observa.model.symbols import bias_owner
 from observa.sensors import REGISTRY
 
 #: Prior standard deviations by state family (SI; angles in radians).
@@ -24,7 +25,7 @@ def prior_sigma(model) -> np.ndarray:
     sensors = {s.name: s for s in model.layout.sensors}
     for s in model.states:
         if s.startswith("b_"):
-            sensor = sensors.get(s[2:].rsplit("_", 1)[0])
+            sensor = bias_owner(s, sensors)
             out.append(sensor.option("bias_sigma", REGISTRY[sensor.type].bias_prior) if sensor else PRIOR["bias"])
         elif s in ("roll", "pitch", "yaw"):
             out.append(PRIOR["angle"])

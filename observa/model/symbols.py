@@ -38,6 +38,16 @@ def group_states(group: str, centripetal: str) -> tuple:
     return states
 
 
+def bias_owner(state: str, sensors: dict):
+    """The sensor (from ``{name: sensor}``) a bias state belongs to:
+    ``b_<name>`` (a scalar kind's) or ``b_<name>_<axis>``; ``None`` if none."""
+    name = state[2:]
+    if name in sensors:
+        return sensors[name]
+    stem, _, axis = name.rpartition("_")
+    return sensors.get(stem) if axis in AXES else None
+
+
 def bias_state(sensor: str, axis: str) -> str:
     """Name of a per-axis bias state: ``b_<sensor>_<axis>`` (scalar: ``b_<sensor>``)."""
     return f"b_{sensor}_{axis}" if axis else f"b_{sensor}"

@@ -39,9 +39,9 @@ def state_unit(state: str, biases: dict | None = None) -> str:
     if state in ANGLES:
         return "rad"
     if state.startswith("b_"):
-        biases = biases or {}
-        name = state[2:]
-        return biases.get(name.rpartition("_")[0]) or biases.get(name) or BIAS_UNKNOWN
+        from observa.model.symbols import bias_owner
+
+        return bias_owner(state, biases or {}) or BIAS_UNKNOWN
     if len(state) == 3 and state[0] == "R" and state[1:].isdigit():
         return NO_UNIT
     prefix, _, axis = state.rpartition("_")

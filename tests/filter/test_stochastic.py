@@ -60,3 +60,11 @@ def test_a_drifting_bias_is_known_less_well_and_stops_being_learnt():
     from observa.filter.ekf import bias_intensities
 
     assert bias_intensities(model, process_model(model.layout)) == pytest.approx([1e-6 + 1e-8] * 3)
+
+
+def test_a_scalar_bias_finds_its_sensor():
+    lay = layout({"type": "barometer", "name": "baro", "position": [0, 0, 0], "bias": True, "bias_sigma": 0.7},
+                 {"type": "gyroscope", "name": "g_1", "bias": True, "bias_sigma": 0.02})  # fmt: skip
+    model = PhysicalModel.of(lay)
+    assert dict(zip(model.states[18:], prior_sigma(model)[18:])) == {
+        "b_baro": 0.7, "b_g_1_x": 0.02, "b_g_1_y": 0.02, "b_g_1_z": 0.02}
