@@ -67,4 +67,7 @@ def sigma(layout: str, motion: str, duration: float, rate: float, seed: int, tar
             plot_sigma(report, plot_path)
         except InputError as exc:
             raise UsageError(f"--plot {exc}") from None
+        import sys
+
+        sys.stderr.write(f"observa: plot written to {plot_path}\n")  # stderr: --json stdout stays JSON
     return emit(report, as_json, "sigma", render_sigma)

@@ -72,6 +72,9 @@ def verify(layout: str, view: str, centripetal: str | None, as_json: bool, quiet
             plot(report, report.checks, plot_path, units)
         except InputError as exc:
             raise UsageError(f"--plot {exc}") from None
+        import sys
+
+        sys.stderr.write(f"observa: plot written to {plot_path}\n")  # stderr: --json stdout stays JSON
     if as_json:  # emit's two ways, with the units only the layout knows
         from observa.render.terminal import print_json
         from observa.report import to_json
