@@ -36,7 +36,6 @@ MOUNTING_KEYS = ("box", "points")
 DEFAULT_GRAVITY = 9.80665
 # Magnitudes past these are unit mistakes (millimetres for metres, gauss
 # for tesla), and far enough past them floats overflow into a wrong answer.
-POSITION_LIMIT = (1e4, "m")
 GRAVITY_LIMIT = (1e4, "m/s^2")
 #: More sensors than any vehicle carries; past it the matrices (a column per
 #: bias state, a row per axis) outgrow memory and time.
@@ -681,11 +680,11 @@ class _Checker:
         names = [f for f, *_ in key.fields]
         self.unknown_keys(value, names, where)
         out = {}
-        for field in names:
-            if field not in value:
-                self.fail(where, f"missing key {field!r}")
+        for name in names:
+            if name not in value:
+                self.fail(where, f"missing key {name!r}")
                 continue
-            out[field] = self.number(value[field], _join(where, field))
+            out[name] = self.number(value[name], _join(where, name))
         return None if len(out) < len(names) or None in out.values() else tuple(sorted(out.items()))
 
     def points(self, value, where: str, limit=None):
