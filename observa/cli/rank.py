@@ -18,8 +18,8 @@ from observa.cli.options import VIEWS, UsageError, emit, full_physics, load_chec
 @click.option("--ambiguities", is_flag=True,
               help="local/dynamic: search for other states that give the same readings.")
 @click.option("--sigma", "with_sigma", is_flag=True,
-              help="emission/local: each observable state's predicted σ from the sensors' noise "
-                   "(the snapshot Cramér–Rao bound).")
+              help="each state's predicted σ from the sensors' noise (Cramér–Rao): of one set of "
+                   "readings (emission, local), or after the window from the filter's prior (dynamic).")
 @click.option("-v", "--verbose", is_flag=True, help="Also how the rank was computed (tolerances, exact arithmetic).")
 def rank(layout: str, view: str, centripetal: str | None, as_json: bool, quiet: bool,
          condition_time: float, at: str | None, ambiguities: bool, with_sigma: bool, verbose: bool) -> int:  # fmt: skip
@@ -38,8 +38,6 @@ def rank(layout: str, view: str, centripetal: str | None, as_json: bool, quiet: 
     if not chosen.physical and (at or ambiguities):
         raise UsageError("--at and --ambiguities apply to the local and dynamic views")
     full_physics(chosen, centripetal)
-    if with_sigma and chosen.over_time:
-        raise UsageError(f"--sigma: the bound of one instant (emission, local); over time: observa sigma {layout}")
     from observa.render.rank import render_rank, render_view
 
     point = parse_at(at, chosen.states(lay)) if at else None

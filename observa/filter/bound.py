@@ -87,6 +87,42 @@ class BoundOverTime:
         return sorted(set(picks)) + [len(self.times) - 1]
 
 
+def bound_over_window(model: PhysicalModel, x: np.ndarray, combinations: tuple = (), steps: int = 30,
+                      dt: float = 0.1):  # fmt: skip
+    """The bound the dynamic view's window reaches: the same recursion from
+    the filter's prior, along the noise-free motion from ``x`` (``steps``
+    samples ``dt`` apart).  ``{state: σ}`` for every state (a number even
+    where the view calls the state hidden: the prior and the smoothness of
+    the motion bound it) and one σ per combination.
+
+    >>> from observa.layout import layout_from_dict
+    >>> from observa.model.physical import random_state
+    >>> m = PhysicalModel.of(layout_from_dict({"sensors": [{"type": "depth", "position": [0, 0, 0]}]}))
+    >>> b = bound_over_window(m, random_state(m, 0))
+    >>> b.sigma["p_z"] < 0.01 < b.sigma["p_x"]
+    True
+    """
+    from observa.analysis.bounds import SnapshotBound
+    from observa.filter.stochastic import prior_sigma, process_model
+    from observa.model.physical import motion_step
+
+    track = [np.asarray(x, float)]
+    for _ in range(steps - 1):
+        track.append(motion_step(track[-1], dt)[0])
+    truth = np.array(track)
+    times = np.arange(steps) * dt
+    sigma0 = prior_sigma(model)
+    run = run_filter(model, times, np.zeros((steps, len(model.measurements))), model.noise, truth, truth[0],
+                     np.diag(sigma0**2), process_model(model.layout), ideal=True)  # fmt: skip
+    P = run.covariance
+    sigma = {s: float(run.sigmas[-1, j]) for j, s in enumerate(model.states)}
+    combo = []
+    for c in combinations:
+        v = np.array([c.get(s, 0.0) for s in model.states])
+        combo.append(float(np.sqrt(max(v @ P @ v, 0.0))))
+    return SnapshotBound(sigma, tuple(combo))
+
+
 def bound_over_time(layout: Layout, motion: str = "excite", duration: float = 60.0, rate: float = 100.0,
                     seed: int = 0, targets: dict | None = None) -> BoundOverTime:  # fmt: skip
     """The posterior Cramér–Rao bound of every state along ``motion``.

@@ -50,7 +50,11 @@ def render_snapshot(r, units: dict) -> None:
     from observa.render.text import linear_text
 
     con = out()
-    con.print("predicted σ from one set of readings (Cramér–Rao bound; the other states unknown too)")
+    if r.window:
+        con.print(f"predicted σ after the window ({r.window['steps']} samples {r.window['dt']:g} s apart), from the "
+                  "filter's prior: the Cramér–Rao bound of its motion model (a and alpha random walks)")  # fmt: skip
+    else:
+        con.print("predicted σ from one set of readings (Cramér–Rao bound; the other states unknown too)")
     table = Table()
     table.add_column("state", no_wrap=True)
     table.add_column("σ", justify="right", no_wrap=True)
@@ -63,7 +67,8 @@ def render_snapshot(r, units: dict) -> None:
         table.add_row(escape(linear_text(c)), _number(value), "")
     if table.row_count:
         con.print(table)
-    con.print("Confounded and unseen states have no σ: no number of readings bounds them.")
+    if not r.window:
+        con.print("Confounded and unseen states have no σ: no number of readings bounds them.")
 
 
 def plot_sigma(b, path: str) -> None:

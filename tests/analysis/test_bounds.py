@@ -82,5 +82,7 @@ def test_rank_sigma_in_the_cli_follows_the_schema():
     assert data["sigma_units"]["roll"] == "rad" and data["sigma_units"]["b_gyro_x"] == "rad/s"
     human = run_cli("rank", str(LAYOUTS / "depth4.toml"), "--view", "local", "--sigma", env={"COLUMNS": "80"})
     assert "roll" in human.stdout and "deg" in human.stdout
-    refused = run_cli("rank", str(LAYOUTS / "depth4.toml"), "--view", "dynamic", "--sigma")
-    assert refused.returncode == 2 and "observa sigma" in refused.stderr
+    over = json.loads(run_cli("rank", str(LAYOUTS / "depth4.toml"), "--view", "dynamic", "--sigma", "--json").stdout)
+    Draft202012Validator(schema("rank")).validate(over)
+    # after the window, from the prior: depth learnt, the unseen horizontal position still at its prior's scale
+    assert over["sigma"]["p_z"] < 0.01 and over["sigma"]["p_x"] > 1.0

@@ -361,14 +361,17 @@ class _PhysicalView(View):
         from observa.analysis.bounds import snapshot_bound
 
         self.centripetal(layout, centripetal)
-        if sigma and self.over_time:
-            raise InputError(f"the snapshot bound is of one instant: the emission and local views, not {self.name}")
         report, st = view_structure(self, layout, at, seed, x, ambiguities, compare)
         if sigma:
             model = PhysicalModel.of(layout)
             point = x if x is not None else random_state(model, seed, check_point(at, model.states))
-            b = snapshot_bound(self.matrix_at(model, point), model.noise, report.states, report.observable,
-                               report.combinations, report.rank)  # fmt: skip
+            if self.over_time:  # the bound the window reaches, from the filter's prior
+                from observa.filter.bound import bound_over_window
+
+                b = bound_over_window(model, point, report.combinations, WINDOW_STEPS, WINDOW_DT)
+            else:
+                b = snapshot_bound(self.matrix_at(model, point), model.noise, report.states, report.observable,
+                                   report.combinations, report.rank)  # fmt: skip
             report = replace(report, sigma=b.sigma, combination_sigma=b.combination_sigma)
         return report, st
 
