@@ -30,11 +30,15 @@ def render_sigma(b) -> None:
         unit = shown_unit(s) if s in ANGLES else unit
         cells = [_number(shown_value(s, float(b.prior[j])))]
         cells += [_number(shown_value(s, float(b.sigma[k, j]))) for k in picks]
-        cells.append(_number(shown_value(s, b.steady_state[s])) if b.steady_state[s] is not None else "—")
+        steady = b.steady_state[s]
+        if steady is None:
+            cells.append("—")
+        else:  # steady at the prior's level: nothing learnt, nothing lost
+            cells.append(_number(shown_value(s, steady)) + ("°" if steady >= 0.9 * b.prior[j] else ""))
         table.add_row(escape(s), escape(unit), *cells)
     con.print(table)
-    con.print("steady: σ where, over the last half of the run, it changes slower than t^0.05; — while it "
-              "still grows or shrinks")
+    con.print("steady: σ where, over the last half of the run, it changes slower than t^0.05 (° at the "
+              "prior's level: held, not learnt); — while it still grows or shrinks")
     for name, t in b.reached.items():
         target = _number(shown_value(name, b.targets[name]))
         when = f"after {t:g} s" if t is not None else f"not within {b.duration:g} s"
