@@ -22,34 +22,24 @@ import sys
 import time
 from pathlib import Path
 
+import common  # bench/common.py: bench/ is on the path of a script run from it
+from common import observa_cmd  # noqa: F401
+
 ROOT = Path(__file__).resolve().parent.parent
+# one BLAS thread, as observa sets for itself (the in-process figures import numpy first)
+os.environ.setdefault("OPENBLAS_NUM_THREADS", "1")
 N = 11
 # Users' interpreters cache bytecode; this workplace sets PYTHONDONTWRITEBYTECODE,
 # which would make an editable checkout recompile observa on every start.
 ENV = {k: v for k, v in os.environ.items() if k != "PYTHONDONTWRITEBYTECODE"}
 
 
-def observa_cmd() -> list[str]:
-    """The console script beside this interpreter (not a pyenv shim, which
-    would add a bash start-up that the baseline does not pay)."""
-    exe = Path(sys.executable).parent / "observa"
-    return [str(exe)] if exe.exists() else [sys.executable, "-m", "observa"]
-
-
 def timed(cmd: list[str]) -> float:
-    start = time.perf_counter()
-    subprocess.run(cmd, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL, check=True, cwd=ROOT, env=ENV)
-    return time.perf_counter() - start
+    return common.timed(cmd, ROOT, ENV)
 
 
 def interleaved(a: list[str], b: list[str], n: int = N) -> tuple[float, float]:
-    """Medians of ``a`` and ``b`` run alternately (after one warm-up each)."""
-    timed(a), timed(b)
-    ta, tb = [], []
-    for _ in range(n):
-        ta.append(timed(a))
-        tb.append(timed(b))
-    return statistics.median(ta), statistics.median(tb)
+    return common.interleaved(a, b, n, ROOT, ENV)
 
 
 def peak_rss_mb(code: str) -> float:

@@ -21,12 +21,13 @@ from __future__ import annotations
 
 import os
 import re
-import statistics
 import subprocess
 import sys
 import tempfile
-import time
 from pathlib import Path
+
+import common  # bench/common.py: bench/ is on the path of a script run from it
+from common import observa_cmd  # noqa: F401
 
 ROOT = Path(__file__).resolve().parent.parent
 N = 5
@@ -36,47 +37,15 @@ ENV = {k: v for k, v in os.environ.items() if k != "PYTHONDONTWRITEBYTECODE"}
 ENV.setdefault("OPENBLAS_NUM_THREADS", "1")
 BASELINE = [sys.executable, "-c", "import numpy, sympy"]
 
-SYMBOLIC = """\
-name = "four symbolic accelerometers and a biased gyroscope"
-[[sensors]]
-type = "accelerometer"
-position = ["x1", "y1", "z1"]
-[[sensors]]
-type = "accelerometer"
-position = ["x2", "y2", "z2"]
-[[sensors]]
-type = "accelerometer"
-position = ["x3", "y3", 0.1]
-[[sensors]]
-type = "accelerometer"
-position = [0.2, "y4", "z4"]
-[[sensors]]
-type = "gyroscope"
-bias = true
-"""
-
-
-def observa_cmd() -> list[str]:
-    """The console script beside this interpreter (not a pyenv shim, which
-    would add a bash start-up that the baseline does not pay)."""
-    exe = Path(sys.executable).parent / "observa"
-    return [str(exe)] if exe.exists() else [sys.executable, "-m", "observa"]
+SYMBOLIC = common.SYMBOLIC
 
 
 def timed(cmd: list[str]) -> float:
-    start = time.perf_counter()
-    subprocess.run(cmd, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL, check=True, cwd=ROOT, env=ENV)
-    return time.perf_counter() - start
+    return common.timed(cmd, ROOT, ENV)
 
 
 def interleaved(a: list[str], b: list[str], n: int = N) -> tuple[float, float]:
-    """Medians of ``a`` and ``b`` run alternately (after one warm-up each)."""
-    timed(a), timed(b)
-    ta, tb = [], []
-    for _ in range(n):
-        ta.append(timed(a))
-        tb.append(timed(b))
-    return statistics.median(ta), statistics.median(tb)
+    return common.interleaved(a, b, n, ROOT, ENV)
 
 
 #: Packages whose import cost is reported on its own (wherever imported).

@@ -1,0 +1,54 @@
+"""What the whole-process benchmarks share: the console command, a timed
+run, interleaved medians, and the symbolic layout they time."""
+
+from __future__ import annotations
+
+import statistics
+import subprocess
+import sys
+import time
+from pathlib import Path
+
+#: Four accelerometers with string positions and a biased gyroscope: the
+#: symbolic layout the import benchmarks time (written to a temporary file).
+SYMBOLIC = """\
+name = "four symbolic accelerometers and a biased gyroscope"
+[[sensors]]
+type = "accelerometer"
+position = ["x1", "y1", "z1"]
+[[sensors]]
+type = "accelerometer"
+position = ["x2", "y2", "z2"]
+[[sensors]]
+type = "accelerometer"
+position = ["x3", "y3", 0.1]
+[[sensors]]
+type = "accelerometer"
+position = [0.2, "y4", "z4"]
+[[sensors]]
+type = "gyroscope"
+bias = true
+"""
+
+
+def observa_cmd() -> list[str]:
+    """The console script beside this interpreter (not a pyenv shim, which
+    would add a bash start-up that the baseline does not pay)."""
+    exe = Path(sys.executable).parent / "observa"
+    return [str(exe)] if exe.exists() else [sys.executable, "-m", "observa"]
+
+
+def timed(cmd: list[str], cwd, env) -> float:
+    start = time.perf_counter()
+    subprocess.run(cmd, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL, check=True, cwd=cwd, env=env)
+    return time.perf_counter() - start
+
+
+def interleaved(a: list[str], b: list[str], n: int, cwd, env) -> tuple[float, float]:
+    """Medians of ``a`` and ``b`` run alternately (after one warm-up each)."""
+    timed(a, cwd, env), timed(b, cwd, env)
+    ta, tb = [], []
+    for _ in range(n):
+        ta.append(timed(a, cwd, env))
+        tb.append(timed(b, cwd, env))
+    return statistics.median(ta), statistics.median(tb)
