@@ -6,7 +6,7 @@ names (the view registry, the simulator's motions) when those load.
 
 VIEWS = ("emission", "local", "dynamic")
 CENTRIPETAL_MODELS = ("full", "diagonal")
-MOTIONS = ("excite", "still", "cruise", "tumble")
+MOTIONS = ("excite", "still", "cruise", "tumble", "flip")
 FRAMES = ("FLU", "FRD")
 
 #: Seconds the exact degeneracy condition may take by default: a bundled

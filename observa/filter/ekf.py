@@ -8,7 +8,10 @@ time (a scalar update each: the batch Joseph update of the reference, to
 rounding, at a cost linear in the readings), which in numpy would spend its
 time in call overhead.  The measurement function and
 its Jacobian are the derived ones of :mod:`observa.model.physical`; the motion
-model is its exact SO(3) step.
+model is its exact SO(3) step.  The filter carries the attitude as an error
+state (a nominal rotation ``R`` and ``dtheta`` with ``R_true =
+Exp(dtheta) R`` in its covariance), so it passes pitch +-90 degrees; its
+states, sigmas and covariances are reported in the Z-Y-X angles.
 """
 
 from __future__ import annotations
@@ -17,7 +20,14 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from observa.model.physical import ANGLES, KINEMATIC, PhysicalModel
+from observa.model.kinematics import rotation_zyx_array, rotation_zyx_rad
+from observa.model.physical import (
+    ANGLES,
+    KINEMATIC,
+    PhysicalModel,
+    euler_to_body,
+    zyx_angles,
+)
 from observa.model.symbols import bias_owner
 
 #: Random-walk intensities (per second) of the driven states, and a small
@@ -61,17 +71,74 @@ def bias_intensities(model: PhysicalModel, process: dict = PROCESS) -> np.ndarra
     return np.array(out, dtype=float)
 
 
+def _turn(P: np.ndarray, A: np.ndarray) -> np.ndarray:
+    """``T P T^T`` with ``T`` the identity but ``A`` on the attitude block (states 9-11)."""
+    T = np.eye(len(P))
+    T[9:12, 9:12] = A
+    return T @ P @ T.T
+
+
+def _to_error(x: np.ndarray) -> np.ndarray:
+    """``d(dtheta)/d(rpy) = R E`` at the angles of ``x``."""
+    return rotation_zyx_rad(*x[9:12]) @ euler_to_body(x[9], x[10])
+
+
+def _left_jacobian(phi: np.ndarray) -> np.ndarray:
+    """``J_l(phi)``: ``Exp(phi + e) = Exp(J_l(phi) e) Exp(phi)`` to first order."""
+    theta = float(np.linalg.norm(phi))
+    K = np.array([[0.0, -phi[2], phi[1]], [phi[2], 0.0, -phi[0]], [-phi[1], phi[0], 0.0]])
+    if theta < 1e-8:
+        return np.eye(3) + K / 2 + K @ K / 6
+    return np.eye(3) + (1 - np.cos(theta)) / theta**2 * K + (theta - np.sin(theta)) / theta**3 * K @ K
+
+
+def _exp(phi: np.ndarray) -> np.ndarray:
+    """``Exp(phi)`` by Rodrigues' formula."""
+    theta = float(np.linalg.norm(phi))
+    K = np.array([[0.0, -phi[2], phi[1]], [phi[2], 0.0, -phi[0]], [-phi[1], phi[0], 0.0]])
+    if theta < 1e-8:
+        return np.eye(3) + K + K @ K / 2
+    return np.eye(3) + np.sin(theta) / theta * K + (1 - np.cos(theta)) / theta**2 * K @ K
+
+
 def ekf_predict(x: np.ndarray, P: np.ndarray, dt: float, Q: np.ndarray, model: PhysicalModel):
-    """``(x, P)`` one step ahead.  (``F P F^T + Q`` is symmetric up to
-    rounding; the update symmetrises.)"""
+    """``(x, P)`` one step ahead, ``P`` in the state's angles.
+
+    The compiled filter carries the attitude error as ``dtheta`` (``R_true =
+    Exp(dtheta) R``, world axes); here the same filter is written through the
+    Z-Y-X chart instead: ``P`` turned into ``dtheta`` by ``R E(rpy)``
+    (``dtheta = R E d(rpy)``), stepped with the chart's Jacobian turned likewise, ``Q`` added
+    in ``dtheta`` (its floor on the attitude is the error state's), turned
+    back at the new angles.  (``F P F^T + Q`` is symmetric up to rounding;
+    the update symmetrises.)"""
     x_new, F = model.step(x, dt)
-    return x_new, F @ P @ F.T + Q
+    E0, E1 = _to_error(x), _to_error(x_new)
+    T0, T1 = np.eye(len(x)), np.eye(len(x))
+    T0[9:12, 9:12], T1[9:12, 9:12] = E0, E1
+    Fd = T1 @ F @ np.linalg.inv(T0)
+    Pd = Fd @ (T0 @ P @ T0.T) @ Fd.T + Q
+    return x_new, _turn(Pd, np.linalg.inv(E1))
 
 
 def ekf_update(x: np.ndarray, P: np.ndarray, z: np.ndarray, Rn: np.ndarray, model: PhysicalModel):
-    """``(x, P, innovation)`` after the readings ``z`` with noise covariance ``Rn``."""
+    """``(x, P, innovation)`` after the readings ``z`` with noise covariance ``Rn``.
+
+    The error-state update written through the chart: ``H`` with respect to
+    ``dtheta`` is the chart's ``dh/d(rpy)`` times ``(R E)^-1`` (the compiled
+    filter takes it from ``R`` directly); the estimated ``dtheta`` turns
+    ``R`` on the left, ``P`` is turned by the reset's Jacobian
+    (:func:`_left_jacobian`, written out here, not through ``J_r``) and
+    returns to the new angles."""
     hx, H = model.h_and_jacobian(x)
-    return _update(x, P, z - hx, Rn, H)
+    E = _to_error(x)
+    Hd = H.copy()
+    Hd[:, 9:12] = H[:, 9:12] @ np.linalg.inv(E)
+    dx, Pd, y = _update(np.zeros_like(x), _turn(P, E), z - hx, Rn, Hd)
+    new = x + dx
+    new[9:12] = zyx_angles(_exp(dx[9:12]) @ rotation_zyx_rad(*x[9:12]))
+    Pd = _turn(Pd, _left_jacobian(dx[9:12]))  # the reset: dtheta' = Log(Exp(dtheta) Exp(-dx))
+    P = _turn(Pd, np.linalg.inv(_to_error(new)))
+    return new, 0.5 * (P + P.T), y
 
 
 _EYE: dict = {}
@@ -111,6 +178,11 @@ def ideal_transition(before: np.ndarray, after: np.ndarray, dt: float):
     model keeps every symmetry of the nonlinear one: the consistency
     condition of observability-constrained filters (Huang, Mourikis and
     Roumeliotis, 2010), met here without knowing the unobservable directions.
+
+    ``F`` here is in the Z-Y-X angles; the filter loop uses the same step
+    with the attitude in ``dtheta`` (:func:`observa.model.kernels.error_ideal_transition`:
+    ``-[r]x`` for ``-[r]x R E``, and the attitude's residual leaves
+    ``dtheta`` as it is), the two the same linearisation in two coordinates.
     """
     from observa.model import kernels
 
@@ -156,7 +228,21 @@ def run_filter(model: PhysicalModel, times, readings, noise, truth, x0, P0, proc
     diverged = float(times[bad]) if bad >= 0 else None
     if diverged is not None:
         P = np.full_like(P, np.inf)
-    return FilterRun(np.asarray(times), est, sig, wrap_errors(model.states, est - truth), diverged, P)
+    return FilterRun(np.asarray(times), est, sig, wrap_errors(model.states, est - principal_chart(truth)), diverged, P)
+
+
+def principal_chart(truth: np.ndarray) -> np.ndarray:
+    """``truth`` with its angles those of its rotations in the principal Z-Y-X
+    chart (pitch within +-90 degrees), the chart the filter reports in: a
+    simulated pitch past 90 degrees is the same attitude as pitch 180 minus
+    it with roll and yaw turned half a turn."""
+    truth = np.array(truth, float)
+    if len(truth):
+        R = rotation_zyx_array(truth[:, 9], truth[:, 10], truth[:, 11])
+        truth[:, 9] = np.arctan2(R[:, 2, 1], R[:, 2, 2])
+        truth[:, 10] = -np.arcsin(np.clip(R[:, 2, 0], -1.0, 1.0))
+        truth[:, 11] = np.arctan2(R[:, 1, 0], R[:, 0, 0])
+    return truth
 
 
 def _run(model, times, readings, noise, truth, x0, P0, process, ideal, read):
@@ -190,38 +276,69 @@ def ready(model: PhysicalModel) -> None:
 
 def _run_stepped(model, times, readings, r, truth, x0, P0, q, q_bias, ideal, read):
     """:func:`observa.model.kernels.run_filter` with the measurement function
-    called from Python (a non-linear kind's ``measure``), compiled steps inside."""
+    called from Python (a non-linear kind's ``measure``), compiled steps
+    inside: the same error-state filter, its ``H`` in ``dtheta`` through the
+    chart (``dh/d(rpy) (R E)^-1``, so such a layout is not filtered through
+    pitch +-90 degrees)."""
     from observa.model import kernels
 
     ready(model)
     T, n = len(times), len(x0)
-    x, P = x0.copy(), P0.copy()
+    x, P = x0.copy(), _turn(P0, _to_error(truth[0] if ideal else x0))
+    R = rotation_zyx_rad(*x0[9:12])
     est, sig = np.empty((T, n)), np.empty((T, n))
     Q, dt_prev = np.zeros((n, n)), -1.0
+
+    def log(M):
+        c = np.clip((np.trace(M) - 1) / 2, -1.0, 1.0)
+        theta = np.arccos(c)
+        k = 0.5 + theta**2 / 12 if theta < 1e-5 else 0.5 * theta / np.sin(theta)
+        return k * np.array([M[2, 1] - M[1, 2], M[0, 2] - M[2, 0], M[1, 0] - M[0, 1]])
+
+    def error(at, R_at):
+        d = x - at
+        d[9:12] = log(R @ R_at.T)
+        return d
+
     for k in range(T):
         if k:
             dt = times[k] - times[k - 1]
             if abs(dt - dt_prev) > 1e-9 * dt:
                 Q, dt_prev = kernels.process_noise(n, dt, q[0], q[1], q_bias, q[2]), dt
             if ideal:
-                ref, F = kernels.ideal_transition(truth[k - 1], truth[k], dt)
-                x = ref + F @ (x - truth[k - 1])
+                d = error(truth[k - 1], rotation_zyx_rad(*truth[k - 1, 9:12]))
+                ref, F, Rref = kernels.error_ideal_transition(truth[k - 1], truth[k], dt)
+                x = ref + F @ d
+                R = _exp(x[9:12] - ref[9:12]) @ Rref.reshape(3, 3)
             else:
-                x, F = kernels.motion_step(x, dt, False)
+                x, R9, F = kernels.error_motion_step(x, np.ascontiguousarray(R.ravel()), dt)
+                R = R9.reshape(3, 3)
+            x[9:12] = zyx_angles(R)
             P = F @ P @ F.T + Q
         if read:
             at = truth[k] if ideal else x
+            R_at = rotation_zyx_rad(*at[9:12]) if ideal else R
             hx, H = model.h_and_jacobian(at)
-            y = readings[k] - hx - (H @ (x - truth[k]) if ideal else 0.0)
-            x, P, ok = kernels.joseph_update(x, P, y, r, np.ascontiguousarray(H))
+            H = H.copy()
+            H[:, 9:12] = H[:, 9:12] @ np.linalg.inv(_to_error(at))
+            d = error(at, R_at) if ideal else np.zeros(n)
+            y = readings[k] - hx - H @ d
+            d, P, ok = kernels.joseph_update(d, P, y, r, np.ascontiguousarray(H))
             if not ok:
                 est[k:], sig[k:] = np.nan, np.inf
                 return est, sig, k, P
+            x = at + d
+            R = _exp(d[9:12]) @ R_at
+            if not ideal:  # the reset's Jacobian J_l(d) = J_r(d)^T
+                P = _turn(P, _left_jacobian(d[9:12]))
+            x[9:12] = zyx_angles(R)
         if not np.isfinite(x.sum() + np.trace(P)):
             est[k:], sig[k:] = np.nan, np.inf
             return est, sig, k, P
+        G = np.linalg.inv(_to_error(truth[k] if ideal else x))
         est[k], sig[k] = x, np.sqrt(np.maximum(np.diag(P), 0.0))
-    return est, sig, -1, P
+        sig[k, 9:12] = np.sqrt(np.maximum(np.diag(G @ P[9:12, 9:12] @ G.T), 0.0))
+    return est, sig, -1, _turn(P, np.linalg.inv(_to_error(truth[-1] if ideal else x)))
 
 
 def prior_only_covariance(model: PhysicalModel, times, truth, P0, process: dict = PROCESS) -> np.ndarray:

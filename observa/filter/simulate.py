@@ -23,11 +23,18 @@ _OFFSETS = np.arange(-4, 5)
 
 
 PITCH_BOUND = np.radians(75.0)
+#: The ``flip`` motion: pitch ``FLIP_ANGLE (1 - cos(2 pi t / FLIP_PERIOD)) / 2``
+#: on top of gentle sway, so the body turns over through pitch 90 degrees and
+#: back, once every period, and a run of a whole number of periods (10, 20,
+#: 60 s) ends near level, away from the Z-Y-X chart's singularity.
+FLIP_ANGLE = np.radians(110.0)
+FLIP_PERIOD = 10.0
 
 
 def _keep_pitch(amplitudes: np.ndarray, offsets: np.ndarray) -> np.ndarray:
-    """Scale the pitch harmonics so that |pitch| can never pass 75 degrees:
-    the Z-Y-X chart the filter estimates in is singular at 90."""
+    """Scale the pitch harmonics so that |pitch| can never pass 75 degrees
+    (every motion but ``flip``): the attitude filtered through pitch 90 is
+    the ``flip`` motion's to show, not a random one's."""
     amp = amplitudes.copy()
     room = PITCH_BOUND - abs(offsets[4])
     total = np.abs(amp[4]).sum()
@@ -70,8 +77,10 @@ class Motion:
     @classmethod
     def named(cls, kind: str, seed: int = 0) -> "Motion":
         """``excite`` (translation and rotation about every axis), ``still``,
-        ``cruise`` (steady forward speed, gentle sway) or ``tumble`` (large
-        rotations about every axis)."""
+        ``cruise`` (steady forward speed, gentle sway), ``tumble`` (large
+        rotations about every axis) or ``flip`` (the body turned over through
+        pitch 90 degrees and back every :data:`FLIP_PERIOD` seconds, with
+        excite's translation and gentler roll and yaw)."""
         base = cls.random(seed)
         if kind == "excite":
             return base
@@ -84,6 +93,14 @@ class Motion:
         if kind == "tumble":
             amp = base.amplitudes * np.array([1, 1, 1, 2.5, 1.2, 3.0])[:, None]
             return cls(_keep_pitch(amp, base.offsets), base.frequencies, base.phases, base.offsets)
+        if kind == "flip":
+            amp = np.hstack([base.amplitudes * np.array([1, 1, 1, 0.3, 0.15, 0.3])[:, None], np.zeros((6, 1))])
+            freq = np.hstack([base.frequencies, np.full((6, 1), 2 * np.pi / FLIP_PERIOD)])
+            phases = np.hstack([base.phases, np.zeros((6, 1))])
+            offsets = base.offsets.copy()
+            amp[4, -1], phases[4, -1], offsets[4] = FLIP_ANGLE / 2, -np.pi / 2, FLIP_ANGLE / 2
+            offsets[4] -= np.sum(amp[4, :-1] * np.sin(phases[4, :-1]))  # level at t = 0
+            return cls(amp, freq, phases, offsets)
         raise ValueError(f"unknown motion {kind!r}")
 
     def coordinates_many(self, t: np.ndarray) -> np.ndarray:

@@ -27,8 +27,10 @@ says so on stderr when the cache does not have them.
 Small dense products are plain loops; numba's ``@`` would need SciPy's BLAS,
 a dependency this does not justify.  Products with ``F`` or ``H`` on the
 left skip its zeros.  numpy's error model: a division by zero
-(``1/cos(pitch)`` at the chart's singularity) gives inf or NaN, which the
-loop reports as divergence, not an exception; it also compiles faster.  The
+(``1/cos(pitch)`` at the chart's singularity, where only the angles'
+sigmas need it: the filter carries the attitude as an error state on SO(3))
+gives inf or NaN, which the loop reports as divergence, not an exception;
+it also compiles faster.  The
 state layout is fixed: the 18 kinematic states
 (:data:`observa.model.physical.KINEMATIC`), then the biases.
 """
@@ -410,6 +412,164 @@ def _joseph_into(x, P, y, r, H, HP, S, L, IKHt, A, x_new, P_new):
     return True
 
 
+# -- the error state: a nominal rotation R and a body-frame attitude error --------
+#
+# The filter's covariance carries the attitude as a 3-vector dtheta with
+# R_true = Exp(dtheta) R (a left perturbation: world axes), not as Z-Y-X
+# angles, so a motion through pitch +-90 degrees passes; x[9:12] still
+# reports the angles of R.  Rows and columns 9-11 of F, H and P are dtheta's.
+# World axes, not body axes: a turn of the world (about gravity, about the
+# field, or with a, v and p) is then the same dtheta at every estimate, so a
+# standard EKF's Jacobians at its own estimates keep the symmetry, as the
+# chart's yaw did; with R Exp(dtheta) the direction moves with each update
+# and the EKF drew heading from depth sensors (yaw sigma 0.33 deg, cruise).
+
+
+@_inner
+def _so3_log(R):
+    """``Log(R)``: the rotation vector of ``R`` (an error: small angles, or
+    anything short of a half turn)."""
+    c = 0.5 * (R[0] + R[4] + R[8] - 1.0)
+    c = min(1.0, max(-1.0, c))
+    theta = math.acos(c)
+    s = math.sin(theta)
+    k = 0.5 + theta**2 / 12 if theta < 1e-5 else 0.5 * theta / s
+    return k * (R[7] - R[5]), k * (R[2] - R[6]), k * (R[3] - R[1])
+
+
+@_inner
+def _load(R9):
+    return (R9[0], R9[1], R9[2], R9[3], R9[4], R9[5], R9[6], R9[7], R9[8])
+
+
+@_inner
+def _store(R, R9):
+    for i in range(9):
+        R9[i] = R[i]
+
+
+@_inner
+def _error_motion_into(x, R0, dt, half, h2, new, F):
+    """The motion step of the error-state filter: ``x`` into ``new``, its
+    nominal rotation ``R0`` (a tuple) to the one returned, ``R' = R0 Exp(phi)``
+    with ``phi = dt (w + half alpha)``, and ``F`` with the attitude block in
+    ``dtheta``: ``Exp(dtheta) R0 Exp(phi + dphi) = Exp(dtheta + R' J_r(phi) dphi) R'``."""
+    n = x.shape[0]
+    for i in range(n):
+        new[i] = x[i]
+        for j in range(n):
+            F[i, j] = 0.0
+        F[i, i] = 1.0
+    for i in range(3):
+        new[i] = x[i] + dt * x[3 + i] + h2 * x[6 + i]
+        new[3 + i] = x[3 + i] + dt * x[6 + i]
+        new[12 + i] = x[12 + i] + dt * x[15 + i]
+        F[i, i + 3] = dt
+        F[i, i + 6] = h2
+        F[i + 3, i + 6] = dt
+        F[i + 12, i + 15] = dt
+    Exp, Jr = _so3_exp(dt * (x[12] + half * x[15]), dt * (x[13] + half * x[16]), dt * (x[14] + half * x[17]))
+    R = _mul(R0, Exp)
+    new[9], new[10], new[11] = _zyx(R)
+    B = _mul(R, Jr)
+    for i in range(3):
+        for j in range(3):
+            F[9 + i, 12 + j] = B[3 * i + j] * dt
+            F[9 + i, 15 + j] = B[3 * i + j] * h2
+    return R
+
+
+@_inner
+def _error_ideal_into(before, after, dt, ref, F):
+    """:func:`_ideal_into` in the error state: ``f(before)`` into ``ref``, ``F``
+    with the attitude in ``dtheta``; returns ``R_ref``, the predicted rotation.
+    The step's noise held in the body frame: ``after = ref + R c`` gives
+    ``d(R c) = [dtheta]x R c = -[r]x dtheta``; the attitude's residual
+    ``R_after = R_ref D`` with ``D`` held leaves ``dtheta`` as it is."""
+    Rb = _rot(before[9], before[10], before[11])
+    Rref = _error_motion_into(before, Rb, dt, 0.5 * dt, 0.5 * dt * dt, ref, F)
+    for i in range(0, 9, 3):  # p, v, a
+        C = _skew(after[i] - ref[i], after[i + 1] - ref[i + 1], after[i + 2] - ref[i + 2])
+        for r in range(3):
+            for c in range(3):
+                F[i + r, 9 + c] -= C[3 * r + c]
+    return Rref
+
+
+@_inner
+def _combine_into(x, He, Hb, phi, dphi, h, H):
+    """``h = He phi + Hb b`` and ``H = [He dphi, Hb]``."""
+    m, nf, nb = He.shape[0], He.shape[1], Hb.shape[1]
+    for i in range(m):
+        for j in range(18):
+            H[i, j] = 0.0
+        s = 0.0
+        for k in range(nf):
+            c = He[i, k]
+            if c != 0.0:
+                s += c * phi[k]
+                for j in range(18):
+                    H[i, j] += c * dphi[k, j]
+        for b in range(nb):
+            s += Hb[i, b] * x[18 + b]
+            H[i, 18 + b] = Hb[i, b]
+        h[i] = s
+
+
+@_inner
+def _error_measure_into(x, R, He, Hb, phi, dphi, h, H):
+    """:func:`_measure_into` at the nominal rotation ``R`` (a tuple), with
+    the attitude columns in ``dtheta``: the features that hold the attitude
+    are ``R^T a``, the entries of ``R`` and ``R^T v``, and with ``Exp(dtheta) R``
+    ``d(R^T a) = R^T [a]x dtheta``, ``dR = [dtheta]x R``, ``d(R^T v) = R^T [v]x dtheta``."""
+    features_into(x, phi, dphi)
+    Rt = _tr(R)
+    for i in range(3):
+        ab = Rt[3 * i] * x[6] + Rt[3 * i + 1] * x[7] + Rt[3 * i + 2] * x[8]
+        ub = Rt[3 * i] * x[3] + Rt[3 * i + 1] * x[4] + Rt[3 * i + 2] * x[5]
+        phi[i], phi[24 + i] = ab, ub
+        for j in range(3):
+            dphi[i, 6 + j] = Rt[3 * i + j]
+            dphi[24 + i, 3 + j] = Rt[3 * i + j]
+    for k in range(9):
+        phi[12 + k] = R[k]
+    Sa = _mul(Rt, _skew(x[6], x[7], x[8]))
+    Su = _mul(Rt, _skew(x[3], x[4], x[5]))
+    for i in range(3):
+        for j in range(3):
+            dphi[i, 9 + j] = Sa[3 * i + j]
+            dphi[24 + i, 9 + j] = Su[3 * i + j]
+    for l in range(3):
+        RS = _mul(_skew(1.0 if l == 0 else 0.0, 1.0 if l == 1 else 0.0, 1.0 if l == 2 else 0.0), R)
+        for k in range(9):
+            dphi[12 + k, 9 + l] = RS[k]
+    _combine_into(x, He, Hb, phi, dphi, h, H)
+
+
+@_inner
+def _reset(d0, d1, d2):
+    """The reset's Jacobian: after ``R <- Exp(d) R`` the error left is
+    ``dtheta' = Log(Exp(dtheta) Exp(-d)) = J_l(d) (dtheta - d)`` to first
+    order, ``J_l = J_r^T``."""
+    return _tr(_so3_exp(d0, d1, d2)[1])
+
+
+@_inner
+def _turn_attitude(P, A):
+    """``P <- T P T^T`` with ``T`` the identity but ``A`` on the attitude block."""
+    n = P.shape[0]
+    for j in range(n):
+        f0, f1, f2 = P[9, j], P[10, j], P[11, j]
+        P[9, j] = A[0] * f0 + A[1] * f1 + A[2] * f2
+        P[10, j] = A[3] * f0 + A[4] * f1 + A[5] * f2
+        P[11, j] = A[6] * f0 + A[7] * f1 + A[8] * f2
+    for i in range(n):
+        f0, f1, f2 = P[i, 9], P[i, 10], P[i, 11]
+        P[i, 9] = A[0] * f0 + A[1] * f1 + A[2] * f2
+        P[i, 10] = A[3] * f0 + A[4] * f1 + A[5] * f2
+        P[i, 11] = A[6] * f0 + A[7] * f1 + A[8] * f2
+
+
 # -- called from Python ------------------------------------------------------------
 
 
@@ -474,25 +634,67 @@ def joseph_update(x, P, y, r, H):
 
 
 @_jit
+def error_motion_step(x, R9, dt):
+    """``(f(x), R', F)``: the error-state filter's midpoint motion step from
+    ``x`` and its nominal rotation (nine entries, row by row), ``F`` in ``dtheta``."""
+    n = x.shape[0]
+    new, F, out = np.empty(n), np.empty((n, n)), np.empty(9)
+    _store(_error_motion_into(x, _load(R9), dt, 0.5 * dt, 0.5 * dt * dt, new, F), out)
+    return new, out, F
+
+
+@_jit
+def error_ideal_transition(before, after, dt):
+    """``(f(before), F, R_ref)``: :func:`ideal_transition` in the error
+    state (``F`` in ``dtheta``; ``R_ref`` the predicted rotation)."""
+    n = before.shape[0]
+    ref, F, Rref = np.empty(n), np.empty((n, n)), np.empty(9)
+    _store(_error_ideal_into(before, after, dt, ref, F), Rref)
+    return ref, F, Rref
+
+
+@_jit
+def error_h_and_jacobian(x, R9, He, Hb):
+    """:func:`h_and_jacobian` at the nominal rotation ``R9``, the attitude columns in ``dtheta``."""
+    m = He.shape[0]
+    h, H = np.empty(m), np.empty((m, 18 + Hb.shape[1]))
+    _error_measure_into(x, _load(R9), He, Hb, np.empty(He.shape[1]), np.zeros((He.shape[1], 18)), h, H)
+    return h, H
+
+
+@_jit
 def run_filter(times, readings, r, truth, x0, P0, He, Hb, q, q_bias, ideal, read):
     """The filter over a recording: estimates and sigmas per sample, the
     index of the first non-finite sample (``-1``: none) and the last
     covariance.
 
+    An error-state filter on SO(3): it keeps a nominal rotation ``R`` and
+    carries the attitude in its covariance as ``dtheta``, ``R_true =
+    Exp(dtheta) R``; after each update the estimated ``dtheta`` is folded
+    into ``R`` and reset.  So it passes pitch +-90 degrees.  The estimates
+    report ``R``'s Z-Y-X angles; ``P0``, the sigmas and the last covariance
+    are in the angles (turned by ``d(rpy)/d(dtheta) = E^-1 R^T`` at the estimate,
+    or, for the ideal filter, at the truth it is linearised about; singular
+    at +-90 degrees, where the state the angles report is not).
+
     ``ideal`` linearises about ``truth``; ``read=False`` skips the updates
-    (a filter that reads nothing).  ``q``: ``(q_a, q_alpha, floor)``;
-    ``q_bias``: each bias's random-walk intensity.  The readings enter one
-    at a time (:func:`_sequential_into`), so a step costs in proportion to
-    their number.  Every work array is allocated here, once.
+    (a filter that reads nothing).  ``q``: ``(q_a, q_alpha, floor)``
+    (``floor`` on ``dtheta``); ``q_bias``: each bias's random-walk
+    intensity.  The readings enter one at a time
+    (:func:`_sequential_into`), so a step costs in proportion to their
+    number.  Every work array is allocated here, once.
     """
     T, n, m = times.shape[0], x0.shape[0], He.shape[0]
     x, P = x0.copy(), P0.copy()
+    R = _rot(x0[9], x0[10], x0[11])
+    at = truth[0] if ideal else x0  # P0 in the angles at the point the filter is linearised at
+    _turn_attitude(P, _mul(_rot(at[9], at[10], at[11]), _euler_to_body(at[9], at[10])))
     x_next, P_next = np.empty(n), np.empty((n, n))
     est, sig = np.empty((T, n)), np.empty((T, n))
     Q, F, FP = np.zeros((n, n)), np.empty((n, n)), np.empty((n, n))
     ref = np.empty(n)
     phi, dphi, hx, H = np.empty(He.shape[1]), np.zeros((He.shape[1], 18)), np.empty(m), np.empty((m, n))
-    y, lin, Pq = np.empty(m), np.empty(n), np.empty(n)
+    y, lin, Pq, dx, zero = np.empty(m), np.empty(n), np.empty(n), np.empty(n), np.zeros(n)
     dt_prev = -1.0
     bad = -1
     for k in range(T):
@@ -501,41 +703,73 @@ def run_filter(times, readings, r, truth, x0, P0, He, Hb, q, q_bias, ideal, read
             if abs(dt - dt_prev) > 1e-9 * dt:  # sample clocks jitter by rounding
                 _noise_into(Q, dt, q[0], q[1], q_bias, q[2])
                 dt_prev = dt
-            if ideal:
-                _ideal_into(truth[k - 1], truth[k], dt, ref, F)
+            if ideal:  # the error about the truth, stepped by F at the truth
+                for i in range(n):
+                    dx[i] = x[i] - truth[k - 1, i]
+                Rt = _rot(truth[k - 1, 9], truth[k - 1, 10], truth[k - 1, 11])
+                dx[9], dx[10], dx[11] = _so3_log(_mul(R, _tr(Rt)))
+                Rref = _error_ideal_into(truth[k - 1], truth[k], dt, ref, F)
                 for i in range(n):  # x = f(truth) + F (x - truth)
                     s = 0.0
                     for j in range(n):
-                        s += F[i, j] * (x[j] - truth[k - 1, j])
+                        s += F[i, j] * dx[j]
                     x_next[i] = ref[i] + s
+                R = _mul(_so3_exp(x_next[9] - ref[9], x_next[10] - ref[10], x_next[11] - ref[11])[0], Rref)
+                x_next[9], x_next[10], x_next[11] = _zyx(R)
             else:
-                _motion_into(x, dt, 0.5 * dt, 0.5 * dt * dt, x_next, F)
+                R = _error_motion_into(x, R, dt, 0.5 * dt, 0.5 * dt * dt, x_next, F)
             x, x_next = x_next, x
             _propagate_into(F, P, Q, FP, P_next)
             P, P_next = P_next, P
         if read:
-            for i in range(n):  # the point the readings are linearised at
-                lin[i] = truth[k, i] if ideal else x[i]
-            _measure_into(lin, He, Hb, phi, dphi, hx, H)
+            if ideal:  # linearised at the truth: the estimate's error about it
+                for i in range(n):
+                    lin[i] = truth[k, i]
+                    dx[i] = x[i] - lin[i]
+                Rl = _rot(truth[k, 9], truth[k, 10], truth[k, 11])
+                dx[9], dx[10], dx[11] = _so3_log(_mul(R, _tr(Rl)))
+            else:
+                for i in range(n):
+                    lin[i] = x[i]
+                    dx[i] = 0.0
+                Rl = R
+            _error_measure_into(lin, Rl, He, Hb, phi, dphi, hx, H)
             for i in range(m):
                 y[i] = readings[k, i] - hx[i]
-            if not _sequential_into(x, P, y, lin, r, H, Pq):
+            if not _sequential_into(dx, P, y, zero, r, H, Pq):
                 bad = k
                 break
+            for i in range(n):  # fold the error into the estimate, and reset it
+                x[i] = lin[i] + dx[i]
+            R = _mul(_so3_exp(dx[9], dx[10], dx[11])[0], Rl)
+            x[9], x[10], x[11] = _zyx(R)
+            if not ideal:  # (about the truth the error's coordinates do not move)
+                _turn_attitude(P, _reset(dx[9], dx[10], dx[11]))
         total = 0.0
         for i in range(n):
             total += x[i] + P[i, i]
         if not math.isfinite(total):  # a NaN or inf anywhere in x or diag(P)
             bad = k
             break
+        at = truth[k] if ideal else x
+        G = _mul(_body_to_euler(at[9], at[10]), _tr(_rot(at[9], at[10], at[11])))
         for i in range(n):
             est[k, i] = x[i]
             sig[k, i] = math.sqrt(max(P[i, i], 0.0))
+        for i in range(3):  # the angles' sigmas: G P G^T on the attitude block
+            s = 0.0
+            for a_ in range(3):
+                for b in range(3):
+                    s += G[3 * i + a_] * P[9 + a_, 9 + b] * G[3 * i + b]
+            sig[k, 9 + i] = math.sqrt(max(s, 0.0))
     if bad >= 0:
         for k in range(bad, T):
             for i in range(n):
                 est[k, i] = np.nan
                 sig[k, i] = np.inf
+    else:
+        at = truth[T - 1] if ideal else x
+        _turn_attitude(P, _mul(_body_to_euler(at[9], at[10]), _tr(_rot(at[9], at[10], at[11]))))
     return est, sig, bad, P
 
 
@@ -549,7 +783,9 @@ _GROUPS = {
     "model": (("h_and_jacobian", (_A1, _A2, _A2), 1.0), ("motion_step", (_A1, "float64", "boolean"), 0.6)),
     "filter": (("run_filter", (_A1, _A2, _A1, _A2, _A1, _A2, _A2, _A2, _A1, _A1, "boolean", "boolean"), 2.6),),
     "stepped": (("process_noise", ("int64", "float64", "float64", "float64", _A1, "float64"), 0.3),
-                ("ideal_transition", (_A1, _A1, "float64"), 0.6), ("joseph_update", (_A1, _A2, _A1, _A1, _A2), 1.0)),
+                ("ideal_transition", (_A1, _A1, "float64"), 0.6), ("joseph_update", (_A1, _A2, _A1, _A1, _A2), 1.0),
+                ("error_motion_step", (_A1, _A1, "float64"), 0.6), ("error_ideal_transition", (_A1, _A1, "float64"), 0.6),
+                ("error_h_and_jacobian", (_A1, _A1, _A2, _A2), 1.0)),
 }  # fmt: skip
 #: Groups a command names, and what the notice calls them.
 NEEDS = {"model": (("model",), "the physical model"), "filter": (("model", "filter"), "the filter"),
