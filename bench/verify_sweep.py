@@ -53,7 +53,7 @@ def random_layouts(seed: int, count: int):
         yield layout_from_dict({"name": name, "sensors": sensors}, name), str(rng.choice(MOTIONS)), int(rng.integers(100))
 
 
-MOTIONS = ("excite", "tumble", "cruise")
+MOTIONS = ("excite", "tumble", "cruise", "flip")
 
 
 def ratios(c) -> tuple[float, float]:
