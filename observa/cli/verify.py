@@ -35,7 +35,7 @@ from observa.cli.options import (
 @click.option("-v", "--verbose", is_flag=True, help="Also how each state was judged (priors, a 10× wider prior).")
 def verify(layout: str, view: str, centripetal: str | None, as_json: bool, quiet: bool, motion: str,
            duration: float, rate: float, seed: int, plot_path: str | None, verbose: bool) -> int:  # fmt: skip
-    """Run a filter on simulated data and check every dynamic verdict; exit 1 on a disagreement.
+    """Run a filter on simulated data: does it learn what the bound predicts? Exit 1 if not.
 
     \b
     Examples:
