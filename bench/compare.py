@@ -47,6 +47,8 @@ import subprocess
 import sys
 import tempfile
 import time
+
+import common  # bench/common.py: bench/ is on the path of a script run from it
 from pathlib import Path
 
 HERE = Path(__file__).resolve()
@@ -55,24 +57,7 @@ BASE_ENV = {k: v for k, v in os.environ.items() if k not in ("PYTHONDONTWRITEBYT
 BASE_ENV["OPENBLAS_NUM_THREADS"] = "1"
 GROUPS = ("process", "core", "why", "verify", "cold", "sympy", "rss")
 
-SYMBOLIC = """\
-name = "four symbolic accelerometers and a biased gyroscope"
-[[sensors]]
-type = "accelerometer"
-position = ["x1", "y1", "z1"]
-[[sensors]]
-type = "accelerometer"
-position = ["x2", "y2", "z2"]
-[[sensors]]
-type = "accelerometer"
-position = ["x3", "y3", 0.1]
-[[sensors]]
-type = "accelerometer"
-position = [0.2, "y4", "z4"]
-[[sensors]]
-type = "gyroscope"
-bias = true
-"""
+SYMBOLIC = common.SYMBOLIC
 
 
 # --------------------------------------------------------------------------- child side

@@ -201,21 +201,7 @@ def _measure_into(x, He, Hb, phi, dphi, h, H):
     """``h = He phi(x) + Hb b`` and ``H = dh/dx = [He dphi/dx, Hb]``
     (``dphi`` zeroed once: the feature map writes the same entries every time)."""
     features_into(x, phi, dphi)
-    m, nf, nb = He.shape[0], He.shape[1], Hb.shape[1]
-    for i in range(m):
-        for j in range(18):
-            H[i, j] = 0.0
-        s = 0.0
-        for k in range(nf):
-            c = He[i, k]
-            if c != 0.0:
-                s += c * phi[k]
-                for j in range(18):
-                    H[i, j] += c * dphi[k, j]
-        for b in range(nb):
-            s += Hb[i, b] * x[18 + b]
-            H[i, 18 + b] = Hb[i, b]
-        h[i] = s
+    _combine_into(x, He, Hb, phi, dphi, h, H)
 
 
 @_inner
