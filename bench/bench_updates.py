@@ -1,5 +1,6 @@
 """The filter's cost per step against the number of readings (10, 100,
-1,000), and verify on 100 accelerometers (60 s at 100 Hz, target < 10 s).
+1,000), verify on 100 accelerometers (60 s at 100 Hz, target < 10 s) and
+``observa sigma`` on robosub (60 s at 100 Hz, target < 3 s warm).
 
 Run from the repository root:  python bench/bench_updates.py
 
@@ -81,6 +82,21 @@ def main() -> None:
     report = verify(lay, "excite", 60.0, 100.0, 0)
     print(f"verify, 100 accelerometers, 60 s at 100 Hz: {time.perf_counter() - t:.1f} s (target < 10 s), "
           f"{'all agree' if report.passed else 'DISAGREES'}")
+    import subprocess
+
+    from observa.filter.bound import bound_over_time
+    from observa.layout import load_layout
+
+    robosub = load_layout(ROOT / "layouts" / "robosub.toml")
+    bound_over_time(robosub, duration=1.0)  # warm
+    t = time.perf_counter()
+    bound_over_time(robosub, duration=60.0, rate=100.0)
+    warm = time.perf_counter() - t
+    t = time.perf_counter()
+    subprocess.run([sys.executable, "-m", "observa", "sigma", "layouts/robosub.toml"], cwd=ROOT, check=True,
+                   stdout=subprocess.DEVNULL)  # fmt: skip
+    print(f"observa sigma robosub, 60 s at 100 Hz: {warm:.2f} s in process, {time.perf_counter() - t:.2f} s "
+          "whole process (target < 3 s warm)")
 
 
 if __name__ == "__main__":
