@@ -40,7 +40,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from observa.filter.ekf import prior_only_covariance, run_filter
+from observa.filter.ekf import prior_only_covariance, ready, run_filter
 from observa.errors import InputError, ResourceError
 from observa.layout import Layout
 from observa.filter.stochastic import prior_sigma, process_model
@@ -188,6 +188,7 @@ def verify(layout: Layout, motion: str = "excite", duration: float = 60.0, rate:
         raise InputError("duration times rate must give at least 10 samples")
     model = PhysicalModel.of(layout)
     check_size(len(model.states), duration, rate)
+    ready(model)  # one notice on a cold cache: the filter's kernels hold the view's too
     rec = record(layout, Motion.named(motion, seed), duration, rate, seed)
     # the verdicts, and the hidden directions, at the state the filter is judged at
     predicted, hidden = VIEWS["dynamic"].analyze(layout, x=rec.truth[-1], compare=True)
