@@ -34,8 +34,18 @@ def cli(debug: bool) -> None:
     """
 
 
-for _command in (rank.rank, deps.deps, verify.verify, sigma.sigma, minimum.minimum, matrix.matrix,
-                 resolve.resolve, sensors.sensors, schema.schema):  # fmt: skip
+# the order `observa --help` lists them in
+for _command in (
+    rank.rank,
+    deps.deps,
+    verify.verify,
+    sigma.sigma,
+    minimum.minimum,
+    matrix.matrix,
+    resolve.resolve,
+    sensors.sensors,
+    schema.schema,
+):
     cli.add_command(_command)
 
 

@@ -20,7 +20,16 @@ import json
 from observa.report.text import linear_text
 
 #: the commands whose output has a schema (``observa schema --list``)
-COMMANDS = ("rank", "deps", "minimum", "verify", "sigma", "matrix", "sensors", "resolve")
+COMMANDS = (
+    "rank",
+    "deps",
+    "minimum",
+    "verify",
+    "sigma",
+    "matrix",
+    "sensors",
+    "resolve",
+)
 
 
 def to_json(command: str, result, **context) -> dict:
