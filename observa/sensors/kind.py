@@ -13,7 +13,7 @@ from __future__ import annotations
 from dataclasses import dataclass
 from typing import Callable
 
-from observa.sensors.keys import AXES, POSITION, Key
+from observa.sensors.keys import AXES, POSITION, ROTATION, Key
 
 #: Layout keys every kind accepts.
 COMMON_KEYS = ("type", "name", "noise", "noise_density", "rate")
@@ -131,6 +131,11 @@ class SensorKind:
     @property
     def selectable_axes(self) -> bool:
         return AXES in self.keys
+
+    @property
+    def mounted(self) -> bool:
+        """Its axes turn with a mounting ``rotation`` (a GNSS's are the world's)."""
+        return ROTATION in self.keys
 
     def row_labels(self, options: dict) -> tuple:
         """The row labels of one sensor of this kind with these options."""

@@ -153,6 +153,14 @@ def test_parallel_axes_and_vertical_field_are_named():
     assert mag.geometry == ("magnetometer1's field is vertical: parallel to gravity, it adds no heading",)
 
 
+def test_world_axes_are_not_called_parallel_by_mounting():
+    # a GNSS's axes are the world's: two horizontal-only antennas are no mounting slip
+    from observa.analysis.degeneracy import geometry_findings
+
+    gnss = layout(*[{"type": "gnss", "position": p, "axes": ["x", "y"]} for p in ([0.5, 0, 0], [-0.5, 0, 0])])
+    assert not any("parallel" in g for g in geometry_findings(gnss))
+
+
 def test_exact_condition_gives_up_on_time():
     c = exact_condition(load_layout(LAYOUTS / "accelerometers4_full.toml"), seconds=0.05)
     assert c.status == "gave up" and c.note == "no exact condition within 0.05 s"
