@@ -1,0 +1,89 @@
+"""Feasibility: can some number of sensors of a kind make the targets
+observable?
+
+Decided in general position: the layout plus ``n`` sensors of the kind at
+seeded random points (in ±1 m) with seeded random mounting rotations, read
+by the view's own verdicts (the code path ``observa rank`` takes, its rank
+tolerance :data:`observa.analysis.linalg.RTOL`).  Sensors are added one at
+a time; once one more generic sensor leaves the rank where it was, the row
+space already holds every row such a sensor can have (generic rows span
+whatever any placement spans), so no number of them does more: that is
+when "no number helps" is said.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+
+from observa.analysis.placement.candidates import sensor_table, usual_options
+from observa.analysis.placement.rows import sensors_of, with_sensors
+from observa.seeds import SEED
+from observa.sensors import REGISTRY
+
+#: The most sensors of one kind tried before saying none helps.
+MAX_COUNT = 12
+
+
+@dataclass(frozen=True)
+class Reach:
+    """What ``n`` generic sensors of one kind reach.
+
+    Attributes
+    ----------
+    kind : str
+    count : int or None
+        Fewest sensors of the kind that make every target observable
+        (``None``: no number does).
+    per_target : dict
+        ``{target: fewest sensors that make it observable, or None}``.
+    saturated : int
+        Sensors after which one more raised no rank.
+    """
+
+    kind: str
+    count: int | None
+    per_target: dict
+    saturated: int
+
+
+def buyable() -> tuple:
+    """Kinds a designer can add, in registry order (a pseudo-sensor that
+    holds only at rest, the zero-rate assertion, is not a part)."""
+    return tuple(name for name, kind in REGISTRY.items() if not kind.needs_rest)
+
+
+def generic_sensors(layout, kind: str, n: int, options: dict | None, seed: int) -> tuple:
+    """``n`` sensors of ``kind`` at seeded random points and rotations."""
+    rng = np.random.default_rng([SEED, seed, n, list(REGISTRY).index(kind)])
+    tables = []
+    takes_rotation = any(k.name == "rotation" for k in REGISTRY[kind].keys)
+    for i in range(n):
+        opts = usual_options(kind, rng) | dict(options or {})
+        rotation = tuple(rng.uniform(-180, 180, 3)) if takes_rotation else (0.0, 0.0, 0.0)
+        tables.append(sensor_table(kind, f"suggest_generic{i}", rng.uniform(-1, 1, 3), rotation, opts))
+    return sensors_of(layout, tables)
+
+
+def reach(layout, view, kind: str, targets: tuple, options: dict | None = None, seed: int = 0,
+          limit: int = MAX_COUNT) -> Reach:  # fmt: skip
+    """The fewest generic sensors of ``kind`` that make ``targets`` observable
+    in ``view`` (an object of :data:`observa.analysis.views.VIEWS`)."""
+    per_target = {t: None for t in targets}
+    last_rank = view.analyze(layout, seed=seed, compare=False)[0].rank
+    count = None
+    n = 0
+    for n in range(1, limit + 1):
+        lay = with_sensors(layout, generic_sensors(layout, kind, n, options, seed))
+        report = view.analyze(lay, seed=seed, compare=False)[0]
+        for t in targets:
+            if per_target[t] is None and t in report.observable:
+                per_target[t] = n
+        if all(v is not None for v in per_target.values()):
+            count = n
+            break
+        if report.rank == last_rank:
+            break
+        last_rank = report.rank
+    return Reach(kind, count, per_target, n)

@@ -1,0 +1,238 @@
+"""Choosing k candidates: greedy with lazy evaluation, then swaps, then a
+continuous refinement inside the box; the convex relaxation of Joshi and
+Boyd (2009) bounds the best k-set from above; exhaustive search for the
+benchmark and the tests.
+
+Joshi, S. and Boyd, S., "Sensor selection via convex optimization", IEEE
+Trans. Signal Processing 57(2), 2009: maximise ``log det Σ z_i F_i`` over
+``0 ≤ z_i ≤ 1``, ``Σ z_i = k``.  Here the objective is the targets' Schur
+complement, ``log det S(F₀ + Σ z_i F_i)``, still concave (the Schur
+complement is matrix-concave in ``F`` and log det is concave and
+increasing), solved by Newton's method on a log barrier in numpy.  Any
+k-set is a feasible ``z``, so the relaxed optimum (plus the barrier's
+duality gap, ``2C/t``) is an upper bound on the best k-set.
+"""
+
+from __future__ import annotations
+
+import heapq
+import itertools
+from dataclasses import dataclass
+
+import numpy as np
+
+from observa.analysis.placement.criteria import RIDGE, Problem
+
+#: A swap or a refinement step must gain this much (relative) to count.
+GAIN_TOL = 1e-10
+MAX_SWAP_PASSES = 20
+#: The barrier method stops when its duality gap ``2C/t`` is below this (nats).
+GAP_TOL = 1e-6
+#: At most this many candidate sets for an exhaustive search.
+MAX_EXHAUSTIVE = 200_000
+
+
+def greedy(problem: Problem, k: int, repeat: bool = False) -> list:
+    """``k`` candidates chosen one at a time, each the best addition.
+
+    For ``d`` the evaluation is lazy (Minoux): a candidate's last gain is an
+    upper bound of its next one when gains diminish, as they do for the log
+    det of the whole information; with nuisance states that is a heuristic,
+    and the swaps that follow check every exchange.  ``a`` and ``e`` are
+    evaluated for every candidate at each step.  ``repeat``: a candidate may
+    be taken more than once (a part without a position).
+    """
+    C = len(problem.info)
+    F = problem.base.copy()
+    chosen: list = []
+    current = float(problem.value(F))
+    gains = problem.value(F[None] + problem.info) - current
+    if problem.criterion != "d":
+        for _ in range(k):
+            vals = problem.value(F[None] + problem.info)
+            if not repeat:
+                vals[chosen] = -np.inf
+            best = int(np.argmax(vals))
+            chosen.append(best)
+            F = F + problem.info[best]
+        return chosen
+    heap = [(-g, i) for i, g in enumerate(gains)]
+    heapq.heapify(heap)
+    for _ in range(min(k, C) if not repeat else k):
+        while True:
+            _, i = heapq.heappop(heap)
+            fresh = float(problem.value(F + problem.info[i])) - current
+            if not heap or fresh >= -heap[0][0] - GAIN_TOL * max(1.0, abs(current)):
+                break
+            heapq.heappush(heap, (-fresh, i))
+        chosen.append(i)
+        F = F + problem.info[i]
+        current += fresh
+        if repeat:
+            heapq.heappush(heap, (-fresh, i))
+    return chosen
+
+
+def swaps(problem: Problem, chosen: list, repeat: bool = False) -> list:
+    """Exchange one chosen candidate for another while the criterion gains."""
+    chosen = list(chosen)
+    best_value = problem.of(chosen)
+    for _ in range(MAX_SWAP_PASSES):
+        improved = False
+        for pos in range(len(chosen)):
+            rest = chosen[:pos] + chosen[pos + 1 :]
+            F = problem.base + problem.info[rest].sum(axis=0)
+            vals = problem.value(F[None] + problem.info)
+            if not repeat:
+                vals[rest] = -np.inf
+            i = int(np.argmax(vals))
+            if vals[i] > best_value + GAIN_TOL * max(1.0, abs(best_value)):
+                chosen[pos], best_value, improved = i, float(vals[i]), True
+        if not improved:
+            break
+    return chosen
+
+
+def exhaustive(problem: Problem, k: int, batch: int = 4096) -> tuple:
+    """``(best set, its value)`` over every k-set of distinct candidates."""
+    C = len(problem.info)
+    from math import comb
+
+    if comb(C, k) > MAX_EXHAUSTIVE:
+        raise ValueError(f"{comb(C, k)} sets: too many for an exhaustive search")
+    best, best_value = None, -np.inf
+    sets = itertools.combinations(range(C), k)
+    while True:
+        chunk = list(itertools.islice(sets, batch))
+        if not chunk:
+            break
+        idx = np.array(chunk)
+        vals = problem.value(problem.base[None] + problem.info[idx].sum(axis=1))
+        j = int(np.argmax(vals))
+        if vals[j] > best_value:
+            best, best_value = tuple(int(v) for v in idx[j]), float(vals[j])
+    return best, best_value
+
+
+def refine(problem: Problem, positions: np.ndarray, information, box, steps: int = 40) -> tuple:
+    """Projected gradient ascent of the criterion over the chosen points,
+    inside the box (central-difference gradient, backtracking step).
+
+    ``information(P)`` gives the whole information with the sensors at the
+    points ``P`` ``(k, 3)``; returns ``(positions, value)``.
+    """
+    lo, hi = np.array(box[0], float), np.array(box[1], float)
+    extent = float((hi - lo).max())
+    P = np.clip(np.array(positions, float), lo, hi)
+
+    def value(P):
+        return float(problem.value(information(P)))
+
+    current = value(P)
+    step = 0.1 * extent
+    h = 1e-6 * extent
+    for _ in range(steps):
+        grad = np.zeros_like(P)
+        for i in range(len(P)):
+            for c in range(3):
+                up, down = P.copy(), P.copy()
+                up[i, c] += h
+                down[i, c] -= h
+                grad[i, c] = (value(up) - value(down)) / (2 * h)
+        norm = np.linalg.norm(grad)
+        if not np.isfinite(norm) or norm == 0:
+            break
+        moved = False
+        while step > 1e-6 * extent:
+            trial = np.clip(P + step * grad / norm, lo, hi)
+            v = value(trial)
+            if v > current + GAIN_TOL * max(1.0, abs(current)):
+                P, current, moved = trial, v, True
+                step *= 1.5
+                break
+            step /= 2
+        if not moved:
+            break
+    return P, current
+
+
+@dataclass(frozen=True)
+class Relaxation:
+    """The relaxed optimum: weights ``z``, ``log det S`` there, and the
+    upper bound on every k-set (that value plus the barrier's duality gap)."""
+
+    z: np.ndarray
+    value: float
+    bound: float
+    newton_steps: int
+
+
+def relaxation(problem: Problem, k: int, upper: float = 1.0) -> Relaxation:
+    """Joshi and Boyd's relaxation of choosing ``k`` candidates for the ``d``
+    criterion: Newton's method on ``t·f(z) + Σ log z_i + log(upper − z_i)``
+    with ``Σ z_i = k``, ``t`` raised twenty-fold until ``2C/t`` is below
+    :data:`GAP_TOL`.  ``upper``: the most copies of one candidate (1, or k
+    for a part without a position)."""
+    G = problem.rows
+    C, r, n = G.shape
+    Gall = G.reshape(C * r, n)
+    t_idx = list(problem.targets)
+    const = 2 * np.log(problem.scale[t_idx]).sum()
+    z = np.full(C, k / C)
+
+    def parts(z, need_hessian):
+        F = problem.base + np.einsum("c,cij->ij", z, problem.info) + RIDGE * np.eye(n)
+        Q = np.linalg.inv(F)
+        Q = (Q + Q.T) / 2
+        P = Q[np.ix_(t_idx, t_idx)]
+        sign, logdetP = np.linalg.slogdet(P)
+        f = -logdetP
+        Pinv = np.linalg.inv(P)
+        B = Q[:, t_idx] @ Pinv @ Q[t_idx, :]
+        grad = np.einsum("cri,ij,crj->c", G, B, G)
+        if not need_hessian:
+            return f, grad, None
+        X = Gall @ Q @ Gall.T
+        Y = Gall @ B @ Gall.T
+        Hf = (-2 * X * Y + Y * Y).reshape(C, r, C, r).sum(axis=(1, 3))
+        return f, grad, Hf
+
+    def phi(z, t):
+        f = parts(z, False)[0]
+        return t * f + np.log(z).sum() + np.log(upper - z).sum()
+
+    t = max(1.0, 2 * C / 10.0)
+    steps = 0
+    while True:
+        for _ in range(50):
+            f, g, Hf = parts(z, True)
+            steps += 1
+            grad = t * g + 1 / z - 1 / (upper - z)
+            H = t * Hf - np.diag(1 / z**2 + 1 / (upper - z) ** 2)
+            # Newton step on the plane sum z = k: [H 1; 1' 0] [dz; w] = [-grad; 0]
+            K = np.zeros((C + 1, C + 1))
+            K[:C, :C], K[:C, C], K[C, :C] = H, 1.0, 1.0
+            rhs = np.concatenate([-grad, [0.0]])
+            try:
+                dz = np.linalg.solve(K, rhs)[:C]
+            except np.linalg.LinAlgError:
+                dz = np.linalg.lstsq(K, rhs, rcond=None)[0][:C]
+            decrement = float(-dz @ H @ dz)
+            if decrement / 2 < 1e-9:
+                break
+            s = 1.0
+            neg, pos = dz < 0, dz > 0
+            if neg.any():
+                s = min(s, 0.99 * float(np.min(-z[neg] / dz[neg])))
+            if pos.any():
+                s = min(s, 0.99 * float(np.min((upper - z[pos]) / dz[pos])))
+            base_phi = phi(z, t)
+            slope = float(grad @ dz)
+            while s > 1e-12 and phi(z + s * dz, t) < base_phi + 0.25 * s * slope:
+                s /= 2
+            z = z + s * dz
+        if 2 * C / t < GAP_TOL:
+            break
+        t *= 20
+    f = parts(z, False)[0]
+    return Relaxation(z, float(f + const), float(f + const + 2 * C / t), steps)
