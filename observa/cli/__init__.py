@@ -18,6 +18,7 @@ import click
 
 from observa import __version__
 from observa.cli import deps, matrix, minimum, rank, resolve, schema, sensors, sigma, verify
+from observa.cli import check
 
 EXIT_BUG = 70  # EX_SOFTWARE: anything we did not mean to raise
 
@@ -40,6 +41,7 @@ for _command in (
     deps.deps,
     verify.verify,
     sigma.sigma,
+    check.check,
     minimum.minimum,
     matrix.matrix,
     resolve.resolve,

@@ -31,7 +31,13 @@ MODEL_KEYS = ("centripetal", "rate", "a_random_walk", "alpha_random_walk")
 #: The motion model's defaults: the random walks of a (m/s² per √s) and
 #: alpha (rad/s² per √s), and the sample rate (Hz) that noise densities assume.
 DEFAULT_MODEL = {"rate": 100.0, "a_random_walk": 2.0, "alpha_random_walk": 2.0}
-REQUIREMENT_KEYS = ("view", "observable", "redundancy", "max_sigma")
+REQUIREMENT_KEYS = ("view", "observable", "tier", "redundancy", "max_sigma", "duration", "motion")
+#: What ``tier`` may require of the dynamic view's ``observable`` states
+#: (``never`` is no requirement).
+REQUIRED_TIERS = ("any_motion", "smooth_motion")
+#: Seconds of simulated motion ``duration`` may ask for: past it the run
+#: outgrows a CI job (the filter's check_size refuses far larger ones).
+MAX_DURATION = (3600.0, "s")
 MOUNTING_KEYS = ("box", "points")
 DEFAULT_GRAVITY = 9.80665
 # Magnitudes past these are unit mistakes (millimetres for metres, gauss
@@ -123,12 +129,28 @@ class Sensor:
 
 @dataclass(frozen=True)
 class Requirements:
-    """``[requirements]``: what ``observa check`` holds a layout to."""
+    """``[requirements]``: what ``observa check`` holds a layout to.
+
+    ``observable`` states must be observable in ``view`` (in the dynamic
+    view at least at ``tier``), and still after losing any ``redundancy``
+    sensors.  ``max_sigma`` bounds σ per state as written in the file (SI
+    units, angles in degrees): on the view's bound of one set of readings,
+    or, with ``duration``, at the end of that many seconds of ``motion``.
+    """
 
     view: str = "local"
     observable: tuple = ()
+    tier: str = "any_motion"
     redundancy: int = 0
     max_sigma: tuple = ()  # ((state, bound), ...)
+    duration: float | None = None
+    motion: str = "excite"
+
+    def __post_init__(self):
+        if self.tier not in REQUIRED_TIERS:
+            raise ValueError(f"tier must be one of {REQUIRED_TIERS}")
+        if self.redundancy < 0:
+            raise ValueError("redundancy must be a whole number >= 0")
 
 
 @dataclass(frozen=True)
@@ -711,6 +733,9 @@ class _Checker:
         if not isinstance(table, dict):
             self.fail("requirements", f"expected a table, got {_describe(table)}")
             return None
+        from observa.vocabulary import MOTIONS
+
+        before = len(self.problems)
         self.unknown_keys(table, REQUIREMENT_KEYS, "requirements")
         kwargs: dict = {}
         if "view" in table:
@@ -719,22 +744,43 @@ class _Checker:
             obs = table["observable"]
             if not isinstance(obs, list) or not all(isinstance(s, str) for s in obs):
                 self.fail("requirements.observable", f"expected a list of state names, got {_describe(obs)}")
+            elif len(set(obs)) != len(obs):
+                self.fail("requirements.observable", "a state is listed twice")
             else:
                 kwargs["observable"] = tuple(obs)
+        if "tier" in table:
+            kwargs["tier"] = self.choice(table["tier"], REQUIRED_TIERS, "requirements.tier")
+            if kwargs.get("view", "local") != "dynamic":
+                self.fail("requirements.tier", 'tiers are the dynamic view\'s: give view = "dynamic" too')
         if "redundancy" in table:
             red = table["redundancy"]
             if isinstance(red, bool) or not isinstance(red, int) or red < 0:
                 self.fail("requirements.redundancy", f"expected a whole number >= 0, got {_describe(red)}")
+            elif not table.get("observable"):
+                self.fail("requirements.redundancy", "says how many sensor losses 'observable' must survive: "
+                                                     "give observable too")  # fmt: skip
             else:
                 kwargs["redundancy"] = red
         if "max_sigma" in table:
             bounds = table["max_sigma"]
-            if not isinstance(bounds, dict):
+            if not isinstance(bounds, dict) or not bounds:
                 self.fail("requirements.max_sigma", f"expected a table of state = bound, got {_describe(bounds)}")
             else:
                 pairs = [(k, self.number(v, f"requirements.max_sigma.{k}", positive=True)) for k, v in bounds.items()]
                 kwargs["max_sigma"] = tuple(pairs)
-        if None in kwargs.values() or any(v is None for _, v in kwargs.get("max_sigma", ())):
+        for key in ("duration", "motion"):
+            if key in table and "max_sigma" not in table:
+                self.fail(f"requirements.{key}", f"{key} says when max_sigma is judged: give max_sigma too")
+        if "duration" in table:
+            kwargs["duration"] = self.number(table["duration"], "requirements.duration", positive=True,
+                                             limit=MAX_DURATION)  # fmt: skip
+        if "motion" in table:
+            kwargs["motion"] = self.choice(table["motion"], MOTIONS, "requirements.motion")
+            if "duration" not in table:
+                self.fail("requirements.motion", "the motion of a simulated run: give duration (seconds) too")
+        if not table.get("observable") and "max_sigma" not in table and len(self.problems) == before:
+            self.fail("requirements", "nothing to check: give observable (states) or max_sigma (bounds)")
+        if len(self.problems) > before:
             return None
         return Requirements(**kwargs)
 
@@ -766,6 +812,19 @@ class _Checker:
             return None
         out = [self.triple(p, f"mounting.points[{i}]") for i, p in enumerate(pts)]
         return None if None in out else Mounting(points=tuple(out))
+
+
+def did_you_mean(word: str, options, cutoff: float = 0.6) -> str:
+    """The hint after a name that is not one of ``options``: its near miss,
+    or the options themselves when none is near.
+
+    >>> did_you_mean("p_zz", ("p_x", "p_z"))
+    "; did you mean 'p_z'?"
+    >>> did_you_mean("xyz", ("roll", "pitch"))
+    '; one of: roll pitch'
+    """
+    hint = difflib.get_close_matches(word, list(options), n=1, cutoff=cutoff)
+    return f"; did you mean {hint[0]!r}?" if hint else f"; one of: {' '.join(options)}"
 
 
 #: A layout without ``urdf``: no sensor may name a link.

@@ -17,6 +17,7 @@ from observa.vocabulary import CENTRIPETAL_MODELS
 
 import json
 
+from observa.report.check import check_json
 from observa.report.text import linear_text
 
 #: the commands whose output has a schema (``observa schema --list``)
@@ -29,6 +30,7 @@ COMMANDS = (
     "matrix",
     "sensors",
     "resolve",
+    "check",
 )
 
 
@@ -331,4 +333,5 @@ _BUILDERS = {
     "matrix": matrix_json,
     "sensors": sensors_json,
     "resolve": resolve_json,
+    "check": check_json,
 }

@@ -1,0 +1,269 @@
+"""``observa check``: a CI gate on layouts' ``[requirements]``."""
+
+from __future__ import annotations
+
+import click
+
+from observa.cli.options import VIEWS, UsageError
+
+FORMATS = ("text", "json", "junit", "github", "markdown", "sarif")
+GLOB = set("*?[")
+
+
+def gather(arguments: tuple) -> tuple[list, list]:
+    """``(paths, problems)``: the layout files that LAYOUT... names, in
+    order, once each.  A directory gives its ``*.toml`` files, recursively,
+    sorted, skipping hidden folders (``.git``, ``.venv``); an argument with
+    ``* ? [`` that is not a file is expanded as a glob (``**`` recursive),
+    for shells and CI runners that pass it on unexpanded."""
+    import glob
+    import os
+    from pathlib import Path
+
+    paths, problems = [], []
+    for arg in arguments:
+        p = Path(arg)
+        if p.is_dir():
+            found = sorted(q for q in p.rglob("*.toml")
+                           if q.is_file() and not any(part.startswith(".") for part in q.relative_to(p).parts[:-1]))  # fmt: skip
+            if not found:
+                problems.append(f"{arg}: a directory without .toml layout files")
+            paths += found
+        elif p.exists() or not GLOB & set(arg):
+            paths.append(p)
+        else:
+            matches = sorted(Path(m) for m in glob.glob(arg, recursive=True) if Path(m).is_file())
+            if not matches:
+                problems.append(f"{arg}: no file matches")
+            paths += matches
+    seen, out = set(), []
+    for p in paths:
+        key = os.path.normpath(p).replace(os.sep, "/")
+        if key not in seen:
+            seen.add(key)
+            out.append(key)
+    return out, problems
+
+
+def parse_states(text: str) -> tuple:
+    """``--require "p_z, roll pitch"`` -> ``("p_z", "roll", "pitch")``."""
+    states = tuple(s for s in text.replace(",", " ").split() if s)
+    if not states:
+        raise UsageError("--require: give state names, e.g. --require p_z,roll,pitch")
+    return states
+
+
+def load(paths: list, require: tuple | None, view: str | None):
+    """``(jobs, texts, problems)``: each layout with the requirements it is
+    judged by, its text, and every problem of every file (all reported at once)."""
+    from observa.analysis.check import Job, state_problems
+    from observa.cli.options import warn
+    from observa.errors import LayoutError
+    from observa.layout import Requirements
+    from observa.layout.reading import layout_from_dict, read_table
+
+    jobs, texts, problems = [], {}, []
+    for path in paths:
+        try:
+            table = read_table(path)
+            lay = layout_from_dict(table, path)
+        except LayoutError as exc:
+            problems += exc.problems
+            continue
+        warn(lay.warnings)
+        stated_in = ""
+        req = lay.requirements
+        if req is None:
+            if require is None:
+                problems.append(f"{path}: no [requirements] table: add one (docs/ci.md) or give --require STATES")
+                continue
+            req, stated_in = Requirements(view=view or "local", observable=require), "--require"
+        found = state_problems(lay, req, stated_in)
+        if found:
+            problems += found
+            continue
+        sensors = table.get("sensors") if isinstance(table.get("sensors"), list) else None
+        jobs.append(Job(lay, req, sensors, stated_in))
+        from pathlib import Path
+
+        texts[path] = Path(path).read_text(encoding="utf-8-sig")
+    return jobs, texts, problems
+
+
+@click.command()
+@click.argument("layouts", nargs=-1, required=True, metavar="LAYOUT...")
+@click.option("--require", default=None, metavar="STATES",
+              help="For layouts without [requirements]: these states must be observable (p_z,roll,pitch).")
+@click.option("--view", type=click.Choice(VIEWS), default=None,
+              help="The view of --require's states  [default: local]; [requirements] name their own.")
+@click.option("--format", "fmt", type=click.Choice(FORMATS), default="text", show_default=True,
+              help="text; json (the contract keys); junit (a testcase per layout and requirement); github "
+                   "(workflow annotations at the TOML line); markdown (a pull-request comment); sarif.")
+@click.option("--json", "as_json", is_flag=True, help="The same as --format json.")
+@click.option("--output", "output", default=None, metavar="FILE", help="Write the report to FILE, not stdout.")
+@click.option("--baseline", default=None, metavar="FILE",
+              help="Compare with a stored result; a regression fails (a state observable before and not now, "
+                   "a σ worse by more than --tolerance).")
+@click.option("--update-baseline", is_flag=True, help="Write this run's results to --baseline FILE.")
+@click.option("--tolerance", type=click.FloatRange(0, 10), default=0.10, show_default=True,
+              help="How much worse (relative) a σ may get against the baseline or --diff REF.")
+@click.option("--diff", "ref", default=None, metavar="REF",
+              help="Only layouts changed since git REF, each compared with its version there.")
+@click.option("--jobs", type=click.IntRange(min=1), default=None,
+              help="Processes for a large batch  [default: one per core, when the work pays for it].")
+@click.option("--quiet", is_flag=True, help="Text: only the summary and the failures.")
+def check(layouts: tuple, require: str | None, view: str | None, fmt: str, as_json: bool, output: str | None,
+          baseline: str | None, update_baseline: bool, tolerance: float, ref: str | None, jobs: int | None,
+          quiet: bool) -> int:  # fmt: skip
+    """Judge layouts against their [requirements]: exit 0 when all pass, 1
+    when one fails, 2 on bad input.
+
+    LAYOUT... are files, directories (their .toml files, recursively) and
+    globs.
+
+    \b
+    Examples:
+        observa check examples/ci
+        observa check 'layouts/**/*.toml' --format github
+        observa check layouts --baseline observa-baseline.json
+        observa check layouts --diff origin/main --format markdown --output comment.md
+        observa check layouts/robosub.toml --require p_z,roll,pitch,yaw
+    """
+    from observa.errors import LayoutError
+
+    if as_json:
+        fmt = "json"
+    if view is not None and require is None:
+        raise UsageError("--view: the view of --require's states; a [requirements] table names its own view")
+    if update_baseline and not baseline:
+        raise UsageError("--update-baseline: give --baseline FILE to write")
+    if ref is not None and baseline:
+        raise UsageError("--diff and --baseline: compare with one of them")
+    paths, problems = gather(layouts)
+    jobs_, texts, more = load(paths, parse_states(require) if require is not None else None, view)
+    problems += more
+    stored = _read_baseline(baseline) if baseline and not update_baseline else None
+    if problems:
+        raise LayoutError(problems)
+    from dataclasses import replace
+
+    from observa.analysis.check import CheckRun, baseline_data, check_all
+
+    compare_sigma = baseline is not None or ref is not None
+    jobs_ = [replace(j, with_sigma=compare_sigma) for j in jobs_]
+    unchanged = ()
+    if ref is not None:
+        jobs_, unchanged, olds = _changed_since(jobs_, texts, ref)
+    checks = check_all(jobs_, jobs)
+    changes, against = {}, ""
+    if stored is not None or ref is not None:
+        checks, changes, against = _compared(checks, stored if ref is None else olds, tolerance,
+                                             baseline if ref is None else f"git ref {ref}")  # fmt: skip
+    if update_baseline:
+        _write_baseline(baseline, baseline_data(checks))
+    run = CheckRun(tuple(checks), changes, against, unchanged, tolerance)
+    _emit(run, fmt, output, texts, quiet)
+    return 0 if run.passed else 1
+
+
+def _read_baseline(path: str) -> dict:
+    import json
+
+    from observa.analysis.check import read_baseline
+    from observa.errors import InputError
+
+    try:
+        with open(path, encoding="utf-8") as fh:
+            data = json.load(fh)
+    except FileNotFoundError:
+        raise InputError(f"{path}: no such baseline; write one with --update-baseline") from None
+    except (OSError, ValueError) as exc:
+        raise InputError(f"{path}: not a readable JSON baseline ({exc})") from None
+    return read_baseline(data, path)
+
+
+def _write_baseline(path: str, data: dict) -> None:
+    import json
+    import sys
+
+    with open(path, "w", encoding="utf-8") as fh:
+        fh.write(json.dumps(data, sort_keys=True, indent=2) + "\n")
+    sys.stderr.write(f"observa: baseline written to {path} ({len(data['layouts'])} layouts)\n")
+
+
+def _changed_since(jobs: list, texts: dict, ref: str):
+    """The jobs whose file differs at ``ref`` (or is new), the sources that
+    do not, and ``{source: the old version's snapshot or None}``."""
+    import tomllib
+
+    from observa.analysis.check import check_layout, snapshot
+    from observa.errors import ObservaError
+    from observa.layout.history import text_at
+    from observa.layout.reading import layout_from_dict
+
+    kept, same, olds = [], [], {}
+    for job in jobs:
+        source = job.layout.source
+        try:
+            old_text = text_at(source, ref)
+        except ObservaError as exc:
+            raise UsageError(f"--diff {ref}: {exc}") from None
+        if old_text is not None and old_text == texts[source]:
+            same.append(source)
+            continue
+        kept.append(job)
+        olds[source] = None
+        if old_text is None:
+            continue
+        try:  # the version at ref, held to today's requirements
+            old = layout_from_dict(tomllib.loads(old_text), source)
+            olds[source] = snapshot(check_layout(old, job.requirements, None, job.stated_in, job.with_sigma))
+        except (ObservaError, tomllib.TOMLDecodeError, ValueError):
+            olds[source] = None  # not a layout there, or today's requirements name what it lacked: new
+    return kept, tuple(same), olds
+
+
+def _compared(checks: list, before: dict, tolerance: float, against: str):
+    from observa.analysis.check import compare, with_changes
+
+    out, changes = [], {}
+    for c in checks:
+        found = compare(before.get(c.source), c, tolerance)
+        changes[c.source] = found
+        out.append(with_changes(c, found, against))
+    return out, changes, against
+
+
+def _emit(run, fmt: str, output: str | None, texts: dict, quiet: bool) -> None:
+    import sys
+
+    if fmt == "text":
+        from observa.render.check import render_text
+
+        if output is None:
+            render_text(run, quiet=quiet)
+            return
+        from io import StringIO
+
+        buffer = StringIO()
+        render_text(run, quiet=quiet, file=buffer)
+        text = buffer.getvalue()
+    elif fmt == "json":
+        import json
+
+        from observa.report import to_json
+
+        # the report holds no NaN or infinity (a σ without a bound is null): strict JSON
+        text = json.dumps(to_json("check", run), sort_keys=True, indent=2, allow_nan=False) + "\n"
+    else:
+        from observa.render import ci
+        from observa.render.check import render_markdown
+
+        renderer = {"junit": ci.junit, "github": ci.github, "sarif": ci.sarif, "markdown": render_markdown}[fmt]
+        text = renderer(run, texts)
+    if output is None:
+        sys.stdout.write(text)
+    else:
+        with open(output, "w", encoding="utf-8") as fh:
+            fh.write(text)
+        sys.stderr.write(f"observa: {fmt} report written to {output}\n")
