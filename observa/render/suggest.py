@@ -1,0 +1,168 @@
+"""``observa suggest``: what to add and where first, then before and after."""
+
+from __future__ import annotations
+
+import time
+
+from observa.render.terminal import out
+from observa.render.text import escape
+from observa.report.units import ANGLES, shown_unit, shown_value
+
+WORDS = ("no", "one", "two", "three", "four", "five", "six", "seven", "eight", "nine", "ten", "eleven", "twelve")
+#: How people name a part of each kind (singular, plural); others: the type name.
+NOUNS = {"gnss": ("GNSS antenna", "GNSS antennas"), "dvl": ("DVL", "DVLs"), "depth": ("depth sensor", "depth sensors"),
+         "range": ("range sensor", "range sensors"), "landmark": ("landmark camera", "landmark cameras"),
+         "zero_rate": ("zero-rate assertion", "zero-rate assertions")}  # fmt: skip
+
+
+def noun(kind: str, n: int) -> str:
+    one, many = NOUNS.get(kind, (kind, kind + "s"))
+    return one if n == 1 else many
+
+
+def counted(kind: str, n: int) -> str:
+    return f"{WORDS[n] if n < len(WORDS) else n} {noun(kind, n)}"
+
+
+def _number(v) -> str:
+    return "—" if v is None or v != v or v == float("inf") else f"{v:.3g}"
+
+
+def sentences(s) -> list:
+    """``yaw: no number of gyroscopes helps; one landmark camera does, or ...``"""
+    lines = []
+    asked = s.reaches[0] if s.asked else None
+    for t in s.targets:
+        first = ""
+        if asked is not None:
+            n = asked.per_target.get(t)
+            if n is None:
+                first = f"no number of {noun(s.asked, 2)} helps"
+            elif s.count is not None and s.count < n:
+                first = f"{counted(s.asked, s.count)} not enough, it takes {WORDS[n] if n < 13 else n}"
+            else:
+                continue
+        others = sorted(((r.per_target.get(t), i, r.kind) for i, r in enumerate(s.reaches)
+                         if r.kind != s.asked and r.per_target.get(t) is not None))  # fmt: skip
+        does = [f"{counted(k, n)} {'does' if n == 1 else 'do'}" for n, _, k in others[:3]]
+        text = "; ".join(x for x in (first, ", or ".join(does)) if x)
+        lines.append(f"{t}: {text or 'no single kind helps'}")
+    for a, na, b, nb in s.pairs[:3]:
+        lines.append(f"together: {counted(a, na)} with {counted(b, nb)}")
+    return lines
+
+
+def render_suggest(s) -> None:
+    from rich.table import Table
+
+    con = out()
+    targets = ", ".join(s.targets)
+    if s.added:
+        what = counted(s.added[0].type, len(s.added))
+        con.print(f"[bold]Add {what}[/bold] to {escape(s.layout)} for {escape(targets)} ({s.view} view):")
+        table = Table()
+        table.add_column("name", no_wrap=True)
+        for c in ("x m", "y m", "z m"):
+            table.add_column(c, justify="right", no_wrap=True)
+        rotated = any(any(a.rotation) for a in s.added)
+        if rotated:
+            for c in ("roll°", "pitch°", "yaw°"):
+                table.add_column(c, justify="right", no_wrap=True)
+        for a in s.added:
+            cells = [f"{v:.3f}" for v in a.position] + ([f"{v:.1f}" for v in a.rotation] if rotated else [])
+            table.add_row(escape(a.name), *cells)
+        con.print(table)
+    elif s.asked or not s.removals:
+        lead = "Not reachable" if not s.feasible else "Nothing to add"
+        con.print(f"[bold]{lead}[/bold]: {escape(s.layout)}, {escape(targets)} ({s.view} view, general position)")
+    for line in sentences(s) if not s.feasible else ():
+        con.print(escape(line))
+    if s.after is not None:
+        table = Table()
+        table.add_column("target", no_wrap=True)
+        table.add_column("unit", no_wrap=True)
+        table.add_column("σ before", justify="right", no_wrap=True)
+        table.add_column("σ after", justify="right", no_wrap=True)
+        for t in s.targets:
+            unit = shown_unit(t) if t in ANGLES else s.units.get(t, "")
+            table.add_row(escape(t), escape(unit), _number(shown_value(t, s.before.sigma.get(t))),
+                          _number(shown_value(t, s.after.sigma.get(t))))  # fmt: skip
+        con.print(f"rank {s.before.rank} → {s.after.rank}; Cramér–Rao σ ({_over(s)}; — : not observable)")
+        con.print(table)
+        if s.bound_gap is not None:
+            con.print(f"bound gap {s.bound_gap:.4f}: the chosen set reaches at least this fraction of the best "
+                      f"possible (n-th root of det S over the Joshi–Boyd relaxation's bound, n = {len(s.targets)})")
+        con.print(f"{len(s.candidates)} candidate points"
+                  + (f" × {s.rotations_tried} directions" if s.rotations_tried > 1 else "")
+                  + (", refined inside the box" if s.refined else "") + f"; criterion {s.criterion}.")
+    if s.removals:
+        table = Table(title="what taking each sensor off costs", title_justify="left")
+        table.add_column("sensor", no_wrap=True)
+        table.add_column("loses", no_wrap=False)
+        table.add_column("cost", justify="right", no_wrap=True)
+        for r in s.removals:
+            table.add_row(escape(r.name), escape(", ".join(r.loses) or "nothing"), _number(r.criterion_loss))
+        con.print(table)
+        con.print(f"removable (no target lost): {escape(', '.join(s.removable) or 'none')}")
+        if s.drop:
+            con.print(f"[bold]drop {escape(', '.join(s.drop))}[/bold]")
+        con.print(f"cost: the criterion {s.criterion} lost (d: nats of log det); targets: {escape(targets)}")
+
+
+def _over(s) -> str:
+    return {"snapshot": "one set of readings", "window": "the dynamic view's window",
+            "duration": "the bound over time along the motion"}[s.over]  # fmt: skip
+
+
+def progress_for(stream):
+    """A stage reporter for a search, shown only on a terminal and once the
+    search has run a second: ``None`` when ``stream`` is not a terminal."""
+    if not stream.isatty():
+        return None
+    from observa.render.terminal import err
+
+    started = time.perf_counter()
+
+    def report(stage: str, fraction: float) -> None:
+        if time.perf_counter() - started > 1.0:
+            err().print(f"observa: {stage} ({fraction:.0%})")
+
+    return report
+
+
+def plot_suggest(s, path: str) -> None:
+    """Top (x-y) and side (x-z) views of the box, candidates and chosen points."""
+    from observa.errors import InputError
+
+    try:
+        import matplotlib
+
+        matplotlib.use("Agg")
+        import matplotlib.pyplot as plt
+    except ImportError:
+        from observa.render.terminal import PLOT_HINT
+
+        raise InputError(f"the plot {PLOT_HINT}") from None
+    fig, axes = plt.subplots(1, 2, figsize=(10, 4.2))
+    for ax, (i, j, title) in zip(axes, ((0, 1, "top (x, y)"), (0, 2, "side (x, z)"))):
+        if s.box is not None:
+            lo, hi = s.box
+            ax.add_patch(plt.Rectangle((lo[i], lo[j]), hi[i] - lo[i], hi[j] - lo[j], fill=False, ls="--"))
+        if len(s.candidates):
+            ax.scatter(s.candidates[:, i], s.candidates[:, j], s=6, c="0.7", label="candidates")
+        chosen = [a.position for a in s.added]
+        if chosen:
+            ax.scatter([p[i] for p in chosen], [p[j] for p in chosen], s=60, c="tab:red", marker="*", label="chosen")
+        ax.set_xlabel(f"{'xyz'[i]} (m)")
+        ax.set_ylabel(f"{'xyz'[j]} (m)")
+        ax.set_title(title)
+        ax.set_aspect("equal", adjustable="datalim")
+    axes[0].legend(fontsize=7)
+    fig.suptitle(f"{s.layout}: suggested {s.added[0].type if s.added else 'sensors'}")
+    fig.tight_layout()
+    try:
+        fig.savefig(path, dpi=90)
+    except (OSError, ValueError) as exc:
+        raise InputError(f"{path}: cannot write it ({exc})") from None
+    finally:
+        plt.close(fig)
