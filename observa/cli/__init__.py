@@ -19,6 +19,7 @@ import click
 from observa import __version__
 from observa.cli import deps, matrix, minimum, rank, resolve, schema, sensors, sigma, verify
 from observa.cli import check
+from observa.cli import suggest
 
 EXIT_BUG = 70  # EX_SOFTWARE: anything we did not mean to raise
 
@@ -41,6 +42,7 @@ for _command in (
     deps.deps,
     verify.verify,
     sigma.sigma,
+    suggest.suggest,
     check.check,
     minimum.minimum,
     matrix.matrix,

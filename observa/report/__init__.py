@@ -30,6 +30,7 @@ COMMANDS = (
     "matrix",
     "sensors",
     "resolve",
+    "suggest",
     "check",
 )
 
@@ -324,6 +325,46 @@ def resolve_json(r) -> dict:
     }
 
 
+def suggest_json(s) -> dict:
+    """``observa suggest``: positions in metres (body frame), rotations in
+    degrees, σ in SI units (angles in radians)."""
+    import math
+
+    def num(v):
+        return float(v) if v is not None and math.isfinite(v) else None
+
+    def snap(b):
+        return None if b is None else {"rank": b.rank, "sigma": {t: num(v) for t, v in b.sigma.items()}}
+
+    return {
+        "layout": s.layout,
+        "view": s.view,
+        "criterion": s.criterion,
+        "targets": list(s.targets),
+        "target_rule": s.target_rule,
+        "asked": s.asked,
+        "count": s.count,
+        "feasible": s.feasible,
+        "helpful_types": list(s.helpful_types),
+        "needs": [{"type": r.kind, "count": r.count, "per_target": dict(r.per_target)} for r in s.reaches],
+        "pairs": [{"types": [a, b], "counts": [na, nb]} for a, na, b, nb in s.pairs],
+        "added": [{"type": a.type, "name": a.name, "position": list(a.position), "rotation": list(a.rotation)}
+                  for a in s.added],  # fmt: skip
+        "removable": list(s.removable),
+        "drop": list(s.drop),
+        "removals": [{"name": r.name, "type": r.type, "loses": list(r.loses), "cost": num(r.criterion_loss),
+                      "sigma": {t: num(v) for t, v in r.sigma.items()}} for r in s.removals],  # fmt: skip
+        "before": snap(s.before),
+        "after": snap(s.after),
+        "criterion_before": num(s.criterion_before),
+        "criterion_after": num(s.criterion_after),
+        "bound_gap": num(s.bound_gap),
+        "candidates": len(s.candidates),
+        "sigma_over": s.over,
+        "units": {t: s.units.get(t, "") for t in s.targets},
+    }
+
+
 _BUILDERS = {
     "rank": _rank,
     "sigma": sigma_json,
@@ -333,5 +374,6 @@ _BUILDERS = {
     "matrix": matrix_json,
     "sensors": sensors_json,
     "resolve": resolve_json,
+    "suggest": suggest_json,
     "check": check_json,
 }
