@@ -179,6 +179,10 @@ def relaxation(problem: Problem, k: int, upper: float = 1.0) -> Relaxation:
     t_idx = list(problem.targets)
     const = 2 * np.log(problem.scale[t_idx]).sum()
     z = np.full(C, k / C)
+    if k / C >= upper * (1 - 1e-12):  # the only feasible weights: every candidate at its most
+        F = problem.base + upper * problem.info.sum(axis=0)
+        value = float(problem.value(F))
+        return Relaxation(np.full(C, float(upper)), value, value, 0)
 
     def parts(z, need_hessian):
         F = problem.base + np.einsum("c,cij->ij", z, problem.info) + RIDGE * np.eye(n)
