@@ -321,7 +321,8 @@ def _observable_outcome(req: Requirements, seen: _Seen, view, stated: tuple) -> 
     where = stated + ("observable",) if stated else ()
     level = f" ({req.tier})" if seen.tier else ""
     if not missing:
-        return Outcome("observable", "passed", f"{len(req.observable)} states observable{level} in the "
+        n = len(req.observable)
+        return Outcome("observable", "passed", f"{n} state{'s' if n > 1 else ''} observable{level} in the "
                                                f"{view.name} view", where)  # fmt: skip
     failures = tuple(Failure(f"{_why_not(s, seen)} in the {view.name} view"
                              + (f" ({req.tier} required)" if seen.tier else ""), where) for s in missing)  # fmt: skip

@@ -188,7 +188,8 @@ def _write_baseline(path: str, data: dict) -> None:
 
     with open(path, "w", encoding="utf-8") as fh:
         fh.write(json.dumps(data, sort_keys=True, indent=2) + "\n")
-    sys.stderr.write(f"observa: baseline written to {path} ({len(data['layouts'])} layouts)\n")
+    n = len(data["layouts"])
+    sys.stderr.write(f"observa: baseline written to {path} ({n} layout{'s' if n != 1 else ''})\n")
 
 
 def _changed_since(jobs: list, texts: dict, ref: str):

@@ -45,17 +45,18 @@ def text_lines(run, quiet: bool = False) -> list:
             lines.append((2, o.status, f"{o.requirement}: {o.summary}"))
             lines += [(6, None, f.text) for f in o.failures if f.text != o.summary]
         changes = run.changes.get(c.source, ()) if run.against else ()
-        shown = [x for x in changes if x.kind != "new" and (not quiet or x.regression)]
-        if shown and not quiet:
-            lines.append((2, None, f"changes against {run.against}:"))
-            lines += [(6, None, ("regression: " if x.regression else "") + x.text) for x in shown]
+        # regressions are the regression outcome's failures, above
+        better = [x for x in changes if x.kind != "new" and not x.regression]
+        if better and not quiet:
+            lines.append((2, None, f"better than {run.against}:"))
+            lines += [(6, None, x.text) for x in better]
         elif run.against and any(x.kind == "new" for x in changes) and not quiet:
             lines.append((2, None, f"new against {run.against}: nothing to compare with"))
     if run.unchanged:
         n = len(run.unchanged)
         lines.append((0, None, f"{n} layout{'s' if n > 1 else ''} unchanged since {run.against.removeprefix('git ref ')}"
                                ": not checked"))  # fmt: skip
-    if not quiet and any(c.sigma for c in run.checks):
+    if not quiet and any(o.requirement.startswith("max_sigma") for c in run.checks for o in c.outcomes):
         lines.append((0, None, "σ: the Cramér–Rao bound (units SI, angles in degrees); a bound is no promise "
                                "about one estimator"))  # fmt: skip
     return lines

@@ -1,0 +1,218 @@
+"""``observa check`` on the command line, in process: exit codes on files,
+directories and globs, every format parsed back, baselines, ``--diff`` in
+a git repository made here, and one end-to-end run as pre-commit does it."""
+
+from __future__ import annotations
+
+import json
+import re
+import shutil
+import subprocess
+import sys
+import xml.etree.ElementTree as ET
+from pathlib import Path
+
+import pytest
+
+from helpers import run_cli
+
+ROOT = Path(__file__).parents[2]
+CI = ROOT / "examples" / "ci"
+PASS, FAIL, SPOF = (str(CI / f"{n}.toml") for n in ("pass", "fail", "spof"))
+
+
+def line_with(path: str, text: str) -> int:
+    return next(i for i, line in enumerate(Path(path).read_text().splitlines(), 1) if line.startswith(text))
+
+
+@pytest.fixture
+def folder(tmp_path, monkeypatch):
+    """A working folder holding copies of the examples (paths relative to it)."""
+    for name in ("pass", "fail", "spof"):
+        shutil.copy(CI / f"{name}.toml", tmp_path / f"{name}.toml")
+    monkeypatch.chdir(tmp_path)
+    return tmp_path
+
+
+def test_exit_codes_on_files():
+    assert run_cli("check", PASS).returncode == 0
+    result = run_cli("check", PASS, FAIL)
+    assert result.returncode == 1
+    assert result.stdout.startswith("FAIL: 1 of 2 layouts fails its requirements")
+
+
+def test_exit_codes_on_directories_and_globs(folder):
+    (folder / "sub").mkdir()
+    shutil.copy("spof.toml", "sub/spof.toml")
+    result = run_cli("check", ".")
+    assert result.returncode == 1
+    assert [line.split()[0] for line in result.stdout.splitlines() if line.endswith("· local view")] == [
+        "fail.toml", "pass.toml", "spof.toml", "sub/spof.toml"]  # fmt: skip
+    assert run_cli("check", "p*.toml").returncode == 0  # a glob the shell left alone
+    assert run_cli("check", "**/s*.toml", "--quiet").stdout.count("single point of failure: losing mag") == 2
+    result = run_cli("check", "nothing*.toml")
+    assert result.returncode == 2 and "nothing*.toml: no file matches" in result.stderr
+
+
+def test_bad_input_exits_2_naming_every_bad_file(folder):
+    Path("typo.toml").write_text(Path("pass.toml").read_text().replace('"pitch"', '"pich"'))
+    Path("bare.toml").write_text('[[sensors]]\ntype = "gyroscope"\n')
+    Path("broken.toml").write_text("[[sensors]\n")
+    result = run_cli("check", "pass.toml", "typo.toml", "bare.toml", "broken.toml")
+    assert result.returncode == 2 and result.stdout == "" and "Traceback" not in result.stderr
+    assert "typo.toml: requirements.observable: 'pich' is not a state of the local view; did you mean 'pitch'?" \
+        in result.stderr
+    assert "bare.toml: no [requirements] table: add one (docs/ci.md) or give --require STATES" in result.stderr
+    assert "broken.toml: TOML syntax error" in result.stderr
+    # --require stands in for a missing table, and its typo is named too
+    assert run_cli("check", "bare.toml", "--require", "w_x,w_y").returncode == 0
+    result = run_cli("check", "bare.toml", "--require", "w_q")
+    assert result.returncode == 2 and "bare.toml: --require: 'w_q' is not a state of the local view" in result.stderr
+
+
+def test_junit_has_a_testcase_per_requirement_and_a_failure_per_failed_one():
+    result = run_cli("check", PASS, FAIL, SPOF, "--format", "junit")
+    assert result.returncode == 1
+    root = ET.fromstring(result.stdout)
+    cases = root.findall(".//testcase")
+    # pass: observable, redundancy, 2 bounds; fail: observable, 2 bounds; spof: observable, redundancy
+    assert len(cases) == 9
+    failed = [(c.get("classname"), c.get("name")) for c in cases if c.find("failure") is not None]
+    assert [(Path(f).name, n) for f, n in failed] == [
+        ("fail.toml", "observable"), ("fail.toml", "max_sigma.p_z"), ("fail.toml", "max_sigma.pitch"),
+        ("spof.toml", "redundancy")]  # fmt: skip
+    assert root.get("failures") == "4" and root.get("tests") == "9"
+    from junitparser import JUnitXml
+
+    assert sum(len(list(s)) for s in JUnitXml.fromstring(result.stdout.split("\n", 1)[1])) == 9
+
+
+def test_github_annotations_name_the_file_and_the_line(folder):
+    result = run_cli("check", "fail.toml", "spof.toml", "--format", "github")
+    errors = [line for line in result.stdout.splitlines() if line.startswith("::error ")]
+    observable = line_with("fail.toml", "observable = [")
+    assert errors[0] == (f"::error file=fail.toml,line={observable},title=observa check%3A observable::"
+                         "roll confounded with a_x a_y a_z ... in the local view")  # fmt: skip
+    assert f"file=fail.toml,line={line_with('fail.toml', 'p_z = 0.01')},title=observa check%3A max_sigma.p_z" \
+        in errors[3]
+    # the sensor whose loss breaks it: its name line in its [[sensors]] table
+    mag = line_with("spof.toml", 'name = "mag"')
+    assert errors[-1].startswith(f"::error file=spof.toml,line={mag},")
+    assert "single point of failure: losing mag" in errors[-1]
+    assert len(errors) == 6 and result.stdout.endswith("observa check: FAIL: 2 of 2 layouts fail their requirements\n")
+
+
+def test_sarif_structure(folder):
+    log = json.loads(run_cli("check", "fail.toml", "spof.toml", "--format", "sarif").stdout)
+    assert log["version"] == "2.1.0" and "sarif-2.1.0" in log["$schema"]
+    run = log["runs"][0]
+    rules = {r["id"] for r in run["tool"]["driver"]["rules"]}
+    assert {r["ruleId"] for r in run["results"]} == {"observable", "max_sigma", "redundancy"} <= rules
+    spof = run["results"][-1]
+    where = spof["locations"][0]["physicalLocation"]
+    assert where["artifactLocation"]["uri"] == "spof.toml" and spof["level"] == "error"
+    assert where["region"]["startLine"] == line_with("spof.toml", 'name = "mag"')
+
+
+def test_markdown_table_and_output_file(folder):
+    result = run_cli("check", ".", "--format", "markdown", "--output", "comment.md")
+    assert result.returncode == 1 and result.stdout == "" and "comment.md" in result.stderr
+    rows = [line for line in Path("comment.md").read_text().splitlines() if line.startswith("| `")]
+    assert len(rows) == 9 and sum("❌ failed" in r for r in rows) == 4
+    assert "| `spof.toml` | redundancy | ❌ failed |" in Path("comment.md").read_text()
+    run_cli("check", "pass.toml", "--output", "report.txt")
+    assert Path("report.txt").read_text().startswith("PASS: the 1 layout meets its requirements")
+
+
+def test_json_has_the_contract_keys():
+    data = json.loads(run_cli("check", PASS, SPOF, "--json").stdout)
+    assert data["passed"] is False
+    assert [(Path(d["layout"]).name, d["passed"]) for d in data["layouts"]] == [("pass.toml", True),
+                                                                              ("spof.toml", False)]  # fmt: skip
+    assert data["layouts"][1]["single_points_of_failure"] == ["mag"]
+    assert data["layouts"][1]["failures"] == ["single point of failure: losing mag breaks observable (yaw confounded "
+                                              "with a_x a_y)"]  # fmt: skip
+
+
+DEPTH3 = """
+[[sensors]]
+type = "depth"
+name = "d_fwd"
+position = [0.5, 0.0, 0.0]
+
+[[sensors]]
+type = "depth"
+name = "d_aft"
+position = [-0.5, 0.0, 0.0]
+
+[[sensors]]
+type = "depth"
+name = "d_side"
+position = [0.0, 0.3, 0.0]
+
+[requirements]
+observable = ["p_z", "roll", "pitch"]
+"""
+
+
+def test_the_baseline_catches_a_moved_sensor(folder):
+    Path("depth3.toml").write_text(DEPTH3)
+    assert run_cli("check", "depth3.toml", "--baseline", "base.json", "--update-baseline").returncode == 0
+    stored = json.loads(Path("base.json").read_text())
+    assert stored["version"] == 1 and stored["layouts"]["depth3.toml"]["observable"] == ["p_z", "roll", "pitch"]
+    assert run_cli("check", "depth3.toml", "--baseline", "base.json").returncode == 0
+    # the side sensor moved onto the line of the other two: nothing sees a roll any more
+    Path("depth3.toml").write_text(DEPTH3.replace("[0.0, 0.3, 0.0]", "[0.2, 0.0, 0.0]"))
+    result = run_cli("check", "depth3.toml", "--baseline", "base.json")
+    assert result.returncode == 1
+    assert "✗ regression: 3 regressions against base.json" in result.stdout
+    assert "      roll was observable and is not (unseen)\n" in result.stdout
+    assert "      observable passed and now fails\n" in result.stdout
+    data = json.loads(run_cli("check", "depth3.toml", "--baseline", "base.json", "--json").stdout)
+    changes = {(c["kind"], c["regression"]) for c in data["layouts"][0]["changes"]}
+    assert {("lost", True), ("failing", True)} <= changes and data["passed"] is False
+    Path("base.json").write_text('{"layouts": {}}')
+    result = run_cli("check", "depth3.toml", "--baseline", "base.json")
+    assert result.returncode == 2 and "base.json: not an observa check baseline (no version key)" in result.stderr
+
+
+def git(*args, cwd):
+    subprocess.run(["git", *args], cwd=cwd, check=True, capture_output=True)
+
+
+def test_diff_against_a_git_ref(folder):
+    git("init", "-q", cwd=folder)
+    git("config", "user.name", "observa test", cwd=folder)
+    git("config", "user.email", "test@example.invalid", cwd=folder)
+    git("add", "pass.toml", "spof.toml", cwd=folder)
+    git("commit", "-q", "-m", "layouts", cwd=folder)
+    # the pull request: a magnetometer removed from pass.toml, spof.toml untouched, fail.toml new
+    text = Path("pass.toml").read_text()
+    start = text.index("[[sensors]]\ntype = \"magnetometer\"\nname = \"mag_aft\"")
+    Path("pass.toml").write_text(text[:start] + text[text.index("[[sensors]]", start + 5):])
+    result = run_cli("check", "pass.toml", "spof.toml", "fail.toml", "--diff", "HEAD")
+    assert result.returncode == 1
+    out = result.stdout
+    assert "pass.toml (AUV, redundant)" in out and "spof.toml (AUV, one" not in out
+    assert re.search(r"✗ regression: \d+ regressions against git ref HEAD", out)
+    assert "σ yaw worse: 1.91 -> 2.27 deg" in out  # one compass left: a noisier heading
+    assert "      redundancy passed and now fails\n" in out
+    assert "      mag_fwd is a new single point of failure\n" in out
+    assert "new against git ref HEAD" in out
+    assert "1 layout unchanged since HEAD: not checked" in out
+    result = run_cli("check", "pass.toml", "--diff", "no-such-ref")
+    assert result.returncode == 2 and "--diff no-such-ref: 'no-such-ref' is not a commit" in result.stderr
+
+
+def test_usage_errors():
+    assert "--update-baseline: give --baseline FILE" in run_cli("check", PASS, "--update-baseline").stderr
+    result = run_cli("check", PASS, "--view", "dynamic")
+    assert result.returncode == 2 and "--view: the view of --require's states" in result.stderr
+
+
+def test_end_to_end_as_pre_commit_runs_it():
+    """The one child process: the console entry point as a hook calls it."""
+    done = subprocess.run([sys.executable, "-m", "observa", "check", PASS, SPOF, "--format", "github"],
+                          capture_output=True, text=True)  # fmt: skip
+    assert done.returncode == 1, done.stderr
+    assert done.stdout.count("::error ") == 1 and "spof.toml" in done.stdout
