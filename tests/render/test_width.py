@@ -69,6 +69,12 @@ def test_verify_fits(layout):
     assert "unit" in out and ("deg" in out)  # angles shown in degrees, with their unit
 
 
+def test_check_fits():
+    fits("check", str(ROOT / "examples" / "ci"), code=(1,))
+    for view in ("local", "dynamic"):  # every bundled layout, held to an attitude
+        fits("check", str(ROOT / "layouts"), "--require", "p_z,roll,pitch,yaw", "--view", view, code=(1,))
+
+
 def test_matrix_formats_refuse_each_other():
     result = run_cli("matrix", LAYOUTS[0], "--latex", "--markdown")
     assert result.returncode == 2 and "--latex and --markdown: choose one output format" in result.stderr

@@ -32,6 +32,7 @@ CONTRACT = {
     "sensors": ("sensors",),
     "sigma": ("states", "times", "sigma", "steady_state", "units"),
     "resolve": ("sensors",),
+    "check": ("layouts", "passed"),
 }
 
 
@@ -121,6 +122,13 @@ def test_resolve_output_follows_its_schema(name):
     assert not validator("resolve").is_valid({**data, "sensors": [{**data["sensors"][0], "position": [1, 2]}]})
 
 
+def test_check_output_follows_its_schema():
+    data = output("check", str(ROOT / "examples" / "ci"))
+    assert_valid("check", data)
+    assert not validator("check").is_valid({**data, "layouts": [{**data["layouts"][0], "passed": "yes"}]})
+    assert_valid("check", output("check", str(ROOT / "layouts"), "--require", "roll,pitch", "--view", "dynamic"))
+
+
 def test_sensors_output_follows_its_schema():
     assert_valid("sensors", output("sensors"))
 
@@ -161,6 +169,7 @@ CASES = {
     "sensors": ("sensors",),
     "sigma": ("sigma", "depth4", "--duration", "2", "--rate", "20"),
     "resolve": ("resolve", "robosub"),
+    "check": ("check", "robosub", "--require", "p_z,roll"),
 }
 
 
