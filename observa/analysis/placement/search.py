@@ -191,9 +191,11 @@ def relaxation(problem: Problem, k: int, upper: float = 1.0) -> Relaxation:
         P = Q[np.ix_(t_idx, t_idx)]
         sign, logdetP = np.linalg.slogdet(P)
         f = -logdetP
+        if need_hessian is None:  # the line search needs the value alone
+            return f, None, None
         Pinv = np.linalg.inv(P)
         B = Q[:, t_idx] @ Pinv @ Q[t_idx, :]
-        grad = np.einsum("cri,ij,crj->c", G, B, G)
+        grad = ((Gall @ B) * Gall).sum(axis=1).reshape(C, r).sum(axis=1)
         if not need_hessian:
             return f, grad, None
         X = Gall @ Q @ Gall.T
@@ -202,7 +204,7 @@ def relaxation(problem: Problem, k: int, upper: float = 1.0) -> Relaxation:
         return f, grad, Hf
 
     def phi(z, t):
-        f = parts(z, False)[0]
+        f = parts(z, None)[0]
         return t * f + np.log(z).sum() + np.log(upper - z).sum()
 
     t = max(1.0, 2 * C / 10.0)
