@@ -37,6 +37,7 @@ state layout is fixed: the 18 kinematic states
 
 from __future__ import annotations
 
+import contextlib
 import math
 import sys
 
@@ -571,10 +572,8 @@ def motion_step(x, dt, euler):
     :func:`observa.model.physical.motion_step`."""
     n = x.shape[0]
     new, F = np.empty(n), np.empty((n, n))
-    if euler:
-        _motion_into(x, dt, 0.0, 0.0, new, F)
-    else:
-        _motion_into(x, dt, 0.5 * dt, 0.5 * dt * dt, new, F)
+    half = 0.0 if euler else 0.5 * dt  # one call: each call site is one more inlined copy to optimise
+    _motion_into(x, dt, half, half * dt, new, F)
     return new, F
 
 
@@ -791,14 +790,44 @@ def ready(need: str) -> None:
     todo = [(globals()[name], tuple(_numba_type(t) for t in types), seconds)
             for group in groups if group not in _ready for name, types, seconds in _GROUPS[group]]  # fmt: skip
     if all(hasattr(d, "overloads") for d, _, _ in todo):  # not under NUMBA_DISABLE_JIT
-        cold = [seconds for d, sig, seconds in todo if sig not in d.overloads and not _cached(d, sig)]
-        if cold:
-            print(f"observa: compiling {what} once for this installation (about {max(1, round(sum(cold)))} s)...",
-                  file=sys.stderr, flush=True)  # fmt: skip
-        for d, sig, _ in todo:
-            d.compile(sig)
+        with compile_lock():
+            cold = [seconds for d, sig, seconds in todo if sig not in d.overloads and not _cached(d, sig)]
+            if cold:
+                print(f"observa: compiling {what} once for this installation (about {max(1, round(sum(cold)))} s)...",
+                      file=sys.stderr, flush=True)  # fmt: skip
+            for d, sig, _ in todo:
+                d.compile(sig)
     _ready.update(groups)
     _ready.add(need)
+
+
+@contextlib.contextmanager
+def compile_lock():
+    """Hold an exclusive lock on numba's cache directory for these kernels
+    (:func:`ready` holds it while it looks in the cache and compiles).
+
+    Two processes that start on a cold cache at once (parallel test workers,
+    two commands after an install) would otherwise both compile, and numba
+    gives a new entry the first free data file number without a lock, so
+    two different signatures of one function saved at once can leave the
+    index naming the other's code.  With the lock the second waits, then
+    loads what the first compiled.  No lock where there is no ``fcntl`` or
+    the directory is not writable: numba's own behaviour then."""
+    try:
+        import fcntl
+        from pathlib import Path
+
+        path = Path(h_and_jacobian._cache._cache_path)
+        path.mkdir(parents=True, exist_ok=True)
+        handle = open(path / "kernels.compile.lock", "a")  # noqa: SIM115 - closed below
+    except (ImportError, AttributeError, OSError):  # no fcntl, NUMBA_DISABLE_JIT or numba's API moved, read-only
+        yield
+        return
+    try:
+        fcntl.flock(handle, fcntl.LOCK_EX)
+        yield
+    finally:
+        handle.close()  # releases the lock
 
 
 def _numba_type(name: str):
