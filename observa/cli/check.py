@@ -95,7 +95,9 @@ def load(paths: list, require: tuple | None, view: str | None):
 @click.option("--require", default=None, metavar="STATES",
               help="For layouts without [requirements]: these states must be observable (p_z,roll,pitch).")
 @click.option("--view", type=click.Choice(VIEWS), default=None,
-              help="The view of --require's states  [default: local]; [requirements] name their own.")
+              help="The view of --require's states (a [requirements] table names its own)  [default: local]. "
+                   "emission: the linear matrix in feature states; local: the Jacobian at one operating point; "
+                   "dynamic: over a window of time under the motion model.")
 @click.option("--format", "fmt", type=click.Choice(FORMATS), default="text", show_default=True,
               help="text; json (the contract keys); junit (a testcase per layout and requirement); github "
                    "(workflow annotations at the TOML line); markdown (a pull-request comment); sarif.")
@@ -123,11 +125,11 @@ def check(layouts: tuple, require: str | None, view: str | None, fmt: str, as_js
 
     \b
     Examples:
-        observa check examples/ci
-        observa check 'layouts/**/*.toml' --format github
-        observa check layouts --baseline observa-baseline.json
-        observa check layouts --diff origin/main --format markdown --output comment.md
         observa check layouts/robosub.toml --require p_z,roll,pitch,yaw
+        observa check layouts --require roll,pitch --format github
+        observa check layouts --require p_z --baseline base.json --update-baseline
+        observa check layouts --require p_z --format markdown --output comment.md
+    (--diff origin/main: only what a pull request changed; docs/ci.md)
     """
     from observa.errors import LayoutError
 
