@@ -5,13 +5,17 @@ random candidate points in a box; 3 to add: 9,880 sets), the chosen set
 against the exhaustive optimum as the n-th root of the det ratio (Joshi and
 Boyd's measure), and the relaxation's gap.  Speed: 1,000 candidate points,
 4 accelerometers added to layouts/robosub.toml, in process, as a ratio to
-one `observa rank --view local` analysis of the same layout in the same run.
+one `observa rank --view local` analysis of the same layout in the same run;
+with --full, also the relaxation solved by Newton's method over every
+candidate (the method before column generation, about a minute) against the
+column generation's certified bound.
 
-    python bench/bench_suggest.py
+    python bench/bench_suggest.py [--full]
 """
 
 from __future__ import annotations
 
+import sys
 import time
 from dataclasses import replace
 from pathlib import Path
@@ -21,7 +25,7 @@ import numpy as np
 from observa.analysis.placement import operating_points, suggest
 from observa.analysis.placement.criteria import Problem
 from observa.analysis.placement.rows import candidate_rows
-from observa.analysis.placement.search import exhaustive, greedy, relaxation, swaps
+from observa.analysis.placement.search import barrier, exhaustive, greedy, relaxation, swaps, value_gradient
 from observa.analysis.views import VIEWS
 from observa.layout import Mounting, layout_from_dict, load_layout
 
@@ -53,7 +57,7 @@ def quality(instances: int = 20) -> None:
     print(f"  chosen / relaxation bound: worst {min(gaps):.4f}, median {np.median(gaps):.4f}")
 
 
-def speed() -> None:
+def speed(full: bool = False) -> None:
     lay = load_layout(ROOT / "layouts" / "robosub.toml")
     lay = replace(lay, mounting=Mounting(box=((-0.5, -0.3, -0.2), (0.5, 0.3, 0.2))))
     VIEWS["local"].analyze(lay)  # warm the compiled kernels
@@ -66,8 +70,31 @@ def speed() -> None:
     took = time.perf_counter() - t
     print(f"speed: {len(s.candidates)} candidate points, 4 accelerometers on robosub: {took:.2f} s "
           f"({took / baseline:.0f}x one local rank analysis, {baseline * 1e3:.1f} ms); bound gap {s.bound_gap:.4f}")
+    # the relaxation alone, on the same problem as suggest builds it
+    view = VIEWS["local"]
+    rng = np.random.default_rng([0, 7])
+    from observa.analysis.placement.candidates import grid
+
+    points = grid(lay.mounting.box, step)
+    states, W, _, c = candidate_rows(lay, "accelerometer", {}, points, ((0.0, 0.0, 0.0),) * len(points), True,
+                                     operating_points(lay, view, 0), rng)  # fmt: skip
+    problem = Problem.build(states, s.targets, W, c.rows, "d")
+    chosen = swaps(problem, greedy(problem, 4))
+    t = time.perf_counter()
+    relaxed = relaxation(problem, 4, start=chosen)
+    cg = time.perf_counter() - t
+    print(f"  relaxation by column generation: {cg:.3f} s, {relaxed.rounds} rounds, support {relaxed.support} "
+          f"of {len(points)}, {relaxed.newton_steps} Newton steps; bound - value {relaxed.bound - relaxed.value:.2e} "
+          f"nats (tolerance {relaxed.tol:.1e})")
+    if full:
+        t = time.perf_counter()
+        z, gap, steps = barrier(problem, 4, 1.0, np.arange(len(points)), 1e-6)
+        whole = time.perf_counter() - t
+        value = value_gradient(problem, z)[0] + 2 * np.log(problem.scale[list(problem.targets)]).sum()
+        print(f"  relaxation by Newton over every candidate: {whole:.1f} s ({whole / cg:.0f}x), {steps} steps; "
+              f"its bound {value + gap:.7f}, column generation's {relaxed.bound:.7f} nats")
 
 
 if __name__ == "__main__":
     quality()
-    speed()
+    speed(full="--full" in sys.argv[1:])

@@ -9,7 +9,7 @@ import pytest
 from helpers import layout
 from observa.analysis.placement import suggest
 from observa.analysis.placement.criteria import Problem
-from observa.analysis.placement.search import exhaustive, greedy, relaxation, swaps
+from observa.analysis.placement.search import barrier, exhaustive, greedy, relaxation, swaps, value_gradient
 from observa.analysis.views import VIEWS
 from observa.errors import InputError
 
@@ -57,11 +57,11 @@ def test_removal_names_a_duplicated_sensor_and_drops_the_cheapest():
     assert len(s.drop) == 1 and s.drop[0] in s.removable
 
 
-def small_problem(seed=0, C=12, k=3):
+def small_problem(seed=0, C=12, k=3, r=1):
     rng = np.random.default_rng(seed)
     n = 5
     base = rng.normal(size=(2, n))
-    rows = rng.normal(size=(C, 1, n))
+    rows = rng.normal(size=(C, r, n))
     return Problem.build(tuple(f"s{j}" for j in range(n)), ("s0", "s1", "s2"), base, rows, "d"), k
 
 
@@ -74,6 +74,30 @@ def test_greedy_and_swaps_match_exhaustive_search_and_the_relaxation_bounds_it(s
     relaxed = relaxation(problem, k)
     assert relaxed.bound >= best_value - 1e-9
     assert abs(relaxed.z.sum() - k) < 1e-6 and np.all((relaxed.z > 0) & (relaxed.z < 1))
+
+
+@pytest.mark.parametrize("seed", [3, 4])
+def test_the_column_generation_bound_is_certified_on_a_small_support(seed):
+    # 40 candidates, a first support of 4 and 2 more a round: the bound must
+    # come from the gradient over all 40, not from the restricted optimum
+    problem, k = small_problem(seed, C=40)
+    _, best_value = exhaustive(problem, k)  # 9,880 sets
+    relaxed = relaxation(problem, k, first=4, grow=2)
+    assert relaxed.rounds > 1 and relaxed.support < 40
+    assert relaxed.bound >= best_value and 0 <= relaxed.bound - relaxed.value <= relaxed.tol
+    # the full relaxation near its optimum lies below the bound (the first
+    # support's own optimum does not: 6.56 against 6.81 nats for seed 3)
+    z, _, _ = barrier(problem, k, 1.0, np.arange(40), 1e-3)
+    assert relaxed.bound >= value_gradient(problem, z)[0] + 2 * np.log(problem.scale[:3]).sum() - 1e-9
+
+
+def test_the_certified_bound_equals_the_full_newton_relaxation():
+    problem, k = small_problem(5, C=150, k=4, r=2)
+    z, gap, _ = barrier(problem, k, 1.0, np.arange(150), 1e-7)
+    full = value_gradient(problem, z)[0] + 2 * np.log(problem.scale[:3]).sum()
+    relaxed = relaxation(problem, k, start=swaps(problem, greedy(problem, k)), first=8, grow=4)
+    assert relaxed.support < 150
+    assert full - 1e-9 <= relaxed.bound <= full + gap + relaxed.tol
 
 
 def test_criteria_a_and_e_read_the_variances():

@@ -33,6 +33,7 @@ CONTRACT = {
     "sigma": ("states", "times", "sigma", "steady_state", "units"),
     "resolve": ("sensors",),
     "check": ("layouts", "passed"),
+    "suggest": ("feasible", "helpful_types", "added", "removable", "before", "after", "criterion", "bound_gap"),
 }
 
 
@@ -170,6 +171,7 @@ CASES = {
     "sigma": ("sigma", "depth4", "--duration", "2", "--rate", "20"),
     "resolve": ("resolve", "robosub"),
     "check": ("check", "robosub", "--require", "p_z,roll"),
+    "suggest": ("suggest", "depth3_box", "--add", "depth", "--view", "emission"),
 }
 
 

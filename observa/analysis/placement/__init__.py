@@ -372,7 +372,7 @@ def _place(layout, view, kind, n, options, targets, criterion, step, seed, durat
             chosen_pos, value, refined = new_pos, new_value, True
     gap = bound = None
     if criterion == "d":
-        relaxed = relaxation(problem, n, upper=float(n) if repeat else 1.0)
+        relaxed = relaxation(problem, n, upper=float(n) if repeat else 1.0, start=chosen)
         bound = relaxed.bound
         gap = float(np.exp(min(0.0, value - bound) / len(targets))) if np.isfinite(value) else 0.0
     base_value = problem.of([])

@@ -8,9 +8,13 @@ Trans. Signal Processing 57(2), 2009: maximise ``log det Σ z_i F_i`` over
 ``0 ≤ z_i ≤ 1``, ``Σ z_i = k``.  Here the objective is the targets' Schur
 complement, ``log det S(F₀ + Σ z_i F_i)``, still concave (the Schur
 complement is matrix-concave in ``F`` and log det is concave and
-increasing), solved by Newton's method on a log barrier in numpy.  Any
-k-set is a feasible ``z``, so the relaxed optimum (plus the barrier's
-duality gap, ``2C/t``) is an upper bound on the best k-set.
+increasing).  Any k-set is a feasible ``z``, so the relaxed optimum
+bounds the best k-set from above.  The relaxed optimum is not needed
+exactly: at any feasible ``z`` concavity gives the certified bound
+``f(z) + max_s ∇f(z)·(s − z)`` (the Frank–Wolfe gap, a sort of the
+gradient), so the relaxation is solved on a small support by Newton's method
+on a log barrier and the support grown by the candidates of largest
+gradient until that gap is small (column generation).
 """
 
 from __future__ import annotations
@@ -26,8 +30,6 @@ from observa.analysis.placement.criteria import RIDGE, Problem
 #: A swap or a refinement step must gain this much (relative) to count.
 GAIN_TOL = 1e-10
 MAX_SWAP_PASSES = 20
-#: The barrier method stops when its duality gap ``2C/t`` is below this (nats).
-GAP_TOL = 1e-6
 #: At most this many candidate sets for an exhaustive search.
 MAX_EXHAUSTIVE = 200_000
 
@@ -158,34 +160,128 @@ def refine(problem: Problem, positions: np.ndarray, information, box, steps: int
 
 @dataclass(frozen=True)
 class Relaxation:
-    """The relaxed optimum: weights ``z``, ``log det S`` there, and the
-    upper bound on every k-set (that value plus the barrier's duality gap)."""
+    """The relaxation's answer: weights ``z`` (zero off the support), the
+    relaxed ``log det S`` there, and a certified upper bound on every k-set.
+
+    ``bound`` is ``value`` plus the Frank–Wolfe gap at ``z`` (for a concave
+    ``f`` over the polytope, ``f(s) <= f(z) + ∇f(z)·(s − z)`` for every
+    feasible ``s``), taken over every candidate, or the barrier's duality
+    gap when that is smaller and the support holds every candidate;
+    ``bound - value`` is at most ``tol`` unless ``rounds`` reached
+    :data:`MAX_ROUNDS` (the bound is valid either way, only looser).
+    """
 
     z: np.ndarray
     value: float
     bound: float
     newton_steps: int
+    rounds: int = 1
+    support: int = 0
+    tol: float = 0.0
 
 
-def relaxation(problem: Problem, k: int, upper: float = 1.0) -> Relaxation:
-    """Joshi and Boyd's relaxation of choosing ``k`` candidates for the ``d``
-    criterion: Newton's method on ``t·f(z) + Σ log z_i + log(upper − z_i)``
-    with ``Σ z_i = k``, ``t`` raised twenty-fold until ``2C/t`` is below
-    :data:`GAP_TOL`.  ``upper``: the most copies of one candidate (1, or k
-    for a part without a position)."""
-    G = problem.rows
-    C, r, n = G.shape
-    Gall = G.reshape(C * r, n)
+#: The certified bound stops at this many nats per target above the relaxed
+#: value: the reported bound gap (n-th root) moves by at most 1e-4 of itself.
+BOUND_TOL = 1e-4
+#: Rounds of column generation at most (the bound is certified each round).
+MAX_ROUNDS = 30
+#: Candidates in the first support besides the start set, and added a round.
+FIRST_SUPPORT = 48
+ADD_PER_ROUND = 24
+
+
+def value_gradient(problem: Problem, z: np.ndarray) -> tuple:
+    """``(f, ∇f)`` of ``f(z) = log det S(F₀ + Σ z_i F_i)`` (scaled states, with
+    the ridge; add ``2 Σ log scale`` for SI units) over every candidate:
+    ``∂f/∂z_i = tr(G_i B G_iᵀ)`` with ``B = Q_{:t} P⁻¹ Q_{t:}``, ``Q = F⁻¹``,
+    ``P = Q_tt``; ``O(C r n²)``."""
     t_idx = list(problem.targets)
-    const = 2 * np.log(problem.scale[t_idx]).sum()
-    z = np.full(C, k / C)
+    n = problem.base.shape[0]
+    F = problem.base + np.einsum("c,cij->ij", z, problem.info) + RIDGE * np.eye(n)
+    Q = np.linalg.inv(F)
+    Q = (Q + Q.T) / 2
+    P = Q[np.ix_(t_idx, t_idx)]
+    f = -np.linalg.slogdet(P)[1]
+    B = Q[:, t_idx] @ np.linalg.inv(P) @ Q[t_idx, :]
+    G = problem.rows
+    return float(f), np.einsum("crn,nm,crm->c", G, B, G)
+
+
+def linear_max(g: np.ndarray, k: float, upper: float) -> float:
+    """``max g·s`` over ``0 <= s <= upper``, ``Σ s = k``: the largest entries
+    filled to ``upper`` until ``k`` is spent."""
+    full = int(np.floor(k / upper + 1e-12))
+    rest = k - full * upper
+    top = min(len(g), full + (1 if rest > 1e-12 else 0))
+    idx = np.argpartition(-g, top - 1)[:top] if top < len(g) else np.arange(len(g))
+    vals = np.sort(g[idx])[::-1]
+    return float(upper * vals[:full].sum() + (rest * vals[full] if full < len(vals) else 0.0))
+
+
+def relaxation(problem: Problem, k: int, upper: float = 1.0, start=(), tol: float | None = None,
+               first: int = FIRST_SUPPORT, grow: int = ADD_PER_ROUND) -> Relaxation:  # fmt: skip
+    """Joshi and Boyd's relaxation of choosing ``k`` candidates for the ``d``
+    criterion, by column generation: the relaxation restricted to a support
+    (``start``, the chosen set, and the candidates with the largest
+    gradient) is solved by :func:`barrier`; the Frank–Wolfe gap over every
+    candidate certifies the bound and names the candidates to add, until the
+    gap is below ``tol`` nats (default :data:`BOUND_TOL` per target).
+    ``upper``: the most copies of one candidate (1, or k for a part without
+    a position); ``first``, ``grow``: candidates in the first support besides
+    ``start``, and added a round."""
+    C = len(problem.info)
+    const = 2 * np.log(problem.scale[list(problem.targets)]).sum()
+    tol = BOUND_TOL * len(problem.targets) if tol is None else tol
     if k / C >= upper * (1 - 1e-12):  # the only feasible weights: every candidate at its most
         F = problem.base + upper * problem.info.sum(axis=0)
         value = float(problem.value(F))
-        return Relaxation(np.full(C, float(upper)), value, value, 0)
+        return Relaxation(np.full(C, float(upper)), value, value, 0, 0, C, tol)
+    _, g = value_gradient(problem, np.full(C, k / C))
+    support = _grow(list(dict.fromkeys(int(i) for i in start)), g, first, k, upper)
+    best = None
+    steps = 0
+    for rounds in range(1, MAX_ROUNDS + 1):
+        zs, barrier_gap, used = barrier(problem, k, upper, np.array(support), tol / 2)
+        steps += used
+        z = np.zeros(C)
+        z[support] = zs
+        f, g = value_gradient(problem, z)
+        gap = linear_max(g, k, upper) - float(g @ z)
+        if len(support) == C:
+            gap = min(gap, barrier_gap)
+        if best is None or f + gap < best[1] + best[2]:
+            best = (z, f, max(gap, 0.0))
+        if gap <= tol or len(support) == C:
+            break
+        support = _grow(support, g, grow, k, upper)
+    z, f, gap = best
+    return Relaxation(z, float(f + const), float(f + const + gap), steps, rounds, len(support), tol)
+
+
+def _grow(support: list, g: np.ndarray, m: int, k: float, upper: float) -> list:
+    """``support`` with the ``m`` candidates of largest gradient outside it,
+    and at least enough that ``k`` fits strictly inside the caps."""
+    inside = np.zeros(len(g), bool)
+    inside[support] = True
+    order = [int(i) for i in np.argsort(-g, kind="stable") if not inside[i]]
+    need = max(m, int(np.floor(k / upper)) + 2 - len(support))
+    return sorted(support + order[:need])
+
+
+def barrier(problem: Problem, k: int, upper: float, idx: np.ndarray, gap_tol: float) -> tuple:
+    """``(z, duality gap, Newton steps)``: the relaxation restricted to the
+    candidates ``idx`` by Newton's method on ``t·f(z) + Σ log z_i + log(upper −
+    z_i)`` with ``Σ z_i = k``, ``t`` raised twenty-fold until the barrier's
+    duality gap ``2C/t`` is below ``gap_tol`` nats."""
+    G = problem.rows[idx]
+    info = problem.info[idx]
+    C, r, n = G.shape
+    Gall = G.reshape(C * r, n)
+    t_idx = list(problem.targets)
+    z = np.full(C, k / C)
 
     def parts(z, need_hessian):
-        F = problem.base + np.einsum("c,cij->ij", z, problem.info) + RIDGE * np.eye(n)
+        F = problem.base + np.einsum("c,cij->ij", z, info) + RIDGE * np.eye(n)
         Q = np.linalg.inv(F)
         Q = (Q + Q.T) / 2
         P = Q[np.ix_(t_idx, t_idx)]
@@ -237,8 +333,7 @@ def relaxation(problem: Problem, k: int, upper: float = 1.0) -> Relaxation:
             while s > 1e-12 and phi(z + s * dz, t) < base_phi + 0.25 * s * slope:
                 s /= 2
             z = z + s * dz
-        if 2 * C / t < GAP_TOL:
+        if 2 * C / t < gap_tol:
             break
         t *= 20
-    f = parts(z, False)[0]
-    return Relaxation(z, float(f + const), float(f + const + 2 * C / t), steps)
+    return z, 2 * C / t, steps
