@@ -18,7 +18,9 @@ def render_sensors(kinds) -> None:
         con.print(f"[bold]{escape(item['type'])}[/bold]: {escape(item['measures'])}")
         where = "its position matters" if item["position_matters"] else "reads the same anywhere on the body"
         linear = "" if kind.linear else "; not linear in the emission view's states (physical views only)"
-        con.print(f"  reading in {escape(kind.unit)}; {where}{linear}")
+        unit = "" if kind.unit == "1" else f" {kind.unit}"
+        noise = f"default noise {kind.noise:g}{unit}" if kind.row_noise is None else "noise by axis"
+        con.print(f"  reading in {escape(kind.unit)}, {noise}; {where}{linear}")
         for line in wrap_items("  keys:", item["parameters"], width, sep=", ", indent=4):
             con.print(escape(line))
         bias = "+ a bias per axis" if kind.rows != ("",) else "+ a bias"
