@@ -2,6 +2,8 @@
 
 from __future__ import annotations
 
+import math
+from math import comb
 import time
 
 from observa.render.terminal import out
@@ -29,8 +31,9 @@ def _number(v) -> str:
 
 
 def sentences(s) -> list:
-    """``yaw: no number of gyroscopes helps; one landmark camera does, or ...``"""
-    lines = []
+    """``yaw: no number of gyroscopes helps; one landmark camera does, or ...``,
+    one line for the targets that share a sentence, in target order."""
+    said: dict = {}
     asked = s.reaches[0] if s.asked else None
     for t in s.targets:
         first = ""
@@ -46,7 +49,8 @@ def sentences(s) -> list:
                          if r.kind != s.asked and r.per_target.get(t) is not None))  # fmt: skip
         does = [f"{counted(k, n)} {'does' if n == 1 else 'do'}" for n, _, k in others[:3]]
         text = "; ".join(x for x in (first, ", or ".join(does)) if x)
-        lines.append(f"{t}: {text or 'no single kind helps'}")
+        said.setdefault(text or "no single kind helps", []).append(t)
+    lines = [f"{', '.join(ts)}: {text}" for text, ts in said.items()]
     for a, na, b, nb in s.pairs[:3]:
         lines.append(f"together: {counted(a, na)} with {counted(b, nb)}")
     return lines
@@ -89,12 +93,21 @@ def render_suggest(s) -> None:
                           _number(shown_value(t, s.after.sigma.get(t))))  # fmt: skip
         con.print(f"rank {s.before.rank} → {s.after.rank}; Cramér–Rao σ ({_over(s)}; — : not observable)")
         con.print(table)
-        if s.bound_gap is not None:
-            con.print(f"bound gap {s.bound_gap:.4f}: the chosen set reaches at least this fraction of the best "
-                      f"possible (n-th root of det S over the Joshi–Boyd relaxation's bound, n = {len(s.targets)})")
+        n = len(s.targets)
+        if s.bound_method == "exhaustive":
+            sets = comb(len(s.candidates) * max(1, s.rotations_tried), len(s.added))
+            con.print(f"the best {'set' if len(s.added) > 1 else 'one'} of the candidates: every one of the "
+                      f"{sets:,} {'sets' if len(s.added) > 1 else 'candidates'} tried")
+        elif s.bound_gap is not None:
+            con.print(f"bound gap {s.bound_gap:.4f}: the chosen candidates reach at least this fraction of the "
+                      f"best set of them (n-th root of det S over the Joshi–Boyd relaxation's bound, n = {n})")
+        refined = ""
+        if s.refined is not None:
+            gain = f"det S × {math.exp(s.refined / n):.4f}^n" if s.criterion == "d" else f"+{s.refined:.3g}"
+            refined = f"; then moved inside the box, {gain}"
         con.print(f"{len(s.candidates)} candidate points"
                   + (f" × {s.rotations_tried} directions" if s.rotations_tried > 1 else "")
-                  + (", refined inside the box" if s.refined else "") + f"; criterion {s.criterion}.")
+                  + f"; criterion {s.criterion}{refined}.")
     if s.removals:
         table = Table(title="what taking each sensor off costs", title_justify="left")
         table.add_column("sensor", no_wrap=True)

@@ -359,6 +359,8 @@ def suggest_json(s) -> dict:
         "criterion_before": num(s.criterion_before),
         "criterion_after": num(s.criterion_after),
         "bound_gap": num(s.bound_gap),
+        "refined_gain": num(s.refined),
+        "bound_method": s.bound_method,
         "candidates": len(s.candidates),
         "sigma_over": s.over,
         "units": {t: s.units.get(t, "") for t in s.targets},

@@ -31,7 +31,8 @@ def test_the_answer_comes_first_and_fits():
     r = run_cli("suggest", BOX, "--add", "depth", "--view", "emission", env={"COLUMNS": "80"})
     lines = r.stdout.splitlines()
     assert r.returncode == 0 and lines[0].startswith("Add one depth sensor")
-    assert all(len(line) <= 80 for line in lines) and "bound gap" in r.stdout
+    assert all(len(line) <= 80 for line in lines)
+    assert "the best one of the candidates: every one of the 350 candidates tried" in r.stdout
 
 
 def test_gyroscopes_are_told_what_helps():

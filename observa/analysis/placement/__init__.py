@@ -25,7 +25,8 @@ from __future__ import annotations
 
 import difflib
 import time
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, replace
+from math import comb
 
 import numpy as np
 
@@ -33,7 +34,7 @@ from observa.analysis.placement.candidates import DIRECTIONS, grid, rotation_for
 from observa.analysis.placement.criteria import CRITERIA, Problem
 from observa.analysis.placement.feasibility import MAX_COUNT, Reach, buyable, generic_sensors, reach
 from observa.analysis.placement.rows import candidate_rows, sensors_of, with_sensors
-from observa.analysis.placement.search import greedy, refine, relaxation, swaps
+from observa.analysis.placement.search import exhaustive, greedy, refine, relaxation, swaps
 from observa.errors import InputError
 from observa.sensors import REGISTRY
 
@@ -41,6 +42,9 @@ from observa.sensors import REGISTRY
 NEW_NAME = "{kind}_new{k}"
 #: Operating points along the motion the search's information is summed over.
 TRACK_POINTS = 10
+#: With at most this many sets of candidates, every set is tried: the answer
+#: is the best of them and no bound is needed.
+EXACT_SETS = 5000
 
 
 @dataclass(frozen=True)
@@ -81,9 +85,12 @@ class Suggestion:
     """The answer of :func:`suggest`.
 
     ``bound_gap`` is the n-th root (n the number of targets) of the ratio of
-    the chosen set's ``det S`` to the relaxation's upper bound: the chosen
-    set reaches at least this fraction of the best possible, in Joshi and
-    Boyd's measure.
+    the chosen candidates' ``det S`` to the relaxation's upper bound: they
+    reach at least this fraction of the best set of the candidates, in
+    Joshi and Boyd's measure; 1 when every set was tried (``bound_method``
+    ``"exhaustive"``, at most :data:`EXACT_SETS` sets).  ``refined``: what the continuous refinement
+    inside the box then gained (the criterion's units; ``None``: not run or
+    no gain); the bound says nothing about points off the candidates.
     """
 
     layout: str
@@ -107,7 +114,7 @@ class Suggestion:
     candidates: np.ndarray  # (C, 3) points tried, metres
     rotations_tried: int
     affine: bool | None
-    refined: bool
+    refined: float | None
     removals: tuple
     removable: tuple
     drop: tuple
@@ -115,6 +122,7 @@ class Suggestion:
     seconds: float
     over: str  # what the σ are: "snapshot", "window", "duration"
     units: dict
+    bound_method: str | None = None  # "exhaustive" (every set tried), "relaxation" or None
 
 
 def check_targets(targets, states: tuple) -> tuple:
@@ -184,7 +192,8 @@ def suggest(layout, view, *, targets=None, add: str | None = None, count: int | 
 
     >>> from observa.layout import layout_from_dict
     >>> from observa.analysis.views import VIEWS
-    >>> lay = layout_from_dict({"sensors": [{"type": "gyroscope"}, {"type": "accelerometer", "position": [0, 0, 0]}]})
+    >>> depths = [{"type": "depth", "position": p} for p in ([0.5, 0.1, -0.1], [-0.5, 0.15, 0], [0.1, -0.2, 0.1])]
+    >>> lay = layout_from_dict({"sensors": [{"type": "gyroscope"}, *depths]})
     >>> s = suggest(lay, VIEWS["local"], targets=("yaw",))
     >>> s.feasible, s.added[0].type
     (True, 'magnetometer')
@@ -223,7 +232,7 @@ def suggest(layout, view, *, targets=None, add: str | None = None, count: int | 
                                                   motion, rate)  # fmt: skip
         if add is None:
             return _answer(layout, view, criterion, targets, rule, None, None, True, (), (), (), (), before,
-                           None, None, None, None, None, np.zeros((0, 3)), 0, None, False, removals, removable,
+                           None, None, None, None, None, np.zeros((0, 3)), 0, None, None, removals, removable,
                            drop, started, duration, units)  # fmt: skip
     if progress:
         progress("feasibility", 0.0)
@@ -256,23 +265,27 @@ def suggest(layout, view, *, targets=None, add: str | None = None, count: int | 
     pairs = ()
     if not feasible or (add is None and not helpful):
         pairs = _pairs(layout, view, targets, all_reaches, seed)
-    after = crit_before = crit_after = gap = bound = None
-    added, cands_xyz, rotations_tried, affine, refined = (), np.zeros((0, 3)), 0, None, False
+    after = crit_before = crit_after = gap = bound = method = None
+    added, cands_xyz, rotations_tried, affine, refined = (), np.zeros((0, 3)), 0, None, None
     if feasible:
-        kind = add or helpful[0].kind
-        n = count or (asked.count if add else helpful[0].count)
+        # without a [mounting], a kind that needs no position is placed first
+        placeable = [r for r in helpful if layout.mounting is not None or not REGISTRY[r.kind].position_required]
+        first = (placeable or helpful)[0] if not add else None
+        kind = add or first.kind
+        n = count or (asked.count if add else first.count)
         if progress:
             progress("placement", 0.3)
         placed = _place(layout, view, kind, n, options if add else None, targets, criterion, step, seed,
                         duration, motion, rate)  # fmt: skip
-        added, crit_before, crit_after, gap, bound, cands_xyz, rotations_tried, affine, refined = placed
+        added, crit_before, crit_after, gap, bound, cands_xyz, rotations_tried, affine, refined, method = placed
         after = snapshot(with_sensors(layout, sensors_of(layout, [a.table() for a in added])), view, targets,
                          seed, duration, motion, rate)  # fmt: skip
         count = n
-    return _answer(layout, view, criterion, targets, rule, add, count, feasible, all_reaches, pairs,
-                   tuple(r.kind for r in helpful), added, before, after, crit_before, crit_after, gap, bound,
-                   cands_xyz, rotations_tried, affine, refined, removals, removable, drop, started, duration,
-                   units)  # fmt: skip
+    answer = _answer(layout, view, criterion, targets, rule, add, count, feasible, all_reaches, pairs,
+                     tuple(r.kind for r in helpful), added, before, after, crit_before, crit_after, gap, bound,
+                     cands_xyz, rotations_tried, affine, refined, removals, removable, drop, started, duration,
+                     units)  # fmt: skip
+    return replace(answer, bound_method=method)
 
 
 def _answer(layout, view, criterion, targets, rule, add, count, feasible, reaches, pairs, helpful, added, before,
@@ -360,7 +373,12 @@ def _place(layout, view, kind, n, options, targets, criterion, step, seed, durat
     problem = Problem.build(states, targets, base, cands.rows, criterion)
     repeat = not k.position_required
     chosen = swaps(problem, greedy(problem, n, repeat), repeat)
-    value = problem.of(chosen)
+    exact = not repeat and comb(len(cands), n) <= EXACT_SETS
+    if exact:
+        best, best_value = exhaustive(problem, n)
+        if best_value > problem.of(chosen):
+            chosen = list(best)
+    value = picked = problem.of(chosen)
     chosen_pos = positions[chosen]
     refined = False
     if cands.affine and layout.mounting is not None and layout.mounting.box is not None:
@@ -370,11 +388,16 @@ def _place(layout, view, kind, n, options, targets, criterion, step, seed, durat
         new_pos, new_value = _refine(problem, chosen_pos, rots, rows_at, layout.mounting.box)
         if new_value > value:
             chosen_pos, value, refined = new_pos, new_value, True
-    gap = bound = None
-    if criterion == "d":
+    gap = bound = method = None
+    if exact:
+        bound, method = picked, "exhaustive"
+        gap = 1.0 if criterion == "d" else None
+    elif criterion == "d":
+        # the relaxation bounds sets of these candidates: the gap is the
+        # candidates' choice against it, before the refinement moves them
         relaxed = relaxation(problem, n, upper=float(n) if repeat else 1.0, start=chosen)
-        bound = relaxed.bound
-        gap = float(np.exp(min(0.0, value - bound) / len(targets))) if np.isfinite(value) else 0.0
+        bound, method = relaxed.bound, "relaxation"
+        gap = float(np.exp(min(0.0, picked - bound) / len(targets))) if np.isfinite(picked) else 0.0
     base_value = problem.of([])
     taken = {s.name for s in layout.sensors}
     added, j = [], 1
@@ -385,7 +408,8 @@ def _place(layout, view, kind, n, options, targets, criterion, step, seed, durat
         taken.add(name)
         pos = tuple(float(np.round(v, 6)) for v in p) if k.position_required else (0.0, 0.0, 0.0)
         added.append(Added(kind, name, pos, tuple(rotations[i]), dict(opts)))
-    return (tuple(added), base_value, value, gap, bound, points, len(directions), cands.affine, refined)
+    return (tuple(added), base_value, value, gap, bound, points, len(directions), cands.affine,
+            value - picked if refined else None, method)
 
 
 def _refine(problem, positions, rotations, rows_at, box):

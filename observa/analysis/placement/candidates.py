@@ -46,27 +46,26 @@ PROBE = "suggest_probe"
 
 
 def grid(box: tuple, step: float | None) -> np.ndarray:
-    """Points of the box ``(min, max)`` on a grid ``step`` metres apart
-    (centred in the box; default: :data:`DEFAULT_POINTS` along the longest side).
+    """Points of the box ``(min, max)`` on a grid at most ``step`` metres
+    apart, its faces included (the extremes of a box are where lever arms
+    are longest; default: :data:`DEFAULT_POINTS` along the longest side).
 
     >>> grid(((0, 0, 0), (1, 1, 0.5)), 0.5).shape
     (18, 3)
+    >>> grid(((0, 0, 0), (1, 0.6, 0)), 0.25)[:, 1].max()
+    0.6
     """
     lo, hi = np.array(box[0], float), np.array(box[1], float)
     if step is None:
         step = float((hi - lo).max()) / (DEFAULT_POINTS - 1)
     if not (math.isfinite(step) and step > 0):
         raise InputError(f"grid step {step}: a positive number of metres")
-    counts = np.floor((hi - lo) / step + 1e-9).astype(int) + 1
+    counts = np.ceil((hi - lo) / step - 1e-9).astype(int) + 1
     total = int(np.prod(counts.astype(float)))
     if total > MAX_CANDIDATES:
         raise InputError(f"a grid step of {step:g} m gives {total} points in the box; at most {MAX_CANDIDATES}: "
                          "take a coarser step")  # fmt: skip
-    axes = []
-    for k in range(3):
-        span = (counts[k] - 1) * step
-        start = lo[k] + ((hi[k] - lo[k]) - span) / 2
-        axes.append(start + step * np.arange(counts[k]))
+    axes = [np.linspace(lo[k], hi[k], counts[k]) if counts[k] > 1 else lo[k:k + 1] for k in range(3)]
     mesh = np.meshgrid(*axes, indexing="ij")
     return np.stack([m.ravel() for m in mesh], axis=1)
 
