@@ -75,6 +75,20 @@ def test_check_fits():
         fits("check", str(ROOT / "layouts"), "--require", "p_z,roll,pitch,yaw", "--view", view, code=(1,))
 
 
+MOUNTED = [p for p in LAYOUTS if "[mounting]" in Path(p).read_text(encoding="utf-8")]
+
+
+@pytest.mark.parametrize("layout", MOUNTED, ids=lambda p: Path(p).stem)
+def test_suggest_fits(layout):
+    # single-axis parts: the widest table (positions and mounting rotations)
+    fits("suggest", layout, "--add", "accelerometer=9", "--with", "axes=['x']", "--step", "0.25")
+    fits("suggest", layout, "--remove", "1")
+
+
+def test_suggest_sentences_and_removals_fit():
+    fits("suggest", str(ROOT / "layouts" / "gyroscopes_bias.toml"), "--target", "yaw", "--add", "gyroscope")
+    fits("suggest", str(ROOT / "layouts" / "robosub.toml"), "--remove", "2")
+
 def test_matrix_formats_refuse_each_other():
     result = run_cli("matrix", LAYOUTS[0], "--latex", "--markdown")
     assert result.returncode == 2 and "--latex and --markdown: choose one output format" in result.stderr
