@@ -198,14 +198,6 @@ def _ideal_into(before, after, dt, ref, F):
 
 
 @_inner
-def _measure_into(x, He, Hb, phi, dphi, h, H):
-    """``h = He phi(x) + Hb b`` and ``H = dh/dx = [He dphi/dx, Hb]``
-    (``dphi`` zeroed once: the feature map writes the same entries every time)."""
-    features_into(x, phi, dphi)
-    _combine_into(x, He, Hb, phi, dphi, h, H)
-
-
-@_inner
 def _noise_into(Q, dt, q_a, q_alpha, q_bias, floor):
     """``Q`` of one step of the white-jerk model: see :func:`observa.filter.ekf.process_noise`;
     ``q_bias``: the random-walk intensity of each bias (the states after the 18)."""
@@ -505,7 +497,7 @@ def _combine_into(x, He, Hb, phi, dphi, h, H):
 
 @_inner
 def _error_measure_into(x, R, He, Hb, phi, dphi, h, H):
-    """:func:`_measure_into` at the nominal rotation ``R`` (a tuple), with
+    """:func:`h_and_jacobian` into ``h`` and ``H`` at the nominal rotation ``R`` (a tuple), with
     the attitude columns in ``dtheta``: the features that hold the attitude
     are ``R^T a``, the entries of ``R`` and ``R^T v``, and with ``Exp(dtheta) R``
     ``d(R^T a) = R^T [a]x dtheta``, ``dR = [dtheta]x R``, ``d(R^T v) = R^T [v]x dtheta``."""
@@ -593,7 +585,11 @@ def h_and_jacobian(x, He, Hb):
     """``h = He phi(x) + Hb b`` and ``dh/dx = [He dphi/dx, Hb]``."""
     m = He.shape[0]
     h, H = np.empty(m), np.empty((m, 18 + Hb.shape[1]))
-    _measure_into(x, He, Hb, np.empty(He.shape[1]), np.zeros((He.shape[1], 18)), h, H)
+    # dphi zeroed once: the feature map writes the same entries every time.  The
+    # two called here, not through a wrapper: LLVM optimises each level again.
+    phi, dphi = np.empty(He.shape[1]), np.zeros((He.shape[1], 18))
+    features_into(x, phi, dphi)
+    _combine_into(x, He, Hb, phi, dphi, h, H)
     return h, H
 
 
@@ -762,15 +758,16 @@ def run_filter(times, readings, r, truth, x0, P0, He, Hb, q, q_bias, ideal, read
 
 #: What each group compiles (the compiled functions' argument types as the
 #: Python callers pass them: C-contiguous float64 arrays), and about how many
-#: seconds of an idle 2-core machine each takes to compile.
+#: seconds each takes to compile on an idle 2-core machine, in the order
+#: ready() compiles them (a function's callees compile with the first caller).
 _A1, _A2 = "float64[::1]", "float64[:, ::1]"
 _GROUPS = {
-    "model": (("h_and_jacobian", (_A1, _A2, _A2), 1.0), ("motion_step", (_A1, "float64", "boolean"), 0.6)),
-    "filter": (("run_filter", (_A1, _A2, _A1, _A2, _A1, _A2, _A2, _A2, _A1, _A1, "boolean", "boolean"), 2.6),),
+    "model": (("h_and_jacobian", (_A1, _A2, _A2), 1.4), ("motion_step", (_A1, "float64", "boolean"), 0.9)),
+    "filter": (("run_filter", (_A1, _A2, _A1, _A2, _A1, _A2, _A2, _A2, _A1, _A1, "boolean", "boolean"), 3.2),),
     "stepped": (("process_noise", ("int64", "float64", "float64", "float64", _A1, "float64"), 0.3),
-                ("ideal_transition", (_A1, _A1, "float64"), 0.6), ("joseph_update", (_A1, _A2, _A1, _A1, _A2), 1.0),
-                ("error_motion_step", (_A1, _A1, "float64"), 0.6), ("error_ideal_transition", (_A1, _A1, "float64"), 0.6),
-                ("error_h_and_jacobian", (_A1, _A1, _A2, _A2), 1.0)),
+                ("ideal_transition", (_A1, _A1, "float64"), 0.5), ("joseph_update", (_A1, _A2, _A1, _A1, _A2), 1.3),
+                ("error_motion_step", (_A1, _A1, "float64"), 0.4), ("error_ideal_transition", (_A1, _A1, "float64"), 0.3),
+                ("error_h_and_jacobian", (_A1, _A1, _A2, _A2), 0.6)),
 }  # fmt: skip
 #: Groups a command names, and what the notice calls them.
 NEEDS = {"model": (("model",), "the physical model"), "filter": (("model", "filter"), "the filter"),
