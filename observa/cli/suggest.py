@@ -4,7 +4,8 @@ from __future__ import annotations
 
 import click
 
-from observa.cli.options import MOTIONS, VIEWS, UsageError, emit, json_option, layout_argument, load_checked, parse_with
+from observa.cli.options import (MOTIONS, VIEWS, UsageError, emit, json_option, layout_argument, load_checked, parse_with,
+                                 quiet_option)
 
 
 def parse_add(text: str | None) -> tuple:
@@ -54,9 +55,10 @@ def parse_add(text: str | None) -> tuple:
 @click.option("--plot", "plot_path", default=None, metavar="FILE.png",
               help="Top and side views of the box, the candidates and the chosen points.")
 @json_option
+@quiet_option
 def suggest(layout: str, add: str | None, with_: tuple, targets: tuple, view: str, criterion: str,
             step: float | None, remove: int | None, duration: float | None, motion: str, seed: int,
-            write_path: str | None, plot_path: str | None, as_json: bool) -> int:  # fmt: skip
+            write_path: str | None, plot_path: str | None, as_json: bool, quiet: bool) -> int:  # fmt: skip
     """Where to put the next sensor, which kind to buy, which to take off.
 
     \b
@@ -75,11 +77,11 @@ def suggest(layout: str, add: str | None, with_: tuple, targets: tuple, view: st
     kind, count = parse_add(add)
     lay = load_checked(layout, view, VIEWS)
     names = tuple(t.strip() for group in targets for t in group.split(",") if t.strip())
+    bar = None if as_json or quiet else progress_for(sys.stderr)
     try:
         result = run(lay, REGISTERED[view], targets=names or None, add=kind, count=count,
                      options=parse_with(with_) or None, criterion=criterion, step=step, remove=remove,
-                     duration=duration, motion=motion, seed=seed,
-                     progress=None if as_json else progress_for(sys.stderr))  # fmt: skip
+                     duration=duration, motion=motion, seed=seed, progress=bar)  # fmt: skip
     except InputError as exc:
         message = str(exc)
         if message.startswith("target "):
@@ -89,6 +91,9 @@ def suggest(layout: str, add: str | None, with_: tuple, targets: tuple, view: st
         elif message.startswith("a grid step"):
             message = "--step: " + message
         raise UsageError(message) from None
+    finally:
+        if bar is not None:
+            bar.close()
     if write_path:
         from observa.layout.editing import write_edited
 
@@ -105,4 +110,4 @@ def suggest(layout: str, add: str | None, with_: tuple, targets: tuple, view: st
         except InputError as exc:
             raise UsageError(f"--plot {exc}") from None
         sys.stderr.write(f"observa: plot written to {plot_path}\n")
-    return emit(result, as_json, "suggest", render_suggest)
+    return emit(result, as_json, "suggest", render_suggest, quiet=quiet)

@@ -10,6 +10,8 @@ from observa.render.terminal import out
 from observa.render.text import escape
 from observa.report.units import ANGLES, shown_unit, shown_value
 
+#: A search shows its progress bar once it has run this long (seconds).
+AFTER = 1.0
 WORDS = ("no", "one", "two", "three", "four", "five", "six", "seven", "eight", "nine", "ten", "eleven", "twelve")
 #: How people name a part of each kind (singular, plural); others: the type name.
 NOUNS = {"gnss": ("GNSS antenna", "GNSS antennas"), "dvl": ("DVL", "DVLs"), "depth": ("depth sensor", "depth sensors"),
@@ -56,10 +58,36 @@ def sentences(s) -> list:
     return lines
 
 
-def render_suggest(s) -> None:
+def summary(s) -> str:
+    """The answer in one line (``--quiet``)."""
+    targets = ", ".join(s.targets)
+    if s.added:
+        where = "; ".join(f"{a.name} at ({', '.join(f'{v:.3f}' for v in a.position)}) m" for a in s.added)
+        gap = f"; bound gap {s.bound_gap:.4f}" if s.bound_gap is not None else ""
+        if s.bound_method == "exhaustive":
+            gap = "; the best of the candidates"
+        return f"Add {counted(s.added[0].type, len(s.added))} for {targets}: {where}{gap}"
+    if s.removals:
+        drop = f"; drop {', '.join(s.drop)}" if s.drop else ""
+        return f"removable (no target lost): {', '.join(s.removable) or 'none'}{drop}"
+    counts = {r.kind: r.count for r in s.reaches}
+    helps = ""
+    if s.helpful_types:
+        helps = f"; {counted(s.helpful_types[0], counts[s.helpful_types[0]])} would"
+    elif s.pairs:
+        a, na, b, nb = s.pairs[0]
+        helps = f"; together, {counted(a, na)} with {counted(b, nb)} would"
+    by = f" with {noun(s.asked, 2)}" if s.asked else ""
+    return f"{'Not reachable' if not s.feasible else 'Nothing to add'}{by}: {targets}{helps}"
+
+
+def render_suggest(s, quiet: bool = False) -> None:
     from rich.table import Table
 
     con = out()
+    if quiet:
+        con.print(escape(summary(s)))
+        return
     targets = ", ".join(s.targets)
     if s.added:
         what = counted(s.added[0].type, len(s.added))
@@ -102,7 +130,7 @@ def render_suggest(s) -> None:
             con.print(f"bound gap {s.bound_gap:.4f}: the chosen candidates reach at least this fraction of the "
                       f"best set of them (n-th root of det S over the Joshi–Boyd relaxation's bound, n = {n})")
         refined = ""
-        if s.refined is not None:
+        if s.refined is not None and (s.criterion != "d" or math.exp(s.refined / n) >= 1.00005):
             gain = f"det S × {math.exp(s.refined / n):.4f}^n" if s.criterion == "d" else f"+{s.refined:.3g}"
             refined = f"; then moved inside the box, {gain}"
         con.print(f"{len(s.candidates)} candidate points"
@@ -127,20 +155,49 @@ def _over(s) -> str:
             "duration": "the bound over time along the motion"}[s.over]  # fmt: skip
 
 
-def progress_for(stream):
-    """A stage reporter for a search, shown only on a terminal and once the
-    search has run a second: ``None`` when ``stream`` is not a terminal."""
+class SearchBar:
+    """A transient progress bar (rich.progress) for a search, drawn once the
+    search has run ``after`` seconds and erased when it ends: the callback
+    :func:`observa.analysis.placement.suggest` takes."""
+
+    def __init__(self, console, after: float | None = None, clock=time.perf_counter):
+        self.console, self.after, self.clock = console, AFTER if after is None else after, clock
+        self.started = clock()
+        self.bar = self.task = None
+
+    def __call__(self, stage: str, fraction: float) -> None:
+        if self.bar is None:
+            if self.clock() - self.started < self.after:
+                return
+            from rich.progress import BarColumn, Progress, TextColumn, TimeElapsedColumn
+
+            self.bar = Progress(TextColumn("observa suggest: {task.description}"), BarColumn(),
+                                TextColumn("{task.percentage:>3.0f}%"), TimeElapsedColumn(), console=self.console,
+                                transient=True)  # fmt: skip
+            self.task = self.bar.add_task(stage, total=1.0)
+            self.bar.start()
+        self.bar.update(self.task, description=stage, completed=fraction)
+
+    def close(self) -> None:
+        if self.bar is not None:
+            self.bar.stop()
+            self.bar = None
+
+    def __enter__(self):
+        return self
+
+    def __exit__(self, *exc) -> None:
+        self.close()
+
+
+def progress_for(stream, after: float | None = None):
+    """A :class:`SearchBar` drawn on ``stream``, or ``None`` when ``stream`` is
+    not a terminal (a log or a pipe gets no bar)."""
     if not stream.isatty():
         return None
-    from observa.render.terminal import err
+    from rich.console import Console
 
-    started = time.perf_counter()
-
-    def report(stage: str, fraction: float) -> None:
-        if time.perf_counter() - started > 1.0:
-            err().print(f"observa: {stage} ({fraction:.0%})")
-
-    return report
+    return SearchBar(Console(file=stream, highlight=False), after)
 
 
 def plot_suggest(s, path: str) -> None:

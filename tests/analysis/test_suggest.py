@@ -118,3 +118,27 @@ def test_bad_inputs_are_refused_in_words():
         suggest(lay, VIEWS["emission"], add="depth")
     with pytest.raises(InputError, match="at least 1"):
         suggest(lay, VIEWS["local"], add="depth", count=0)
+
+
+def test_a_single_axis_part_gets_mounting_directions_that_span_space():
+    lay = layout(*DEPTH3, mounting=BOX)
+    s = suggest(lay, VIEWS["local"], add="accelerometer", count=9, options={"axes": ["x"]}, step=0.25)
+    assert s.feasible and s.rotations_tried == 13 and len(s.added) == 9
+    # each part's x axis in the body frame: R e_x = (cos p cos y, cos p sin y, -sin p)
+    pitch, yaw = (np.radians([a.rotation[k] for a in s.added]) for k in (1, 2))
+    axes = np.stack([np.cos(pitch) * np.cos(yaw), np.cos(pitch) * np.sin(yaw), -np.sin(pitch)], axis=1)
+    assert np.linalg.matrix_rank(axes, tol=1e-6) == 3  # nine parts along one axis would leave w and alpha unknown
+    assert all(a.options["axes"] == ["x"] for a in s.added)
+    assert set(s.targets) <= set(VIEWS["local"].analyze(layout(*DEPTH3, *(a.table() for a in s.added)),
+                                                         compare=False)[0].observable)  # fmt: skip
+
+
+def test_progress_is_told_in_order_and_ends_done():
+    seen = []
+    suggest(layout(*DEPTH3, mounting=BOX), VIEWS["emission"], add="depth", remove=0,
+            progress=lambda stage, fraction: seen.append((stage, fraction)))  # fmt: skip
+    fractions = [f for _, f in seen]
+    assert fractions == sorted(fractions) and seen[-1] == ("done", 1.0)
+    stages = [stage for stage, _ in seen]
+    assert "what losing each sensor costs" in stages and "what depth sensors reach" in stages
+    assert any(stage.startswith("every one of 350 sets") for stage in stages)

@@ -188,7 +188,9 @@ def suggest(layout, view, *, targets=None, add: str | None = None, count: int | 
     need); without ``add`` the cheapest kind (fewest sensors, ties by
     registry order).  ``remove``: ``0`` ranks the sensors, ``N`` also drops
     the best ``N``.  ``duration``: the σ are the bound over time along
-    ``motion`` instead of the view's.
+    ``motion`` instead of the view's.  ``progress(stage, fraction)``, when
+    given, is called as the search goes (``fraction`` from 0 to 1, never
+    decreasing; ``stage`` a few words).
 
     >>> from observa.layout import layout_from_dict
     >>> from observa.analysis.views import VIEWS
@@ -199,6 +201,7 @@ def suggest(layout, view, *, targets=None, add: str | None = None, count: int | 
     (True, 'magnetometer')
     """
     started = time.perf_counter()
+    tell = progress or (lambda stage, fraction: None)
     if criterion not in CRITERIA:
         raise InputError(f"criterion {criterion!r}: one of {', '.join(CRITERIA)}")
     if add is not None and add not in REGISTRY:
@@ -228,16 +231,23 @@ def suggest(layout, view, *, targets=None, add: str | None = None, count: int | 
     if remove is not None:
         from observa.analysis.placement.removal import rank_removals
 
-        removals, removable, drop = rank_removals(layout, view, targets, criterion, remove, seed, duration,
-                                                  motion, rate)  # fmt: skip
+        tell("what losing each sensor costs", 0.0)
+        removals, removable, drop = rank_removals(layout, view, targets, criterion, remove, seed, duration, motion,
+                                                  rate, lambda f: tell("what losing each sensor costs", 0.2 * f))  # fmt: skip
         if add is None:
             return _answer(layout, view, criterion, targets, rule, None, None, True, (), (), (), (), before,
                            None, None, None, None, None, np.zeros((0, 3)), 0, None, None, removals, removable,
                            drop, started, duration, units)  # fmt: skip
-    if progress:
-        progress("feasibility", 0.0)
     kinds = (add,) if add else buyable()
-    reaches = tuple(reach(layout, view, k, targets, options if k == add else None, seed) for k in kinds)
+
+    def reaches_of(kinds, opts, lo, hi) -> tuple:
+        out = []
+        for i, k in enumerate(kinds):
+            tell(f"what {k} sensors reach", lo + (hi - lo) * i / max(1, len(kinds)))
+            out.append(reach(layout, view, k, targets, opts if k == add else None, seed))
+        return tuple(out)
+
+    reaches = reaches_of(kinds, options, 0.2, 0.3 if add else 0.5)
     if add and rule == "undetermined":
         reachable = tuple(t for t in targets if reaches[0].per_target[t] is not None)
         if reachable:
@@ -249,12 +259,12 @@ def suggest(layout, view, *, targets=None, add: str | None = None, count: int | 
             targets, rule = tuple(s for s in got if not s.startswith("b_") and s in states), "sharpen"
             count = n
         before = snapshot(layout, view, targets, seed, duration, motion, rate)
-        reaches = (reach(layout, view, add, targets, options, seed),)
+        reaches = reaches_of((add,), options, 0.3, 0.35)
     if not targets:
         raise InputError("no targets: the layout determines every state of this view; name some with a target")
     asked = reaches[0] if add else None
     if add:
-        others = tuple(reach(layout, view, k, targets, None, seed) for k in buyable() if k != add)
+        others = reaches_of(tuple(k for k in buyable() if k != add), None, 0.35, 0.5)
         feasible = asked.count is not None and (count is None or count >= asked.count)
         all_reaches = reaches + others
     else:
@@ -264,6 +274,7 @@ def suggest(layout, view, *, targets=None, add: str | None = None, count: int | 
                      key=lambda r: (r.count, list(REGISTRY).index(r.kind)))  # fmt: skip
     pairs = ()
     if not feasible or (add is None and not helpful):
+        tell("pairs of kinds", 0.5)
         pairs = _pairs(layout, view, targets, all_reaches, seed)
     after = crit_before = crit_after = gap = bound = method = None
     added, cands_xyz, rotations_tried, affine, refined = (), np.zeros((0, 3)), 0, None, None
@@ -273,14 +284,14 @@ def suggest(layout, view, *, targets=None, add: str | None = None, count: int | 
         first = (placeable or helpful)[0] if not add else None
         kind = add or first.kind
         n = count or (asked.count if add else first.count)
-        if progress:
-            progress("placement", 0.3)
         placed = _place(layout, view, kind, n, options if add else None, targets, criterion, step, seed,
-                        duration, motion, rate)  # fmt: skip
+                        duration, motion, rate, tell)  # fmt: skip
         added, crit_before, crit_after, gap, bound, cands_xyz, rotations_tried, affine, refined, method = placed
+        tell("the layout with them", 0.95)
         after = snapshot(with_sensors(layout, sensors_of(layout, [a.table() for a in added])), view, targets,
                          seed, duration, motion, rate)  # fmt: skip
         count = n
+    tell("done", 1.0)
     answer = _answer(layout, view, criterion, targets, rule, add, count, feasible, all_reaches, pairs,
                      tuple(r.kind for r in helpful), added, before, after, crit_before, crit_after, gap, bound,
                      cands_xyz, rotations_tried, affine, refined, removals, removable, drop, started, duration,
@@ -350,7 +361,7 @@ def _table_of(sensor) -> dict:
     return table
 
 
-def _place(layout, view, kind, n, options, targets, criterion, step, seed, duration, motion, rate):
+def _place(layout, view, kind, n, options, targets, criterion, step, seed, duration, motion, rate, tell):
     k = REGISTRY[kind]
     rng = np.random.default_rng([seed, 7])
     opts = usual_options(kind, rng) | dict(options or {})
@@ -368,13 +379,24 @@ def _place(layout, view, kind, n, options, targets, criterion, step, seed, durat
     directions = [rotation_for(d) for d in DIRECTIONS] if partial and takes_rotation else [(0.0, 0.0, 0.0)]
     positions = np.repeat(points, len(directions), axis=0)
     rotations = tuple(directions[i % len(directions)] for i in range(len(positions)))
+    tell(f"the rows of {len(positions):,} candidates", 0.6)
     pts = operating_points(layout, view, seed, duration, motion, rate)
     states, base, _, cands = candidate_rows(layout, kind, opts, positions, rotations, view.physical, pts, rng)
     problem = Problem.build(states, targets, base, cands.rows, criterion)
     repeat = not k.position_required
+    tell("greedy choice and swaps", 0.7)
     chosen = swaps(problem, greedy(problem, n, repeat), repeat)
+    if criterion != "d":
+        # while a target is still unseen every variance is the prior's, so the
+        # a and e greedy steps cannot tell candidates apart: swaps also start
+        # from the d choice, and the better end is kept
+        d_start = greedy(replace(problem, criterion="d"), n, repeat)
+        other = swaps(problem, d_start, repeat)
+        if problem.of(other) > problem.of(chosen):
+            chosen = other
     exact = not repeat and comb(len(cands), n) <= EXACT_SETS
     if exact:
+        tell(f"every one of {comb(len(cands), n):,} sets", 0.75)
         best, best_value = exhaustive(problem, n)
         if best_value > problem.of(chosen):
             chosen = list(best)
@@ -385,6 +407,7 @@ def _place(layout, view, kind, n, options, targets, criterion, step, seed, durat
         keep = [states.index(s) for s in problem.states]
         rows_at = lambda p, r: cands.rows_at(p, r)[:, keep] / problem.scale  # noqa: E731
         rots = [rotations[i] for i in chosen]
+        tell("refinement inside the box", 0.8)
         new_pos, new_value = _refine(problem, chosen_pos, rots, rows_at, layout.mounting.box)
         if new_value > value:
             chosen_pos, value, refined = new_pos, new_value, True
@@ -395,6 +418,7 @@ def _place(layout, view, kind, n, options, targets, criterion, step, seed, durat
     elif criterion == "d":
         # the relaxation bounds sets of these candidates: the gap is the
         # candidates' choice against it, before the refinement moves them
+        tell("the relaxation's bound", 0.9)
         relaxed = relaxation(problem, n, upper=float(n) if repeat else 1.0, start=chosen)
         bound, method = relaxed.bound, "relaxation"
         gap = float(np.exp(min(0.0, picked - bound) / len(targets))) if np.isfinite(picked) else 0.0

@@ -38,15 +38,18 @@ def _cost(layout, view, targets, criterion, seed, where):
     return problem.of([]), {t: float(np.sqrt(max(v, 0.0))) for t, v in zip(targets, var)}
 
 
-def rank_removals(layout, view, targets, criterion, drop, seed, duration=None, motion="excite", rate=None):
+def rank_removals(layout, view, targets, criterion, drop, seed, duration=None, motion="excite", rate=None,
+                  progress=None):  # fmt: skip
     """``(removals, removable names, names to drop)``; removals sorted by
-    cost, the cheapest first."""
+    cost, the cheapest first.  ``progress(fraction)``: called per sensor."""
     from observa.analysis.placement import Removal
 
     points = (duration, motion, rate)
     full, _ = _cost(layout, view, targets, criterion, seed, points)
     out = []
-    for s in layout.sensors:
+    for i, s in enumerate(layout.sensors):
+        if progress:
+            progress(i / (len(layout.sensors) + (drop or 0)))
         if len(layout.sensors) == 1:
             break
         rest = _without(layout, {s.name})
@@ -59,7 +62,9 @@ def rank_removals(layout, view, targets, criterion, drop, seed, duration=None, m
     removable = tuple(r.name for r in out if not r.loses)
     dropped: list = []
     current = layout
-    for _ in range(drop or 0):
+    for j in range(drop or 0):
+        if progress:
+            progress((len(layout.sensors) + j) / (len(layout.sensors) + drop))
         best = None
         for s in current.sensors:
             if len(current.sensors) == 1:

@@ -285,7 +285,7 @@ def barrier(problem: Problem, k: int, upper: float, idx: np.ndarray, gap_tol: fl
         Q = np.linalg.inv(F)
         Q = (Q + Q.T) / 2
         P = Q[np.ix_(t_idx, t_idx)]
-        sign, logdetP = np.linalg.slogdet(P)
+        logdetP = np.linalg.slogdet(P)[1]
         f = -logdetP
         if need_hessian is None:  # the line search needs the value alone
             return f, None, None
@@ -307,7 +307,7 @@ def barrier(problem: Problem, k: int, upper: float, idx: np.ndarray, gap_tol: fl
     steps = 0
     while True:
         for _ in range(50):
-            f, g, Hf = parts(z, True)
+            _, g, Hf = parts(z, True)
             steps += 1
             grad = t * g + 1 / z - 1 / (upper - z)
             H = t * Hf - np.diag(1 / z**2 + 1 / (upper - z) ** 2)
