@@ -38,7 +38,8 @@ def parse_add(text: str | None) -> tuple:
               help="States to make observable, comma-separated [default: [requirements].observable, else the "
                    "states not determined yet, biases left out].")
 @click.option("--view", type=click.Choice(VIEWS), default="local", show_default=True,
-              help="The view the targets are judged in.")
+              help="The view the targets are judged in. emission: the linear matrix in feature states; local: "
+                   "the Jacobian at one operating point; dynamic: over a window of time under the motion model.")
 @click.option("--criterion", type=click.Choice(("d", "a", "e")), default="d", show_default=True,
               help="d: log det of the targets' information; a: the sum of their variances; e: the worst one.")
 @click.option("--step", type=click.FloatRange(min=0, min_open=True), default=None, metavar="METRES",

@@ -78,7 +78,9 @@ def summary(s) -> str:
         a, na, b, nb = s.pairs[0]
         helps = f"; together, {counted(a, na)} with {counted(b, nb)} would"
     by = f" with {noun(s.asked, 2)}" if s.asked else ""
-    return f"{'Not reachable' if not s.feasible else 'Nothing to add'}{by}: {targets}{helps}"
+    lead = "Not reachable" if not s.feasible else ("Reachable, not placed (no [mounting])" if s.needs_mounting
+                                                   else "Nothing to add")  # fmt: skip
+    return f"{lead}{by}: {targets}{helps}"
 
 
 def render_suggest(s, quiet: bool = False) -> None:
@@ -105,10 +107,13 @@ def render_suggest(s, quiet: bool = False) -> None:
             table.add_row(escape(a.name), *cells)
         con.print(table)
     elif s.asked or not s.removals:
-        lead = "Not reachable" if not s.feasible else "Nothing to add"
+        lead = "Not reachable" if not s.feasible else ("Reachable" if s.needs_mounting else "Nothing to add")
         con.print(f"[bold]{lead}[/bold]: {escape(s.layout)}, {escape(targets)} ({s.view} view, general position)")
-    for line in sentences(s) if not s.feasible else ():
+    for line in sentences(s) if not s.feasible or s.needs_mounting else ():
         con.print(escape(line))
+    if s.needs_mounting:
+        con.print("each needs a position: give the layout a [mounting] box or points to place them, "
+                  "e.g. [mounting] box = { min = [-0.5, -0.3, -0.2], max = [0.5, 0.3, 0.2] }", markup=False)
     if s.after is not None:
         table = Table()
         table.add_column("target", no_wrap=True)

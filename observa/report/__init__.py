@@ -361,6 +361,7 @@ def suggest_json(s) -> dict:
         "bound_gap": num(s.bound_gap),
         "refined_gain": num(s.refined),
         "bound_method": s.bound_method,
+        "needs_mounting": s.needs_mounting,
         "candidates": len(s.candidates),
         "sigma_over": s.over,
         "units": {t: s.units.get(t, "") for t in s.targets},

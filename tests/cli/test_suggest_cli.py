@@ -46,6 +46,11 @@ def test_gyroscopes_are_told_what_helps():
     r = run_cli("suggest", str(ROOT / "layouts" / "gyroscopes_bias.toml"), "--target", "yaw", "--add", "gyroscope")
     assert r.returncode == 0
     assert "yaw: no number of gyroscopes helps" in r.stdout and "magnetometer" in r.stdout
+    # any kind: the ones that help all need a position, and there is no [mounting] to put them in
+    r = run_cli("suggest", str(ROOT / "layouts" / "gyroscopes_bias.toml"), "--target", "yaw", "--json")
+    data = json.loads(r.stdout)
+    assert r.returncode == 0 and data["feasible"] and data["needs_mounting"] and data["added"] == []
+    assert data["helpful_types"][0] == "landmark"
 
 
 def test_bad_input_exits_2_with_the_option_named():

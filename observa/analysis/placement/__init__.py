@@ -123,6 +123,8 @@ class Suggestion:
     over: str  # what the σ are: "snapshot", "window", "duration"
     units: dict
     bound_method: str | None = None  # "exhaustive" (every set tried), "relaxation" or None
+    #: The kinds that reach the targets all need a position and the layout has no [mounting]: none placed.
+    needs_mounting: bool = False
 
 
 def check_targets(targets, states: tuple) -> tuple:
@@ -278,10 +280,12 @@ def suggest(layout, view, *, targets=None, add: str | None = None, count: int | 
         pairs = _pairs(layout, view, targets, all_reaches, seed)
     after = crit_before = crit_after = gap = bound = method = None
     added, cands_xyz, rotations_tried, affine, refined = (), np.zeros((0, 3)), 0, None, None
-    if feasible:
-        # without a [mounting], a kind that needs no position is placed first
-        placeable = [r for r in helpful if layout.mounting is not None or not REGISTRY[r.kind].position_required]
-        first = (placeable or helpful)[0] if not add else None
+    # without a [mounting], a kind that needs no position is placed first;
+    # when every kind that helps needs one, the answer is which kinds, unplaced
+    placeable = [r for r in helpful if layout.mounting is not None or not REGISTRY[r.kind].position_required]
+    unplaced = feasible and not add and not placeable
+    if feasible and not unplaced:
+        first = placeable[0] if not add else None
         kind = add or first.kind
         n = count or (asked.count if add else first.count)
         placed = _place(layout, view, kind, n, options if add else None, targets, criterion, step, seed,
@@ -296,7 +300,7 @@ def suggest(layout, view, *, targets=None, add: str | None = None, count: int | 
                      tuple(r.kind for r in helpful), added, before, after, crit_before, crit_after, gap, bound,
                      cands_xyz, rotations_tried, affine, refined, removals, removable, drop, started, duration,
                      units)  # fmt: skip
-    return replace(answer, bound_method=method)
+    return replace(answer, bound_method=method, needs_mounting=unplaced)
 
 
 def _answer(layout, view, criterion, targets, rule, add, count, feasible, reaches, pairs, helpful, added, before,

@@ -52,7 +52,7 @@ def grid(box: tuple, step: float | None) -> np.ndarray:
 
     >>> grid(((0, 0, 0), (1, 1, 0.5)), 0.5).shape
     (18, 3)
-    >>> grid(((0, 0, 0), (1, 0.6, 0)), 0.25)[:, 1].max()
+    >>> float(grid(((0, 0, 0), (1, 0.6, 0)), 0.25)[:, 1].max())
     0.6
     """
     lo, hi = np.array(box[0], float), np.array(box[1], float)
