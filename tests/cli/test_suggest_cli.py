@@ -43,8 +43,9 @@ def test_the_answer_comes_first_and_fits():
 
 
 def test_gyroscopes_are_told_what_helps():
-    r = run_cli("suggest", str(ROOT / "layouts" / "gyroscopes_bias.toml"), "--target", "yaw", "--add", "gyroscope")
-    assert r.returncode == 0
+    r = run_cli("suggest", str(ROOT / "layouts" / "gyroscopes_bias.toml"), "--target", "yaw", "--add", "gyroscope",
+                env={"COLUMNS": "80"})  # fmt: skip
+    assert r.returncode == 0 and all(len(line) <= 80 for line in r.stdout.splitlines()) and "…" not in r.stdout
     assert "yaw: no number of gyroscopes helps" in r.stdout and "magnetometer" in r.stdout
     # any kind: the ones that help all need a position, and there is no [mounting] to put them in
     r = run_cli("suggest", str(ROOT / "layouts" / "gyroscopes_bias.toml"), "--target", "yaw", "--json")

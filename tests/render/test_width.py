@@ -85,8 +85,7 @@ def test_suggest_fits(layout):
     fits("suggest", layout, "--remove", "1")
 
 
-def test_suggest_sentences_and_removals_fit():
-    fits("suggest", str(ROOT / "layouts" / "gyroscopes_bias.toml"), "--target", "yaw", "--add", "gyroscope")
+def test_suggest_removals_fit():  # the sentences: tests/cli/test_suggest_cli.py, at 80 columns
     fits("suggest", str(ROOT / "layouts" / "robosub.toml"), "--remove", "2")
 
 def test_matrix_formats_refuse_each_other():
