@@ -77,10 +77,24 @@ def summary(s) -> str:
     elif s.pairs:
         a, na, b, nb = s.pairs[0]
         helps = f"; together, {counted(a, na)} with {counted(b, nb)} would"
-    by = f" with {noun(s.asked, 2)}" if s.asked else ""
-    lead = "Not reachable" if not s.feasible else ("Reachable, not placed (no [mounting])" if s.needs_mounting
-                                                   else "Nothing to add")  # fmt: skip
-    return f"{lead}{by}: {targets}{helps}"
+    return f"{s.layout}: {lead(s)}{helps if not s.feasible or s.needs_mounting else ''}"
+
+
+def lead(s) -> str:
+    """What the answer is when nothing is placed, as a clause about the targets."""
+    targets = ", ".join(s.targets)
+    if not s.feasible:
+        if s.asked:
+            who = (f"{counted(s.asked, s.count)} cannot" if s.count is not None
+                   else f"no number of {noun(s.asked, 2)} can")  # fmt: skip
+        else:
+            who = "no single kind can"
+        return f"{who} make {targets} observable"
+    if s.needs_mounting:
+        return f"{targets} can be reached, by kinds that need a position; the layout has no [mounting]"
+    if s.target_rule == "determined" and not s.removals:
+        return f"nothing to add: {targets} already observable; --add TYPE places more to sharpen them"
+    return f"nothing to add for {targets}"
 
 
 def render_suggest(s, quiet: bool = False) -> None:
@@ -107,8 +121,7 @@ def render_suggest(s, quiet: bool = False) -> None:
             table.add_row(escape(a.name), *cells)
         con.print(table)
     elif s.asked or not s.removals:
-        lead = "Not reachable" if not s.feasible else ("Reachable" if s.needs_mounting else "Nothing to add")
-        con.print(f"[bold]{lead}[/bold]: {escape(s.layout)}, {escape(targets)} ({s.view} view, general position)")
+        con.print(f"[bold]{escape(s.layout)}[/bold]: {escape(lead(s))} ({s.view} view, general position)")
     for line in sentences(s) if not s.feasible or s.needs_mounting else ():
         con.print(escape(line))
     if s.needs_mounting:

@@ -122,3 +122,18 @@ def test_a_progress_bar_on_a_terminal_never_with_json_or_quiet(monkeypatch):
     bar = render.SearchBar(None, after=60.0)
     bar("rows", 0.5)
     assert bar.bar is None  # a short search draws nothing
+
+
+def test_targets_already_observable_get_nothing_added():
+    r = run_cli("suggest", str(ROOT / "layouts" / "depth4.toml"), "--target", "p_z", "--json")
+    data = json.loads(r.stdout)
+    assert r.returncode == 0 and data["feasible"] and data["added"] == [] and data["after"] is None
+    quiet = run_cli("suggest", str(ROOT / "layouts" / "depth4.toml"), "--target", "p_z", "--quiet")
+    assert "nothing to add: p_z already observable" in quiet.stdout
+
+
+def test_a_kind_that_cannot_reach_the_targets_is_said_first():
+    gyros = str(ROOT / "layouts" / "gyroscopes_bias.toml")
+    r = run_cli("suggest", gyros, "--target", "yaw", "--add", "gyroscope", env={"COLUMNS": "200"})
+    first = r.stdout.splitlines()[0]
+    assert r.returncode == 0 and "no number of gyroscopes can make yaw observable" in first

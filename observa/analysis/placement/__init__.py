@@ -240,6 +240,11 @@ def suggest(layout, view, *, targets=None, add: str | None = None, count: int | 
             return _answer(layout, view, criterion, targets, rule, None, None, True, (), (), (), (), before,
                            None, None, None, None, None, np.zeros((0, 3)), 0, None, None, removals, removable,
                            drop, started, duration, units)  # fmt: skip
+    if add is None and targets and all(s in report.observable for s in targets):
+        # nothing to reach: --add TYPE places more to sharpen them
+        return _answer(layout, view, criterion, targets, "determined", None, None, True, (), (), (), (), before,
+                       None, None, None, None, None, np.zeros((0, 3)), 0, None, None, removals, removable, drop,
+                       started, duration, units)  # fmt: skip
     kinds = (add,) if add else buyable()
 
     def reaches_of(kinds, opts, lo, hi) -> tuple:
