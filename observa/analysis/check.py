@@ -44,8 +44,6 @@ from observa.layout.reading import did_you_mean
 TOLERANCE = 0.10
 #: Reduced layouts a redundancy requirement may ask for, per layout.
 MAX_SUBSETS = 20_000
-#: Angles are written and compared in degrees.
-ANGLES = ("roll", "pitch", "yaw")
 #: The baseline file's format; a file of another version is refused.
 BASELINE_VERSION = 1
 #: Estimated seconds of work below which a batch stays in this process:
@@ -74,6 +72,10 @@ class Outcome:
     summary: str  # one line: what holds, or what fails
     where: tuple  # the key path that states the requirement
     failures: tuple = ()  # Failure, ...
+    # max_sigma: the bound as written, the σ judged in the same unit (None: no bound), that unit ("" for none)
+    bound: float | None = None
+    value: float | None = None
+    unit: str = ""
 
 
 @dataclass(frozen=True)
@@ -91,7 +93,8 @@ class LayoutCheck:
     breaking_sets: tuple = ()  # ((sensor, ...), (lost state, ...)), smallest sets first
     sigma: dict = field(default_factory=dict)  # {state: σ (SI, radians) or None}
     sigma_basis: str = ""  # which bound sigma is
-    units: dict = field(default_factory=dict)
+    units: dict = field(default_factory=dict)  # SI, as the JSON gives σ
+    shown_units: dict = field(default_factory=dict)  # as the file writes bounds (angles in degrees)
     stated_in: str = ""  # where the requirements came from, when not the file's [requirements]
 
     @property
@@ -177,7 +180,7 @@ def _held(states, verdicts, tier, required_tier) -> tuple:
 def _why_not(state: str, seen: _Seen) -> str:
     """Why ``state`` falls short, in a few words."""
     if state not in seen.verdicts:
-        return f"{state} is gone (its sensor is lost)"
+        return f"{state} is gone with its sensor"
     if seen.tier and seen.tier[state] != "any_motion":
         return (f"{state} only with smooth motion" if seen.tier[state] == "smooth_motion"
                 else f"{state} never observable")  # fmt: skip
@@ -248,6 +251,44 @@ def sensor_paths(layout: Layout, tables: list | None) -> dict:
     return out
 
 
+@dataclass(frozen=True)
+class Instrument:
+    """One ``[[sensors]]`` table: what fails as a unit (a DVL and all its beams)."""
+
+    name: str
+    where: tuple  # key path of the table (its name line when it has one)
+    sensors: tuple  # the layout's sensor names it became
+
+
+def instruments(layout: Layout, tables: list | None = None) -> tuple:
+    """The layout's sensors grouped by the ``[[sensors]]`` table each was
+    written in (:func:`sensor_paths`), in order.  Without the tables, a
+    DVL's beams (consecutive ``<name>_b1``, ``<name>_b2``, ...) are one."""
+    paths = sensor_paths(layout, tables)
+    out: list = []
+    for s in layout.sensors:
+        where = paths[s.name]
+        if len(where) > 1:  # a table of the file: its name, even for a beam
+            if out and out[-1].where == where:
+                out[-1] = replace(out[-1], sensors=out[-1].sensors + (s.name,))
+            else:
+                out.append(Instrument(_table_name(tables, where), where, (s.name,)))
+            continue
+        stem, _, k = s.name.rpartition("_b")
+        if stem and k.isdigit() and out and out[-1].name == stem and out[-1].sensors[-1] == f"{stem}_b{int(k) - 1}":
+            out[-1] = replace(out[-1], sensors=out[-1].sensors + (s.name,))
+        else:
+            out.append(Instrument(stem if stem and k == "1" and s.type == "dvl" else s.name, where, (s.name,)))
+    return tuple(out)
+
+
+def _table_name(tables: list, key: tuple) -> str:
+    table = tables[key[1]]
+    kind = table.get("type")
+    count = sum(1 for t in tables[: key[1] + 1] if isinstance(t, dict) and t.get("type") == kind)
+    return table.get("name", f"{kind}{count}")
+
+
 # --------------------------------------------------------------------------
 # Judging one layout
 
@@ -289,15 +330,22 @@ def check_layout(layout: Layout, requirements: Requirements | None = None, table
         outcomes.append(_observable_outcome(req, seen, view, stated))
     breaking = ()
     if req.redundancy:
-        outcome, breaking = _redundancy(layout, req, view, seen, outcomes[0], sensor_paths(layout, tables), stated)
+        outcome, breaking = _redundancy(layout, req, view, seen, outcomes[0], instruments(layout, tables), stated)
         outcomes.append(outcome)
-    sigma, basis = {}, ""
+    sigma, basis, prior = {}, "", {}
     if req.max_sigma or with_sigma:
-        sigma, basis = _bound(layout, req, view, seen)
-    from observa.report.units import shown_unit, state_units
+        sigma, basis, prior = _bound(layout, req, view, seen)
+    from observa.report.units import bias_units, shown_unit, state_units
 
+    # a σ from the prior is the view's only when the state is observable there (at the tier asked)
+    held = set(_held(seen.states, seen.verdicts, seen.tier, req.tier))
+    biases = bias_units(layout)
     for state, bound in req.max_sigma:
-        outcomes.append(_sigma_outcome(state, bound, sigma, basis, stated, shown_unit(state, _owners(layout))))
+        unseen = ""
+        if seen.tier and req.duration is None and state not in held:
+            unseen = f"{_why_not(state, seen)} in the {view.name} view"
+        outcomes.append(_sigma_outcome(state, bound, sigma, basis, stated, shown_unit(state, biases),
+                                       prior, unseen))  # fmt: skip
     return LayoutCheck(
         source=layout.source,
         name=layout.name,
@@ -311,6 +359,7 @@ def check_layout(layout: Layout, requirements: Requirements | None = None, table
         sigma=sigma,
         sigma_basis=basis,
         units=state_units(tuple(sigma) or seen.states, layout),
+        shown_units={s: shown_unit(s, biases) for s in tuple(sigma) or seen.states},
         stated_in=stated_in,
     )
 
@@ -330,13 +379,17 @@ def _observable_outcome(req: Requirements, seen: _Seen, view, stated: tuple) -> 
                                            f"{level}: {' '.join(missing)}", where, failures)  # fmt: skip
 
 
-def _redundancy(layout, req, view, seen, observable: Outcome, paths: dict, stated: tuple):
+def _redundancy(layout, req, view, seen, observable: Outcome, units: tuple, stated: tuple):
+    """Losing whole ``[[sensors]]`` tables (``units``, :func:`instruments`):
+    an instrument fails as a unit, a DVL with all its beams."""
     k = req.redundancy
     where = stated + ("redundancy",) if stated else ()
     if observable.status == "failed":
         return Outcome("redundancy", "skipped", "not judged: observable already fails with every sensor",
                        where), ()  # fmt: skip
-    names = [s.name for s in layout.sensors]
+    names = [u.name for u in units]
+    members = {u.name: set(u.sensors) for u in units}
+    paths = {u.name: u.where for u in units}
     k_eff = min(k, len(names))
     total = sum(math.comb(len(names), j) for j in range(1, k_eff + 1))
     if total > MAX_SUBSETS:
@@ -347,7 +400,7 @@ def _redundancy(layout, req, view, seen, observable: Outcome, paths: dict, state
         for lost in itertools.combinations(names, j):
             if any(set(b) <= set(lost) for b, _ in breaking):
                 continue  # it contains a smaller breaking set: not minimal
-            broken = _broken_by(layout, req, view, seen, set(lost))
+            broken = _broken_by(layout, req, view, seen, set().union(*(members[n] for n in lost)))
             if broken:
                 breaking.append((lost, broken))
     if not breaking:
@@ -380,51 +433,63 @@ def _broken_by(layout, req, view, seen: _Seen, lost: set) -> tuple:
     return tuple(_why_not(s, after) for s in req.observable if s not in held)
 
 
-def _bound(layout, req, view, seen: _Seen) -> tuple[dict, str]:
-    """``({state: σ}, basis)``: the bound ``max_sigma`` is judged on."""
+def _bound(layout, req, view, seen: _Seen) -> tuple[dict, str, dict]:
+    """``({state: σ}, basis, {state: prior σ})``: the bound ``max_sigma`` is
+    judged on, and the filter's prior it started from (empty for the bound
+    of one set of readings, which has no prior)."""
     if req.duration is not None:
         from observa.filter.bound import bound_over_time
 
         b = bound_over_time(layout, req.motion, req.duration, layout.rate, 0)
         sigma = {s: float(b.sigma[-1, j]) if np.isfinite(b.sigma[-1, j]) else None for j, s in enumerate(b.states)}
-        return sigma, f"bound after {req.duration:g} s of {req.motion} motion at {layout.rate:g} Hz"
+        prior = {s: float(b.prior[j]) for j, s in enumerate(b.states)}
+        return sigma, f"bound after {req.duration:g} s of {req.motion} motion at {layout.rate:g} Hz", prior
     if view.physical and view.over_time:
         from observa.analysis.views.physical import WINDOW_DT, WINDOW_STEPS
         from observa.filter.bound import bound_over_window
+        from observa.filter.stochastic import prior_sigma
 
         b = bound_over_window(seen.model, seen.point, (), WINDOW_STEPS, WINDOW_DT)
-        return dict(b.sigma), f"bound after the window ({WINDOW_STEPS} samples {WINDOW_DT:g} s apart) from the prior"
+        prior = dict(zip(seen.model.states, map(float, prior_sigma(seen.model))))
+        return (dict(b.sigma), f"bound after the window ({WINDOW_STEPS} samples {WINDOW_DT:g} s apart) from the prior",
+                prior)  # fmt: skip
     from observa.analysis.bounds import snapshot_bound
 
     observable = tuple(s for s in seen.states if seen.verdicts[s] == "observable")
     b = snapshot_bound(seen.matrix, seen.noise, seen.states, observable, (), seen.rank)
-    return dict(b.sigma), f"bound of one set of readings, {view.name} view"
+    return dict(b.sigma), f"bound of one set of readings, {view.name} view", {}
 
 
-def shown(state: str, value: float) -> float:
-    """A σ as the file writes it: degrees for an angle, else SI."""
-    return math.degrees(value) if state in ANGLES else value
+def _sigma_outcome(state: str, bound: float, sigma: dict, basis: str, stated: tuple, unit: str,
+                   prior: dict, unseen: str = "") -> Outcome:  # fmt: skip
+    """``unseen``: why ``state`` falls short in the view when the bound came
+    from the prior without it being observable there ("" when it is)."""
+    from observa.filter.bound import HELD_AT_PRIOR, learnt
+    from observa.report.units import shown_value
 
-
-def _owners(layout) -> dict:
-    from observa.report.units import bias_units
-
-    return bias_units(layout)
-
-
-def _sigma_outcome(state: str, bound: float, sigma: dict, basis: str, stated: tuple, unit: str) -> Outcome:
     where = stated + ("max_sigma", state) if stated else ()
     value = sigma.get(state)
-    unit = "" if unit == "1" else f" {unit}"
+    si_value = value
+    shown_unit_ = "" if unit == "1" else unit
+    unit = f" {shown_unit_}" if shown_unit_ else ""
     name = f"max_sigma.{state}"
+    data = {"bound": bound, "value": None if value is None else shown_value(state, value), "unit": shown_unit_}
+
+    def failed(text):
+        return Outcome(name, "failed", text, where, (Failure(text, where),), **data)
+
     if value is None:
-        text = f"{state} has no bound (not observable); at most {bound:g}{unit} required"
-        return Outcome(name, "failed", text, where, (Failure(text, where),))
-    got = shown(state, value)
+        return failed(f"{state} has no bound (not observable); at most {bound:g}{unit} required")
+    got = shown_value(state, si_value)
+    if unseen:
+        return failed(f"{unseen}: σ {state} = {got:.3g}{unit} is the filter's prior, held, not learnt; at most "
+                      f"{bound:g}{unit} required")  # fmt: skip
+    if state in prior and not learnt(si_value, prior[state]):
+        return failed(f"σ {state} = {got:.3g}{unit} is not below {HELD_AT_PRIOR:g}x its prior "
+                      f"{shown_value(state, prior[state]):.3g}{unit}: held, not learnt; {basis}")  # fmt: skip
     if got <= bound:
-        return Outcome(name, "passed", f"σ {state} = {got:.3g}{unit} <= {bound:g}{unit}; {basis}", where)
-    text = f"σ {state} = {got:.3g}{unit} exceeds {bound:g}{unit}; {basis}"
-    return Outcome(name, "failed", text, where, (Failure(text, where),))
+        return Outcome(name, "passed", f"σ {state} = {got:.3g}{unit} <= {bound:g}{unit}; {basis}", where, **data)
+    return failed(f"σ {state} = {got:.3g}{unit} exceeds {bound:g}{unit}; {basis}")
 
 
 # --------------------------------------------------------------------------
@@ -444,7 +509,7 @@ class Job:
 
 def _cost(job: Job) -> float:
     req = job.requirements
-    n = len(job.layout.sensors)
+    n = len(instruments(job.layout, job.tables))
     judged = 1 + sum(math.comb(n, j) for j in range(1, min(req.redundancy, n) + 1))
     seconds = judged * _COST.get(req.view, 0.01)
     if req.duration is not None and (req.max_sigma or job.with_sigma):
@@ -515,6 +580,8 @@ def compare(before: dict | None, c: LayoutCheck, tolerance: float = TOLERANCE) -
     >>> [(x.kind, x.regression) for x in compare(old, c)]
     [('lost', True)]
     """
+    from observa.report.units import shown_value
+
     if before is None:
         return (Change("new", "new: no earlier result to compare with", False),)
     if before.get("view") != c.view:
@@ -534,16 +601,17 @@ def compare(before: dict | None, c: LayoutCheck, tolerance: float = TOLERANCE) -
         new = c.sigma.get(s)
         if s not in c.sigma:
             continue
-        unit = " deg" if s in ANGLES else f" {c.units.get(s, '')}".rstrip()
+        unit = f" {c.shown_units.get(s, '')}".rstrip()
         where = stated + ("max_sigma", s) if stated and s in dict(c.requirements.max_sigma) else stated
         if new is None:
-            out.append(Change("worse", f"σ {s} had a bound ({shown(s, old):.3g}{unit}) and has none", True, where))
+            out.append(Change("worse", f"σ {s} had a bound ({shown_value(s, old):.3g}{unit}) and has none", True,
+                              where))  # fmt: skip
         elif new > old * (1 + tolerance):
-            out.append(Change("worse", f"σ {s} worse: {shown(s, old):.3g} -> {shown(s, new):.3g}{unit} "
+            out.append(Change("worse", f"σ {s} worse: {shown_value(s, old):.3g} -> {shown_value(s, new):.3g}{unit} "
                                        f"(+{100 * (new / old - 1):.0f} %, tolerance {100 * tolerance:g} %)", True,
                               where))  # fmt: skip
         elif new < old * (1 - tolerance):
-            out.append(Change("better", f"σ {s} better: {shown(s, old):.3g} -> {shown(s, new):.3g}{unit}", False))
+            out.append(Change("better", f"σ {s} better: {shown_value(s, old):.3g} -> {shown_value(s, new):.3g}{unit}", False))
     statuses = before.get("requirements", {})
     for o in c.outcomes:
         was = statuses.get(o.requirement)

@@ -41,6 +41,18 @@ SHOWN_TIMES = (1.0, 10.0, 60.0)
 #: than t to this power (a constant being learnt shrinks as t^-0.5, a drift
 #: left unobserved grows as t^0.5 or faster; the motion makes σ wobble).
 STEADY = 0.05
+#: σ at or above this fraction of the prior's σ is held at the prior, not learnt.
+HELD_AT_PRIOR = 0.9
+
+
+def learnt(sigma: float, prior: float) -> bool:
+    """Whether the readings brought σ down from the filter's prior: below
+    :data:`HELD_AT_PRIOR` of it (else held, not learnt).
+
+    >>> learnt(0.5, 1.0), learnt(0.95, 1.0), learnt(3.0, 1.0)
+    (True, False, False)
+    """
+    return sigma < HELD_AT_PRIOR * prior
 
 
 @dataclass(frozen=True)

@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+from observa.filter.bound import learnt
 from observa.render.terminal import out
 from observa.render.text import escape
 from observa.report.units import ANGLES, shown_unit, shown_value
@@ -34,7 +35,7 @@ def render_sigma(b) -> None:
         if steady is None:
             cells.append("—")
         else:  # steady at the prior's level: nothing learnt, nothing lost
-            cells.append(_number(shown_value(s, steady)) + ("°" if steady >= 0.9 * b.prior[j] else ""))
+            cells.append(_number(shown_value(s, steady)) + ("" if learnt(steady, b.prior[j]) else "°"))
         table.add_row(escape(s), escape(unit), *cells)
     con.print(table)
     con.print("steady: σ where, over the last half of the run, it changes slower than t^0.05 (° at the "

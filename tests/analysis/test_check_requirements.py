@@ -194,3 +194,33 @@ def test_the_line_locator_is_not_fooled_by_comments_strings_or_multi_line_values
     assert line_of(lines, ("requirements", "max_sigma", "p_z")) == 16  # in an inline table: its line
     assert lines[("requirements", "more", "a", "b")] == 18
     assert line_of(lines, ("mounting", "box")) == 1  # nothing written: the first line
+
+
+DVL = {"type": "dvl", "name": "dvl", "position": [0.3, 0.0, -0.2], "beams": {"count": 4, "janus": 30}, "noise": 0.003}
+IMU = ({"type": "gyroscope", "name": "gyro"}, {"type": "accelerometer", "name": "acc", "position": [0, 0, 0]},
+       {"type": "magnetometer", "name": "mag"})  # fmt: skip
+
+
+def test_a_dvl_fails_as_one_instrument_with_all_its_beams():
+    tables = [*IMU, DVL]
+    lay = layout(*tables, requirements={"view": "dynamic", "observable": ["v_x", "v_y", "v_z"], "redundancy": 1})
+    for given in (tables, None):  # with the file's tables, and in process without them
+        c = check_layout(lay, tables=given)
+        assert "dvl" in c.single_points_of_failure, given
+        assert not any(name.startswith("dvl_b") for names, _ in c.breaking_sets for name in names)
+    assert [u.name for u in chk.instruments(lay, tables)] == ["gyro", "acc", "mag", "dvl"]
+    assert chk.instruments(lay, tables)[3].where == ("sensors", 3, "name")
+
+
+def test_max_sigma_on_the_prior_alone_fails_as_held_not_learnt():
+    gyro = {"type": "gyroscope", "name": "gyro", "noise": 0.001}
+    # one gyroscope sees neither position nor attitude: the bounds below are the prior's, generous as they are
+    bounds = (("p_x", 20.0), ("roll", 30.0))
+    dynamic = check_layout(layout(gyro), req(view="dynamic", observable=("w_x",), max_sigma=bounds))
+    assert statuses(dynamic) == {"observable": "passed", "max_sigma.p_x": "failed", "max_sigma.roll": "failed"}
+    assert all("held, not learnt" in f for f in dynamic.failures) and "p_x never observable" in dynamic.failures[0]
+    timed = check_layout(layout(gyro), req(observable=("w_x",), max_sigma=(("p_x", 1e9), ("w_x", 1.0)), duration=2.0))
+    assert statuses(timed)["max_sigma.p_x"] == "failed" and "held, not learnt" in timed.failures[0]
+    assert statuses(timed)["max_sigma.w_x"] == "passed"  # read by the gyroscope: learnt
+    o = timed.outcomes[-1]
+    assert (o.bound, o.unit) == (1.0, "rad/s") and 0 < o.value < 1.0
