@@ -40,6 +40,8 @@ from observa.errors import InputError
 from observa.layout import Layout, Requirements
 from observa.layout.reading import did_you_mean
 
+#: What a layout without an earlier result is told.
+NEW = "new: no earlier result to compare with"
 #: A σ worse than the baseline's by more than this fraction is a regression.
 TOLERANCE = 0.10
 #: Reduced layouts a redundancy requirement may ask for, per layout.
@@ -287,6 +289,28 @@ def _table_name(tables: list, key: tuple) -> str:
     kind = table.get("type")
     count = sum(1 for t in tables[: key[1] + 1] if isinstance(t, dict) and t.get("type") == kind)
     return table.get("name", f"{kind}{count}")
+
+
+def judgeable(layout: Layout, requirements: Requirements) -> tuple:
+    """``(requirements, missing)``: ``requirements`` restricted to the states
+    ``layout`` has in their view (an earlier version of a layout, before a
+    sensor brought a state), and the states left out, in order."""
+    from observa.analysis.views import VIEWS
+
+    states = set(VIEWS[requirements.view].states(layout))
+    if requirements.duration is not None:
+        from observa.model.physical import PhysicalModel
+
+        sigma_states = set(PhysicalModel.of(layout).states)
+    else:
+        sigma_states = states
+    observable = tuple(s for s in requirements.observable if s in states)
+    bounds = tuple((s, b) for s, b in requirements.max_sigma if s in sigma_states)
+    missing = [s for s in requirements.observable if s not in states]
+    missing += [s for s, _ in requirements.max_sigma if s not in sigma_states and s not in missing]
+    kept = replace(requirements, observable=observable, max_sigma=bounds,
+                   redundancy=requirements.redundancy if observable else 0)  # fmt: skip
+    return kept, tuple(missing)
 
 
 # --------------------------------------------------------------------------
@@ -583,7 +607,7 @@ def compare(before: dict | None, c: LayoutCheck, tolerance: float = TOLERANCE) -
     from observa.report.units import shown_value
 
     if before is None:
-        return (Change("new", "new: no earlier result to compare with", False),)
+        return (Change("new", NEW, False),)
     if before.get("view") != c.view:
         return (Change("new", f"judged in the {c.view} view, before in the {before.get('view')} view", False),)
     out = []
@@ -677,6 +701,7 @@ class CheckRun:
     against: str = ""  # what the changes are against ("baseline.json", "git ref main")
     unchanged: tuple = ()  # sources the comparison skipped: the same text at the ref
     tolerance: float = TOLERANCE
+    deleted: tuple = ()  # layouts the ref has and the working tree does not
 
     @property
     def passed(self) -> bool:

@@ -287,11 +287,12 @@ def _legacy_encoding(raw: bytes) -> str:
     return "Latin-1 or Windows-1252 (or another 8-bit encoding)"
 
 
-def layout_from_dict(data: dict, source: str = "<layout>") -> Layout:
+def layout_from_dict(data: dict, source: str = "<layout>", urdf: bytes | None = None) -> Layout:
     """Validate an already-parsed layout table (as ``tomllib`` returns it).
 
-    A relative ``urdf`` is read from the folder of ``source``."""
-    checker = _Checker(source)
+    A relative ``urdf`` is read from the folder of ``source``, unless
+    ``urdf`` gives its content (another version of the file)."""
+    checker = _Checker(source, urdf)
     layout = checker.layout(data)
     if checker.problems:
         raise LayoutError(checker.problems)
@@ -301,8 +302,9 @@ def layout_from_dict(data: dict, source: str = "<layout>") -> Layout:
 class _Checker:
     """Walks a parsed layout, collecting problems instead of stopping at the first."""
 
-    def __init__(self, source: str):
+    def __init__(self, source: str, urdf: bytes | None = None):
         self.source = source
+        self.urdf_content = urdf
         self.problems: list[str] = []
         self.model_rate = DEFAULT_MODEL["rate"]  # [model] rate, once read
         self.robot = _NO_URDF  # the URDF poses come from; None once it failed
@@ -455,7 +457,7 @@ class _Checker:
     def urdf(self, data: dict):
         """``urdf`` and ``base_link``: the :class:`observa.layout.urdf.Robot`
         sensors' links are found in, ``_NO_URDF``, or None after a problem."""
-        from observa.layout.urdf import UrdfProblem, read_urdf
+        from observa.layout.urdf import UrdfProblem, parse_urdf, read_urdf
 
         if "urdf" not in data:
             if "base_link" in data:
@@ -473,7 +475,10 @@ class _Checker:
             self.fail("base_link", f"expected the name of a URDF link, got {_describe(base)}")
             return None
         try:
-            robot = read_urdf(Path(self.source).parent / name, name)
+            if self.urdf_content is not None:
+                robot = parse_urdf(self.urdf_content, name)
+            else:
+                robot = read_urdf(Path(self.source).parent / name, name)
         except UrdfProblem as exc:
             for problem in exc.problems:
                 self.fail("urdf", problem)

@@ -5,8 +5,12 @@ from __future__ import annotations
 
 import textwrap
 
+from observa.analysis.check import NEW
+
 MARK = {"passed": "✓", "failed": "✗", "skipped": "–"}
 STYLE = {"passed": "green", "failed": "red", "skipped": "yellow"}
+#: Changes that say what was compared, neither better nor worse.
+NOTES = ("new", "renamed")
 MD_MARK = {"passed": "✅ passed", "failed": "❌ failed", "skipped": "⏭️ skipped"}
 
 
@@ -25,6 +29,10 @@ def headline(run) -> str:
     if failed:
         return f"FAIL: {failed} of {layouts} {'fails its' if failed == 1 else 'fail their'} requirements"
     return f"PASS: {'the' if n == 1 else 'all'} {layouts} {'meets its' if n == 1 else 'meet their'} requirements"
+
+
+def _ref(run) -> str:
+    return run.against.removeprefix("git ref ")
 
 
 def _title(c) -> str:
@@ -46,12 +54,18 @@ def text_lines(run, quiet: bool = False) -> list:
             lines += [(6, None, f.text) for f in o.failures if f.text != o.summary]
         changes = run.changes.get(c.source, ()) if run.against else ()
         # regressions are the regression outcome's failures, above
-        better = [x for x in changes if x.kind != "new" and not x.regression]
+        better = [x for x in changes if x.kind not in NOTES and not x.regression]
+        notes = [x for x in changes if x.kind in NOTES]
+        if not quiet and notes:
+            lines.append((2, None, f"against {run.against}:"))
+            lines += [(6, None, x.text) for x in notes]
         if better and not quiet:
             lines.append((2, None, f"better than {run.against}:"))
             lines += [(6, None, x.text) for x in better]
-        elif run.against and any(x.kind == "new" for x in changes) and not quiet:
-            lines.append((2, None, f"new against {run.against}: nothing to compare with"))
+    if run.deleted:
+        n = len(run.deleted)
+        lines.append((0, None, f"{n} layout{'s' if n > 1 else ''} deleted since {_ref(run)}: "
+                               + ", ".join(run.deleted)))  # fmt: skip
     if run.unchanged:
         n = len(run.unchanged)
         lines.append((0, None, f"{n} layout{'s' if n > 1 else ''} unchanged since {run.against.removeprefix('git ref ')}"
@@ -103,10 +117,12 @@ def render_markdown(run, texts: dict | None = None) -> str:
                     details += "<br>" + "<br>".join(more)
                 lines.append(f"| `{_cell(c.source)}` | {_cell(o.requirement)} | {MD_MARK[o.status]} | {_cell(details)} |")
     for c in run.checks:
-        changes = [x for x in run.changes.get(c.source, ()) if x.kind != "new"] if run.against else []
+        changes = [x for x in run.changes.get(c.source, ()) if x.text != NEW] if run.against else []
         if changes:
             lines += ["", f"**Changes in `{c.source}` against {_cell(run.against)}:**", ""]
             lines += [f"- {'**regression**: ' if x.regression else ''}{x.text}" for x in changes]
+    if run.deleted:
+        lines += ["", f"Deleted since {_cell(_ref(run))}: " + ", ".join(f"`{_cell(p)}`" for p in run.deleted)]
     if run.unchanged:
         lines += ["", f"{len(run.unchanged)} layout(s) unchanged since {run.against.removeprefix('git ref ')}: "
                       "not checked."]  # fmt: skip

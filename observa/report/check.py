@@ -24,6 +24,19 @@ def _number(v):
     return float(v) if v is not None and math.isfinite(v) else None
 
 
+def _outcome(o) -> dict:
+    out = {
+        "requirement": o.requirement,
+        "status": o.status,
+        "summary": o.summary,
+        "key": key_text(o.where),
+        "failures": [{"text": f.text, "key": key_text(f.where)} for f in o.failures],
+    }
+    if o.bound is not None:
+        out.update(bound=o.bound, value=_number(o.value), unit=o.unit)
+    return out
+
+
 def layout_json(c, changes=None) -> dict:
     data = {
         "layout": c.source,
@@ -31,16 +44,7 @@ def layout_json(c, changes=None) -> dict:
         "view": c.view,
         "passed": c.passed,
         "failures": list(c.failures),
-        "requirements": [
-            {
-                "requirement": o.requirement,
-                "status": o.status,
-                "summary": o.summary,
-                "key": key_text(o.where),
-                "failures": [{"text": f.text, "key": key_text(f.where)} for f in o.failures],
-            }
-            for o in c.outcomes
-        ],
+        "requirements": [_outcome(o) for o in c.outcomes],
         "required": list(c.requirements.observable),
         "verdicts": dict(c.verdicts),
         "tier": dict(c.tier),
@@ -63,5 +67,6 @@ def check_json(run) -> dict:
         "layouts": [layout_json(c, run.changes.get(c.source) if run.against else None) for c in run.checks],
         "against": run.against or None,
         "unchanged": list(run.unchanged),
+        "deleted": list(run.deleted),
         "tolerance": run.tolerance,
     }

@@ -198,7 +198,7 @@ def test_diff_against_a_git_ref(folder):
     assert "σ yaw worse: 1.91 -> 2.27 deg" in out  # one compass left: a noisier heading
     assert "      redundancy passed and now fails\n" in out
     assert "      mag_fwd is a new single point of failure\n" in out
-    assert "new against git ref HEAD" in out
+    assert "against git ref HEAD:\n      new: no earlier result to compare with\n" in out
     assert "1 layout unchanged since HEAD: not checked" in out
     result = run_cli("check", "pass.toml", "--diff", "no-such-ref")
     assert result.returncode == 2 and "--diff no-such-ref: 'no-such-ref' is not a commit" in result.stderr
@@ -216,3 +216,62 @@ def test_end_to_end_as_pre_commit_runs_it():
                           capture_output=True, text=True)  # fmt: skip
     assert done.returncode == 1, done.stderr
     assert done.stdout.count("::error ") == 1 and "spof.toml" in done.stdout
+
+
+URDF = """<robot name="r"><link name="base"/><link name="fwd"/><link name="aft"/><link name="side"/>
+<joint name="j1" type="fixed"><parent link="base"/><child link="fwd"/><origin xyz="0.5 0 0"/></joint>
+<joint name="j2" type="fixed"><parent link="base"/><child link="aft"/><origin xyz="-0.5 0 0"/></joint>
+<joint name="j3" type="fixed"><parent link="base"/><child link="side"/><origin xyz="SIDE"/></joint></robot>
+"""
+LINKED = """urdf = "urdf/robot.urdf"
+base_link = "base"
+[[sensors]]
+type = "depth"
+link = "fwd"
+[[sensors]]
+type = "depth"
+link = "aft"
+[[sensors]]
+type = "depth"
+link = "side"
+[requirements]
+observable = ["p_z", "roll", "pitch"]
+"""
+EMISSION = """[[sensors]]
+type = "gyroscope"
+[requirements]
+view = "emission"
+observable = ["w_x"]
+"""
+
+
+def test_diff_follows_urdfs_renames_deletions_and_new_states(folder):
+    Path("layouts/urdf").mkdir(parents=True)
+    Path("layouts/urdf/robot.urdf").write_text(URDF.replace("SIDE", "0 0.3 0"))
+    Path("layouts/linked.toml").write_text(LINKED)
+    Path("layouts/emission.toml").write_text(EMISSION)
+    shutil.move("spof.toml", "layouts/spof.toml")
+    shutil.move("pass.toml", "layouts/pass.toml")
+    git("init", "-q", cwd=folder)
+    git("config", "user.name", "observa test", cwd=folder)
+    git("config", "user.email", "test@example.invalid", cwd=folder)
+    git("add", "layouts", cwd=folder)
+    git("commit", "-q", "-m", "layouts", cwd=folder)
+    # the URDF alone moves the side sensor onto the line of the other two: roll is lost
+    Path("layouts/urdf/robot.urdf").write_text(URDF.replace("SIDE", "0.2 0 0"))
+    git("mv", "layouts/spof.toml", "layouts/spof_renamed.toml", cwd=folder)
+    git("rm", "-q", "layouts/pass.toml", cwd=folder)
+    # a depth sensor brings p_z, a state the emission view did not have before
+    Path("layouts/emission.toml").write_text(EMISSION.replace('["w_x"]', '["w_x", "p_z"]')
+                                             + '[[sensors]]\ntype = "depth"\nposition = [0, 0, 0]\n')
+    data = json.loads(run_cli("check", "layouts", "--diff", "HEAD", "--json").stdout)
+    by = {Path(d["layout"]).name: d for d in data["layouts"]}
+    assert set(by) == {"linked.toml", "emission.toml", "spof_renamed.toml"} and data["unchanged"] == []
+    assert ("lost", "roll was observable and is not (unseen)") in {(c["kind"], c["text"]) for c in by["linked.toml"]["changes"]}
+    assert [c["text"] for c in by["spof_renamed.toml"]["changes"]] == ["renamed from layouts/spof.toml"]
+    texts = [c["text"] for c in by["emission.toml"]["changes"]]
+    assert "not states of the version at HEAD, not compared: p_z" in texts
+    assert not any(c["regression"] for c in by["emission.toml"]["changes"])
+    assert data["deleted"] == ["layouts/pass.toml"]
+    text = run_cli("check", "layouts", "--diff", "HEAD").stdout
+    assert "1 layout deleted since HEAD: layouts/pass.toml\n" in text
