@@ -46,8 +46,6 @@ NEW = "new: no earlier result to compare with"
 TOLERANCE = 0.10
 #: Reduced layouts a redundancy requirement may ask for, per layout.
 MAX_SUBSETS = 20_000
-#: The baseline file's format; a file of another version is refused.
-BASELINE_VERSION = 1
 #: Estimated seconds of work below which a batch stays in this process:
 #: starting worker processes costs more than it saves on a few layouts.
 PARALLEL_SECONDS = 2.0
@@ -657,26 +655,6 @@ def _verdict_word(c: LayoutCheck, s: str) -> str:
     if c.tier:
         return c.tier[s].replace("_", " ")
     return c.verdicts[s]
-
-
-def baseline_data(checks: list) -> dict:
-    """The baseline file's content for this run."""
-    return {"version": BASELINE_VERSION, "tool": "observa check",
-            "layouts": {c.source: snapshot(c) for c in checks}}  # fmt: skip
-
-
-def read_baseline(data, source: str) -> dict:
-    """``{layout: snapshot}`` of a baseline file's parsed JSON; an
-    :class:`~observa.errors.InputError` naming ``source`` when it is not one."""
-    if not isinstance(data, dict) or "version" not in data:
-        raise InputError(f"{source}: not an observa check baseline (no version key)")
-    if data["version"] != BASELINE_VERSION:
-        raise InputError(f"{source}: baseline version {data['version']!r}; this observa reads version "
-                         f"{BASELINE_VERSION} (write a new one with --update-baseline)")  # fmt: skip
-    layouts = data.get("layouts")
-    if not isinstance(layouts, dict) or not all(isinstance(v, dict) for v in layouts.values()):
-        raise InputError(f"{source}: layouts: expected a table of layout results")
-    return layouts
 
 
 def with_changes(c: LayoutCheck, changes: tuple, against: str) -> LayoutCheck:

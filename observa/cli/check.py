@@ -144,12 +144,12 @@ def check(layouts: tuple, require: str | None, view: str | None, fmt: str, as_js
     paths, problems = gather(layouts)
     jobs_, texts, more = load(paths, parse_states(require) if require is not None else None, view)
     problems += more
-    stored = _read_baseline(baseline) if baseline and not update_baseline else None
+    stored = _read_baseline(baseline, must_exist=not update_baseline) if baseline else None
     if problems:
         raise LayoutError(problems)
     from dataclasses import replace
 
-    from observa.analysis.check import CheckRun, baseline_data, check_all
+    from observa.analysis.check import CheckRun, check_all, snapshot
 
     compare_sigma = baseline is not None or ref is not None
     jobs_ = [replace(j, with_sigma=compare_sigma) for j in jobs_]
@@ -159,42 +159,72 @@ def check(layouts: tuple, require: str | None, view: str | None, fmt: str, as_js
         deleted = _deleted(layouts, ref)
     checks = check_all(jobs_, jobs)
     changes, against = {}, ""
-    if stored is not None or ref is not None:
-        checks, changes, against = _compared(checks, stored if ref is None else olds, tolerance,
-                                             baseline if ref is None else f"git ref {ref}")  # fmt: skip
+    if baseline is not None:
+        from observa.report import baseline as stored_file
+
+        keys = {c.source: stored_file.key(c.source, baseline) for c in checks}
+        if not update_baseline:
+            _warn_unmatched(baseline, stored, keys)
+            before = {c.source: stored.get(keys[c.source]) for c in checks}
+            checks, changes, against = _compared(checks, before, tolerance, baseline)
+        else:
+            snapshots = {keys[c.source]: snapshot(c) for c in checks}
+            _write_baseline(baseline, stored_file.content(snapshots, stored), len(checks))
+    elif ref is not None:
+        checks, changes, against = _compared(checks, olds, tolerance, f"git ref {ref}")
         for source, extra in notes.items():
             changes[source] = extra + tuple(x for x in changes[source] if not (extra and x.kind == "new"))
-    if update_baseline:
-        _write_baseline(baseline, baseline_data(checks))
     run = CheckRun(tuple(checks), changes, against, unchanged, tolerance, deleted)
     _emit(run, fmt, output, texts, quiet)
     return 0 if run.passed else 1
 
 
-def _read_baseline(path: str) -> dict:
-    import json
+def _read_baseline(path: str, must_exist: bool) -> dict:
+    """The baseline's layouts; ``{}`` for a file not written yet when
+    ``must_exist`` is false (--update-baseline writes it)."""
+    from pathlib import Path
 
-    from observa.analysis.check import read_baseline
+    from observa.cli.options import warn
     from observa.errors import InputError
+    from observa.report import baseline as stored_file
 
+    if not must_exist and not Path(path).exists():
+        return {}
     try:
-        with open(path, encoding="utf-8") as fh:
-            data = json.load(fh)
-    except FileNotFoundError:
-        raise InputError(f"{path}: no such baseline; write one with --update-baseline") from None
-    except (OSError, ValueError) as exc:
-        raise InputError(f"{path}: not a readable JSON baseline ({exc})") from None
-    return read_baseline(data, path)
+        return stored_file.read(path)
+    except InputError as exc:
+        if not must_exist:  # rewritten whole
+            warn([f"{exc}: its entries are not kept"])
+            return {}
+        raise InputError(f"{exc}; write one with --update-baseline") from None
 
 
-def _write_baseline(path: str, data: dict) -> None:
-    import json
+def _warn_unmatched(path: str, stored: dict, keys: dict) -> None:
+    """On stderr: baseline entries no layout given matches, and layouts the
+    baseline lacks (keys are relative to the baseline's folder)."""
+    from observa.cli.options import warn
+
+    given = set(keys.values())
+    extra = sorted(k for k in stored if k not in given)
+    missing = [source for source, k in keys.items() if k not in stored]
+    if extra:
+        warn([f"{path}: {len(extra)} entr{'ies' if len(extra) > 1 else 'y'} no layout given matches: "
+              f"{', '.join(extra[:5])}{' ...' if len(extra) > 5 else ''} (names are relative to the baseline's "
+              "folder)"])  # fmt: skip
+    if missing:
+        warn([f"{path}: no entry for {', '.join(missing[:5])}{' ...' if len(missing) > 5 else ''}: new, "
+              "nothing to compare with"])  # fmt: skip
+
+
+def _write_baseline(path: str, data: dict, judged: int) -> None:
     import sys
 
-    with open(path, "w", encoding="utf-8") as fh:
-        fh.write(json.dumps(data, sort_keys=True, indent=2) + "\n")
-    n = len(data["layouts"])
-    sys.stderr.write(f"observa: baseline written to {path} ({n} layout{'s' if n != 1 else ''})\n")
+    from observa.report import baseline as stored_file
+
+    stored_file.write(path, data)
+    n, kept = judged, len(data["layouts"]) - judged
+    more = f"; {kept} other entr{'ies' if kept > 1 else 'y'} kept" if kept else ""
+    sys.stderr.write(f"observa: baseline written to {path} ({n} layout{'s' if n != 1 else ''}{more})\n")
 
 
 def _urdf_name(text: str | None):
@@ -335,6 +365,15 @@ def _emit(run, fmt: str, output: str | None, texts: dict, quiet: bool) -> None:
     if output is None:
         sys.stdout.write(text)
     else:
-        with open(output, "w", encoding="utf-8") as fh:
-            fh.write(text)
+        _write(output, text)
         sys.stderr.write(f"observa: {fmt} report written to {output}\n")
+
+
+def _write(path: str, text: str) -> None:
+    from observa.errors import InputError
+
+    try:
+        with open(path, "w", encoding="utf-8") as fh:
+            fh.write(text)
+    except OSError as exc:
+        raise InputError(f"--output {path}: cannot write: {exc.strerror or exc}") from None

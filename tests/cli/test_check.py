@@ -275,3 +275,39 @@ def test_diff_follows_urdfs_renames_deletions_and_new_states(folder):
     assert data["deleted"] == ["layouts/pass.toml"]
     text = run_cli("check", "layouts", "--diff", "HEAD").stdout
     assert "1 layout deleted since HEAD: layouts/pass.toml\n" in text
+
+
+def test_unwritable_outputs_and_malformed_baselines_exit_2(folder):
+    Path("depth3.toml").write_text(DEPTH3)
+    for args in (("--output", "no/such/dir/report.txt"), ("--baseline", "no/dir/base.json", "--update-baseline")):
+        result = run_cli("check", "depth3.toml", *args)
+        assert result.returncode == 2 and "cannot write" in result.stderr and "Traceback" not in result.stderr
+        assert args[1] in result.stderr
+    entries = {'"observable": 5': "layouts.depth3.toml.observable: not what observa writes there (a int)",
+               '"sigma": {"p_z": "x"}': "layouts.depth3.toml.sigma.p_z: expected a σ above zero, got 'x'",
+               '"sigma": {"p_z": 0}': "layouts.depth3.toml.sigma.p_z: expected a σ above zero, got 0"}  # fmt: skip
+    for entry, message in entries.items():
+        Path("base.json").write_text('{"version": 1, "layouts": {"depth3.toml": {%s}}}' % entry)
+        result = run_cli("check", "depth3.toml", "--baseline", "base.json")
+        assert result.returncode == 2 and f"base.json: {message}" in result.stderr, result.stderr
+
+
+def test_baseline_keys_are_relative_to_its_folder_and_a_subset_update_merges(folder):
+    Path("depth3.toml").write_text(DEPTH3)
+    Path("ci").mkdir()
+    assert run_cli("check", "depth3.toml", "spof.toml", "--baseline", "ci/base.json", "--update-baseline").returncode == 1
+    assert set(json.loads(Path("ci/base.json").read_text())["layouts"]) == {"../depth3.toml", "../spof.toml"}
+    Path("depth3.toml").write_text(DEPTH3.replace("[0.0, 0.3, 0.0]", "[0.2, 0.0, 0.0]"))  # roll lost
+    for path in ("depth3.toml", str(folder / "depth3.toml")):  # relative and absolute: the same entry
+        result = run_cli("check", path, "--baseline", "ci/base.json")
+        assert result.returncode == 1 and "roll was observable and is not" in result.stdout
+        assert "ci/base.json: 1 entry no layout given matches: ../spof.toml" in result.stderr
+    (folder / "ci" / "sub").mkdir()
+    with pytest.MonkeyPatch.context() as mp:  # from another folder
+        mp.chdir(folder / "ci" / "sub")
+        assert "roll was observable" in run_cli("check", "../../depth3.toml", "--baseline", "../base.json").stdout
+    result = run_cli("check", "pass.toml", "--baseline", "ci/base.json")
+    assert "ci/base.json: no entry for pass.toml: new" in result.stderr
+    assert run_cli("check", "pass.toml", "--baseline", "ci/base.json", "--update-baseline").returncode == 0
+    assert set(json.loads(Path("ci/base.json").read_text())["layouts"]) == {"../depth3.toml", "../spof.toml",
+                                                                             "../pass.toml"}  # fmt: skip
