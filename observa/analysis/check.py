@@ -29,6 +29,7 @@ A run also keeps each layout's verdicts and σ, so that two runs compare
 
 from __future__ import annotations
 
+import functools
 import itertools
 import math
 import os
@@ -180,7 +181,7 @@ def _held(states, verdicts, tier, required_tier) -> tuple:
 def _why_not(state: str, seen: _Seen) -> str:
     """Why ``state`` falls short, in a few words."""
     if state not in seen.verdicts:
-        return f"{state} is gone with its sensor"
+        return f"{state} unseen: no sensor brings it"
     if seen.tier and seen.tier[state] != "any_motion":
         return (f"{state} only with smooth motion" if seen.tier[state] == "smooth_motion"
                 else f"{state} never observable")  # fmt: skip
@@ -196,13 +197,30 @@ def _why_not(state: str, seen: _Seen) -> str:
 # Requirement names
 
 
+@functools.lru_cache(maxsize=8)
+def _every_kind_states(view, centripetal: str) -> tuple:
+    from observa.layout.reading import Sensor
+    from observa.sensors import REGISTRY
+
+    sensors = tuple(Sensor(name, name, axes=kind.row_labels({})) for name, kind in REGISTRY.items())
+    return tuple(view.states(Layout(sensors=sensors, centripetal=centripetal), centripetal))
+
+
+def view_vocabulary(view, layout: Layout) -> tuple:
+    """Every state name ``view`` can have: those of a layout with a sensor of
+    every kind, and ``layout``'s own (its biases).  A name outside it is a
+    typo; a name in it that ``layout`` lacks is a state no sensor brings."""
+    own = view.states(layout)
+    return own + tuple(s for s in _every_kind_states(view, layout.centripetal) if s not in own)
+
+
 def state_problems(layout: Layout, requirements: Requirements, stated_in: str = "") -> list:
     """Every requirement state that is not a state of its view, each with
     the file, the key (or ``stated_in``) and the near miss."""
     from observa.analysis.views import VIEWS
 
     view = VIEWS[requirements.view]
-    states = view.states(layout)
+    states = view_vocabulary(view, layout)
     problems = []
     where = stated_in or "requirements.observable"
     for s in requirements.observable:

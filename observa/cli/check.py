@@ -13,36 +13,61 @@ GLOB = set("*?[")
 def gather(arguments: tuple) -> tuple[list, list]:
     """``(paths, problems)``: the layout files that LAYOUT... names, in
     order, once each.  A directory gives its ``*.toml`` files, recursively,
-    sorted, skipping hidden folders (``.git``, ``.venv``); an argument with
+    sorted, skipping hidden folders (``.git``, ``.venv``) and TOML files
+    without a ``sensors`` array (named once on stderr); an argument with
     ``* ? [`` that is not a file is expanded as a glob (``**`` recursive),
     for shells and CI runners that pass it on unexpanded."""
     import glob
     import os
     from pathlib import Path
 
-    paths, problems = [], []
+    paths, problems, skipped = [], [], []
     for arg in arguments:
         p = Path(arg)
         if p.is_dir():
             found = sorted(q for q in p.rglob("*.toml")
                            if q.is_file() and not any(part.startswith(".") for part in q.relative_to(p).parts[:-1]))  # fmt: skip
-            if not found:
-                problems.append(f"{arg}: a directory without .toml layout files")
-            paths += found
+            layouts = _layouts_only(found, skipped)
+            if not layouts:
+                problems.append(f"{arg}: a directory without .toml layout files (TOML with a sensors array)")
+            paths += layouts
         elif p.exists() or not GLOB & set(arg):
             paths.append(p)
         else:
             matches = sorted(Path(m) for m in glob.glob(arg, recursive=True) if Path(m).is_file())
             if not matches:
                 problems.append(f"{arg}: no file matches")
-            paths += matches
+            paths += _layouts_only(matches, skipped)
     seen, out = set(), []
     for p in paths:
         key = os.path.normpath(p).replace(os.sep, "/")
         if key not in seen:
             seen.add(key)
             out.append(key)
+    if skipped:
+        import sys
+
+        names = sorted({os.path.normpath(p).replace(os.sep, "/") for p in skipped})
+        sys.stderr.write(f"observa: note: not layouts (no sensors array), skipped: {', '.join(names)}\n")
     return out, problems
+
+
+def _layouts_only(found: list, skipped: list) -> list:
+    """The files of ``found`` that are layouts: a TOML file that parses and
+    has no ``sensors`` array (a pyproject.toml) goes to ``skipped``; one
+    that does not parse stays, for the reader to report."""
+    import tomllib
+
+    out = []
+    for p in found:
+        try:
+            with open(p, "rb") as fh:
+                data = tomllib.load(fh)
+        except (OSError, ValueError):
+            out.append(p)
+            continue
+        (out if isinstance(data.get("sensors"), list) else skipped).append(p)
+    return out
 
 
 def parse_states(text: str) -> tuple:

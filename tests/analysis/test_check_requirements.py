@@ -224,3 +224,13 @@ def test_max_sigma_on_the_prior_alone_fails_as_held_not_learnt():
     assert statuses(timed)["max_sigma.w_x"] == "passed"  # read by the gyroscope: learnt
     o = timed.outcomes[-1]
     assert (o.bound, o.unit) == (1.0, "rad/s") and 0 < o.value < 1.0
+
+
+def test_an_emission_state_no_sensor_of_this_layout_brings_fails_and_a_typo_stays_an_input_error():
+    lay = layout({"type": "gyroscope", "name": "g"})
+    c = check_layout(lay, req(view="emission", observable=("w_x", "p_z")))
+    assert c.failures == ("p_z unseen: no sensor brings it in the emission view",)
+    problems = state_problems(lay, req(view="emission", observable=("p_zz", "roll")))
+    assert [p.split(": ")[2].split(";")[0] for p in problems] == ["'p_zz' is not a state of the emission view",
+                                                                  "'roll' is not a state of the emission view"]
+    assert "did you mean 'p_z'?" in problems[0]

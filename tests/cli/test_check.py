@@ -44,8 +44,11 @@ def test_exit_codes_on_files():
 def test_exit_codes_on_directories_and_globs(folder):
     (folder / "sub").mkdir()
     shutil.copy("spof.toml", "sub/spof.toml")
+    Path("sub/pyproject.toml").write_text('[project]\nname = "robot"\n')  # not a layout: skipped, named once
     result = run_cli("check", ".")
     assert result.returncode == 1
+    assert result.stderr == "observa: note: not layouts (no sensors array), skipped: sub/pyproject.toml\n"
+    assert run_cli("check", "sub/pyproject.toml").returncode == 2  # named explicitly: read as a layout
     assert [line.split()[0] for line in result.stdout.splitlines() if line.endswith("· local view")] == [
         "fail.toml", "pass.toml", "spof.toml", "sub/spof.toml"]  # fmt: skip
     assert run_cli("check", "p*.toml").returncode == 0  # a glob the shell left alone
