@@ -93,7 +93,8 @@ class LayoutCheck:
     tier: dict  # dynamic view: {state: any_motion | smooth_motion | never}
     breaking_sets: tuple = ()  # ((sensor, ...), (lost state, ...)), smallest sets first
     sigma: dict = field(default_factory=dict)  # {state: σ (SI, radians) or None}
-    sigma_basis: str = ""  # which bound sigma is
+    sigma_basis: str = ""  # which bound sigma is, in words
+    sigma_kind: dict = field(default_factory=dict)  # which bound sigma is, as data: {"view"} or {"duration", "motion", "rate"}
     units: dict = field(default_factory=dict)  # SI, as the JSON gives σ
     shown_units: dict = field(default_factory=dict)  # as the file writes bounds (angles in degrees)
     stated_in: str = ""  # where the requirements came from, when not the file's [requirements]
@@ -211,6 +212,8 @@ def view_vocabulary(view, layout: Layout) -> tuple:
     every kind, and ``layout``'s own (its biases).  A name outside it is a
     typo; a name in it that ``layout`` lacks is a state no sensor brings."""
     own = view.states(layout)
+    if view.physical:  # the physical views' states are the same for every sensor mix, but for biases
+        return own
     return own + tuple(s for s in _every_kind_states(view, layout.centripetal) if s not in own)
 
 
@@ -398,6 +401,7 @@ def check_layout(layout: Layout, requirements: Requirements | None = None, table
         breaking_sets=breaking,
         sigma=sigma,
         sigma_basis=basis,
+        sigma_kind=_sigma_kind(req, view, layout) if sigma else {},
         units=state_units(tuple(sigma) or seen.states, layout),
         shown_units={s: shown_unit(s, biases) for s in tuple(sigma) or seen.states},
         stated_in=stated_in,
@@ -500,6 +504,14 @@ def _bound(layout, req, view, seen: _Seen) -> tuple[dict, str, dict]:
     return dict(b.sigma), f"bound of one set of readings, {view.name} view", {}
 
 
+def _sigma_kind(req, view, layout) -> dict:
+    """What makes two bounds comparable, as plain data: the view, or the
+    duration, motion and rate of the bound over time."""
+    if req.duration is not None:
+        return {"duration": req.duration, "motion": req.motion, "rate": layout.rate}
+    return {"view": view.name}
+
+
 def _sigma_outcome(state: str, bound: float, sigma: dict, basis: str, stated: tuple, unit: str,
                    prior: dict, unseen: str = "") -> Outcome:  # fmt: skip
     """``unseen``: why ``state`` falls short in the view when the bound came
@@ -591,6 +603,7 @@ def snapshot(c: LayoutCheck) -> dict:
         "tier": dict(c.tier),
         "sigma": {s: v for s, v in c.sigma.items() if v is not None},
         "sigma_basis": c.sigma_basis,
+        "sigma_kind": dict(c.sigma_kind),
         "single_points_of_failure": list(c.single_points_of_failure),
     }
 
@@ -605,20 +618,22 @@ class Change:
     where: tuple = ()
 
 
-def compare(before: dict | None, c: LayoutCheck, tolerance: float = TOLERANCE) -> tuple:
+def compare(before: dict | None, c: LayoutCheck, tolerance: float = TOLERANCE, all_states: bool = False) -> tuple:
     """The changes from ``before`` (a :func:`snapshot`, or None when the
     layout is new) to ``c``: a state that was observable and is not, a σ worse
     by more than ``tolerance`` (relative), a requirement that passed and
-    fails, a new single point of failure, and their improvements.
+    fails (when nothing above explains it), a new single point of failure,
+    and their improvements.  Only the states the requirements name
+    (``observable`` and ``max_sigma``) count, unless ``all_states``.
 
     >>> from observa.layout import layout_from_dict
     >>> lay = layout_from_dict({"sensors": [{"type": "gyroscope"}],
-    ...                         "requirements": {"observable": ["w_x"]}})
+    ...                         "requirements": {"observable": ["w_x", "w_y"]}})
     >>> c = check_layout(lay)
     >>> old = snapshot(c)
-    >>> old["observable"] = old["observable"] + ["roll"]  # as if roll had been observable
+    >>> old["observable"] = ["w_x"]  # as if w_y had not been observable
     >>> [(x.kind, x.regression) for x in compare(old, c)]
-    [('lost', True)]
+    [('gained', False)]
     """
     from observa.report.units import shown_value
 
@@ -626,44 +641,65 @@ def compare(before: dict | None, c: LayoutCheck, tolerance: float = TOLERANCE) -
         return (Change("new", NEW, False),)
     if before.get("view") != c.view:
         return (Change("new", f"judged in the {c.view} view, before in the {before.get('view')} view", False),)
+    req = c.requirements
+    named = set(req.observable) | {s for s, _ in req.max_sigma}
+
+    def counted(s):
+        return all_states or s in named
+
     out = []
     stated = ("requirements",) if not c.stated_in else ()
-    now = set(c.held)
-    for s in before.get("observable", []):
-        if s not in now:
+    now, then = set(c.held), before.get("observable", [])
+    for s in then:
+        if s not in now and counted(s):
             out.append(Change("lost", f"{s} was observable and is not ({_verdict_word(c, s)})", True,
-                              stated + ("observable",) if stated and s in c.requirements.observable else stated))  # fmt: skip
-    for s in c.held:
-        if s not in before.get("observable", []):
-            out.append(Change("gained", f"{s} is observable, and was not", False))
-    old_sigma = before.get("sigma", {}) if before.get("sigma_basis") == c.sigma_basis else {}
+                              stated + ("observable",) if stated and s in req.observable else stated))  # fmt: skip
+    lost = {x.text.split()[0] for x in out}
+    out += [Change("gained", f"{s} is observable, and was not", False) for s in c.held if s not in then and counted(s)]
+    if "sigma_kind" in before:
+        same_bound = before["sigma_kind"] == c.sigma_kind
+    else:  # a baseline written before the kind was kept: its words
+        same_bound = before.get("sigma_basis") == c.sigma_basis
+    if same_bound:
+        old_sigma = before.get("sigma", {})
+    else:
+        old_sigma = {}
+        if before.get("sigma") and c.sigma:
+            out.append(Change("new", f"σ not compared: before, the {before.get('sigma_basis', 'another bound')}", False))
     for s, old in sorted(old_sigma.items()):
         new = c.sigma.get(s)
-        if s not in c.sigma:
+        if s not in c.sigma or not counted(s):
             continue
         unit = f" {c.shown_units.get(s, '')}".rstrip()
-        where = stated + ("max_sigma", s) if stated and s in dict(c.requirements.max_sigma) else stated
+        where = stated + ("max_sigma", s) if stated and s in dict(req.max_sigma) else stated
+        was = f"{shown_value(s, old):.3g}"
         if new is None:
-            out.append(Change("worse", f"σ {s} had a bound ({shown_value(s, old):.3g}{unit}) and has none", True,
-                              where))  # fmt: skip
+            if s not in lost:  # else said once, as lost
+                out.append(Change("worse", f"σ {s} had a bound ({was}{unit}) and has none", True, where))
         elif new > old * (1 + tolerance):
-            out.append(Change("worse", f"σ {s} worse: {shown_value(s, old):.3g} -> {shown_value(s, new):.3g}{unit} "
+            out.append(Change("worse", f"σ {s} worse: {was} -> {shown_value(s, new):.3g}{unit} "
                                        f"(+{100 * (new / old - 1):.0f} %, tolerance {100 * tolerance:g} %)", True,
                               where))  # fmt: skip
         elif new < old * (1 - tolerance):
-            out.append(Change("better", f"σ {s} better: {shown_value(s, old):.3g} -> {shown_value(s, new):.3g}{unit}", False))
+            out.append(Change("better", f"σ {s} better: {was} -> {shown_value(s, new):.3g}{unit}", False))
+    old_spofs = set(before.get("single_points_of_failure", []))
+    redundancy = next((o for o in c.outcomes if o.requirement == "redundancy"), None)
+    spof_where = {names[0]: f.where for (names, _), f in zip(c.breaking_sets, redundancy.failures if redundancy
+                                                               else ()) if len(names) == 1}  # fmt: skip
+    for name in c.single_points_of_failure:
+        if name not in old_spofs:
+            out.append(Change("spof", f"{name} is a new single point of failure", True, spof_where.get(name, ())))
+    # a requirement that now fails is a regression of its own only when no change above is its cause
+    explained = {"observable": any(x.kind == "lost" for x in out), "redundancy": any(x.kind == "spof" for x in out)}
+    explained |= {f"max_sigma.{x.text.split()[1]}": True for x in out if x.kind == "worse"}
+    explained |= {f"max_sigma.{s}": True for s in lost}
     statuses = before.get("requirements", {})
     for o in c.outcomes:
         was = statuses.get(o.requirement)
-        if was == "passed" and o.status == "failed":
+        if was == "passed" and o.status == "failed" and not explained.get(o.requirement):
             out.append(Change("failing", f"{o.requirement} passed and now fails", True, o.where))
         elif was == "failed" and o.status == "passed":
             out.append(Change("fixed", f"{o.requirement} failed and now passes", False, o.where))
-    old_spofs = set(before.get("single_points_of_failure", []))
-    for name in c.single_points_of_failure:
-        if name not in old_spofs:
-            out.append(Change("spof", f"{name} is a new single point of failure", True,
-                              next((f.where for o in c.outcomes for f in o.failures if name in f.text), ())))  # fmt: skip
     return tuple(out)
 
 

@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import click
 
+from observa.analysis.check import TOLERANCE
 from observa.cli.options import VIEWS, UsageError
 
 FORMATS = ("text", "json", "junit", "github", "markdown", "sarif")
@@ -132,16 +133,18 @@ def load(paths: list, require: tuple | None, view: str | None):
               help="Compare with a stored result; a regression fails (a state observable before and not now, "
                    "a σ worse by more than --tolerance).")
 @click.option("--update-baseline", is_flag=True, help="Write this run's results to --baseline FILE.")
-@click.option("--tolerance", type=click.FloatRange(0, 10), default=0.10, show_default=True,
+@click.option("--tolerance", type=click.FloatRange(0, 10), default=TOLERANCE, show_default=True,
               help="How much worse (relative) a σ may get against the baseline or --diff REF.")
+@click.option("--all-states", is_flag=True,
+              help="Regressions on every state of the view, not only those the requirements name.")
 @click.option("--diff", "ref", default=None, metavar="REF",
               help="Only layouts changed since git REF, each compared with its version there.")
 @click.option("--jobs", type=click.IntRange(min=1), default=None,
               help="Processes for a large batch  [default: one per core, when the work pays for it].")
 @click.option("--quiet", is_flag=True, help="Text: only the summary and the failures.")
 def check(layouts: tuple, require: str | None, view: str | None, fmt: str, as_json: bool, output: str | None,
-          baseline: str | None, update_baseline: bool, tolerance: float, ref: str | None, jobs: int | None,
-          quiet: bool) -> int:  # fmt: skip
+          baseline: str | None, update_baseline: bool, tolerance: float, all_states: bool, ref: str | None,
+          jobs: int | None, quiet: bool) -> int:  # fmt: skip
     """Judge layouts against their [requirements]: exit 0 when all pass, 1
     when one fails, 2 on bad input.
 
@@ -191,12 +194,12 @@ def check(layouts: tuple, require: str | None, view: str | None, fmt: str, as_js
         if not update_baseline:
             _warn_unmatched(baseline, stored, keys)
             before = {c.source: stored.get(keys[c.source]) for c in checks}
-            checks, changes, against = _compared(checks, before, tolerance, baseline)
+            checks, changes, against = _compared(checks, before, tolerance, baseline, all_states)
         else:
             snapshots = {keys[c.source]: snapshot(c) for c in checks}
             _write_baseline(baseline, stored_file.content(snapshots, stored), len(checks))
     elif ref is not None:
-        checks, changes, against = _compared(checks, olds, tolerance, f"git ref {ref}")
+        checks, changes, against = _compared(checks, olds, tolerance, f"git ref {ref}", all_states)
         for source, extra in notes.items():
             changes[source] = extra + tuple(x for x in changes[source] if not (extra and x.kind == "new"))
     run = CheckRun(tuple(checks), changes, against, unchanged, tolerance, deleted)
@@ -349,12 +352,12 @@ def _deleted(arguments: tuple, ref: str) -> tuple:
     return tuple(out)
 
 
-def _compared(checks: list, before: dict, tolerance: float, against: str):
+def _compared(checks: list, before: dict, tolerance: float, against: str, all_states: bool):
     from observa.analysis.check import compare, with_changes
 
     out, changes = [], {}
     for c in checks:
-        found = compare(before.get(c.source), c, tolerance)
+        found = compare(before.get(c.source), c, tolerance, all_states)
         changes[c.source] = found
         out.append(with_changes(c, found, against))
     return out, changes, against

@@ -47,6 +47,7 @@ def _problem(entry) -> tuple | None:
         "tier": lambda v: isinstance(v, dict) and all(isinstance(x, str) for x in v.values()),
         "sigma": lambda v: isinstance(v, dict),
         "sigma_basis": lambda v: isinstance(v, str),
+        "sigma_kind": lambda v: isinstance(v, dict),
         "single_points_of_failure": _names,
     }
     for name, ok in checks.items():

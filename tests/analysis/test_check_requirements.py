@@ -151,7 +151,7 @@ def test_compare_finds_a_lost_state_and_a_worse_sigma():
     assert compare(before, after, 0.15) == ()
     gone = check_layout(replace(lay, sensors=(lay.sensors[1],)))
     kinds = [x.kind for x in compare(before, gone)]
-    assert kinds[0] == "lost" and "failing" in kinds
+    assert kinds[0] == "lost" and "failing" not in kinds  # the lost state is the cause
     assert [x.kind for x in compare(None, after)] == ["new"]
 
 
@@ -234,3 +234,16 @@ def test_an_emission_state_no_sensor_of_this_layout_brings_fails_and_a_typo_stay
     assert [p.split(": ")[2].split(";")[0] for p in problems] == ["'p_zz' is not a state of the emission view",
                                                                   "'roll' is not a state of the emission view"]
     assert "did you mean 'p_z'?" in problems[0]
+
+
+def test_regressions_count_the_required_states_unless_all_states_and_each_cause_once():
+    depth = {"type": "depth", "name": "d", "position": [0, 0, 0], "noise": 0.05}
+    lay = layout(depth, GYRO, requirements={"observable": ["w_x"]})
+    before = snapshot(check_layout(lay, with_sigma=True))
+    noisier = check_layout(replace(lay, sensors=(replace(lay.sensors[0], noise=0.1), lay.sensors[1])), with_sigma=True)
+    assert compare(before, noisier) == ()  # p_z is no state the requirements name
+    assert [(x.kind, x.text.split(":")[0]) for x in compare(before, noisier, all_states=True)] == [("worse", "σ p_z worse")]
+    # p_z lost: one cause, said once (not again as "observable passed and now fails")
+    named = layout(depth, GYRO, requirements={"observable": ["w_x", "p_z"]})
+    gone = check_layout(replace(named, sensors=(named.sensors[1],)))
+    assert [x.kind for x in compare(snapshot(check_layout(named)), gone) if x.regression] == ["lost"]

@@ -168,12 +168,12 @@ def test_the_baseline_catches_a_moved_sensor(folder):
     Path("depth3.toml").write_text(DEPTH3.replace("[0.0, 0.3, 0.0]", "[0.2, 0.0, 0.0]"))
     result = run_cli("check", "depth3.toml", "--baseline", "base.json")
     assert result.returncode == 1
-    assert "✗ regression: 3 regressions against base.json" in result.stdout
-    assert "      roll was observable and is not (unseen)\n" in result.stdout
-    assert "      observable passed and now fails\n" in result.stdout
+    # one cause, said once: not again as "observable passed and now fails" or "σ roll has no bound"
+    assert "✗ regression: 1 regression against base.json\n      roll was observable and is not (unseen)\n" \
+        in result.stdout
     data = json.loads(run_cli("check", "depth3.toml", "--baseline", "base.json", "--json").stdout)
     changes = {(c["kind"], c["regression"]) for c in data["layouts"][0]["changes"]}
-    assert {("lost", True), ("failing", True)} <= changes and data["passed"] is False
+    assert ("lost", True) in changes and ("failing", True) not in changes and data["passed"] is False
     Path("base.json").write_text('{"layouts": {}}')
     result = run_cli("check", "depth3.toml", "--baseline", "base.json")
     assert result.returncode == 2 and "base.json: not an observa check baseline (no version key)" in result.stderr
@@ -199,8 +199,8 @@ def test_diff_against_a_git_ref(folder):
     assert "pass.toml (AUV, redundant)" in out and "spof.toml (AUV, one" not in out
     assert re.search(r"✗ regression: \d+ regressions against git ref HEAD", out)
     assert "σ yaw worse: 1.91 -> 2.27 deg" in out  # one compass left: a noisier heading
-    assert "      redundancy passed and now fails\n" in out
     assert "      mag_fwd is a new single point of failure\n" in out
+    assert "redundancy passed and now fails" not in out  # the new single point of failure says it
     assert "against git ref HEAD:\n      new: no earlier result to compare with\n" in out
     assert "1 layout unchanged since HEAD: not checked" in out
     result = run_cli("check", "pass.toml", "--diff", "no-such-ref")
