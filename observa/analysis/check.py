@@ -363,6 +363,9 @@ def check_layout(layout: Layout, requirements: Requirements | None = None, table
     if req is None:
         raise InputError(f"{layout.source}: no [requirements] to check")
     problems = state_problems(layout, req, stated_in)
+    if req.redundancy and not req.observable:
+        problems.append(f"{layout.source}: {stated_in or 'requirements.redundancy'}: says how many sensor losses "
+                        "observable must survive, and observable names no state")  # fmt: skip
     if problems:
         raise InputError("\n".join(problems))
     view = VIEWS[req.view]

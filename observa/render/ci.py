@@ -9,6 +9,7 @@ returns the report as text.
 from __future__ import annotations
 
 import json
+from pathlib import Path
 
 from observa import __version__
 from observa.layout.lines import key_lines, line_of
@@ -87,6 +88,24 @@ def github(run, texts: dict | None = None) -> str:
     return "\n".join(out) + "\n"
 
 
+#: SARIF locations are relative to the working folder the run started in.
+BASE = "%SRCROOT%"
+
+
+def _uri(source: str) -> str:
+    """A layout path as a relative URI reference (RFC 3986: percent-encoded,
+    ``/`` kept), relative to :data:`BASE`; an absolute path outside it stays absolute."""
+    from urllib.parse import quote
+
+    path = Path(source)
+    if path.is_absolute():
+        try:
+            path = path.resolve().relative_to(Path.cwd().resolve())
+        except ValueError:
+            return path.resolve().as_uri()
+    return quote(path.as_posix(), safe="/")
+
+
 def sarif(run, texts: dict | None = None) -> str:
     """SARIF 2.1.0: the rules, and a result per failure at its file and line."""
     results = []
@@ -95,13 +114,14 @@ def sarif(run, texts: dict | None = None) -> str:
             "ruleId": _rule(o.requirement),
             "level": "error",
             "message": {"text": f"{o.requirement}: {f.text}"},
-            "locations": [{"physicalLocation": {"artifactLocation": {"uri": c.source},
+            "locations": [{"physicalLocation": {"artifactLocation": {"uri": _uri(c.source), "uriBaseId": BASE},
                                                 "region": {"startLine": line}}}],
         })  # fmt: skip
     log = {
         "version": "2.1.0",
         "$schema": "https://json.schemastore.org/sarif-2.1.0.json",
         "runs": [{
+            "originalUriBaseIds": {BASE: {"uri": Path.cwd().resolve().as_uri() + "/"}},
             "tool": {"driver": {
                 "name": "observa",
                 "version": __version__,

@@ -58,6 +58,8 @@ def test_redundancy_reports_minimal_sets_only():
 def test_redundancy_is_skipped_when_observable_fails_and_refuses_too_many_subsets(monkeypatch):
     c = check_layout(layout(GYRO, requirements={"observable": ["p_z"], "redundancy": 1}))
     assert statuses(c) == {"observable": "failed", "redundancy": "skipped"}
+    with pytest.raises(InputError, match="observable names no state"):
+        check_layout(layout(GYRO), req(redundancy=1))
     monkeypatch.setattr(chk, "MAX_SUBSETS", 2)
     g = [dict(GYRO, name=f"g{i}") for i in range(3)]
     with pytest.raises(InputError, match=r"requirements.redundancy: 1 of 3 sensors is 3 reduced layouts"):

@@ -113,7 +113,12 @@ def test_sarif_structure(folder):
     assert {r["ruleId"] for r in run["results"]} == {"observable", "max_sigma", "redundancy"} <= rules
     spof = run["results"][-1]
     where = spof["locations"][0]["physicalLocation"]
-    assert where["artifactLocation"]["uri"] == "spof.toml" and spof["level"] == "error"
+    assert where["artifactLocation"] == {"uri": "spof.toml", "uriBaseId": "%SRCROOT%"} and spof["level"] == "error"
+    assert run["originalUriBaseIds"]["%SRCROOT%"]["uri"] == folder.resolve().as_uri() + "/"
+    shutil.copy("spof.toml", "sp of%,.toml")
+    log = json.loads(run_cli("check", str(folder / "sp of%,.toml"), "--format", "sarif").stdout)
+    assert log["runs"][0]["results"][0]["locations"][0]["physicalLocation"]["artifactLocation"]["uri"] == \
+        "sp%20of%25%2C.toml"  # RFC 3986, relative to the base
     assert where["region"]["startLine"] == line_with("spof.toml", 'name = "mag"')
 
 
