@@ -12,3 +12,6 @@ FRAMES = ("FLU", "FRD")
 #: Seconds the exact degeneracy condition may take by default: a bundled
 #: degenerate layout needs 0.3-0.7 s, so a busy machine still finds it.
 CONDITION_SECONDS = 3.0
+
+#: observa check: a σ worse than the baseline's by more than this fraction is a regression.
+CHECK_TOLERANCE = 0.10

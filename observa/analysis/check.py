@@ -40,11 +40,12 @@ import numpy as np
 from observa.errors import InputError
 from observa.layout import Layout, Requirements
 from observa.layout.reading import did_you_mean
+from observa.vocabulary import CHECK_TOLERANCE
 
 #: What a layout without an earlier result is told.
 NEW = "new: no earlier result to compare with"
 #: A σ worse than the baseline's by more than this fraction is a regression.
-TOLERANCE = 0.10
+TOLERANCE = CHECK_TOLERANCE
 #: Reduced layouts a redundancy requirement may ask for, per layout.
 MAX_SUBSETS = 20_000
 #: Estimated seconds of work below which a batch stays in this process:

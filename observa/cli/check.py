@@ -4,8 +4,8 @@ from __future__ import annotations
 
 import click
 
-from observa.analysis.check import TOLERANCE
 from observa.cli.options import VIEWS, UsageError
+from observa.vocabulary import CHECK_TOLERANCE
 
 FORMATS = ("text", "json", "junit", "github", "markdown", "sarif")
 GLOB = set("*?[")
@@ -133,7 +133,7 @@ def load(paths: list, require: tuple | None, view: str | None):
               help="Compare with a stored result; a regression fails (a state observable before and not now, "
                    "a σ worse by more than --tolerance).")
 @click.option("--update-baseline", is_flag=True, help="Write this run's results to --baseline FILE.")
-@click.option("--tolerance", type=click.FloatRange(0, 10), default=TOLERANCE, show_default=True,
+@click.option("--tolerance", type=click.FloatRange(0, 10), default=CHECK_TOLERANCE, show_default=True,
               help="How much worse (relative) a σ may get against the baseline or --diff REF.")
 @click.option("--all-states", is_flag=True,
               help="Regressions on every state of the view, not only those the requirements name.")
