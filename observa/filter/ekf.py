@@ -323,7 +323,12 @@ def _run_stepped(model, times, readings, r, truth, x0, P0, q, q_bias, ideal, rea
             H[:, 9:12] = H[:, 9:12] @ np.linalg.inv(_to_error(at))
             d = error(at, R_at) if ideal else np.zeros(n)
             y = readings[k] - hx - H @ d
-            d, P, ok = kernels.joseph_update(d, P, y, r, np.ascontiguousarray(H))
+            got = np.isfinite(y) & np.isfinite(H).all(axis=1)  # a missing reading (NaN) is no reading
+            ok = True
+            if got.all():
+                d, P, ok = kernels.joseph_update(d, P, y, r, np.ascontiguousarray(H))
+            elif got.any():
+                d, P, ok = kernels.joseph_update(d, P, y[got], r[got], np.ascontiguousarray(H[got]))
             if not ok:
                 est[k:], sig[k:] = np.nan, np.inf
                 return est, sig, k, P

@@ -36,7 +36,7 @@ confidence (the classic EKF inconsistency), not counted as disagreement.
 
 from __future__ import annotations
 
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 
 import numpy as np
 
@@ -143,6 +143,9 @@ class VerifyReport:
     errors: np.ndarray  # (T, n), the default-prior run
     sigmas: np.ndarray
     view: str = "dynamic"
+    #: ``{run: time (s)}`` of every filter run whose estimate stopped being
+    #: finite; then nothing was checked and no state agrees.
+    diverged: dict = field(default_factory=dict)
 
     @property
     def agreement(self) -> float:
@@ -207,6 +210,8 @@ def verify(layout: Layout, motion: str = "excite", duration: float = 60.0, rate:
     narrow, wide = run(1.0, True), run(WIDEN, True)
     standard, standard_wide = run(1.0, False), run(WIDEN, False)
     free = prior_only_covariance(model, rec.times, rec.truth, P0, process)
+    runs = {"bound": narrow, "bound, wide prior": wide, "standard EKF": standard, "standard EKF, wide prior": standard_wide}
+    diverged = {name: r.diverged_at for name, r in runs.items() if r.diverged_at is not None}
     basis = orthonormal((hidden.directions / sigma0).T) if len(hidden.directions) else np.zeros((len(sigma0), 0))
 
     def along(d, runs=(narrow, wide)) -> Judged:
@@ -240,10 +245,11 @@ def verify(layout: Layout, motion: str = "excite", duration: float = 60.0, rate:
         line = SHRINK * min(judged.prior, judged.uninformed)
         borderline = line / NEAR <= judged.sigma <= line * NEAR  # the bound sits at the line: either is fair
         attains = judged.sigma / BAND <= std.sigma <= judged.sigma * BAND  # the EKF sits in the bound's band
-        agrees = (converged == judged.learnt or borderline or attains) and not (tier == "never" and judged.learnt)
+        agrees = ((converged == judged.learnt or borderline or attains) and not (tier == "never" and judged.learnt)
+                  and not diverged)  # fmt: skip
         checks.append(StateCheck(s, verdict, em, converged, agrees,
                                  float(narrow.errors[0, j]), float(narrow.errors[-1, j]),
                                  float(narrow.sigmas[-1, j]), float(wide.sigmas[-1, j]), float(sigma0[j]),
                                  float(np.sqrt(free[j, j])), std.learnt, judged, direction, tier, std))  # fmt: skip
     return VerifyReport(layout.name or layout.source, motion, duration, rate, seed, tuple(checks),
-                        narrow.times, narrow.errors, narrow.sigmas)  # fmt: skip
+                        narrow.times, narrow.errors, narrow.sigmas, diverged=diverged)  # fmt: skip

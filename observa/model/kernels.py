@@ -255,10 +255,14 @@ def _sequential_into(x, P, y, lin, r, H, Ph):
     exact conditioning on one more reading), at ``m n²`` instead of
     ``m² n + m³`` operations.  ``P -= (P h)(P h)^T / s`` is written once per
     pair, so ``P`` stays symmetric.  Returns False when an innovation
-    variance is not positive.  ``Ph`` (n): work space."""
+    variance is not positive.  A reading that is not a number (a
+    rangefinder whose ray misses the floor) is no reading: it is skipped.
+    ``Ph`` (n): work space."""
     n, m = P.shape[0], H.shape[0]
     for i in range(m):
         e = y[i]
+        if not math.isfinite(e):
+            continue
         for j in range(n):
             a = H[i, j]
             if a != 0.0:

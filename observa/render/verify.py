@@ -34,6 +34,8 @@ def render_verify(v, quiet: bool = False, verbose: bool = False, units: dict | N
 
     con = out()
     summary = f"{sum(c.agrees for c in v.checks)} of {len(v.checks)} states: the filter learns what the bound predicts"
+    if v.diverged:
+        summary = f"0 of {len(v.checks)} states checked: the filter diverged at {min(v.diverged.values()):.2f} s"
     if quiet:
         con.print(f"{escape(v.layout)}: {summary}", soft_wrap=True)  # --quiet: one line, for scripts
         return
@@ -45,6 +47,9 @@ def render_verify(v, quiet: bool = False, verbose: bool = False, units: dict | N
     con.print(f"[bold]{escape(v.layout)}[/bold] · verify · {v.duration:g} s of {v.motion} motion at {v.rate:g} Hz, "
               f"seed {v.seed}")  # fmt: skip
     con.print(f"[bold]{summary}[/bold] ({v.agreement:.0%})")
+    if v.diverged:
+        runs = ", ".join(f"{name} at {t:.2f} s" for name, t in v.diverged.items())
+        con.print(f"nothing checked: the filter's estimate stopped being finite ({runs})")
     table = Table(box=box.SIMPLE_HEAD, padding=(0, 1), pad_edge=False)
     tiers = {"any_motion": "any", "smooth_motion": "smooth", "never": "never", "": "—"}
     table.add_column("state", no_wrap=True)

@@ -207,6 +207,7 @@ def verify_json(v, units: dict | None = None) -> dict:
         "agreement": v.agreement,
         "passed": v.passed,
         "false_confidence": list(v.false_confidence),
+        "diverged": dict(v.diverged),
     }
 
 

@@ -14,8 +14,8 @@ so it meets the floor after
 
 A ray that never meets the floor (pointing level or away from it) has no
 reading: there ``h`` still gives ``-z / c`` (negative, or infinite when
-level), which no real sensor reports, and the simulator gives NaN.  Use
-motions that keep the ray on the floor.  Looking straight down is
+level), which no real sensor reports, and the simulator gives NaN: no
+reading, which the filter skips.  Looking straight down is
 ``rotation = [0, 90, 0]`` in FLU and ``[0, -90, 0]`` in FRD; the default
 (no rotation) looks forward.
 

@@ -330,7 +330,7 @@ def test_a_diverged_run_says_where_and_json_stays_strict(capsys):
     model = PhysicalModel.of(load_layout(LAYOUTS / "depth3.toml"))
     rec = record(model.layout, Motion.named("excite", 0), 1.0, 20.0, seed=0)
     readings = rec.readings.copy()
-    readings[5, 0] = np.nan  # a broken sample
+    readings[5, 0] = 1e308  # a broken sample (a NaN would be a missing one, skipped)
     sigma0 = prior_sigma(model)
     run = run_filter(model, rec.times, readings, rec.noise, rec.truth, rec.truth[0], np.diag(sigma0**2))
     assert run.diverged_at == rec.times[5]

@@ -1,0 +1,44 @@
+"""A reading that is not there (a rangefinder whose ray misses the floor
+reads NaN) is no reading, and a run whose filter diverged checks nothing."""
+
+from __future__ import annotations
+
+from dataclasses import replace
+
+import numpy as np
+
+import observa.filter.verify as verify_module
+from observa.filter.simulate import Motion, record
+from observa.filter.verify import verify
+from observa.layout import layout_from_dict
+
+# an IMU and a rangefinder pitched 30 degrees down: turning, its ray sometimes misses the floor
+LAYOUT = layout_from_dict({"name": "slanted rangefinder", "sensors": [
+    {"type": "accelerometer", "position": [0, 0, 0]}, {"type": "gyroscope"},
+    {"type": "rangefinder", "position": [0.2, 0, 0], "rotation": [0, 30, 0], "floor": -5}]})  # fmt: skip
+
+
+def test_readings_a_ray_misses_are_skipped_not_trusted():
+    rec = record(LAYOUT, Motion.named("excite", 0), 8.0, 50.0, 0)
+    assert np.isnan(rec.readings[:, -1]).sum() > 20  # the motion does make it miss
+    v = verify(LAYOUT, motion="excite", duration=8.0, rate=50.0)
+    assert not v.diverged and v.passed
+    p_z = next(c for c in v.checks if c.state == "p_z")
+    assert p_z.predicted == "observable" and np.isfinite(p_z.sigma) and p_z.sigma < 0.05
+
+
+def test_a_diverged_run_agrees_on_nothing(monkeypatch):
+    real = verify_module.run_filter
+
+    def breaks_halfway(*args, **kwargs):
+        run = real(*args, **kwargs)
+        half = len(run.times) // 2
+        est, sig = run.estimates.copy(), run.sigmas.copy()
+        est[half:], sig[half:] = np.nan, np.inf
+        return replace(run, estimates=est, sigmas=sig, diverged_at=float(run.times[half]),
+                       covariance=np.full_like(run.covariance, np.inf))  # fmt: skip
+
+    monkeypatch.setattr(verify_module, "run_filter", breaks_halfway)
+    v = verify(LAYOUT, motion="excite", duration=1.0, rate=50.0)
+    assert set(v.diverged) == {"bound", "bound, wide prior", "standard EKF", "standard EKF, wide prior"}
+    assert not v.passed and v.agreement == 0.0
