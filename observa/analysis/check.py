@@ -149,7 +149,7 @@ def _seen(view, layout: Layout, x: np.ndarray | None = None, full_states: tuple 
         model, H, st = emission_structure(layout)
         states, tier, point, M = model.states, {}, None, H
     else:
-        from observa.analysis.views.physical import dynamic_matrices
+        from observa.analysis.views.physical import dynamic_matrices, tiers
         from observa.model.physical import PhysicalModel, random_state
 
         model = PhysicalModel.of(layout)
@@ -159,18 +159,16 @@ def _seen(view, layout: Layout, x: np.ndarray | None = None, full_states: tuple 
         else:
             index = {s: j for j, s in enumerate(full_states)}
             point = np.array([x[index[s]] for s in states])
-        tier = {}
+        tier, held = {}, None
         if view.over_time:  # the window with the inputs projected out, and held (the tiers)
-            M, O = dynamic_matrices(model, point)
-            st = structure(M)
-            smooth = set(verdicts(states, structure(O))[0])
+            M, held = dynamic_matrices(model, point)
         else:
             M = view.matrix_at(model, point)
-            st = structure(M)
+        st = structure(M)
     observable, unseen, groups, _ = verdicts(states, st)
     found = {s: "observable" if s in observable else "unseen" if s in unseen else "confounded" for s in states}
     if view.physical and view.over_time:
-        tier = {s: "any_motion" if s in observable else "smooth_motion" if s in smooth else "never" for s in states}
+        tier = tiers(states, observable, held)
     return _Seen(states, found, groups, tier, M, model.noise, st.rank, model, point)
 
 

@@ -277,6 +277,14 @@ def emission_verdicts(layout: Layout, states: tuple) -> dict:
     return {s: found[s] for s in states if s in found and not s.startswith("a_")}
 
 
+def tiers(states: tuple, observable: tuple, held: np.ndarray) -> dict:
+    """``{state: any_motion | smooth_motion | never}``: ``observable`` with
+    the inputs unknown, and what ``held`` (the window with the inputs held,
+    :func:`dynamic_matrices`) adds."""
+    smooth = set(verdicts(states, structure(held))[0])
+    return {s: "any_motion" if s in observable else "smooth_motion" if s in smooth else "never" for s in states}
+
+
 def view_structure(view, layout: Layout, at: dict | None = None, seed: int = 0,
                    x: np.ndarray | None = None, ambiguities: bool = False, compare: bool = False):  # fmt: skip
     """``(report, structure)`` of a physical ``view``: the report and the
@@ -313,8 +321,7 @@ def _report(view, layout, model, x, st, generic: int, seed: int, ambiguities: bo
         local_obs, _, _, _ = verdicts(states, structure(local_matrix(model, x)))
         window = {"steps": WINDOW_STEPS, "dt": WINDOW_DT}
         _, O = dynamic_matrices(model, x)
-        smooth, _, _, _ = verdicts(states, structure(O))
-        tier = {s: "any_motion" if s in observable else "smooth_motion" if s in smooth else "never" for s in states}
+        tier = tiers(states, observable, O)
         symmetries = hidden_symmetries(model, x, O)
     found = None
     if ambiguities:
@@ -404,4 +411,5 @@ class DynamicView(_PhysicalView):
         return dynamic_matrix(model, x)
 
 
-__all__ = ["DynamicView", "LocalView", "ViewReport", "check_point", "dynamic_matrix", "local_matrix", "view_structure"]
+__all__ = ["DynamicView", "LocalView", "ViewReport", "check_point", "dynamic_matrix", "local_matrix", "tiers",
+           "view_structure"]
