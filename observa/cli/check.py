@@ -88,7 +88,7 @@ def load(paths: list, require: tuple | None, view: str | None):
     from observa.layout import Requirements
     from observa.layout.reading import layout_from_dict, read_table
 
-    jobs, texts, problems = [], {}, []
+    jobs, texts, problems, own = [], {}, [], []
     for path in paths:
         try:
             table = read_table(path)
@@ -104,6 +104,8 @@ def load(paths: list, require: tuple | None, view: str | None):
                 problems.append(f"{path}: no [requirements] table: add one (docs/ci.md) or give --require STATES")
                 continue
             req, stated_in = Requirements(view=view or "local", observable=require), "--require"
+        elif require is not None:
+            own.append(path)
         found = state_problems(lay, req, stated_in)
         if found:
             problems += found
@@ -113,6 +115,10 @@ def load(paths: list, require: tuple | None, view: str | None):
         from pathlib import Path
 
         texts[path] = Path(path).read_text(encoding="utf-8-sig")
+    if own:  # --require fills in; a layout's own table wins, and the user should know
+        shown = ", ".join(str(p) for p in own[:3]) + (f" and {len(own) - 3} more" if len(own) > 3 else "")
+        warn((f"--require not used for {shown}: {'each has' if len(own) > 1 else 'it has'} its own "
+              "[requirements]",))  # fmt: skip
     return jobs, texts, problems
 
 

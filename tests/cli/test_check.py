@@ -319,3 +319,9 @@ def test_baseline_keys_are_relative_to_its_folder_and_a_subset_update_merges(fol
     assert run_cli("check", "pass.toml", "--baseline", "ci/base.json", "--update-baseline").returncode == 0
     assert set(json.loads(Path("ci/base.json").read_text())["layouts"]) == {"../depth3.toml", "../spof.toml",
                                                                              "../pass.toml"}  # fmt: skip
+
+
+def test_require_is_said_to_be_unused_where_a_layout_has_its_own_table():
+    r = run_cli("check", str(ROOT / "examples" / "ci" / "pass.toml"), "--require", "yaw")
+    assert r.returncode == 0
+    assert "--require not used for" in r.stderr and "pass.toml: it has its own [requirements]" in r.stderr
