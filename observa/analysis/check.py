@@ -229,6 +229,20 @@ def state_problems(layout: Layout, requirements: Requirements, stated_in: str = 
         if s not in states:
             problems.append(f"{layout.source}: {where}: {s!r} is not a state of the {view.name} view"
                             f"{did_you_mean(s, states)}")  # fmt: skip
+    if requirements.duration is not None:  # the bound over time's own limits, found here with the file's name
+        from observa.errors import ObservaError
+        from observa.filter.verify import check_size
+        from observa.model.physical import PhysicalModel
+
+        samples = requirements.duration * layout.rate
+        if samples < 10:
+            problems.append(f"{layout.source}: requirements.duration: {requirements.duration:g} s at "
+                            f"{layout.rate:g} Hz is {samples:g} samples; the bound over time needs at least 10")
+        else:
+            try:
+                check_size(len(PhysicalModel.of(layout).states), requirements.duration, layout.rate)
+            except ObservaError as exc:
+                problems.append(f"{layout.source}: requirements.duration: {exc}")
     if requirements.max_sigma:
         if requirements.duration is not None:
             from observa.model.physical import PhysicalModel

@@ -325,3 +325,12 @@ def test_require_is_said_to_be_unused_where_a_layout_has_its_own_table():
     r = run_cli("check", str(ROOT / "examples" / "ci" / "pass.toml"), "--require", "yaw")
     assert r.returncode == 0
     assert "--require not used for" in r.stderr and "pass.toml: it has its own [requirements]" in r.stderr
+
+
+def test_a_duration_too_short_is_named_with_its_file_beside_other_bad_files(folder):
+    Path("short.toml").write_text(Path("pass.toml").read_text() + "duration = 0.001\n")
+    Path("typo.toml").write_text(Path("pass.toml").read_text().replace('"yaw"]', '"yawn"]'))
+    r = run_cli("check", "short.toml", "typo.toml")
+    assert r.returncode == 2
+    assert "short.toml: requirements.duration: 0.001 s at 100 Hz is 0.1 samples" in r.stderr
+    assert "typo.toml: requirements.observable: 'yawn'" in r.stderr
