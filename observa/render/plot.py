@@ -6,13 +6,9 @@ from __future__ import annotations
 from observa.errors import InputError
 
 
-def plot(report, states: tuple, path: str, units: dict | None = None) -> None:
-    """Error and +-3 sigma per state over time, one panel each, saved to
-    ``path``; each panel's axis names its unit (``units``, {state: SI
-    unit}), angles in degrees."""
-    import numpy as np
-
-    from observa.report.units import ANGLES, shown_unit
+def pyplot():
+    """matplotlib's pyplot on the file-only backend, or an input error that
+    says how to install it (the optional ``plot`` extra)."""
     try:
         import matplotlib
 
@@ -21,7 +17,32 @@ def plot(report, states: tuple, path: str, units: dict | None = None) -> None:
     except ImportError:
         from observa.render.terminal import PLOT_HINT
 
-        raise InputError(f"the plot {PLOT_HINT}") from None
+        raise InputError(f"--plot {PLOT_HINT}") from None
+    return plt
+
+
+def save(fig, path: str) -> None:
+    """Write ``fig`` to ``path`` and close it; an unwritable path or an
+    unknown image format is an input error naming the file."""
+    import matplotlib.pyplot as plt
+
+    fig.tight_layout()
+    try:
+        fig.savefig(path, dpi=90)
+    except (OSError, ValueError) as exc:
+        raise InputError(f"{path}: cannot write it ({exc})") from None
+    finally:
+        plt.close(fig)
+
+
+def plot(report, states: tuple, path: str, units: dict | None = None) -> None:
+    """Error and +-3 sigma per state over time, one panel each, saved to
+    ``path``; each panel's axis names its unit (``units``, {state: SI
+    unit}), angles in degrees."""
+    import numpy as np
+
+    from observa.report.units import ANGLES, shown_unit
+    plt = pyplot()
     n = len(states)
     cols = 3
     rows = (n + cols - 1) // cols
@@ -42,10 +63,4 @@ def plot(report, states: tuple, path: str, units: dict | None = None) -> None:
     for ax in axes.ravel()[n:]:
         ax.axis("off")
     fig.suptitle(f"{report.layout}: error and ±3σ ({report.motion}, {report.duration:g} s at {report.rate:g} Hz)")
-    fig.tight_layout()
-    try:
-        fig.savefig(path, dpi=90)
-    except (OSError, ValueError) as exc:  # unwritable path, unknown image format
-        raise InputError(f"{path}: cannot write it ({exc})") from None
-    finally:
-        plt.close(fig)
+    save(fig, path)

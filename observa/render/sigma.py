@@ -78,17 +78,9 @@ def render_snapshot(r, units: dict) -> None:
 
 def plot_sigma(b, path: str) -> None:
     """σ(t) on log axes, one line per state, angles in degrees."""
-    from observa.errors import InputError
+    from observa.render.plot import pyplot, save
 
-    try:
-        import matplotlib
-
-        matplotlib.use("Agg")
-        import matplotlib.pyplot as plt
-    except ImportError:
-        from observa.render.terminal import PLOT_HINT
-
-        raise InputError(PLOT_HINT) from None
+    plt = pyplot()
     groups = {}
     for j, s in enumerate(b.states):
         groups.setdefault(shown_unit(s) if s in ANGLES else b.units.get(s, ""), []).append((j, s))
@@ -100,10 +92,4 @@ def plot_sigma(b, path: str) -> None:
         ax.legend(fontsize=7, ncol=4)
     axes[-1, 0].set_xlabel("time (s)")
     fig.suptitle(f"{b.layout}: Cramér–Rao σ ({b.motion}, {b.duration:g} s at {b.rate:g} Hz)")
-    fig.tight_layout()
-    try:
-        fig.savefig(path, dpi=90)
-    except (OSError, ValueError) as exc:
-        raise InputError(f"{path}: cannot write it ({exc})") from None
-    finally:
-        plt.close(fig)
+    save(fig, path)
