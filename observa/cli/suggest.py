@@ -4,8 +4,17 @@ from __future__ import annotations
 
 import click
 
-from observa.cli.options import (MOTIONS, VIEWS, UsageError, emit, json_option, layout_argument, load_checked, parse_with,
-                                 quiet_option)
+from observa.cli.options import (
+    MOTIONS,
+    VIEWS,
+    UsageError,
+    emit,
+    json_option,
+    layout_argument,
+    load_checked,
+    parse_with,
+    quiet_option,
+)
 
 
 def parse_add(text: str | None) -> tuple:
@@ -26,6 +35,11 @@ def parse_add(text: str | None) -> tuple:
     if count < 1:
         raise UsageError(f"--add {text}: add at least 1 sensor")
     return kind.strip(), count
+
+
+#: The option that carried each input :class:`PlacementInputError` names.
+OPTION_OF = {"targets": "--target", "kind": "--add", "options": "--with", "step": "--step", "duration": "--duration",
+             "motion": "--motion", "remove": "--remove", "view": "--view"}
 
 
 @click.command()
@@ -84,14 +98,11 @@ def suggest(layout: str, add: str | None, with_: tuple, targets: tuple, view: st
                      options=parse_with(with_) or None, criterion=criterion, step=step, remove=remove,
                      duration=duration, motion=motion, seed=seed, progress=bar)  # fmt: skip
     except InputError as exc:
-        message = str(exc)
-        if message.startswith("target "):
-            message = "--target " + message.removeprefix("target ")
-        elif message.startswith("unknown sensor type"):
-            message = "--add: " + message
-        elif message.startswith("a grid step"):
-            message = "--step: " + message
-        raise UsageError(message) from None
+        flag = OPTION_OF.get(getattr(exc, "about", None))
+        text = str(exc)
+        if flag:
+            text = f"{flag} {text.removeprefix('target ')}" if text.startswith("target ") else f"{flag}: {text}"
+        raise UsageError(text) from None
     finally:
         if bar is not None:
             bar.close()

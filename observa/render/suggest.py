@@ -3,8 +3,8 @@
 from __future__ import annotations
 
 import math
-from math import comb
 import time
+from math import comb
 
 from observa.render.terminal import out
 from observa.render.text import escape
@@ -61,6 +61,8 @@ def sentences(s) -> list:
 def summary(s) -> str:
     """The answer in one line (``--quiet``)."""
     targets = ", ".join(s.targets)
+    if s.reason:
+        return f"{s.layout}: {s.reason}"
     if s.added:
         where = "; ".join(f"{a.name} at ({', '.join(f'{v:.3f}' for v in a.position)}) m" for a in s.added)
         gap = f"; bound gap {s.bound_gap:.4f}" if s.bound_gap is not None else ""
@@ -105,9 +107,14 @@ def render_suggest(s, quiet: bool = False) -> None:
         con.print(escape(summary(s)))
         return
     targets = ", ".join(s.targets)
+    if s.reason:
+        con.print(f"[bold]{escape(s.layout)}[/bold]: {escape(s.reason)} ({s.view} view)")
     if s.added:
         what = counted(s.added[0].type, len(s.added))
-        con.print(f"[bold]Add {what}[/bold] to {escape(s.layout)} for {escape(targets)} ({s.view} view):")
+        if s.reason:
+            con.print(f"the best placement of {what} found, for {escape(targets)}:")
+        else:
+            con.print(f"[bold]Add {what}[/bold] to {escape(s.layout)} for {escape(targets)} ({s.view} view):")
         table = Table()
         table.add_column("name", no_wrap=True)
         for c in ("x m", "y m", "z m"):
@@ -120,9 +127,9 @@ def render_suggest(s, quiet: bool = False) -> None:
             cells = [f"{v:.3f}" for v in a.position] + ([f"{v:.1f}" for v in a.rotation] if rotated else [])
             table.add_row(escape(a.name), *cells)
         con.print(table)
-    elif s.asked or not s.removals:
+    elif not s.reason and (s.asked or not s.removals):
         con.print(f"[bold]{escape(s.layout)}[/bold]: {escape(lead(s))} ({s.view} view, general position)")
-    for line in sentences(s) if not s.feasible or s.needs_mounting else ():
+    for line in sentences(s) if (not s.feasible and not s.reason) or s.needs_mounting else ():
         con.print(escape(line))
     if s.needs_mounting:
         con.print("each needs a position: give the layout a [mounting] box or points to place them, "
@@ -166,6 +173,13 @@ def render_suggest(s, quiet: bool = False) -> None:
         if s.drop:
             con.print(f"[bold]drop {escape(', '.join(s.drop))}[/bold]")
         con.print(f"cost: the criterion {s.criterion} lost (d: nats of log det); targets: {escape(targets)}")
+    _notes(con, s)
+
+
+def _notes(con, s) -> None:
+    for w in s.warnings:
+        if w != s.reason:
+            con.print(f"note: {escape(w)}")
 
 
 def _over(s) -> str:

@@ -25,59 +25,67 @@ from __future__ import annotations
 
 import difflib
 import time
-from dataclasses import dataclass, field, replace
+from dataclasses import dataclass, field
 from math import comb
 
 import numpy as np
 
-from observa.analysis.placement.candidates import DIRECTIONS, grid, rotation_for, sensor_table, usual_options
-from observa.analysis.placement.criteria import CRITERIA, Problem
-from observa.analysis.placement.feasibility import MAX_COUNT, Reach, buyable, generic_sensors, reach
-from observa.analysis.placement.rows import candidate_rows, sensors_of, with_sensors
-from observa.analysis.placement.search import exhaustive, greedy, refine, relaxation, swaps
+from observa.analysis.placement.candidates import (
+    DIRECTIONS,
+    MAX_CANDIDATES,
+    grid,
+    rotation_for,
+)
+from observa.analysis.placement.common import (
+    NEW_NAME,
+    TRACK_POINTS,
+    Added,
+    PlacementInputError,
+    Removal,
+    Snapshot,  # fmt: skip
+    operating_points,
+    snapshot,
+    whiten,
+)
+from observa.analysis.placement.criteria import CRITERIA, RIDGE, Problem
+from observa.analysis.placement.feasibility import (
+    MAX_COUNT,
+    Reach,
+    buyable,
+    generic_sensors,
+    option_sets,
+    reach,
+    single_ray,  # fmt: skip
+)
+from observa.analysis.placement.removal import Setting, rank_removals, without
+from observa.analysis.placement.rows import (
+    INPUTS,
+    candidate_rows,
+    matrix,
+    sensors_of,
+    table_of,
+    with_sensors,
+)
+from observa.analysis.placement.search import (
+    exhaustive,
+    greedy,
+    refine,
+    relaxation,
+    swaps,
+)
+from observa.analysis.views.physical import WINDOW_STEPS
 from observa.errors import InputError
 from observa.sensors import REGISTRY
 
-#: Names given to added sensors: ``<type>_new<k>``.
-NEW_NAME = "{kind}_new{k}"
-#: Operating points along the motion the search's information is summed over.
-TRACK_POINTS = 10
 #: With at most this many sets of candidates, every set is tried: the answer
 #: is the best of them and no bound is needed.
 EXACT_SETS = 5000
-
-
-@dataclass(frozen=True)
-class Snapshot:
-    """Rank and the targets' σ (SI; radians) of one layout."""
-
-    rank: int
-    sigma: dict
-    observable: tuple
-
-
-@dataclass(frozen=True)
-class Added:
-    type: str
-    name: str
-    position: tuple  # metres, body frame
-    rotation: tuple  # degrees, sensor to body
-    options: dict = field(default_factory=dict)
-
-    def table(self) -> dict:
-        """The ``[[sensors]]`` table of this sensor."""
-        return sensor_table(self.type, self.name, self.position, self.rotation, self.options)
-
-
-@dataclass(frozen=True)
-class Removal:
-    """What taking one sensor off costs."""
-
-    name: str
-    type: str
-    loses: tuple  # targets no longer observable
-    criterion_loss: float  # criterion before minus after (inf when a target is lost)
-    sigma: dict  # the targets' σ without it
+#: Bytes the candidates' information matrices may take.
+MEMORY = 4e8
+#: Keys of an added sensor the search sets itself (an option may not override them).
+OWN_KEYS = ("type", "name", "position", "rotation")
+#: An angle σ after the additions above this (radians; 10°) is flagged as of little use.
+USELESS_ANGLE = np.radians(10.0)
 
 
 @dataclass(frozen=True)
@@ -91,6 +99,9 @@ class Suggestion:
     ``"exhaustive"``, at most :data:`EXACT_SETS` sets).  ``refined``: what the continuous refinement
     inside the box then gained (the criterion's units; ``None``: not run or
     no gain); the bound says nothing about points off the candidates.
+    ``reason``: why the placement does not reach the targets though the
+    kind does in general position (``feasible`` is then false).
+    ``warnings``: sentences about the answer's limits.
     """
 
     layout: str
@@ -101,30 +112,51 @@ class Suggestion:
     asked: str | None
     count: int | None
     feasible: bool
-    reaches: tuple  # Reach per kind tried, registry order
-    pairs: tuple  # ((kind a, kind b), ...) one sensor each that reach the targets
-    helpful_types: tuple
-    added: tuple
     before: Snapshot
-    after: Snapshot | None
-    criterion_before: float | None
-    criterion_after: float | None
-    bound_gap: float | None
-    relaxed_bound: float | None
-    candidates: np.ndarray  # (C, 3) points tried, metres
-    rotations_tried: int
-    affine: bool | None
-    refined: float | None
-    removals: tuple
-    removable: tuple
-    drop: tuple
-    box: tuple | None
-    seconds: float
     over: str  # what the σ are: "snapshot", "window", "duration"
     units: dict
+    seconds: float = 0.0
+    reaches: tuple = ()  # Reach per kind tried, registry order
+    pairs: tuple = ()  # ((kind a, count a, kind b, count b), ...) that reach the targets together
+    helpful_types: tuple = ()
+    added: tuple = ()
+    after: Snapshot | None = None
+    criterion_before: float | None = None
+    criterion_after: float | None = None
+    bound_gap: float | None = None
+    candidates: np.ndarray = field(default_factory=lambda: np.zeros((0, 3)))  # (C, 3) points tried, metres
+    rotations_tried: int = 0
+    candidate_count: int = 0  # placements tried (points × directions, option sets), finite rows only
+    affine: bool | None = None
+    refined: float | None = None
+    removals: tuple = ()
+    removable: tuple = ()
+    drop: tuple = ()
+    box: tuple | None = None
     bound_method: str | None = None  # "exhaustive" (every set tried), "relaxation" or None
     #: The kinds that reach the targets all need a position and the layout has no [mounting]: none placed.
     needs_mounting: bool = False
+    reason: str | None = None
+    warnings: tuple = ()
+    #: With a duration the search reads the Jacobians along the motion (a
+    #: proxy); the σ are the bound over time.
+    proxy: bool = False
+
+
+@dataclass(frozen=True)
+class Placement:
+    """What :func:`_place` chose, and how far it looked."""
+
+    added: tuple
+    criterion_before: float
+    criterion_after: float
+    bound_gap: float | None
+    points: np.ndarray
+    directions: int
+    candidate_count: int
+    affine: bool
+    refined: float | None
+    bound_method: str | None
 
 
 def check_targets(targets, states: tuple) -> tuple:
@@ -134,49 +166,38 @@ def check_targets(targets, states: tuple) -> tuple:
         if t not in states:
             hint = difflib.get_close_matches(t, list(states), n=1, cutoff=0.6)
             extra = f"; did you mean {hint[0]!r}?" if hint else f"; states: {' '.join(states)}"
-            raise InputError(f"target {t!r}: not a state of this view{extra}")
+            raise PlacementInputError(f"target {t!r}: not a state of this view{extra}", "targets")
         if t not in out:
             out.append(t)
     return tuple(out)
 
 
-def snapshot(layout, view, targets, seed, duration=None, motion="excite", rate=None) -> Snapshot:
-    report = view.analyze(layout, seed=seed, compare=False, sigma=duration is None)[0]
-    if duration is None:
-        sigma = {t: report.sigma.get(t) for t in targets}
-    else:
-        from observa.filter.bound import bound_over_time
-
-        b = bound_over_time(layout, motion, duration, rate or layout.rate, seed)
-        sigma = {t: float(b.sigma[-1, b.states.index(t)]) for t in targets}
-    return Snapshot(report.rank, sigma, tuple(t for t in targets if t in report.observable))
-
-
-def operating_points(layout, view, seed, duration=None, motion="excite", rate=None) -> list:
-    """Where the search reads the rows: the view's point, points along its
-    window, or points along the motion (none for the emission view)."""
-    if not view.physical:
-        return []
-    from observa.model.physical import PhysicalModel, motion_step, random_state
-
-    model = PhysicalModel.of(layout)
-    if duration is not None:
-        from observa.filter.simulate import Motion, record
-
-        rec = record(layout, Motion.named(motion, seed), duration, rate or layout.rate, seed)
-        picks = np.linspace(0, len(rec.times) - 1, TRACK_POINTS).astype(int)
-        return [rec.truth[k] for k in picks]
-    x = random_state(model, seed)
-    if not view.over_time:
-        return [x]
-    from observa.analysis.views.physical import WINDOW_DT, WINDOW_STEPS
-
-    points = [x]
-    for k in range(1, WINDOW_STEPS):
-        x = motion_step(x, WINDOW_DT)[0]
-        if k % (WINDOW_STEPS // TRACK_POINTS) == 0:
-            points.append(x)
-    return points
+def _check_inputs(layout, view, add, count, options, criterion, duration) -> None:
+    if criterion not in CRITERIA:
+        raise InputError(f"criterion {criterion!r}: one of {', '.join(CRITERIA)}")
+    if add is not None and add not in REGISTRY:
+        hint = difflib.get_close_matches(add, list(REGISTRY), n=1, cutoff=0.5)
+        extra = f"; did you mean {hint[0]!r}?" if hint else f"; types: {', '.join(REGISTRY)}"
+        raise PlacementInputError(f"unknown sensor type {add!r}{extra}", "kind")
+    if add is not None and add not in buyable():
+        raise PlacementInputError(f"{add}: an assertion, not a part one can add", "kind")
+    if count is not None and count < 1:
+        raise PlacementInputError(f"{count} sensors to add: at least 1", "kind")
+    own = sorted(set(options or {}) & set(OWN_KEYS))
+    if own:
+        raise PlacementInputError(f"{', '.join(own)}: set by the search for each added sensor, not an option",
+                                  "options")  # fmt: skip
+    if options and options.get("bias"):
+        raise PlacementInputError("bias = true: suggested parts carry no bias state (each would bring a nuisance "
+                                  "of its own); set it in the written layout", "options")  # fmt: skip
+    if duration is not None and not view.physical:
+        raise PlacementInputError("a bound over time follows the physical model: not in the emission view; "
+                                  "judge it in the local or dynamic view", "duration")  # fmt: skip
+    if duration is not None and not (np.isfinite(duration) and duration > 0):
+        raise PlacementInputError(f"duration {duration}: a positive number of seconds", "duration")
+    if add is not None and not view.physical and not REGISTRY[add].linear:
+        raise PlacementInputError(f"a {add} sensor is not polynomial in the emission view's feature states; "
+                                  "judge it in the local view", "kind")  # fmt: skip
 
 
 def suggest(layout, view, *, targets=None, add: str | None = None, count: int | None = None,
@@ -189,10 +210,12 @@ def suggest(layout, view, *, targets=None, add: str | None = None, count: int | 
     a sensor type, ``count`` how many (``None``: as many as the targets
     need); without ``add`` the cheapest kind (fewest sensors, ties by
     registry order).  ``remove``: ``0`` ranks the sensors, ``N`` also drops
-    the best ``N``.  ``duration``: the σ are the bound over time along
-    ``motion`` instead of the view's.  ``progress(stage, fraction)``, when
-    given, is called as the search goes (``fraction`` from 0 to 1, never
-    decreasing; ``stage`` a few words).
+    the best ``N``; the sensors to drop are chosen first, on the layout as
+    it is, and the additions are placed on the layout without them.
+    ``duration``: the σ are the bound over time along ``motion`` instead of
+    the view's.  ``progress(stage, fraction)``, when given, is called as
+    the search goes (``fraction`` from 0 to 1, never decreasing; ``stage``
+    a few words).
 
     >>> from observa.layout import layout_from_dict
     >>> from observa.analysis.views import VIEWS
@@ -204,20 +227,10 @@ def suggest(layout, view, *, targets=None, add: str | None = None, count: int | 
     """
     started = time.perf_counter()
     tell = progress or (lambda stage, fraction: None)
-    if criterion not in CRITERIA:
-        raise InputError(f"criterion {criterion!r}: one of {', '.join(CRITERIA)}")
-    if add is not None and add not in REGISTRY:
-        hint = difflib.get_close_matches(add, list(REGISTRY), n=1, cutoff=0.5)
-        extra = f"; did you mean {hint[0]!r}?" if hint else f"; types: {', '.join(REGISTRY)}"
-        raise InputError(f"unknown sensor type {add!r}{extra}")
-    if count is not None and count < 1:
-        raise InputError(f"{count} sensors to add: at least 1")
-    if options and options.get("bias"):
-        raise InputError("bias = true: suggested parts carry no bias state (each would bring a nuisance of "
-                         "its own); set it in the written layout")  # fmt: skip
+    _check_inputs(layout, view, add, count, options, criterion, duration)
     states = view.states(layout)
     rule = "given"
-    report = view.analyze(layout, seed=seed, compare=False)[0]
+    report = view.analyze(layout, seed=seed, compare=False, condition_seconds=0)[0]
     undetermined = tuple(s for s in states if s not in report.observable and not s.startswith("b_"))
     if targets:
         targets = check_targets(targets, states)
@@ -225,27 +238,18 @@ def suggest(layout, view, *, targets=None, add: str | None = None, count: int | 
         targets, rule = check_targets(layout.requirements.observable, states), "requirements"
     elif add is None and remove is not None:
         targets, rule = tuple(s for s in report.observable if not s.startswith("b_")), "determined"
+        if not targets:
+            raise PlacementInputError("this layout determines no state in this view, so no sensor can be "
+                                      "removed without loss and none is worth keeping for it: name the "
+                                      "states that matter as targets", "remove")  # fmt: skip
     else:
         targets, rule = undetermined, "undetermined"
-    units = _units(layout, states)
-    before = snapshot(layout, view, targets, seed, duration, motion, rate)
-    removals, removable, drop = (), (), ()
-    if remove is not None:
-        from observa.analysis.placement.removal import rank_removals
-
-        tell("what losing each sensor costs", 0.0)
-        removals, removable, drop = rank_removals(layout, view, targets, criterion, remove, seed, duration, motion,
-                                                  rate, lambda f: tell("what losing each sensor costs", 0.2 * f))  # fmt: skip
-        if add is None:
-            return _answer(layout, view, criterion, targets, rule, None, None, True, (), (), (), (), before,
-                           None, None, None, None, None, np.zeros((0, 3)), 0, None, None, removals, removable,
-                           drop, started, duration, units)  # fmt: skip
-    if add is None and targets and all(s in report.observable for s in targets):
-        # nothing to reach: --add TYPE places more to sharpen them
-        return _answer(layout, view, criterion, targets, "determined", None, None, True, (), (), (), (), before,
-                       None, None, None, None, None, np.zeros((0, 3)), 0, None, None, removals, removable, drop,
-                       started, duration, units)  # fmt: skip
-    kinds = (add,) if add else buyable()
+    m = layout.mounting
+    common = {"layout": layout.name or layout.source, "view": view.name, "criterion": criterion,
+              "over": "duration" if duration is not None else ("window" if view.over_time else "snapshot"),
+              "units": _units(layout, states), "box": m.box if m is not None else None,
+              "proxy": duration is not None}  # fmt: skip
+    kinds = (add,) if add else buyable(view.physical)
 
     def reaches_of(kinds, opts, lo, hi) -> tuple:
         out = []
@@ -254,24 +258,48 @@ def suggest(layout, view, *, targets=None, add: str | None = None, count: int | 
             out.append(reach(layout, view, k, targets, opts if k == add else None, seed))
         return tuple(out)
 
-    reaches = reaches_of(kinds, options, 0.2, 0.3 if add else 0.5)
+    nothing_to_reach = add is None and targets and all(s in report.observable for s in targets)
+    reaches = ()
     if add and rule == "undetermined":
+        reaches = reaches_of(kinds, options, 0.0, 0.1)
         reachable = tuple(t for t in targets if reaches[0].per_target[t] is not None)
         if reachable:
             targets = reachable
-        else:  # nothing new: sharpen what the layout with the additions determines
+        else:  # nothing new: sharpen what the layout with the additions determines and they read
             n = count or 1
-            lay = with_sensors(layout, generic_sensors(layout, add, n, options, seed))
-            got = view.analyze(lay, seed=seed, compare=False)[0].observable
-            targets, rule = tuple(s for s in got if not s.startswith("b_") and s in states), "sharpen"
+            targets, rule = _sharpened(layout, view, add, n, options, seed, duration, motion, rate), "sharpen"
             count = n
-        before = snapshot(layout, view, targets, seed, duration, motion, rate)
-        reaches = reaches_of((add,), options, 0.3, 0.35)
+            if not targets:
+                before = snapshot(layout, view, (), seed, duration, motion, rate)
+                return Suggestion(**common, targets=(), target_rule=rule, asked=add, count=count, feasible=False,
+                                  before=before, reason=f"no {noun_of(add)} reading touches a state this "
+                                  "layout determines or could determine with it: it cannot help",
+                                  seconds=time.perf_counter() - started)  # fmt: skip
     if not targets:
-        raise InputError("no targets: the layout determines every state of this view; name some with a target")
+        raise PlacementInputError("no targets: the layout determines every state of this view; name some states "
+                                  "to sharpen", "targets")  # fmt: skip
+    setting = Setting(view, targets, criterion, seed, duration, motion, rate)
+    removals, removable, drop = (), (), ()
+    if remove is not None:
+        tell("what losing each sensor costs", 0.1)
+        removals, removable, drop = rank_removals(layout, setting, drop=remove,
+                                                  progress=lambda f: tell("what losing each sensor costs",
+                                                                          0.1 + 0.1 * f))  # fmt: skip
+    before = snapshot(layout, view, targets, seed, duration, motion, rate)
+    warnings = _bias_warnings(layout, view, duration, removable) if remove is not None else ()
+    if add is None and (remove is not None or nothing_to_reach):
+        after = None
+        if drop:
+            after = snapshot(without(layout, set(drop)), view, targets, seed, duration, motion, rate)
+        return Suggestion(**common, targets=targets, target_rule="determined" if nothing_to_reach else rule,
+                          asked=None, count=None, feasible=True, before=before, after=after, removals=removals,
+                          removable=removable, drop=drop, warnings=warnings,
+                          seconds=time.perf_counter() - started)  # fmt: skip
+    base = without(layout, set(drop)) if drop else layout
+    reaches = reaches_of(kinds, options, 0.2, 0.3 if add else 0.5)
     asked = reaches[0] if add else None
     if add:
-        others = reaches_of(tuple(k for k in buyable() if k != add), None, 0.35, 0.5)
+        others = reaches_of(tuple(k for k in buyable(view.physical) if k != add), None, 0.35, 0.5)
         feasible = asked.count is not None and (count is None or count >= asked.count)
         all_reaches = reaches + others
     else:
@@ -283,41 +311,83 @@ def suggest(layout, view, *, targets=None, add: str | None = None, count: int | 
     if not feasible or (add is None and not helpful):
         tell("pairs of kinds", 0.5)
         pairs = _pairs(layout, view, targets, all_reaches, seed)
-    after = crit_before = crit_after = gap = bound = method = None
-    added, cands_xyz, rotations_tried, affine, refined = (), np.zeros((0, 3)), 0, None, None
     # without a [mounting], a kind that needs no position is placed first;
     # when every kind that helps needs one, the answer is which kinds, unplaced
     placeable = [r for r in helpful if layout.mounting is not None or not REGISTRY[r.kind].position_required]
     unplaced = feasible and not add and not placeable
-    if feasible and not unplaced:
-        first = placeable[0] if not add else None
-        kind = add or first.kind
-        n = count or (asked.count if add else first.count)
-        placed = _place(layout, view, kind, n, options if add else None, targets, criterion, step, seed,
-                        duration, motion, rate, tell)  # fmt: skip
-        added, crit_before, crit_after, gap, bound, cands_xyz, rotations_tried, affine, refined, method = placed
-        tell("the layout with them", 0.95)
-        after = snapshot(with_sensors(layout, sensors_of(layout, [a.table() for a in added])), view, targets,
-                         seed, duration, motion, rate)  # fmt: skip
-        count = n
+    answer = dict(common, targets=targets, target_rule=rule, asked=add, feasible=feasible, before=before,
+                  reaches=tuple(all_reaches), pairs=tuple(pairs), helpful_types=tuple(r.kind for r in helpful),
+                  removals=removals, removable=removable, drop=drop, needs_mounting=unplaced)  # fmt: skip
+    if not feasible or unplaced:
+        tell("done", 1.0)
+        return Suggestion(**answer, count=count, warnings=warnings, seconds=time.perf_counter() - started)
+    first = placeable[0] if not add else None
+    kind = add or first.kind
+    n = count or (asked.count if add else first.count)
+    placed = _place(base, setting, kind, n, options if add else None, step, tell)
+    tell("the layout with them", 0.95)
+    after = snapshot(with_sensors(base, sensors_of(base, [a.table() for a in placed.added])), view, targets,
+                     seed, duration, motion, rate)  # fmt: skip
+    reason = None
+    missed = [t for t in targets if t not in after.observable]
+    if len(placed.added) < n:
+        reason = (f"only {len(placed.added)} of the {n} asked could be placed: there are no more candidates; "
+                  "give more points or a finer step")
+    elif missed:
+        plural = "s" if n > 1 else ""
+        reason = (f"no set of the candidates makes {', '.join(missed)} observable though {n} such sensor{plural} "
+                  "in general position would: the candidate points or directions are too few or lie in a "
+                  "plane; give more of them")  # fmt: skip
+    warnings += _useless(targets, after) + ((reason,) if reason else ())
     tell("done", 1.0)
-    answer = _answer(layout, view, criterion, targets, rule, add, count, feasible, all_reaches, pairs,
-                     tuple(r.kind for r in helpful), added, before, after, crit_before, crit_after, gap, bound,
-                     cands_xyz, rotations_tried, affine, refined, removals, removable, drop, started, duration,
-                     units)  # fmt: skip
-    return replace(answer, bound_method=method, needs_mounting=unplaced)
+    return Suggestion(**{**answer, "feasible": reason is None}, count=n, added=placed.added, after=after,
+                      criterion_before=placed.criterion_before, criterion_after=placed.criterion_after,
+                      bound_gap=placed.bound_gap if reason is None else None, candidates=placed.points,
+                      rotations_tried=placed.directions, candidate_count=placed.candidate_count,
+                      affine=placed.affine, refined=placed.refined,
+                      bound_method=placed.bound_method if reason is None else None, reason=reason,
+                      warnings=warnings, seconds=time.perf_counter() - started)  # fmt: skip
 
 
-def _answer(layout, view, criterion, targets, rule, add, count, feasible, reaches, pairs, helpful, added, before,
-            after, crit_before, crit_after, gap, bound, cands, rotations, affine, refined, removals, removable,
-            drop, started, duration, units) -> Suggestion:  # fmt: skip
-    m = layout.mounting
-    over = "duration" if duration is not None else ("window" if view.over_time else "snapshot")
-    return Suggestion(layout.name or layout.source, view.name, criterion, tuple(targets), rule, add, count,
-                      feasible, tuple(reaches), tuple(pairs), tuple(helpful), tuple(added), before, after,
-                      crit_before, crit_after, gap, bound, cands, rotations, affine, refined, tuple(removals),
-                      tuple(removable), tuple(drop), m.box if m is not None else None,
-                      time.perf_counter() - started, over, units)  # fmt: skip
+def noun_of(kind: str) -> str:
+    return f"{kind} sensor's"
+
+
+def _sharpened(layout, view, kind, n, options, seed, duration, motion, rate) -> tuple:
+    """The states the layout with ``n`` generic sensors of ``kind`` determines
+    that their readings touch (bias states left out)."""
+    added = generic_sensors(layout, kind, n, options, seed)
+    lay = with_sensors(layout, added)
+    got = view.analyze(lay, seed=seed, compare=False, condition_seconds=0)[0].observable
+    # what a reading touches at one point (over a window the motion spreads it to every state)
+    points = operating_points(lay, view, seed)
+    states, names, H, _ = matrix(lay, "points" if view.physical else "emission", points)
+    mine = {a.name for a in added}
+    rows = H[[i for i, m in enumerate(names) if m.split(".", 1)[0] in mine]]
+    touched = {s for j, s in enumerate(states) if np.any(rows[:, j] != 0)}
+    return tuple(s for s in got if not s.startswith("b_") and s in touched)
+
+
+def _bias_warnings(layout, view, duration, removable) -> tuple:
+    """A biased sensor whose one set of readings its own bias states absorb
+    looks removable in a snapshot; over time it is not."""
+    if view.over_time or duration is not None:
+        return ()
+    biased = [s.name for s in layout.sensors if s.bias and s.name in removable]
+    if not biased:
+        return ()
+    text = (f"{', '.join(biased)}: in one set of readings its own bias states absorb what it reads, so it looks "
+            "removable; over time (the dynamic view) the bias is learnt and it may not be")  # fmt: skip
+    return (text,)
+
+
+def _useless(targets, after) -> tuple:
+    from observa.report.units import ANGLES
+
+    bad = [t for t in targets if t in ANGLES and after.sigma.get(t) is not None and after.sigma[t] > USELESS_ANGLE]
+    if not bad:
+        return ()
+    return (f"{', '.join(bad)}: σ after above 10°, observable in name only: the readings hardly pin it down",)
 
 
 def _units(layout, states) -> dict:
@@ -336,9 +406,10 @@ def _pairs(layout, view, targets, reaches, seed) -> tuple:
     out = []
 
     def reaches_all(a, na, b, nb) -> bool:
-        tables = [{**_table_of(s), "name": f"suggest_pair{j}"} for j, s in enumerate(
+        tables = [{**table_of(s), "name": f"suggest_pair{j}"} for j, s in enumerate(
             generic_sensors(layout, a, na, None, seed) + generic_sensors(layout, b, nb, None, seed + 1))]
-        got = view.analyze(with_sensors(layout, sensors_of(layout, tables)), seed=seed, compare=False)[0].observable
+        both = with_sensors(layout, sensors_of(layout, tables))
+        got = view.analyze(both, seed=seed, compare=False, condition_seconds=0)[0].observable
         return all(t in got for t in targets)
 
     for i, a in enumerate(kinds):
@@ -354,84 +425,115 @@ def _pairs(layout, view, targets, reaches, seed) -> tuple:
     return tuple(sorted(out, key=lambda p: p[1] + p[3]))
 
 
-def _plain(value):
-    """A sensor option as the reader takes it (lists, not tuples)."""
-    return [_plain(v) for v in value] if isinstance(value, (list, tuple)) else value
-
-
-def _table_of(sensor) -> dict:
-    table = {"type": sensor.type, **{k: _plain(v) for k, v in sensor.options}}
-    if REGISTRY[sensor.type].position_required:
-        table["position"] = list(sensor.position)
-    if any(k.name == "rotation" for k in REGISTRY[sensor.type].keys):
-        table["rotation"] = list(sensor.rotation)
-    if REGISTRY[sensor.type].selectable_axes:
-        table["axes"] = list(sensor.axes)
-    return table
-
-
-def _place(layout, view, kind, n, options, targets, criterion, step, seed, duration, motion, rate, tell):
+def _directions(kind: str, opts: dict, frame: str) -> list:
+    """Mounting rotations tried: a partial-axis part's first axis along each
+    of :data:`DIRECTIONS`; a single-ray part (a rangefinder) looking down
+    first, then along each of them and their opposites (a ray is not its
+    opposite) that look downwards; none for a part whose axes do not turn or read every axis."""
     k = REGISTRY[kind]
-    rng = np.random.default_rng([seed, 7])
-    opts = usual_options(kind, rng) | dict(options or {})
+    if not k.mounted:
+        return [(0.0, 0.0, 0.0)]
+    axes = opts.get("axes")
+    if k.selectable_axes and axes is not None and len(axes) < len(k.rows):
+        return [rotation_for(d) for d in DIRECTIONS]
+    if single_ray(kind, opts):
+        down = np.array([0.0, 0.0, -1.0 if frame == "FLU" else 1.0])
+        # only rays that meet the floor with the body level (the views also read it level)
+        rays = [down] + [s * d for d in DIRECTIONS for s in (1, -1) if s * d @ down > 0.1 and not np.allclose(s * d, down)]
+        return [rotation_for(d) for d in rays]
+    return [(0.0, 0.0, 0.0)]
+
+
+def _place(layout, at: Setting, kind, n, options, step, tell) -> Placement:
+    k = REGISTRY[kind]
+    rng = np.random.default_rng([at.seed, 7])
     if k.position_required:
         m = layout.mounting
         if m is None:
             raise InputError(f"{layout.source}: [mounting]: placing a {kind} needs a box or points to put it at, "
                              "e.g. [mounting] box = { min = [-0.5, -0.3, -0.2], max = [0.5, 0.3, 0.2] }")
-        points = grid(m.box, step) if m.box is not None else np.array(m.points, float)
+        try:
+            points = grid(m.box, step) if m.box is not None else np.array(m.points, float)
+        except InputError as exc:
+            raise PlacementInputError(str(exc), "step") from None
     else:
         points = np.zeros((1, 3))
-    axes = opts.get("axes")
-    partial = k.selectable_axes and axes is not None and len(axes) < len(k.rows)
-    takes_rotation = any(key.name == "rotation" for key in k.keys)
-    directions = [rotation_for(d) for d in DIRECTIONS] if partial and takes_rotation else [(0.0, 0.0, 0.0)]
+    # each added sensor its own invented options (a range sensor its own beacon), as in feasibility
+    sets = option_sets(kind, n, options, at.seed)
+    invented = tuple(key for key in sets[0] if key not in (options or {}))
+    if not invented:
+        sets = sets[:1]
+    directions = _directions(kind, sets[0], layout.frame)
+    total = len(points) * len(directions) * len(sets)
+    if total > MAX_CANDIDATES:
+        raise PlacementInputError(f"{len(points):,} points × {len(directions)} directions"
+                                  + (f" × {len(sets)} option sets" if len(sets) > 1 else "")
+                                  + f" = {total:,} candidates; at most {MAX_CANDIDATES:,}: take a coarser grid "
+                                  "step or fewer points", "step")  # fmt: skip
+    columns = len(at.view.states(layout)) + (len(INPUTS) * (WINDOW_STEPS - 1) if at.how == "window" else 0)
+    if total * columns**2 * 8 > MEMORY:
+        raise PlacementInputError(f"{total:,} candidates over {columns} columns (the window's input increments "
+                                  f"included) need {total * columns**2 * 8 / 1e9:.1f} GB; at most "
+                                  f"{MEMORY / 1e9:g} GB: take a coarser grid step or fewer points", "step")  # fmt: skip
+    tell(f"the rows of {total:,} candidates", 0.6)
+    pts = operating_points(layout, at.view, at.seed, at.duration, at.motion, at.rate)
     positions = np.repeat(points, len(directions), axis=0)
     rotations = tuple(directions[i % len(directions)] for i in range(len(positions)))
-    tell(f"the rows of {len(positions):,} candidates", 0.6)
-    pts = operating_points(layout, view, seed, duration, motion, rate)
-    states, base, _, cands = candidate_rows(layout, kind, opts, positions, rotations, view.physical, pts, rng)
-    problem = Problem.build(states, targets, base, cands.rows, criterion)
+    parts, slot_of = [], []
+    for j, opts in enumerate(sets):
+        states, base, _, c = candidate_rows(layout, kind, opts, positions, rotations, at.how, pts, rng)
+        parts.append(c)
+        slot_of += [j] * len(c)
+    rows = np.concatenate([c.rows for c in parts]) if len(parts) > 1 else parts[0].rows
+    finite = np.isfinite(rows).all(axis=(1, 2))
+    keep = np.flatnonzero(finite)
+    all_pos = np.concatenate([c.positions for c in parts])[keep]
+    all_rot = tuple(r for c in parts for r in c.rotations)
+    all_rot = tuple(all_rot[i] for i in keep)
+    slot_of = [slot_of[i] for i in keep]
+    affine = parts[0].affine and len(parts) == 1
+    problem = Problem.build(states, at.targets, base, rows[keep], at.criterion)
     repeat = not k.position_required
     tell("greedy choice and swaps", 0.7)
-    chosen = swaps(problem, greedy(problem, n, repeat), repeat)
-    if criterion != "d":
+    n_pick = n if repeat else min(n, len(keep))
+    chosen = swaps(problem, greedy(problem, n_pick, repeat), repeat) if n_pick else []
+    if at.criterion != "d" and n_pick:
         # while a target is still unseen every variance is the prior's, so the
         # a and e greedy steps cannot tell candidates apart: swaps also start
         # from the d choice, and the better end is kept
-        d_start = greedy(replace(problem, criterion="d"), n, repeat)
-        other = swaps(problem, d_start, repeat)
+        from dataclasses import replace
+
+        other = swaps(problem, greedy(replace(problem, criterion="d"), n_pick, repeat), repeat)
         if problem.of(other) > problem.of(chosen):
             chosen = other
-    exact = not repeat and comb(len(cands), n) <= EXACT_SETS
+    exact = not repeat and n_pick and comb(len(keep), n_pick) <= EXACT_SETS
     if exact:
-        tell(f"every one of {comb(len(cands), n):,} sets", 0.75)
-        best, best_value = exhaustive(problem, n)
+        tell(f"every one of {comb(len(keep), n_pick):,} sets", 0.75)
+        best, best_value = exhaustive(problem, n_pick)
         if best_value > problem.of(chosen):
             chosen = list(best)
     value = picked = problem.of(chosen)
-    chosen_pos = positions[chosen]
+    chosen_pos = all_pos[chosen] if len(chosen) else np.zeros((0, 3))
     refined = False
-    if cands.affine and layout.mounting is not None and layout.mounting.box is not None:
-        keep = [states.index(s) for s in problem.states]
-        rows_at = lambda p, r: cands.rows_at(p, r)[:, keep] / problem.scale  # noqa: E731
-        rots = [rotations[i] for i in chosen]
+    if affine and layout.mounting is not None and layout.mounting.box is not None and len(chosen):
+        keep_cols = [states.index(s) for s in problem.states]
+        rows_at = lambda p, r: parts[0].rows_at(p, r)[:, keep_cols] / problem.scale
+        rots = [all_rot[i] for i in chosen]
         tell("refinement inside the box", 0.8)
         new_pos, new_value = _refine(problem, chosen_pos, rots, rows_at, layout.mounting.box)
         if new_value > value:
             chosen_pos, value, refined = new_pos, new_value, True
-    gap = bound = method = None
+    gap = method = None
     if exact:
-        bound, method = picked, "exhaustive"
-        gap = 1.0 if criterion == "d" else None
-    elif criterion == "d":
+        method = "exhaustive"
+        gap = 1.0 if at.criterion == "d" else None
+    elif at.criterion == "d" and len(chosen):
         # the relaxation bounds sets of these candidates: the gap is the
         # candidates' choice against it, before the refinement moves them
         tell("the relaxation's bound", 0.9)
-        relaxed = relaxation(problem, n, upper=float(n) if repeat else 1.0, start=chosen)
-        bound, method = relaxed.bound, "relaxation"
-        gap = float(np.exp(min(0.0, picked - bound) / len(targets))) if np.isfinite(picked) else 0.0
-    base_value = problem.of([])
+        relaxed = relaxation(problem, n_pick, upper=float(n_pick) if repeat else 1.0, start=chosen)
+        method = "relaxation"
+        gap = float(np.exp(min(0.0, picked - relaxed.bound) / len(at.targets))) if np.isfinite(picked) else 0.0
     taken = {s.name for s in layout.sensors}
     added, j = [], 1
     for i, p in zip(chosen, chosen_pos):
@@ -440,9 +542,10 @@ def _place(layout, view, kind, n, options, targets, criterion, step, seed, durat
         name = NEW_NAME.format(kind=kind, k=j)
         taken.add(name)
         pos = tuple(float(np.round(v, 6)) for v in p) if k.position_required else (0.0, 0.0, 0.0)
-        added.append(Added(kind, name, pos, tuple(rotations[i]), dict(opts)))
-    return (tuple(added), base_value, value, gap, bound, points, len(directions), cands.affine,
-            value - picked if refined else None, method)
+        added.append(Added(kind, name, pos, tuple(all_rot[i]), dict(sets[slot_of[i]]), invented))
+    gain = value - picked if refined else None
+    return Placement(tuple(added), problem.of([]), value, gap, points, len(directions), len(keep), affine,
+                     gain, method)  # fmt: skip
 
 
 def _refine(problem, positions, rotations, rows_at, box):
@@ -458,5 +561,5 @@ def _refine(problem, positions, rotations, rows_at, box):
     return refine(problem, positions, information, box)
 
 
-__all__ = ["CRITERIA", "MAX_COUNT", "Added", "Reach", "Removal", "Snapshot", "Suggestion", "check_targets",
-           "suggest"]
+__all__ = ["CRITERIA", "MAX_COUNT", "RIDGE", "TRACK_POINTS", "Added", "PlacementInputError", "Reach", "Removal",
+           "Snapshot", "Suggestion", "check_targets", "suggest", "whiten"]

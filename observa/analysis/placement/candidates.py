@@ -136,6 +136,12 @@ class Candidates:
     def __len__(self) -> int:
         return len(self.positions)
 
+    def subset(self, keep) -> Candidates:
+        """The candidates at the indices ``keep``."""
+        keep = list(keep)
+        return Candidates(self.kind, self.options, self.positions[keep], tuple(self.rotations[i] for i in keep),
+                          self.rows[keep], self.affine, self.coefficients)  # fmt: skip
+
     def rows_at(self, position, rotation) -> np.ndarray:
         """Whitened rows of a sensor at ``position`` (affine kinds only)."""
         A0, A1, A2, A3 = self.coefficients[tuple(rotation)]
@@ -148,6 +154,6 @@ def sensor_table(kind: str, name: str, position, rotation, options: dict) -> dic
     table = {"type": kind, "name": name, **options}
     if REGISTRY[kind].position_required:
         table["position"] = [float(v) for v in position]
-    if any(k.name == "rotation" for k in REGISTRY[kind].keys) and any(rotation):
+    if REGISTRY[kind].mounted and any(rotation):
         table["rotation"] = [float(v) for v in rotation]
     return table

@@ -66,7 +66,7 @@ class Problem:
     criterion: str
 
     @classmethod
-    def build(cls, states, targets, base_rows, cand_rows, criterion: str) -> "Problem":
+    def build(cls, states, targets, base_rows, cand_rows, criterion: str) -> Problem:
         norms = np.sqrt((base_rows**2).sum(axis=0) + (cand_rows**2).sum(axis=(0, 1)))
         keep = [j for j, s in enumerate(states) if norms[j] > 0 or s in targets]
         scale = np.where(norms[keep] > 0, norms[keep], 1.0)

@@ -48,20 +48,36 @@ class Reach:
     saturated: int
 
 
-def buyable() -> tuple:
+def buyable(physical: bool = True) -> tuple:
     """Kinds a designer can add, in registry order (a pseudo-sensor that
-    holds only at rest, the zero-rate assertion, is not a part)."""
-    return tuple(name for name, kind in REGISTRY.items() if not kind.needs_rest)
+    holds only at rest, the zero-rate assertion, is not a part); for the
+    emission view (``physical`` false) only kinds it has rows for."""
+    return tuple(name for name, kind in REGISTRY.items() if not kind.needs_rest and (physical or kind.linear))
+
+
+def single_ray(kind: str, options: dict) -> bool:
+    """A mounted part with one reading along its x axis (a rangefinder's ray)."""
+    k = REGISTRY[kind]
+    return k.mounted and not k.selectable_axes and len(k.row_labels(options)) == 1
+
+
+def option_sets(kind: str, n: int, options: dict | None, seed: int) -> list:
+    """The options of ``n`` sensors of ``kind``: the given ones, and each
+    sensor its own seeded value of a required key without a default (a
+    range sensor its own beacon).  The same for feasibility and placement."""
+    rng = np.random.default_rng([SEED, seed, list(REGISTRY).index(kind), 1])
+    return [usual_options(kind, rng) | dict(options or {}) for _ in range(n)]
 
 
 def generic_sensors(layout, kind: str, n: int, options: dict | None, seed: int) -> tuple:
     """``n`` sensors of ``kind`` at seeded random points and rotations."""
     rng = np.random.default_rng([SEED, seed, n, list(REGISTRY).index(kind)])
     tables = []
-    takes_rotation = any(k.name == "rotation" for k in REGISTRY[kind].keys)
-    for i in range(n):
-        opts = usual_options(kind, rng) | dict(options or {})
-        rotation = tuple(rng.uniform(-180, 180, 3)) if takes_rotation else (0.0, 0.0, 0.0)
+    down = 1.0 if layout.frame == "FLU" else -1.0
+    for i, opts in enumerate(option_sets(kind, n, options, seed)):
+        rotation = tuple(rng.uniform(-180, 180, 3)) if REGISTRY[kind].mounted else (0.0, 0.0, 0.0)
+        if single_ray(kind, opts):  # a ray must meet the floor: pitched 30 to 80 degrees down
+            rotation = (rotation[0], down * rng.uniform(30, 80), rotation[2])
         tables.append(sensor_table(kind, f"suggest_generic{i}", rng.uniform(-1, 1, 3), rotation, opts))
     return sensors_of(layout, tables)
 
@@ -71,12 +87,12 @@ def reach(layout, view, kind: str, targets: tuple, options: dict | None = None, 
     """The fewest generic sensors of ``kind`` that make ``targets`` observable
     in ``view`` (an object of :data:`observa.analysis.views.VIEWS`)."""
     per_target = {t: None for t in targets}
-    last_rank = view.analyze(layout, seed=seed, compare=False)[0].rank
+    last_rank = view.analyze(layout, seed=seed, compare=False, condition_seconds=0)[0].rank
     count = None
     n = 0
     for n in range(1, limit + 1):
         lay = with_sensors(layout, generic_sensors(layout, kind, n, options, seed))
-        report = view.analyze(lay, seed=seed, compare=False)[0]
+        report = view.analyze(lay, seed=seed, compare=False, condition_seconds=0)[0]
         for t in targets:
             if per_target[t] is None and t in report.observable:
                 per_target[t] = n

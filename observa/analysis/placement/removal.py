@@ -1,83 +1,103 @@
 """Taking sensors off: what losing each one costs.
 
 Each sensor is removed in turn and the rest read by the view's verdicts
-(targets lost) and by the criterion on the targets' information (what the
-removal costs); a sensor is removable when its removal loses no target.
-The best ``N`` to drop are taken one at a time, each the cheapest removal
-that loses no target from what is left.
+(targets lost: observable with the sensor and not without it), by the
+criterion on the targets' information (what the removal costs) and by the
+view's σ of the reduced layout (with a duration, the bound over time); a
+sensor is removable when its removal loses no target.  The best ``N`` to
+drop are taken one at a time, each the cheapest removal that loses no
+target from what is left.
 """
 
 from __future__ import annotations
 
-from dataclasses import replace
+from dataclasses import dataclass, replace
 
 import numpy as np
 
+from observa.analysis.placement.common import (
+    Removal,
+    operating_points,
+    snapshot,
+    whiten,
+)
 from observa.analysis.placement.criteria import Problem
+from observa.analysis.placement.rows import matrix
 
 
-def _without(layout, names):
+@dataclass(frozen=True)
+class Setting:
+    """How one layout is read: the view, the targets, the criterion, the
+    seed, and with ``duration`` the motion and rate of the bound over time."""
+
+    view: object
+    targets: tuple
+    criterion: str
+    seed: int = 0
+    duration: float | None = None
+    motion: str = "excite"
+    rate: float | None = None
+
+    @property
+    def how(self) -> str:
+        if not self.view.physical:
+            return "emission"
+        return "window" if self.view.over_time and self.duration is None else "points"
+
+
+def without(layout, names):
     return replace(layout, sensors=tuple(s for s in layout.sensors if s.name not in names))
 
 
-def _cost(layout, view, targets, criterion, seed, where):
-    """``(criterion, {target: σ})`` of ``layout``; ``where``: (duration, motion, rate)."""
-    from observa.analysis.placement import operating_points
-    from observa.analysis.placement.rows import matrix
-
-    points = operating_points(layout, view, seed, *where)
-
-    states, _, H, noise = matrix(layout, view.physical, points)
-    W = H / np.where(noise > 0, noise, 1e-3 * noise[noise > 0].min(initial=1.0))[:, None]
-    present = [t for t in targets if t in states]
-    if len(present) < len(targets):
-        return -np.inf, {t: None for t in targets}
-    problem = Problem.build(states, targets, W, np.zeros((0, 1, len(states))), criterion)
-    F = problem.base
-    var = problem.variances(F)
-    return problem.of([]), {t: float(np.sqrt(max(v, 0.0))) for t, v in zip(targets, var)}
+def criterion_of(layout, at: Setting) -> float:
+    """The criterion of ``layout``'s own information on the targets."""
+    points = operating_points(layout, at.view, at.seed, at.duration, at.motion, at.rate)
+    states, _, H, noise = matrix(layout, at.how, points)
+    if any(t not in states for t in at.targets):
+        return -np.inf
+    return Problem.build(states, at.targets, whiten(H, noise), np.zeros((0, 1, len(states))), at.criterion).of([])
 
 
-def rank_removals(layout, view, targets, criterion, drop, seed, duration=None, motion="excite", rate=None,
-                  progress=None):  # fmt: skip
+def rank_removals(layout, at: Setting, *, drop: int | None = None, progress=None) -> tuple:
     """``(removals, removable names, names to drop)``; removals sorted by
     cost, the cheapest first.  ``progress(fraction)``: called per sensor."""
-    from observa.analysis.placement import Removal
-
-    points = (duration, motion, rate)
-    full, _ = _cost(layout, view, targets, criterion, seed, points)
+    targets = at.targets
+    full = criterion_of(layout, at)
+    seen = set(at.view.analyze(layout, seed=at.seed, compare=False, condition_seconds=0)[0].observable)
     out = []
+    total = len(layout.sensors) + (drop or 0)
     for i, s in enumerate(layout.sensors):
         if progress:
-            progress(i / (len(layout.sensors) + (drop or 0)))
+            progress(i / total)
         if len(layout.sensors) == 1:
             break
-        rest = _without(layout, {s.name})
-        got = view.analyze(rest, seed=seed, compare=False)[0].observable
-        loses = tuple(t for t in targets if t not in got)
-        value, sigma = _cost(rest, view, targets, criterion, seed, points)
-        loss = float("inf") if loses else float(full - value)
-        out.append(Removal(s.name, s.type, loses, loss, {t: (None if t in loses else sigma[t]) for t in targets}))
-    out.sort(key=lambda r: (r.criterion_loss, [x.name for x in layout.sensors].index(r.name)))
+        rest = without(layout, {s.name})
+        after = snapshot(rest, at.view, targets, at.seed, at.duration, at.motion, at.rate)
+        loses = tuple(t for t in targets if t in seen and t not in after.observable)
+        loss = float("inf") if loses else float(full - criterion_of(rest, at))
+        sigma = {t: (None if t in loses else after.sigma[t]) for t in targets}
+        out.append(Removal(s.name, s.type, loses, loss, sigma))
+    order = [x.name for x in layout.sensors]
+    out.sort(key=lambda r: (r.criterion_loss, order.index(r.name)))
     removable = tuple(r.name for r in out if not r.loses)
     dropped: list = []
     current = layout
     for j in range(drop or 0):
         if progress:
-            progress((len(layout.sensors) + j) / (len(layout.sensors) + drop))
+            progress((len(layout.sensors) + j) / total)
         best = None
         for s in current.sensors:
             if len(current.sensors) == 1:
                 break
-            rest = _without(current, {s.name})
-            got = view.analyze(rest, seed=seed, compare=False)[0].observable
-            if any(t not in got for t in targets):
+            rest = without(current, {s.name})
+            got = at.view.analyze(rest, seed=at.seed, compare=False, condition_seconds=0)[0].observable
+            if any(t in seen and t not in got for t in targets):
                 continue
-            value, _ = _cost(rest, view, targets, criterion, seed, points)
+            value = criterion_of(rest, at)
             if best is None or value > best[0]:
                 best = (value, s.name)
         if best is None:
             break
         dropped.append(best[1])
-        current = _without(current, {best[1]})
+        current = without(current, {best[1]})
     return tuple(out), removable, tuple(dropped)

@@ -1,8 +1,11 @@
 """The rows of a layout and of candidate sensors, from the model machinery.
 
 Every matrix here is one the views build: the physical model's Jacobian at
-each operating point (local view: one point; over time: points along the
-motion, stacked), or the emission matrix.  Candidates are added to a copy
+the operating point (local view), the dynamic view's window (each reading's
+rows ``J_k Φ_k`` over the start state, with the unknown input increments
+as extra nuisance columns: the information with the inputs projected out,
+as the view's matrix is), the Jacobians at points along a motion, stacked
+(``--duration``: a proxy for the bound over time), or the emission matrix.  Candidates are added to a copy
 of the layout as ordinary sensors, and their rows are read off by the
 measurement names.
 """
@@ -13,7 +16,14 @@ from dataclasses import replace
 
 import numpy as np
 
-from observa.analysis.placement.candidates import AFFINE_RTOL, CHUNK, PROBE, Candidates, sensor_table
+from observa.analysis.placement.candidates import (
+    AFFINE_RTOL,
+    CHUNK,
+    PROBE,
+    Candidates,
+    sensor_table,
+)
+from observa.analysis.placement.common import PlacementInputError, whiten
 from observa.layout import Layout, layout_from_dict
 from observa.sensors import REGISTRY
 
@@ -28,19 +38,72 @@ def with_sensors(layout: Layout, sensors: tuple) -> Layout:
     return replace(layout, sensors=tuple(layout.sensors) + tuple(sensors))
 
 
-def matrix(layout: Layout, physical: bool, points) -> tuple:
-    """``(states, measurements, H, noise)``: the view's rows of ``layout``,
-    stacked over the operating ``points`` (physical) or the emission matrix."""
-    if physical:
-        from observa.model.physical import PhysicalModel
+#: How a layout's rows are read: the emission matrix, the Jacobians at the
+#: operating points stacked, or the dynamic view's window from the first point.
+HOWS = ("emission", "points", "window")
+#: The motion model's unknown inputs (the dynamic view projects them out).
+INPUTS = ("a_x", "a_y", "a_z", "alpha_x", "alpha_y", "alpha_z")
 
-        model = PhysicalModel.of(layout)
-        H = np.vstack([model.jacobian(np.asarray(x, float)) for x in points])
-        return model.states, model.measurements * len(points), H, np.tile(model.noise, len(points))
-    from observa.model.emission import build_emission
 
-    model = build_emission(layout, layout.centripetal)
-    return model.states, model.measurements, model.numeric(), model.noise
+def matrix(layout: Layout, how: str, points) -> tuple:
+    """``(states, measurements, H, noise)``: the rows of ``layout`` read
+    ``how`` (one of :data:`HOWS`) at the operating ``points``."""
+    if how == "emission":
+        from observa.model.emission import build_emission
+
+        model = build_emission(layout, layout.centripetal)
+        return model.states, model.measurements, model.numeric(), model.noise
+    from observa.model.physical import PhysicalModel
+
+    model = PhysicalModel.of(layout)
+    if how == "window":
+        states, H = window_matrix(model, np.asarray(points[0], float))
+        steps = H.shape[0] // len(model.measurements)
+        return states, model.measurements * steps, H, np.tile(model.noise, steps)
+    H = np.vstack([model.jacobian(np.asarray(x, float)) for x in points])
+    return model.states, model.measurements * len(points), H, np.tile(model.noise, len(points))
+
+
+def window_matrix(model, x: np.ndarray) -> tuple:
+    """``(states, H)``: the dynamic view's window from ``x`` (its steps and
+    spacing, the Euler motion step), reading ``k``'s rows ``J_k M_k`` over
+    the start state and every input increment (``M_k = [Φ_k, C_1k, ...]``,
+    ``C_jk`` how the input entering after step ``j`` reaches step ``k``).
+    With the increments as nuisance without a prior, the information on
+    the start state is the view's matrix's (inputs projected out), and it
+    adds up over readings, as the search needs."""
+    from observa.analysis.views.physical import WINDOW_DT, WINDOW_STEPS
+    from observa.model.physical import motion_step
+
+    n = len(x)
+    inputs = [model.states.index(s) for s in INPUTS]
+    q = len(inputs)
+    M = np.zeros((n, n + q * (WINDOW_STEPS - 1)))
+    M[:, :n] = np.eye(n)
+    blocks = []
+    for k in range(WINDOW_STEPS):
+        blocks.append(model.jacobian(x) @ M)
+        x, Fk = motion_step(x, WINDOW_DT, scheme="euler")
+        M = Fk @ M
+        if k < WINDOW_STEPS - 1:
+            M[inputs, n + k * q + np.arange(q)] += 1.0
+    names = tuple(f"input{k + 1}.{s}" for k in range(WINDOW_STEPS - 1) for s in INPUTS)
+    return tuple(model.states) + names, np.vstack(blocks)
+
+
+def _plain(value):
+    """A sensor option as the reader takes it (lists, not tuples)."""
+    return [_plain(v) for v in value] if isinstance(value, (list, tuple)) else value
+
+
+def table_of(sensor) -> dict:
+    """The ``[[sensors]]`` table of a sensor the reader has read (its name left out)."""
+    kind = REGISTRY[sensor.type]
+    table = sensor_table(sensor.type, "", sensor.position, sensor.rotation, {k: _plain(v) for k, v in sensor.options})
+    del table["name"]
+    if kind.selectable_axes:
+        table["axes"] = list(sensor.axes)
+    return table
 
 
 def owner(measurement: str) -> str:
@@ -49,15 +112,17 @@ def owner(measurement: str) -> str:
 
 
 def candidate_rows(layout: Layout, kind: str, options: dict, positions: np.ndarray, rotations: tuple,
-                   physical: bool, points, rng: np.random.Generator) -> tuple:  # fmt: skip
+                   how: str, points, rng: np.random.Generator) -> tuple:  # fmt: skip
     """``(states, base rows, base noise, Candidates)``: the layout's own rows and
     every candidate's, whitened (each row divided by its reading's σ), over
-    the states of the layout with one such sensor added."""
+    the states of the layout with one such sensor added.  A candidate whose
+    rows are not finite (a rangefinder looking away from the floor) keeps
+    them: the caller drops it (:meth:`Candidates.finite`)."""
     distinct = sorted(set(rotations))
     probes = []
     for r in distinct:  # four probes a rotation: the origin and the unit points
         probes += [(p, r) for p in (np.zeros(3), *np.eye(3), rng.uniform(-1, 1, 3))]
-    states, base, base_noise, rows = _rows_of(layout, kind, options, probes, physical, points)
+    states, base, base_noise, rows = _rows_of(layout, kind, options, probes, how, points)
     coefficients, affine = {}, REGISTRY[kind].position_required
     for j, r in enumerate(distinct):
         R0, Rx, Ry, Rz, Rc = rows[5 * j : 5 * j + 5]
@@ -65,7 +130,8 @@ def candidate_rows(layout: Layout, kind: str, options: dict, positions: np.ndarr
         coefficients[r] = A
         p = probes[5 * j + 4][0]
         guess = A[0] + p[0] * A[1] + p[1] * A[2] + p[2] * A[3]
-        if np.abs(guess - Rc).max() > AFFINE_RTOL * max(np.abs(Rc).max(), 1e-300):
+        if not np.isfinite(np.stack(rows[5 * j : 5 * j + 5])).all() \
+                or np.abs(guess - Rc).max() > AFFINE_RTOL * max(np.abs(Rc).max(), 1e-300):
             affine = False
     if not REGISTRY[kind].position_required:
         out = np.stack([coefficients[r][0] for r in rotations])
@@ -79,23 +145,27 @@ def candidate_rows(layout: Layout, kind: str, options: dict, positions: np.ndarr
         parts = []
         for start in range(0, len(positions), CHUNK):
             chunk = list(zip(positions[start : start + CHUNK], rotations[start : start + CHUNK]))
-            parts.append(_rows_of(layout, kind, options, chunk, physical, points)[3])
+            parts.append(_rows_of(layout, kind, options, chunk, how, points)[3])
         out = np.concatenate(parts)
     cands = Candidates(kind, dict(options), np.asarray(positions, float), tuple(rotations), out,
                        affine and REGISTRY[kind].position_required, coefficients if affine else {})  # fmt: skip
     return states, base, base_noise, cands
 
 
-def _rows_of(layout, kind, options, placed, physical, points):
+def _rows_of(layout, kind, options, placed, how, points):
     tables = [sensor_table(kind, f"{PROBE}{i}", p, r, options) for i, (p, r) in enumerate(placed)]
     added = sensors_of(layout, tables)
-    states, names, H, noise = matrix(with_sensors(layout, added), physical, points)
-    W = H / np.where(noise > 0, noise, 1e-3 * noise[noise > 0].min(initial=1.0))[:, None]
+    states, names, H, noise = matrix(with_sensors(layout, added), how, points)
+    W = whiten(H, noise)
     who = [owner(m) for m in names]
     base = [k for k, w in enumerate(who) if not w.startswith(PROBE)]
     groups = {}
     for k, w in enumerate(who):
         if w.startswith(PROBE):
             groups.setdefault(int(w[len(PROBE):].split("_")[0]), []).append(k)
+    missing = [i for i in range(len(placed)) if i not in groups]
+    if missing:
+        raise PlacementInputError(f"a {kind} sensor has no rows in this view (not polynomial in the emission "
+                                  "view's feature states); judge it in the local or dynamic view", "view")  # fmt: skip
     rows = np.stack([W[groups[i]] for i in range(len(placed))])
     return states, W[base], noise[base], rows

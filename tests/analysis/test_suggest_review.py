@@ -1,0 +1,104 @@
+"""``suggest`` on the cases an independent review found wrong: crashes,
+placements that do not reach, the dynamic view's information, removals."""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+
+from observa.analysis.placement import PlacementInputError, suggest
+from observa.analysis.placement.removal import Setting, rank_removals
+from observa.analysis.placement.rows import matrix
+from observa.analysis.views import VIEWS
+from observa.layout import layout_from_dict
+
+BOX = {"box": {"min": [-0.5, -0.3, -0.2], "max": [0.5, 0.3, 0.2]}}
+IMU = [{"type": "accelerometer", "name": "imu_acc", "position": [0.0, 0.0, 0.0]},
+       {"type": "gyroscope", "name": "imu_gyro"}]  # fmt: skip
+
+
+def lay(sensors, mounting=None):
+    return layout_from_dict({"sensors": sensors, **({"mounting": mounting} if mounting else {})})
+
+
+def test_a_bound_over_time_and_a_kind_without_emission_rows_are_refused_in_the_emission_view():
+    imu = lay(IMU, BOX)
+    with pytest.raises(PlacementInputError, match="not in the emission view") as e:
+        suggest(imu, VIEWS["emission"], duration=2.0)
+    assert e.value.about == "duration"
+    for kind in ("range", "landmark", "rangefinder"):
+        with pytest.raises(PlacementInputError, match="not polynomial in the emission view") as e:
+            suggest(imu, VIEWS["emission"], add=kind)
+        assert e.value.about == "kind"
+
+
+def test_a_rangefinder_is_placed_looking_down_and_reaches_its_targets():
+    s = suggest(lay(IMU, BOX), VIEWS["local"], add="rangefinder", step=0.5)
+    assert s.feasible and s.reason is None and s.added
+    assert set(s.targets) <= set(s.after.observable)
+    from observa.model.kinematics import rotation_zyx
+
+    for a in s.added:  # FLU: the ray (the sensor's x axis) looks downwards
+        assert rotation_zyx(*a.rotation)[2, 0] < -0.1, a.rotation
+
+
+def test_options_the_search_sets_itself_are_refused():
+    for key in ("type", "name", "position", "rotation"):
+        with pytest.raises(PlacementInputError, match="set by the search") as e:
+            suggest(lay(IMU, BOX), VIEWS["local"], add="depth", options={key: "x" if key != "position" else [0, 0, 0]})
+        assert e.value.about == "options"
+
+
+def test_coplanar_candidates_are_said_not_to_reach_instead_of_being_reported():
+    flat = lay([{"type": "depth", "position": p} for p in ([0.5, 0.1, 0], [-0.5, 0.15, 0], [0.1, -0.2, 0])],
+               {"points": [[0.2, 0.1, 0.0], [0.3, -0.1, 0.0], [-0.2, 0.0, 0.0]]})  # fmt: skip
+    s = suggest(flat, VIEWS["emission"], add="depth")
+    assert not s.feasible and s.bound_gap is None and "lie in a plane" in s.reason
+    assert "R33" not in s.after.observable
+
+
+def test_each_range_sensor_gets_its_own_beacon_and_the_placement_reaches_the_position():
+    s = suggest(lay(IMU + [{"type": "magnetometer", "name": "mag"}], BOX), VIEWS["local"], add="range",
+                targets=("p_x", "p_y", "p_z"), step=0.5)  # fmt: skip
+    beacons = {tuple(a.options["beacon"]) for a in s.added}
+    assert s.count == s.reaches[0].count == len(s.added) == len(beacons) and s.feasible and set(s.targets) <= set(s.after.observable)
+    assert all(a.invented == ("beacon",) for a in s.added)
+
+
+def test_dynamic_removal_sigma_is_the_views_and_the_window_information_has_its_rank():
+    depths = [{"type": "depth", "name": f"d{i}", "position": p}
+              for i, p in enumerate(([0.5, 0.1, -0.1], [-0.5, 0.15, 0.0], [0.1, -0.2, 0.1]))]  # fmt: skip
+    layout = lay(IMU + depths)
+    view = VIEWS["dynamic"]
+    targets = ("p_z", "roll", "pitch")
+    removals, _, _ = rank_removals(layout, Setting(view, targets, "d"))
+    for r in removals:
+        rest = layout_from_dict({"sensors": [s for s in IMU + depths if s["name"] != r.name]})
+        sigma = view.analyze(rest, compare=False, sigma=True)[0].sigma
+        for t in targets:
+            if r.sigma[t] is not None:
+                assert r.sigma[t] == pytest.approx(sigma[t], rel=1e-9)
+    # with the input increments nuisance, the window's information on the start state has the view's rank
+    from observa.model.physical import PhysicalModel, random_state
+
+    _, _, H, _ = matrix(layout, "window", [random_state(PhysicalModel.of(layout), 0)])
+    n = len(PhysicalModel.of(layout).states)
+    U, sv, _ = np.linalg.svd(H[:, n:], full_matrices=False)
+    Q = U[:, sv > 1e-9 * sv[0]]
+    O = H[:, :n] - Q @ (Q.T @ H[:, :n])
+    norms = np.linalg.norm(H[:, :n], axis=0)
+    O = O / np.where(norms > 0, norms, 1.0)
+    sv = np.linalg.svd(O, compute_uv=False)
+    assert int(np.sum(sv > 1e-7 * sv[0])) == view.analyze(layout, compare=False)[0].rank
+
+
+def test_a_removal_loses_only_targets_it_made_observable():
+    sensors = [{"type": "depth", "name": n, "position": p} for n, p in
+               (("d1", [0.5, 0.1, -0.1]), ("d2", [-0.5, 0.15, -0.08]), ("d3", [0.1, -0.2, -0.12]),
+                ("d4", [0.1, 0.2, 0.12]))] + [{"type": "gyroscope", "name": "gyro"}]  # fmt: skip
+    s = suggest(lay(sensors), VIEWS["emission"], targets=("p_z", "R33", "w_x"), remove=0)
+    lost = {r.name: r.loses for r in s.removals}
+    assert lost["gyro"] == ("w_x",) and all("w_x" not in v for k, v in lost.items() if k != "gyro")
+    # a state never observable is lost by no one
+    s = suggest(lay(sensors[:4]), VIEWS["emission"], targets=("p_z", "R33", "R11"), remove=0)
+    assert all("R11" not in r.loses for r in s.removals)
