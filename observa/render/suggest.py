@@ -9,6 +9,7 @@ from math import comb
 from observa.render.terminal import out
 from observa.render.text import escape
 from observa.report.units import ANGLES, shown_unit, shown_value
+from observa.sensors import REGISTRY
 
 #: A search shows its progress bar once it has run this long (seconds).
 AFTER = 1.0
@@ -64,7 +65,9 @@ def summary(s) -> str:
     if s.reason:
         return f"{s.layout}: {s.reason}"
     if s.added:
-        where = "; ".join(f"{a.name} at ({', '.join(f'{v:.3f}' for v in a.position)}) m" for a in s.added)
+        placed = REGISTRY[s.added[0].type].position_required
+        where = "; ".join(a.name + (f" at ({', '.join(f'{v:.3f}' for v in a.position)}) m" if placed else "")
+                          for a in s.added)  # fmt: skip
         gap = f"; bound gap {s.bound_gap:.4f}" if s.bound_gap is not None else ""
         if s.bound_method == "exhaustive":
             gap = "; the best of the candidates"
@@ -117,16 +120,23 @@ def render_suggest(s, quiet: bool = False) -> None:
             con.print(f"[bold]Add {what}[/bold] to {escape(s.layout)} for {escape(targets)} ({s.view} view):")
         table = Table()
         table.add_column("name", no_wrap=True)
-        for c in ("x m", "y m", "z m"):
+        placed = REGISTRY[s.added[0].type].position_required
+        for c in ("x m", "y m", "z m") if placed else ():
             table.add_column(c, justify="right", no_wrap=True)
         rotated = any(any(a.rotation) for a in s.added)
         if rotated:
             for c in ("roll°", "pitch°", "yaw°"):
                 table.add_column(c, justify="right", no_wrap=True)
         for a in s.added:
-            cells = [f"{v:.3f}" for v in a.position] + ([f"{v:.1f}" for v in a.rotation] if rotated else [])
+            cells = ([f"{v:.3f}" for v in a.position] if placed else []) \
+                + ([f"{v:.1f}" for v in a.rotation] if rotated else [])
             table.add_row(escape(a.name), *cells)
         con.print(table)
+        for a in s.added:
+            for key in a.invented:
+                con.print(f"{escape(a.name)} {escape(key)}: {escape(_option(a.options[key]))} m (seeded)")
+        if any(a.invented for a in s.added):
+            con.print("seeded: chosen in general position; write the real ones into the layout")
     elif not s.reason and (s.asked or not s.removals):
         con.print(f"[bold]{escape(s.layout)}[/bold]: {escape(lead(s))} ({s.view} view, general position)")
     for line in sentences(s) if (not s.feasible and not s.reason) or s.needs_mounting else ():
@@ -134,49 +144,87 @@ def render_suggest(s, quiet: bool = False) -> None:
     if s.needs_mounting:
         con.print("each needs a position: give the layout a [mounting] box or points to place them, "
                   "e.g. [mounting] box = { min = [-0.5, -0.3, -0.2], max = [0.5, 0.3, 0.2] }", markup=False)
-    if s.after is not None:
-        table = Table()
-        table.add_column("target", no_wrap=True)
-        table.add_column("unit", no_wrap=True)
-        table.add_column("σ before", justify="right", no_wrap=True)
-        table.add_column("σ after", justify="right", no_wrap=True)
-        for t in s.targets:
-            unit = shown_unit(t) if t in ANGLES else s.units.get(t, "")
-            table.add_row(escape(t), escape(unit), _number(shown_value(t, s.before.sigma.get(t))),
-                          _number(shown_value(t, s.after.sigma.get(t))))  # fmt: skip
-        con.print(f"rank {s.before.rank} → {s.after.rank}; Cramér–Rao σ ({_over(s)}; — : not observable)")
-        con.print(table)
-        n = len(s.targets)
-        if s.bound_method == "exhaustive":
-            sets = comb(len(s.candidates) * max(1, s.rotations_tried), len(s.added))
-            con.print(f"the best {'set' if len(s.added) > 1 else 'one'} of the candidates: every one of the "
-                      f"{sets:,} {'sets' if len(s.added) > 1 else 'candidates'} tried")
-        elif s.bound_gap is not None:
-            con.print(f"bound gap {s.bound_gap:.4f}: the chosen candidates reach at least this fraction of the "
-                      f"best set of them (n-th root of det S over the Joshi–Boyd relaxation's bound, n = {n})")
-        refined = ""
-        if s.refined is not None and (s.criterion != "d" or math.exp(s.refined / n) >= 1.00005):
-            gain = f"det S × {math.exp(s.refined / n):.4f}^n" if s.criterion == "d" else f"+{s.refined:.3g}"
-            refined = f"; then moved inside the box, {gain}"
-        con.print(f"{len(s.candidates)} candidate points"
-                  + (f" × {s.rotations_tried} directions" if s.rotations_tried > 1 else "")
-                  + f"; criterion {s.criterion}{refined}.")
-    if s.removals:
-        table = Table(title="what taking each sensor off costs", title_justify="left")
-        table.add_column("sensor", no_wrap=True)
-        table.add_column("loses", no_wrap=False)
-        table.add_column("cost", justify="right", no_wrap=True)
-        for r in s.removals:
-            table.add_row(escape(r.name), escape(", ".join(r.loses) or "nothing"), _number(r.criterion_loss))
+    if s.added or not s.removals:
+        _sigmas(con, s)
+        _removals(con, s)
+    else:
+        _removals(con, s)
+        _sigmas(con, s)
+    _notes(con, s)
+
+
+def _sigmas(con, s) -> None:
+    from rich.table import Table
+
+    if s.after is None:
+        return
+    table = Table()
+    table.add_column("target", no_wrap=True)
+    table.add_column("unit", no_wrap=True)
+    table.add_column("σ before", justify="right", no_wrap=True)
+    table.add_column("σ after", justify="right", no_wrap=True)
+    for t in s.targets:
+        unit = shown_unit(t) if t in ANGLES else s.units.get(t, "")
+        table.add_row(escape(t), escape(unit), _number(shown_value(t, s.before.sigma.get(t))),
+                      _number(shown_value(t, s.after.sigma.get(t))))  # fmt: skip
+    con.print(f"rank {s.before.rank} → {s.after.rank}; Cramér–Rao σ ({_over(s)}; — : not observable)")
+    con.print(table)
+    n = len(s.targets)
+    if s.bound_method == "exhaustive":
+        sets = comb(s.candidate_count, len(s.added))
+        con.print(f"the best {'set' if len(s.added) > 1 else 'one'} of the candidates: every one of the "
+                  f"{sets:,} {'sets' if len(s.added) > 1 else 'candidates'} tried")
+    elif s.bound_gap is not None:
+        con.print(f"bound gap {s.bound_gap:.4f}: the chosen candidates reach at least this fraction of the "
+                  f"best set of them (n-th root of det S over the Joshi–Boyd relaxation's bound, n = {n})")
+    refined = ""
+    if s.refined is not None and (s.criterion != "d" or math.exp(s.refined / n) >= 1.00005):
+        gain = f"det S × {math.exp(s.refined / n):.4f}^n" if s.criterion == "d" else f"+{s.refined:.3g}"
+        refined = f"; then moved inside the box, {gain}"
+    if not s.added:
+        return
+    con.print(f"{len(s.candidates)} candidate points"
+              + (f" × {s.rotations_tried} directions" if s.rotations_tried > 1 else "")
+              + f"; criterion {s.criterion}{refined}.")
+
+
+def _removals(con, s) -> None:
+    from rich.table import Table
+
+    targets = ", ".join(s.targets)
+    if not s.removals:
+        return
+    table = Table(title="what taking each sensor off costs", title_justify="left")
+    table.add_column("sensor", no_wrap=True)
+    table.add_column("loses", no_wrap=False)
+    table.add_column("cost", justify="right", no_wrap=True)
+    for r in s.removals:
+        table.add_row(escape(r.name), escape(", ".join(r.loses) or "nothing"), _number(r.criterion_loss))
+    if s.added:
         con.print(table)
         con.print(f"removable (no target lost): {escape(', '.join(s.removable) or 'none')}")
         if s.drop:
             con.print(f"[bold]drop {escape(', '.join(s.drop))}[/bold]")
-        con.print(f"cost: the criterion {s.criterion} lost (d: nats of log det); targets: {escape(targets)}")
-    _notes(con, s)
+    else:  # the answer first
+        if s.drop:
+            con.print(f"[bold]drop {escape(', '.join(s.drop))}[/bold]")
+        con.print(f"removable (no target lost): {escape(', '.join(s.removable) or 'none')}")
+        con.print(table)
+    con.print(f"cost: the criterion {s.criterion} lost (d: nats of log det); targets: {escape(targets)}")
+
+
+def _option(value) -> str:
+    if isinstance(value, (list, tuple)) and value and isinstance(value[0], (list, tuple)):
+        return " ".join(_option(v) for v in value)
+    if isinstance(value, (list, tuple)):
+        return "(" + ", ".join(f"{v:.3g}" for v in value) + ")"
+    return str(value)
 
 
 def _notes(con, s) -> None:
+    if s.proxy and (s.added or s.removals):
+        con.print("note: the search and the costs read the Jacobians at points along the motion, a proxy for the "
+                  "bound over time; the σ are the bound over time")  # fmt: skip
     for w in s.warnings:
         if w != s.reason:
             con.print(f"note: {escape(w)}")

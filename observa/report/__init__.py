@@ -331,6 +331,8 @@ def suggest_json(s) -> dict:
     degrees, σ in SI units (angles in radians)."""
     import math
 
+    from observa.sensors import REGISTRY
+
     def num(v):
         return float(v) if v is not None and math.isfinite(v) else None
 
@@ -349,7 +351,9 @@ def suggest_json(s) -> dict:
         "helpful_types": list(s.helpful_types),
         "needs": [{"type": r.kind, "count": r.count, "per_target": dict(r.per_target)} for r in s.reaches],
         "pairs": [{"types": [a, b], "counts": [na, nb]} for a, na, b, nb in s.pairs],
-        "added": [{"type": a.type, "name": a.name, "position": list(a.position), "rotation": list(a.rotation)}
+        "added": [{"type": a.type, "name": a.name, "rotation": list(a.rotation), "options": dict(a.options),
+                   "invented": list(a.invented),
+                   "position": list(a.position) if REGISTRY[a.type].position_required else None}
                   for a in s.added],  # fmt: skip
         "removable": list(s.removable),
         "drop": list(s.drop),
@@ -360,11 +364,14 @@ def suggest_json(s) -> dict:
         "criterion_before": num(s.criterion_before),
         "criterion_after": num(s.criterion_after),
         "bound_gap": num(s.bound_gap),
-        "refined_gain": num(s.refined),
+        "refined_gain": None if s.refined is None else (num(s.refined) if abs(s.refined) >= 1e-9 else 0.0),
         "bound_method": s.bound_method,
         "needs_mounting": s.needs_mounting,
-        "candidates": len(s.candidates),
+        "candidates": s.candidate_count,
         "sigma_over": s.over,
+        "search_proxy": s.proxy,
+        "reason": s.reason,
+        "warnings": list(s.warnings),
         "units": {t: s.units.get(t, "") for t in s.targets},
     }
 

@@ -102,3 +102,60 @@ def test_a_removal_loses_only_targets_it_made_observable():
     # a state never observable is lost by no one
     s = suggest(lay(sensors[:4]), VIEWS["emission"], targets=("p_z", "R33", "R11"), remove=0)
     assert all("R11" not in r.loses for r in s.removals)
+
+
+def test_additions_and_drops_together_give_the_sigma_of_the_layout_with_both():
+    sensors = [{"type": "depth", "name": n, "position": p} for n, p in
+               (("d1", [0.5, 0.1, -0.1]), ("d2", [-0.5, 0.15, -0.08]), ("d3", [0.1, -0.2, -0.12]),
+                ("d3_copy", [0.1, -0.2, -0.12]))]  # fmt: skip
+    s = suggest(lay(sensors, BOX), VIEWS["emission"], add="depth", remove=1)
+    assert s.drop == ("d3",) or s.drop == ("d3_copy",)
+    kept = [t for t in sensors if t["name"] not in s.drop] + [a.table() for a in s.added]
+    both = VIEWS["emission"].analyze(lay(kept), compare=False, sigma=True)[0]
+    assert s.after.rank == both.rank == 4
+    assert all(s.after.sigma[t] == pytest.approx(both.sigma[t], rel=1e-12) for t in s.targets)
+
+
+def test_a_kind_that_touches_nothing_determinable_is_told_it_cannot_help():
+    s = suggest(lay(IMU, BOX), VIEWS["local"], add="magnetometer")
+    assert not s.feasible and not s.added and "cannot help" in s.reason
+
+
+def test_a_biased_sensor_a_snapshot_calls_removable_is_flagged():
+    sensors = IMU[:1] + [{"type": "gyroscope", "name": "g", "bias": True}, {"type": "magnetometer", "name": "mag"}]
+    s = suggest(lay(sensors), VIEWS["local"], remove=0, targets=("roll", "pitch"))
+    assert "g" in s.removable and any(w.startswith("g: ") and "dynamic view" in w for w in s.warnings)
+
+
+def test_invented_options_are_shown_and_a_useless_sigma_is_flagged():
+    from observa.report import suggest_json
+
+    s = suggest(lay(IMU, BOX), VIEWS["local"], add="barometer", step=0.5)
+    assert any(w.startswith("roll: σ after above 10°") for w in s.warnings)
+    assert s.after.sigma["roll"] > np.radians(10)
+    s = suggest(lay(IMU + [{"type": "magnetometer", "name": "mag"}], BOX), VIEWS["local"], add="range",
+                targets=("p_x",), step=0.5)  # fmt: skip
+    added = suggest_json(s)["added"]
+    assert all(a["invented"] == ["beacon"] and len(a["options"]["beacon"]) == 3 for a in added)
+
+
+def test_fewer_candidates_than_sensors_asked_is_said_with_the_real_count():
+    three = lay([{"type": "depth", "position": p} for p in ([0.5, 0.1, -0.1], [-0.5, 0.15, 0], [0.1, -0.2, 0.1])],
+                {"points": [[0.2, 0.1, 0.3], [0.3, -0.1, -0.2]]})  # fmt: skip
+    s = suggest(three, VIEWS["emission"], add="depth", count=3)
+    assert len(s.added) == s.count == 2 and s.candidate_count == 2
+    assert any("only 2 of the 3 sensors could be placed" in w for w in s.warnings)
+
+
+def test_a_part_without_a_position_has_none_in_json_and_the_answer_meets_the_schema():
+    import json
+    from pathlib import Path
+
+    from jsonschema import Draft202012Validator
+
+    from observa.report import suggest_json
+
+    data = suggest_json(suggest(lay(IMU, BOX), VIEWS["local"], add="gyroscope"))
+    assert [a["position"] for a in data["added"]] == [None] and data["reason"] is None
+    schema = json.loads((Path(__file__).parents[2] / "observa/report/schemas/suggest.json").read_text())
+    Draft202012Validator(schema).validate(json.loads(json.dumps(data)))

@@ -30,33 +30,12 @@ from math import comb
 
 import numpy as np
 
-from observa.analysis.placement.candidates import (
-    DIRECTIONS,
-    MAX_CANDIDATES,
-    grid,
-    rotation_for,
-)
-from observa.analysis.placement.common import (
-    NEW_NAME,
-    TRACK_POINTS,
-    Added,
-    PlacementInputError,
-    Removal,
-    Snapshot,  # fmt: skip
-    operating_points,
-    snapshot,
-    whiten,
-)
+from observa.analysis.placement.candidates import DIRECTIONS, MAX_CANDIDATES, article, grid, rotation_for
+from observa.analysis.placement.common import (NEW_NAME, TRACK_POINTS, Added, PlacementInputError, Removal, Snapshot,
+                                               operating_points, snapshot, whiten)
 from observa.analysis.placement.criteria import CRITERIA, RIDGE, Problem
-from observa.analysis.placement.feasibility import (
-    MAX_COUNT,
-    Reach,
-    buyable,
-    generic_sensors,
-    option_sets,
-    reach,
-    single_ray,  # fmt: skip
-)
+from observa.analysis.placement.feasibility import (MAX_COUNT, Reach, buyable, generic_sensors, option_sets, reach,
+                                                    single_ray)
 from observa.analysis.placement.removal import Setting, rank_removals, without
 from observa.analysis.placement.rows import (
     INPUTS,
@@ -196,7 +175,7 @@ def _check_inputs(layout, view, add, count, options, criterion, duration) -> Non
     if duration is not None and not (np.isfinite(duration) and duration > 0):
         raise PlacementInputError(f"duration {duration}: a positive number of seconds", "duration")
     if add is not None and not view.physical and not REGISTRY[add].linear:
-        raise PlacementInputError(f"a {add} sensor is not polynomial in the emission view's feature states; "
+        raise PlacementInputError(f"{article(add)} sensor is not polynomial in the emission view's feature states; "
                                   "judge it in the local view", "kind")  # fmt: skip
 
 
@@ -272,7 +251,7 @@ def suggest(layout, view, *, targets=None, add: str | None = None, count: int | 
             if not targets:
                 before = snapshot(layout, view, (), seed, duration, motion, rate)
                 return Suggestion(**common, targets=(), target_rule=rule, asked=add, count=count, feasible=False,
-                                  before=before, reason=f"no {noun_of(add)} reading touches a state this "
+                                  before=before, reason=f"{article(add)}'s readings touch no state this "
                                   "layout determines or could determine with it: it cannot help",
                                   seconds=time.perf_counter() - started)  # fmt: skip
     if not targets:
@@ -328,29 +307,27 @@ def suggest(layout, view, *, targets=None, add: str | None = None, count: int | 
     tell("the layout with them", 0.95)
     after = snapshot(with_sensors(base, sensors_of(base, [a.table() for a in placed.added])), view, targets,
                      seed, duration, motion, rate)  # fmt: skip
-    reason = None
+    reason, short = None, ()
     missed = [t for t in targets if t not in after.observable]
     if len(placed.added) < n:
-        reason = (f"only {len(placed.added)} of the {n} asked could be placed: there are no more candidates; "
-                  "give more points or a finer step")
-    elif missed:
+        short = (f"only {len(placed.added)} of the {n} sensors could be placed: there are only "
+                 f"{placed.candidate_count} candidates; give more points or a finer step")  # fmt: skip
+        short = (short,)
+    if missed:
         plural = "s" if n > 1 else ""
         reason = (f"no set of the candidates makes {', '.join(missed)} observable though {n} such sensor{plural} "
                   "in general position would: the candidate points or directions are too few or lie in a "
                   "plane; give more of them")  # fmt: skip
-    warnings += _useless(targets, after) + ((reason,) if reason else ())
+    warnings += short + _useless(targets, after) + ((reason,) if reason else ())
     tell("done", 1.0)
-    return Suggestion(**{**answer, "feasible": reason is None}, count=n, added=placed.added, after=after,
+    return Suggestion(**{**answer, "feasible": reason is None}, count=len(placed.added), added=placed.added,
+                      after=after,
                       criterion_before=placed.criterion_before, criterion_after=placed.criterion_after,
                       bound_gap=placed.bound_gap if reason is None else None, candidates=placed.points,
                       rotations_tried=placed.directions, candidate_count=placed.candidate_count,
                       affine=placed.affine, refined=placed.refined,
                       bound_method=placed.bound_method if reason is None else None, reason=reason,
                       warnings=warnings, seconds=time.perf_counter() - started)  # fmt: skip
-
-
-def noun_of(kind: str) -> str:
-    return f"{kind} sensor's"
 
 
 def _sharpened(layout, view, kind, n, options, seed, duration, motion, rate) -> tuple:
@@ -450,7 +427,7 @@ def _place(layout, at: Setting, kind, n, options, step, tell) -> Placement:
     if k.position_required:
         m = layout.mounting
         if m is None:
-            raise InputError(f"{layout.source}: [mounting]: placing a {kind} needs a box or points to put it at, "
+            raise InputError(f"{layout.source}: [mounting]: placing {article(kind)} needs a box or points to put it at, "
                              "e.g. [mounting] box = { min = [-0.5, -0.3, -0.2], max = [0.5, 0.3, 0.2] }")
         try:
             points = grid(m.box, step) if m.box is not None else np.array(m.points, float)

@@ -79,6 +79,11 @@ def rotation_for(direction: np.ndarray) -> tuple:
     return (0.0, round(math.degrees(pitch), 9) + 0.0, round(math.degrees(yaw), 9) + 0.0)
 
 
+def article(word: str) -> str:
+    """``word`` with its indefinite article (``an accelerometer``)."""
+    return ("an " if word[:1].lower() in "aeiou" else "a ") + word
+
+
 def usual_options(kind_name: str, rng: np.random.Generator) -> dict:
     """The options a sensor of a kind is tried with: its defaults, and for a
     required key without one (a range's beacon, a camera's landmarks) a
@@ -93,7 +98,7 @@ def usual_options(kind_name: str, rng: np.random.Generator) -> dict:
         elif key.form == "points":
             out[key.name] = [_far_point(rng).tolist() for _ in range(4)]
         else:
-            raise InputError(f"a {kind_name} needs {key.name}: give it as an option")
+            raise InputError(f"{article(kind_name)} needs {key.name}: give it as an option")
     return out
 
 

@@ -23,6 +23,7 @@ from observa.analysis.placement.candidates import (
     Candidates,
     sensor_table,
 )
+from observa.analysis.placement.candidates import article
 from observa.analysis.placement.common import PlacementInputError, whiten
 from observa.layout import Layout, layout_from_dict
 from observa.sensors import REGISTRY
@@ -165,7 +166,7 @@ def _rows_of(layout, kind, options, placed, how, points):
             groups.setdefault(int(w[len(PROBE):].split("_")[0]), []).append(k)
     missing = [i for i in range(len(placed)) if i not in groups]
     if missing:
-        raise PlacementInputError(f"a {kind} sensor has no rows in this view (not polynomial in the emission "
+        raise PlacementInputError(f"{article(kind)} sensor has no rows in this view (not polynomial in the emission "
                                   "view's feature states); judge it in the local or dynamic view", "view")  # fmt: skip
     rows = np.stack([W[groups[i]] for i in range(len(placed))])
     return states, W[base], noise[base], rows
