@@ -63,12 +63,12 @@ def instance(i: int):
             d = rng.normal(size=3)
             beacon = (d / np.linalg.norm(d) * 10.0).round(3).tolist()  # 10 m away, any direction
             part = slice(b * 40 // BEACONS, (b + 1) * 40 // BEACONS)
-            states, W, _, c = candidate_rows(base, kind, {"beacon": beacon}, positions[part], still[part], "points",
+            states, W, c = candidate_rows(base, kind, {"beacon": beacon}, positions[part], still[part], "points",
                                              pts, rng)  # fmt: skip
             rows.append(c.rows)
         rows = np.concatenate(rows)
     else:
-        states, W, _, c = candidate_rows(base, kind, {}, positions, still, "points", pts, rng)
+        states, W, c = candidate_rows(base, kind, {}, positions, still, "points", pts, rng)
         rows = c.rows
     return kind, Problem.build(states, TARGETS[kind], W, rows, "d")
 
@@ -115,7 +115,7 @@ def speed(full: bool = False) -> None:
     from observa.analysis.placement.candidates import grid
 
     points = grid(lay.mounting.box, step)
-    states, W, _, c = candidate_rows(lay, "accelerometer", {}, points, ((0.0, 0.0, 0.0),) * len(points), "points",
+    states, W, c = candidate_rows(lay, "accelerometer", {}, points, ((0.0, 0.0, 0.0),) * len(points), "points",
                                      operating_points(lay, view, 0), rng)  # fmt: skip
     problem = Problem.build(states, s.targets, W, c.rows, "d")
     chosen = swaps(problem, greedy(problem, 4))

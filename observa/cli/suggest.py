@@ -64,7 +64,9 @@ OPTION_OF = {"targets": "--target", "kind": "--add", "options": "--with", "step"
               help="σ from the bound over time along --motion, this many seconds.")
 @click.option("--motion", type=click.Choice(MOTIONS), default="excite", show_default=True,
               help="The trajectory of --duration.")
-@click.option("--seed", type=int, default=0, show_default=True, help="Seed of the operating point and motion.")
+@click.option("--seed", type=int, default=0, show_default=True,
+              help="Seed of the operating point, the generic sensors and the motion (the answer depends on it "
+                   "near a singular point; there is no --at).")
 @click.option("--write", "write_path", default=None, metavar="NEW.toml",
               help="Write the layout with the changes (comments and order kept).")
 @click.option("--plot", "plot_path", default=None, metavar="FILE.png",
@@ -90,8 +92,27 @@ def suggest(layout: str, add: str | None, with_: tuple, targets: tuple, view: st
     from observa.render.suggest import progress_for, render_suggest
 
     kind, count = parse_add(add)
-    lay = load_checked(layout, view, VIEWS)
     names = tuple(t.strip() for group in targets for t in group.split(",") if t.strip())
+    if targets and not names:
+        raise UsageError("--target: name at least one state, e.g. --target yaw")
+    ctx = click.get_current_context()
+    if duration is None and ctx.get_parameter_source("motion") is not click.core.ParameterSource.DEFAULT:
+        raise UsageError("--motion: the trajectory of a bound over time; give --duration too")
+    lay = load_checked(layout, view, VIEWS)
+    if plot_path:  # before the search: a missing matplotlib or format is said at once
+        from observa.render.suggest import check_plot
+
+        try:
+            check_plot(plot_path)
+        except InputError as exc:
+            raise UsageError(str(exc)) from None
+    if write_path:
+        from observa.layout.editing import edited_text
+
+        try:
+            edited_text(layout, (), (), write_path)  # an inline sensors array is refused before the search
+        except InputError as exc:
+            raise UsageError(f"--write {exc}") from None
     bar = None if as_json or quiet else progress_for(sys.stderr)
     try:
         result = run(lay, REGISTERED[view], targets=names or None, add=kind, count=count,
@@ -120,6 +141,6 @@ def suggest(layout: str, add: str | None, with_: tuple, targets: tuple, view: st
         try:
             plot_suggest(result, plot_path)
         except InputError as exc:
-            raise UsageError(f"--plot {exc}") from None
+            raise UsageError(str(exc) if str(exc).startswith("--plot") else f"--plot {exc}") from None
         sys.stderr.write(f"observa: plot written to {plot_path}\n")
     return emit(result, as_json, "suggest", render_suggest, quiet=quiet)

@@ -263,12 +263,6 @@ class SearchBar:
             self.bar.stop()
             self.bar = None
 
-    def __enter__(self):
-        return self
-
-    def __exit__(self, *exc) -> None:
-        self.close()
-
 
 def progress_for(stream, after: float | None = None):
     """A :class:`SearchBar` drawn on ``stream``, or ``None`` when ``stream`` is
@@ -280,19 +274,27 @@ def progress_for(stream, after: float | None = None):
     return SearchBar(Console(file=stream, highlight=False), after)
 
 
+def check_plot(path: str) -> None:
+    """Before a search: matplotlib is there and writes ``path``'s format (an
+    input error otherwise)."""
+    from pathlib import Path
+
+    from observa.errors import InputError
+    from observa.render.plot import pyplot
+
+    plt = pyplot()
+    formats = plt.figure().canvas.get_supported_filetypes()
+    plt.close("all")
+    suffix = Path(path).suffix.lstrip(".").lower()
+    if suffix not in formats:
+        raise InputError(f"--plot {path}: an image format matplotlib writes: {', '.join(sorted(formats))}")
+
+
 def plot_suggest(s, path: str) -> None:
     """Top (x-y) and side (x-z) views of the box, candidates and chosen points."""
-    from observa.errors import InputError
+    from observa.render.plot import pyplot, save
 
-    try:
-        import matplotlib
-
-        matplotlib.use("Agg")
-        import matplotlib.pyplot as plt
-    except ImportError:
-        from observa.render.terminal import PLOT_HINT
-
-        raise InputError(f"the plot {PLOT_HINT}") from None
+    plt = pyplot()
     fig, axes = plt.subplots(1, 2, figsize=(10, 4.2))
     for ax, (i, j, title) in zip(axes, ((0, 1, "top (x, y)"), (0, 2, "side (x, z)"))):
         if s.box is not None:
@@ -309,10 +311,4 @@ def plot_suggest(s, path: str) -> None:
         ax.set_aspect("equal", adjustable="datalim")
     axes[0].legend(fontsize=7)
     fig.suptitle(f"{s.layout}: suggested {s.added[0].type if s.added else 'sensors'}")
-    fig.tight_layout()
-    try:
-        fig.savefig(path, dpi=90)
-    except (OSError, ValueError) as exc:
-        raise InputError(f"{path}: cannot write it ({exc})") from None
-    finally:
-        plt.close(fig)
+    save(fig, path)

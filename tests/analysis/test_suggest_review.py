@@ -68,12 +68,14 @@ def test_each_range_sensor_gets_its_own_beacon_and_the_placement_reaches_the_pos
 def test_dynamic_removal_sigma_is_the_views_and_the_window_information_has_its_rank():
     depths = [{"type": "depth", "name": f"d{i}", "position": p}
               for i, p in enumerate(([0.5, 0.1, -0.1], [-0.5, 0.15, 0.0], [0.1, -0.2, 0.1]))]  # fmt: skip
-    layout = lay(IMU + depths)
+    sensors = IMU + depths
+    layout = lay(sensors)
     view = VIEWS["dynamic"]
     targets = ("p_z", "roll", "pitch")
     removals, _, _ = rank_removals(layout, Setting(view, targets, "d"))
+    assert len(removals) == 5 and any(r.sigma["p_z"] is not None for r in removals)
     for r in removals:
-        rest = layout_from_dict({"sensors": [s for s in IMU + depths if s["name"] != r.name]})
+        rest = layout_from_dict({"sensors": [s for s in sensors if s["name"] != r.name]})
         sigma = view.analyze(rest, compare=False, sigma=True)[0].sigma
         for t in targets:
             if r.sigma[t] is not None:

@@ -62,12 +62,13 @@ def test_a_urdf_layout_written_elsewhere_keeps_its_urdf_and_writing_onto_the_inp
     (src / "box.toml").write_text(text + '\n[mounting]\nbox = { min = [-0.5, -0.3, -0.2], max = [0.5, 0.3, 0.2] }\n')
     (tmp_path / "out").mkdir()
     new = tmp_path / "out" / "new.toml"
-    r = run_cli("suggest", str(src / "box.toml"), "--add", "depth", "--target", "pitch", "--json", "--write", str(new))
+    r = run_cli("suggest", str(src / "box.toml"), "--add", "depth", "--view", "emission", "--json", "--write",
+                str(new))  # fmt: skip
     assert r.returncode == 0, r.stderr
     assert 'urdf = "../robot/robot.urdf"' in new.read_text()
     assert load_layout(new).sensors[-1].name == json.loads(r.stdout)["added"][0]["name"]
     # onto the input itself: the file is replaced whole, and loads
-    r = run_cli("suggest", str(new), "--remove", "1", "--write", str(new))
+    r = run_cli("suggest", str(new), "--view", "emission", "--remove", "1", "--write", str(new))
     assert r.returncode == 0, r.stderr
     assert len(load_layout(new).sensors) == len(load_layout(src / "box.toml").sensors)
 
@@ -93,3 +94,25 @@ def test_remove_with_nothing_determined_is_refused(tmp_path):
                             ("[0.5, 0.1, 0.0]", "[-0.5, 0.15, 0.0]")))
     r = run_cli("suggest", str(flat), "--view", "emission", "--remove")
     assert r.returncode == 2 and "--remove: this layout determines no state in this view" in r.stderr
+
+
+def test_options_are_checked_before_the_search(tmp_path):
+    imu = tmp_path / "imu.toml"
+    imu.write_text(IMU)
+    cases = [
+        (("--add", "depth", "--step", "nan"), "--step: grid step nan: a positive number of metres"),
+        (("--duration", "nan"), "--duration: duration nan: a positive number of seconds"),
+        (("--motion", "excite"), "--motion: the trajectory of a bound over time; give --duration too"),
+        (("--target", ","), "--target: name at least one state"),
+        (("--add", "depth", "--plot", str(tmp_path / "p.xyz")), "an image format matplotlib writes"),
+    ]
+    for args, message in cases:
+        r = run_cli("suggest", str(imu), *args)
+        assert r.returncode == 2 and message in r.stderr and "Traceback" not in r.stderr, (args, r.stderr)
+
+
+def test_a_part_without_a_position_is_shown_without_one():
+    r = run_cli("suggest", str(ROOT / "layouts" / "depth3_box.toml"), "--add", "gyroscope", "--quiet",
+                env={"COLUMNS": "200"})  # fmt: skip
+    assert r.returncode == 0 and r.stdout.startswith("Add one gyroscope for w_x, w_y, w_z: gyroscope_new1")
+    assert " m;" not in r.stdout and "0.000" not in r.stdout

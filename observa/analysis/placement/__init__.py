@@ -458,7 +458,7 @@ def _place(layout, at: Setting, kind, n, options, step, tell) -> Placement:
     rotations = tuple(directions[i % len(directions)] for i in range(len(positions)))
     parts, slot_of = [], []
     for j, opts in enumerate(sets):
-        states, base, _, c = candidate_rows(layout, kind, opts, positions, rotations, at.how, pts, rng)
+        states, base, c = candidate_rows(layout, kind, opts, positions, rotations, at.how, pts, rng)
         parts.append(c)
         slot_of += [j] * len(c)
     rows = np.concatenate([c.rows for c in parts]) if len(parts) > 1 else parts[0].rows

@@ -114,7 +114,7 @@ def owner(measurement: str) -> str:
 
 def candidate_rows(layout: Layout, kind: str, options: dict, positions: np.ndarray, rotations: tuple,
                    how: str, points, rng: np.random.Generator) -> tuple:  # fmt: skip
-    """``(states, base rows, base noise, Candidates)``: the layout's own rows and
+    """``(states, base rows, Candidates)``: the layout's own rows and
     every candidate's, whitened (each row divided by its reading's σ), over
     the states of the layout with one such sensor added.  A candidate whose
     rows are not finite (a rangefinder looking away from the floor) keeps
@@ -123,7 +123,7 @@ def candidate_rows(layout: Layout, kind: str, options: dict, positions: np.ndarr
     probes = []
     for r in distinct:  # four probes a rotation: the origin and the unit points
         probes += [(p, r) for p in (np.zeros(3), *np.eye(3), rng.uniform(-1, 1, 3))]
-    states, base, base_noise, rows = _rows_of(layout, kind, options, probes, how, points)
+    states, base, rows = _rows_of(layout, kind, options, probes, how, points)
     coefficients, affine = {}, REGISTRY[kind].position_required
     for j, r in enumerate(distinct):
         R0, Rx, Ry, Rz, Rc = rows[5 * j : 5 * j + 5]
@@ -146,11 +146,11 @@ def candidate_rows(layout: Layout, kind: str, options: dict, positions: np.ndarr
         parts = []
         for start in range(0, len(positions), CHUNK):
             chunk = list(zip(positions[start : start + CHUNK], rotations[start : start + CHUNK]))
-            parts.append(_rows_of(layout, kind, options, chunk, how, points)[3])
+            parts.append(_rows_of(layout, kind, options, chunk, how, points)[2])
         out = np.concatenate(parts)
     cands = Candidates(kind, dict(options), np.asarray(positions, float), tuple(rotations), out,
                        affine and REGISTRY[kind].position_required, coefficients if affine else {})  # fmt: skip
-    return states, base, base_noise, cands
+    return states, base, cands
 
 
 def _rows_of(layout, kind, options, placed, how, points):
@@ -169,4 +169,4 @@ def _rows_of(layout, kind, options, placed, how, points):
         raise PlacementInputError(f"{article(kind)} sensor has no rows in this view (not polynomial in the emission "
                                   "view's feature states); judge it in the local or dynamic view", "view")  # fmt: skip
     rows = np.stack([W[groups[i]] for i in range(len(placed))])
-    return states, W[base], noise[base], rows
+    return states, W[base], rows
