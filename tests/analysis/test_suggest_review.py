@@ -161,3 +161,10 @@ def test_a_part_without_a_position_has_none_in_json_and_the_answer_meets_the_sch
     assert [a["position"] for a in data["added"]] == [None] and data["reason"] is None
     schema = json.loads((Path(__file__).parents[2] / "observa/report/schemas/suggest.json").read_text())
     Draft202012Validator(schema).validate(json.loads(json.dumps(data)))
+
+
+def test_the_candidate_limit_counts_points_times_directions():
+    # 1,584 points (a 0.06 m grid) x 13 directions = 20,592 candidates: over the limit though the points are not
+    with pytest.raises(PlacementInputError, match=r"1,584 points × 13 directions = 20,592 candidates") as e:
+        suggest(lay(IMU, BOX), VIEWS["local"], add="accelerometer", options={"axes": ["x"]}, step=0.06)
+    assert e.value.about == "step"
