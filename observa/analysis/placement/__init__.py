@@ -258,6 +258,8 @@ def suggest(layout, view, *, targets=None, add: str | None = None, count: int | 
         raise PlacementInputError("no targets: the layout determines every state of this view; name some states "
                                   "to sharpen", "targets")  # fmt: skip
     setting = Setting(view, targets, criterion, seed, duration, motion, rate)
+    if add and (layout.mounting is not None or not REGISTRY[add].position_required):
+        _candidates(layout, setting, add, count or 1, options, step)  # a grid too fine is said before the search
     removals, removable, drop = (), (), ()
     if remove is not None:
         tell("what losing each sensor costs", 0.1)
@@ -421,14 +423,15 @@ def _directions(kind: str, opts: dict, frame: str) -> list:
     return [(0.0, 0.0, 0.0)]
 
 
-def _place(layout, at: Setting, kind, n, options, step, tell) -> Placement:
+def _candidates(layout, at: Setting, kind, n, options, step) -> tuple:
+    """``(points, option sets, invented keys, directions)`` of a placement,
+    the count of candidates checked against the limits."""
     k = REGISTRY[kind]
-    rng = np.random.default_rng([at.seed, 7])
     if k.position_required:
         m = layout.mounting
         if m is None:
-            raise InputError(f"{layout.source}: [mounting]: placing {article(kind)} needs a box or points to put it at, "
-                             "e.g. [mounting] box = { min = [-0.5, -0.3, -0.2], max = [0.5, 0.3, 0.2] }")
+            raise InputError(f"{layout.source}: [mounting]: placing {article(kind)} needs a box or points to put it "
+                             "at, e.g. [mounting] box = { min = [-0.5, -0.3, -0.2], max = [0.5, 0.3, 0.2] }")
         try:
             points = grid(m.box, step) if m.box is not None else np.array(m.points, float)
         except InputError as exc:
@@ -452,6 +455,14 @@ def _place(layout, at: Setting, kind, n, options, step, tell) -> Placement:
         raise PlacementInputError(f"{total:,} candidates over {columns} columns (the window's input increments "
                                   f"included) need {total * columns**2 * 8 / 1e9:.1f} GB; at most "
                                   f"{MEMORY / 1e9:g} GB: take a coarser grid step or fewer points", "step")  # fmt: skip
+    return points, sets, invented, directions
+
+
+def _place(layout, at: Setting, kind, n, options, step, tell) -> Placement:
+    k = REGISTRY[kind]
+    rng = np.random.default_rng([at.seed, 7])
+    points, sets, invented, directions = _candidates(layout, at, kind, n, options, step)
+    total = len(points) * len(directions) * len(sets)
     tell(f"the rows of {total:,} candidates", 0.6)
     pts = operating_points(layout, at.view, at.seed, at.duration, at.motion, at.rate)
     positions = np.repeat(points, len(directions), axis=0)
