@@ -13,6 +13,7 @@ from observa.analysis.views import VIEWS
 from observa.layout import layout_from_dict
 
 BOX = {"box": {"min": [-0.5, -0.3, -0.2], "max": [0.5, 0.3, 0.2]}}
+POINTS = {"points": [[0.4, 0.2, -0.1], [-0.3, 0.1, 0.2], [0.1, -0.3, -0.2], [-0.2, -0.1, 0.1]]}
 IMU = [{"type": "accelerometer", "name": "imu_acc", "position": [0.0, 0.0, 0.0]},
        {"type": "gyroscope", "name": "imu_gyro"}]  # fmt: skip
 
@@ -33,7 +34,7 @@ def test_a_bound_over_time_and_a_kind_without_emission_rows_are_refused_in_the_e
 
 
 def test_a_rangefinder_is_placed_looking_down_and_reaches_its_targets():
-    s = suggest(lay(IMU, BOX), VIEWS["local"], add="rangefinder", step=0.5)
+    s = suggest(lay(IMU, POINTS), VIEWS["local"], add="rangefinder")
     assert s.feasible and s.reason is None and s.added
     assert set(s.targets) <= set(s.after.observable)
     from observa.model.kinematics import rotation_zyx
@@ -58,8 +59,8 @@ def test_coplanar_candidates_are_said_not_to_reach_instead_of_being_reported():
 
 
 def test_each_range_sensor_gets_its_own_beacon_and_the_placement_reaches_the_position():
-    s = suggest(lay(IMU + [{"type": "magnetometer", "name": "mag"}], BOX), VIEWS["local"], add="range",
-                targets=("p_x", "p_y", "p_z"), step=0.5)  # fmt: skip
+    s = suggest(lay(IMU + [{"type": "magnetometer", "name": "mag"}], POINTS), VIEWS["local"], add="range",
+                targets=("p_x", "p_y", "p_z"))  # fmt: skip
     beacons = {tuple(a.options["beacon"]) for a in s.added}
     assert s.count == s.reaches[0].count == len(s.added) == len(beacons) and s.feasible and set(s.targets) <= set(s.after.observable)
     assert all(a.invented == ("beacon",) for a in s.added)
@@ -67,13 +68,13 @@ def test_each_range_sensor_gets_its_own_beacon_and_the_placement_reaches_the_pos
 
 def test_dynamic_removal_sigma_is_the_views_and_the_window_information_has_its_rank():
     depths = [{"type": "depth", "name": f"d{i}", "position": p}
-              for i, p in enumerate(([0.5, 0.1, -0.1], [-0.5, 0.15, 0.0], [0.1, -0.2, 0.1]))]  # fmt: skip
+              for i, p in enumerate(([0.5, 0.1, -0.1], [-0.5, 0.15, 0.0]))]  # fmt: skip
     sensors = IMU + depths
     layout = lay(sensors)
     view = VIEWS["dynamic"]
     targets = ("p_z", "roll", "pitch")
     removals, _, _ = rank_removals(layout, Setting(view, targets, "d"))
-    assert len(removals) == 5 and any(r.sigma["p_z"] is not None for r in removals)
+    assert len(removals) == 4 and any(r.sigma["p_z"] is not None for r in removals)
     for r in removals:
         rest = layout_from_dict({"sensors": [s for s in sensors if s["name"] != r.name]})
         sigma = view.analyze(rest, compare=False, sigma=True)[0].sigma
@@ -135,8 +136,8 @@ def test_invented_options_are_shown_and_a_useless_sigma_is_flagged():
     s = suggest(lay(IMU, BOX), VIEWS["local"], add="barometer", step=0.5)
     assert any(w.startswith("roll: σ after above 10°") for w in s.warnings)
     assert s.after.sigma["roll"] > np.radians(10)
-    s = suggest(lay(IMU + [{"type": "magnetometer", "name": "mag"}], BOX), VIEWS["local"], add="range",
-                targets=("p_x",), step=0.5)  # fmt: skip
+    s = suggest(lay(IMU + [{"type": "magnetometer", "name": "mag"}], POINTS), VIEWS["local"], add="range",
+                targets=("p_x",))  # fmt: skip
     added = suggest_json(s)["added"]
     assert all(a["invented"] == ["beacon"] and len(a["options"]["beacon"]) == 3 for a in added)
 
