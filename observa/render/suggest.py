@@ -183,6 +183,9 @@ def _sigmas(con, s) -> None:
         refined = f"; then moved inside the box, {gain}"
     if not s.added:
         return
+    if s.candidate_count == 1 and not REGISTRY[s.added[0].type].position_required:
+        con.print(f"nothing to choose: {noun(s.added[0].type, 2)} read the same wherever they sit")
+        return
     con.print(f"{len(s.candidates)} candidate points"
               + (f" × {s.rotations_tried} directions" if s.rotations_tried > 1 else "")
               + f"; criterion {s.criterion}{refined}.")

@@ -115,4 +115,7 @@ def test_a_part_without_a_position_is_shown_without_one():
     r = run_cli("suggest", str(ROOT / "layouts" / "depth3_box.toml"), "--add", "gyroscope", "--quiet",
                 env={"COLUMNS": "200"})  # fmt: skip
     assert r.returncode == 0 and r.stdout.startswith("Add one gyroscope for w_x, w_y, w_z: gyroscope_new1")
-    assert " m;" not in r.stdout and "0.000" not in r.stdout
+    assert " m;" not in r.stdout and "0.000" not in r.stdout and "bound gap" not in r.stdout
+    r = run_cli("suggest", str(ROOT / "layouts" / "depth3_box.toml"), "--add", "gyroscope", env={"COLUMNS": "80"})
+    assert "nothing to choose: gyroscopes read the same wherever they sit" in r.stdout
+    assert "bound gap" not in r.stdout and "candidate points" not in r.stdout

@@ -512,7 +512,9 @@ def _place(layout, at: Setting, kind, n, options, step, tell) -> Placement:
         if new_value > value:
             chosen_pos, value, refined = new_pos, new_value, True
     gap = method = None
-    if exact:
+    if repeat and len(keep) == 1:
+        pass  # one candidate, taken n times: nothing was chosen, no gap to state
+    elif exact:
         method = "exhaustive"
         gap = 1.0 if at.criterion == "d" else None
     elif at.criterion == "d" and len(chosen):
