@@ -27,7 +27,7 @@ import numpy as np
 from observa.analysis.placement import operating_points, suggest
 from observa.analysis.placement.criteria import RIDGE, Problem
 from observa.analysis.placement.rows import candidate_rows
-from observa.analysis.placement.search import barrier, exhaustive, greedy, relaxation, swaps, value_gradient
+from observa.analysis.placement.search import barrier, choose, exhaustive, greedy, relaxation, swaps, value_gradient
 from observa.analysis.views import VIEWS
 from observa.layout import Mounting, layout_from_dict, load_layout
 
@@ -77,14 +77,14 @@ def quality(instances: int = 20) -> None:
     ratios, gaps, worst_condition = [], [], np.inf
     for i in range(instances):
         kind, problem = instance(i)
-        chosen = swaps(problem, greedy(problem, 3))
+        chosen, relaxed = choose(problem, 3)  # what suggest itself does
         best_set, best = exhaustive(problem, 3)
         smallest = np.linalg.eigvalsh(problem.schur(problem.base + problem.info[list(best_set)].sum(axis=0))).min()
         assert smallest > CONDITIONED * RIDGE, (i, kind, smallest)  # the optimum is not the ridge's
         worst_condition = min(worst_condition, smallest / RIDGE)
         n = len(problem.targets)
         ratios.append(np.exp((problem.of(chosen) - best) / n))
-        gaps.append(np.exp((problem.of(chosen) - relaxation(problem, 3).bound) / n))
+        gaps.append(np.exp((problem.of(chosen) - relaxed.bound) / n))
     print(f"quality: {instances} instances ({', '.join(KINDS)}; targets each reaches), 40 points, 3 to add "
           "(9,880 sets)")
     print(f"  the optimum's smallest eigenvalue of S: at least {worst_condition:.2g} times the ridge")

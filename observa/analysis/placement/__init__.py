@@ -46,10 +46,10 @@ from observa.analysis.placement.rows import (
     with_sensors,
 )
 from observa.analysis.placement.search import (
+    choose,
     exhaustive,
     greedy,
     refine,
-    relaxation,
     swaps,
 )
 from observa.analysis.views.physical import WINDOW_STEPS
@@ -484,7 +484,7 @@ def _place(layout, at: Setting, kind, n, options, step, tell) -> Placement:
     repeat = not k.position_required
     tell("greedy choice and swaps", 0.7)
     n_pick = n if repeat else min(n, len(keep))
-    chosen = swaps(problem, greedy(problem, n_pick, repeat), repeat) if n_pick else []
+    chosen, relaxed = choose(problem, n_pick, repeat) if n_pick else ([], None)
     if at.criterion != "d" and n_pick:
         # while a target is still unseen every variance is the prior's, so the
         # a and e greedy steps cannot tell candidates apart: swaps also start
@@ -520,9 +520,7 @@ def _place(layout, at: Setting, kind, n, options, step, tell) -> Placement:
     elif at.criterion == "d" and len(chosen):
         # the relaxation bounds sets of these candidates: the gap is the
         # candidates' choice against it, before the refinement moves them
-        tell("the relaxation's bound", 0.9)
-        relaxed = relaxation(problem, n_pick, upper=float(n_pick) if repeat else 1.0, start=chosen)
-        method = "relaxation"
+        method = "relaxation"  # (choose solved it, and rounded it into a start for the swaps)
         gap = float(np.exp(min(0.0, picked - relaxed.bound) / len(at.targets))) if np.isfinite(picked) else 0.0
     taken = {s.name for s in layout.sensors}
     added, j = [], 1

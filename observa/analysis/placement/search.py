@@ -95,6 +95,22 @@ def swaps(problem: Problem, chosen: list, repeat: bool = False) -> list:
     return chosen
 
 
+def choose(problem: Problem, k: int, repeat: bool = False) -> tuple:
+    """``(chosen, relaxation or None)``: greedy then swaps; for ``d`` also
+    swaps from the relaxation's ``k`` heaviest weights (Joshi and Boyd's
+    rounding, then local exchanges), the better set kept, and the
+    relaxation itself (its bound is the gap's denominator)."""
+    chosen = swaps(problem, greedy(problem, k, repeat), repeat)
+    if problem.criterion != "d" or not k:
+        return chosen, None
+    relaxed = relaxation(problem, k, upper=float(k) if repeat else 1.0, start=chosen)
+    if not repeat:
+        rounded = swaps(problem, [int(i) for i in np.argsort(-relaxed.z, kind="stable")[:k]])
+        if problem.of(rounded) > problem.of(chosen) + GAIN_TOL * max(1.0, abs(problem.of(chosen))):
+            chosen = rounded
+    return chosen, relaxed
+
+
 def exhaustive(problem: Problem, k: int, batch: int = 4096) -> tuple:
     """``(best set, its value)`` over every k-set of distinct candidates."""
     C = len(problem.info)
