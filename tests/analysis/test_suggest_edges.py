@@ -1,5 +1,5 @@
-"""``suggest`` on the cases an independent review found wrong: crashes,
-placements that do not reach, the dynamic view's information, removals."""
+"""``suggest`` at its edges: what it refuses, placements that do not reach
+their targets, the dynamic view's information, what a removal loses."""
 
 from __future__ import annotations
 
@@ -169,3 +169,20 @@ def test_the_candidate_limit_counts_points_times_directions():
     with pytest.raises(PlacementInputError, match=r"1,584 points × 13 directions = 20,592 candidates") as e:
         suggest(lay(IMU, BOX), VIEWS["local"], add="accelerometer", options={"axes": ["x"]}, step=0.06)
     assert e.value.about == "step"
+
+
+def test_the_refinement_does_not_put_two_sensors_on_one_point():
+    # refined alone, two of three added depth sensors met at the box's corner
+    import itertools
+
+    from observa.analysis.placement import MIN_SPACING
+
+    auv = layout_from_dict({"sensors": [
+        {"type": "accelerometer", "position": [0.1, 0.0, 0.05]}, {"type": "gyroscope", "bias": True},
+        {"type": "magnetometer"}, {"type": "depth", "position": [0.45, 0.0, 0.0]},
+        {"type": "depth", "position": [-0.4, 0.15, 0.0]}, {"type": "depth", "position": [-0.4, -0.15, 0.0]}],
+        "mounting": {"box": {"min": [-0.5, -0.3, -0.2], "max": [0.5, 0.3, 0.2]}}})  # fmt: skip
+    s = suggest(auv, VIEWS["local"], add="depth", count=3)
+    points = [np.array(a.position) for a in s.added]
+    assert len(points) == 3
+    assert min(np.linalg.norm(p - q) for p, q in itertools.combinations(points, 2)) >= MIN_SPACING

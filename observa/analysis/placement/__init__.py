@@ -509,7 +509,7 @@ def _place(layout, at: Setting, kind, n, options, step, tell) -> Placement:
         rots = [all_rot[i] for i in chosen]
         tell("refinement inside the box", 0.8)
         new_pos, new_value = _refine(problem, chosen_pos, rots, rows_at, layout.mounting.box)
-        if new_value > value:
+        if new_value > value and not _crowded(new_pos, chosen_pos):
             chosen_pos, value, refined = new_pos, new_value, True
     gap = method = None
     if repeat and len(keep) == 1:
@@ -536,6 +536,22 @@ def _place(layout, at: Setting, kind, n, options, step, tell) -> Placement:
                      gain, method)  # fmt: skip
 
 
+#: Two parts cannot share a point: the refinement may not bring two chosen
+#: sensors closer than this (metres) unless their candidates already were.
+MIN_SPACING = 0.01
+
+
+def _crowded(refined: np.ndarray, chosen: np.ndarray) -> bool:
+    """The refinement moved two sensors onto (nearly) one point: the
+    criterion would count both, no hull holds both."""
+    for i in range(len(refined)):
+        for j in range(i):
+            if (np.linalg.norm(refined[i] - refined[j]) < MIN_SPACING
+                    and np.linalg.norm(chosen[i] - chosen[j]) >= MIN_SPACING):  # fmt: skip
+                return True
+    return False
+
+
 def _refine(problem, positions, rotations, rows_at, box):
     """The continuous refinement, each sensor's mounting rotation held."""
 
@@ -549,5 +565,5 @@ def _refine(problem, positions, rotations, rows_at, box):
     return refine(problem, positions, information, box)
 
 
-__all__ = ["CRITERIA", "MAX_COUNT", "RIDGE", "TRACK_POINTS", "Added", "PlacementInputError", "Reach", "Removal",
+__all__ = ["CRITERIA", "MAX_COUNT", "MIN_SPACING", "RIDGE", "TRACK_POINTS", "Added", "PlacementInputError", "Reach", "Removal",
            "Snapshot", "Suggestion", "check_targets", "suggest", "whiten"]
