@@ -107,7 +107,7 @@ def render_suggest(s, quiet: bool = False) -> None:
 
     con = out()
     if quiet:
-        con.print(escape(summary(s)))
+        con.print(escape(summary(s)), soft_wrap=True)  # --quiet: one line, for scripts
         return
     targets = ", ".join(s.targets)
     if s.reason:
