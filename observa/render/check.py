@@ -70,6 +70,10 @@ def text_lines(run, quiet: bool = False) -> list:
         n = len(run.unchanged)
         lines.append((0, None, f"{n} layout{'s' if n > 1 else ''} unchanged since {run.against.removeprefix('git ref ')}"
                                ": not checked"))  # fmt: skip
+    spofs = [c for c in run.checks if c.single_points_of_failure]
+    if not quiet and spofs:  # from the finding to a fix
+        lines.append((0, None, f"a second sensor where one is a single point of failure: observa suggest "
+                               f"{spofs[0].source} --add TYPE says where"))  # fmt: skip
     if not quiet and any(o.requirement.startswith("max_sigma") for c in run.checks for o in c.outcomes):
         lines.append((0, None, "σ: the Cramér–Rao bound (units SI, angles in degrees); a bound is no promise "
                                "about one estimator"))  # fmt: skip

@@ -334,3 +334,10 @@ def test_a_duration_too_short_is_named_with_its_file_beside_other_bad_files(fold
     assert r.returncode == 2
     assert "short.toml: requirements.duration: 0.001 s at 100 Hz is 0.1 samples" in r.stderr
     assert "typo.toml: requirements.observable: 'yawn'" in r.stderr
+
+
+def test_a_single_point_of_failure_points_to_suggest():
+    r = run_cli("check", SPOF, env={"COLUMNS": "200"})
+    assert r.returncode == 1
+    assert f"a second sensor where one is a single point of failure: observa suggest {SPOF} --add TYPE" in r.stdout
+    assert "observa suggest" not in run_cli("check", PASS, env={"COLUMNS": "200"}).stdout
