@@ -36,7 +36,7 @@ def rank(layout: str, view: str, centripetal: str | None, as_json: bool, quiet: 
     lay = load_checked(layout, view, VIEWS)
     chosen = view_named(view)
     if not chosen.physical and (at or ambiguities):
-        raise UsageError("--at and --ambiguities apply to the local and dynamic views")
+        raise UsageError("--at and --ambiguities apply to the local and dynamic views: add --view local")
     full_physics(chosen, centripetal)
     from observa.render.rank import render_rank, render_view
 

@@ -64,7 +64,7 @@ def test_unavailable_view_is_a_usage_error():
     result = run_cli("verify", ROBOSUB, "--view", "local")
     assert result.returncode == 2 and "Invalid value for '--view': 'local' is not 'dynamic'" in result.stderr
     at = run_cli("rank", ROBOSUB, "--at", "roll=3")
-    assert (at.returncode, at.stderr) == (2, "observa: error: --at and --ambiguities apply to the local and dynamic views\n")
+    assert (at.returncode, at.stderr) == (2, "observa: error: --at and --ambiguities apply to the local and dynamic views: add --view local\n")
 
 
 def test_bad_option_is_exit_2():
