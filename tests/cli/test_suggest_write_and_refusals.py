@@ -1,5 +1,5 @@
-"""``observa suggest`` on the command line, cases an independent review
-found wrong: exit 70s, --write of inline arrays and URDF layouts."""
+"""``observa suggest`` on the command line: bad options exit 2 naming the
+option, --write of inline arrays and URDF layouts, checks before the search."""
 
 from __future__ import annotations
 
@@ -119,3 +119,11 @@ def test_a_part_without_a_position_is_shown_without_one():
     r = run_cli("suggest", str(ROOT / "layouts" / "depth3_box.toml"), "--add", "gyroscope", env={"COLUMNS": "80"})
     assert "nothing to choose: gyroscopes read the same wherever they sit" in r.stdout
     assert "bound gap" not in r.stdout and "candidate points" not in r.stdout
+
+
+def test_a_target_of_another_view_is_told_which_view_has_it():
+    box = str(ROOT / "layouts" / "depth3_box.toml")
+    r = run_cli("suggest", box, "--view", "emission", "--target", "yaw")
+    assert r.returncode == 2 and "'yaw': not a state of this view; it is a state of the local and dynamic views" in r.stderr
+    r = run_cli("suggest", box, "--target", "R31")
+    assert r.returncode == 2 and "it is a state of the emission view" in r.stderr

@@ -143,8 +143,14 @@ def check_targets(targets, states: tuple) -> tuple:
     out = []
     for t in targets:
         if t not in states:
+            from observa.model.physical import FEATURES, KINEMATIC
+
             hint = difflib.get_close_matches(t, list(states), n=1, cutoff=0.6)
             extra = f"; did you mean {hint[0]!r}?" if hint else f"; states: {' '.join(states)}"
+            if t in KINEMATIC and t not in FEATURES:
+                extra = "; it is a state of the local and dynamic views"
+            elif t in FEATURES and t not in KINEMATIC:
+                extra = "; it is a state of the emission view"
             raise PlacementInputError(f"target {t!r}: not a state of this view{extra}", "targets")
         if t not in out:
             out.append(t)
