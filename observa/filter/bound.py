@@ -164,7 +164,9 @@ def bound_over_time(layout: Layout, motion: str = "excite", duration: float = 60
             raise InputError(f"target {name}={value}: a standard deviation above zero")
     rec = record(layout, Motion.named(motion, seed), duration, rate, seed)
     sigma0 = prior_sigma(model)
-    run = run_filter(model, rec.times, np.zeros_like(rec.readings), rec.noise, rec.truth, rec.truth[0],
+    # the ideal filter reads no numbers, only which readings exist: a missing one (NaN) stays missing
+    absent = np.where(np.isnan(rec.readings), np.nan, 0.0)
+    run = run_filter(model, rec.times, absent, rec.noise, rec.truth, rec.truth[0],
                      np.diag(sigma0**2), process_model(layout), ideal=True)  # fmt: skip
     sig = run.sigmas
     half = slice(len(sig) // 2, None)

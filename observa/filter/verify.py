@@ -144,7 +144,8 @@ class VerifyReport:
     sigmas: np.ndarray
     view: str = "dynamic"
     #: ``{run: time (s)}`` of every filter run whose estimate stopped being
-    #: finite; then nothing was checked and no state agrees.
+    #: finite; unless only the standard EKF's wide-prior run did, nothing
+    #: was checked and no state agrees.
     diverged: dict = field(default_factory=dict)
 
     @property
@@ -212,6 +213,9 @@ def verify(layout: Layout, motion: str = "excite", duration: float = 60.0, rate:
     free = prior_only_covariance(model, rec.times, rec.truth, P0, process)
     runs = {"bound": narrow, "bound, wide prior": wide, "standard EKF": standard, "standard EKF, wide prior": standard_wide}
     diverged = {name: r.diverged_at for name, r in runs.items() if r.diverged_at is not None}
+    # a wide prior may throw the standard EKF off its linear regime (its judgement then
+    # reads no learning); any other run that diverged leaves nothing to check
+    fatal = any(name != "standard EKF, wide prior" for name in diverged)
     basis = orthonormal((hidden.directions / sigma0).T) if len(hidden.directions) else np.zeros((len(sigma0), 0))
 
     def along(d, runs=(narrow, wide)) -> Judged:
@@ -246,7 +250,7 @@ def verify(layout: Layout, motion: str = "excite", duration: float = 60.0, rate:
         borderline = line / NEAR <= judged.sigma <= line * NEAR  # the bound sits at the line: either is fair
         attains = judged.sigma / BAND <= std.sigma <= judged.sigma * BAND  # the EKF sits in the bound's band
         agrees = ((converged == judged.learnt or borderline or attains) and not (tier == "never" and judged.learnt)
-                  and not diverged)  # fmt: skip
+                  and not fatal)  # fmt: skip
         checks.append(StateCheck(s, verdict, em, converged, agrees,
                                  float(narrow.errors[0, j]), float(narrow.errors[-1, j]),
                                  float(narrow.sigmas[-1, j]), float(wide.sigmas[-1, j]), float(sigma0[j]),

@@ -34,7 +34,7 @@ def render_verify(v, quiet: bool = False, verbose: bool = False, units: dict | N
 
     con = out()
     summary = f"{sum(c.agrees for c in v.checks)} of {len(v.checks)} states: the filter learns what the bound predicts"
-    if v.diverged:
+    if v.diverged and not v.agreement:
         summary = f"0 of {len(v.checks)} states checked: the filter diverged at {min(v.diverged.values()):.2f} s"
     if quiet:
         con.print(f"{escape(v.layout)}: {summary}", soft_wrap=True)  # --quiet: one line, for scripts

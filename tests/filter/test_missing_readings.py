@@ -6,6 +6,7 @@ from __future__ import annotations
 from dataclasses import replace
 
 import numpy as np
+import pytest
 
 import observa.filter.verify as verify_module
 from observa.filter.simulate import Motion, record
@@ -18,10 +19,15 @@ LAYOUT = layout_from_dict({"name": "slanted rangefinder", "sensors": [
     {"type": "rangefinder", "position": [0.2, 0, 0], "rotation": [0, 30, 0], "floor": -5}]})  # fmt: skip
 
 
-def test_readings_a_ray_misses_are_skipped_not_trusted():
+@pytest.fixture(scope="module")
+def slanted():
+    return verify(LAYOUT, motion="excite", duration=8.0, rate=50.0)
+
+
+def test_readings_a_ray_misses_are_skipped_not_trusted(slanted):
     rec = record(LAYOUT, Motion.named("excite", 0), 8.0, 50.0, 0)
     assert np.isnan(rec.readings[:, -1]).sum() > 20  # the motion does make it miss
-    v = verify(LAYOUT, motion="excite", duration=8.0, rate=50.0)
+    v = slanted
     assert not v.diverged and v.passed
     p_z = next(c for c in v.checks if c.state == "p_z")
     assert p_z.predicted == "observable" and np.isfinite(p_z.sigma) and p_z.sigma < 0.05
@@ -42,3 +48,29 @@ def test_a_diverged_run_agrees_on_nothing(monkeypatch):
     v = verify(LAYOUT, motion="excite", duration=1.0, rate=50.0)
     assert set(v.diverged) == {"bound", "bound, wide prior", "standard EKF", "standard EKF, wide prior"}
     assert not v.passed and v.agreement == 0.0
+
+
+def test_the_bound_over_time_skips_the_same_missing_readings_as_verify(slanted):
+    from observa.filter.bound import bound_over_time
+
+    v = slanted
+    b = bound_over_time(LAYOUT, "excite", 8.0, 50.0, 0)
+    for c in v.checks:
+        if c.state in ("p_z", "roll", "pitch"):
+            assert abs(b.sigma[-1, b.states.index(c.state)] - c.sigma) <= 1e-9 * c.sigma
+
+
+def test_only_the_wide_prior_standard_run_diverging_still_checks(monkeypatch):
+    real = verify_module.run_filter
+    calls = []
+
+    def fourth_breaks(*args, **kwargs):
+        run = real(*args, **kwargs)
+        calls.append(run)
+        if len(calls) == 4:  # narrow, wide, standard, standard wide: the last one
+            return replace(run, diverged_at=float(run.times[-1]))
+        return run
+
+    monkeypatch.setattr(verify_module, "run_filter", fourth_breaks)
+    v = verify(LAYOUT, motion="excite", duration=8.0, rate=50.0)
+    assert list(v.diverged) == ["standard EKF, wide prior"] and v.agreement > 0
