@@ -29,8 +29,10 @@ def render_minimum(m, quiet: bool = False, verbose: bool = False) -> None:
     opts = ", ".join(f"{k}={json.dumps(v)}" for k, v in m.options.items())
     con.print(f"[bold]{m.sensor}[/bold]{escape(' (' + opts + ')') if opts else ''} · {m.view} view · "
               f"generic placement")  # fmt: skip
-    states = m.counts[-1]["states"] if m.counts else 0
-    con.print(f"[bold]minimum: {m.minimum}[/bold] (rank {m.max_rank} of {states} states); "
+    # the states of the minimum count itself (biased kinds bring more with each sensor)
+    at_minimum = next((c for c in m.counts if c["n"] == m.minimum), m.counts[-1] if m.counts else None)
+    rank, states = (at_minimum["rank"], at_minimum["states"]) if at_minimum else (m.max_rank, 0)
+    con.print(f"[bold]minimum: {m.minimum}[/bold] (rank {rank} of {states} states); "
               f"placement needed: {escape(m.condition)}")  # fmt: skip
     table = Table(title_justify="left")
     for col in ("sensors", "generic rank", "states", "unresolved"):

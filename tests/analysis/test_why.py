@@ -244,3 +244,9 @@ def test_minimum_in_the_physical_views():
     gyro = minimum_for_type("gyroscope", {"bias": True}, view="dynamic")
     assert [c["states"] - c["rank"] for c in gyro.counts] == [15, 15]
     assert gyro.condition == "derived in the emission view only"
+
+
+def test_minimum_names_the_states_of_its_own_count():
+    # each biased gyroscope brings three bias states: one has 6 states, two have 9
+    out = run_cli("minimum", "gyroscope", "--with", "bias=true", env={"COLUMNS": "200"}).stdout
+    assert "minimum: 1 (rank 3 of 6 states)" in out
