@@ -140,10 +140,11 @@ def _zyx(R):
 
 
 @_inner
-def _motion_into(x, dt, half, h2, new, F):
-    """The motion step of ``x`` into ``new`` and its Jacobian into ``F``:
-    ``half = h2 = 0`` for forward Euler, ``half = dt / 2``, ``h2 = dt^2 / 2``
-    for the midpoint step (numbers, not a flag: see the module's notes)."""
+def _chain_into(x, dt, half, h2, new, F):
+    """What both motion steps share: every state carried over, ``F`` the
+    identity, then the linear chains ``p' = v``, ``v' = a`` and ``w' = alpha``;
+    returns ``Exp(phi), J_r(phi)`` of the turn ``phi = dt (w + half alpha)``
+    (``half``, ``h2``: as in :func:`_motion_into`)."""
     n = x.shape[0]
     for i in range(n):
         new[i] = x[i]
@@ -158,7 +159,15 @@ def _motion_into(x, dt, half, h2, new, F):
         F[i, i + 6] = h2
         F[i + 3, i + 6] = dt
         F[i + 12, i + 15] = dt
-    Exp, Jr = _so3_exp(dt * (x[12] + half * x[15]), dt * (x[13] + half * x[16]), dt * (x[14] + half * x[17]))
+    return _so3_exp(dt * (x[12] + half * x[15]), dt * (x[13] + half * x[16]), dt * (x[14] + half * x[17]))
+
+
+@_inner
+def _motion_into(x, dt, half, h2, new, F):
+    """The motion step of ``x`` into ``new`` and its Jacobian into ``F``:
+    ``half = h2 = 0`` for forward Euler, ``half = dt / 2``, ``h2 = dt^2 / 2``
+    for the midpoint step (numbers, not a flag: see the module's notes)."""
+    Exp, Jr = _chain_into(x, dt, half, h2, new, F)
     new[9], new[10], new[11] = _zyx(_mul(_rot(x[9], x[10], x[11]), Exp))
     # Body-frame perturbations: d(theta') = Exp^T E d(rpy) + Jr d(phi);
     # back to angles through E(rpy')^-1.
@@ -437,21 +446,7 @@ def _error_motion_into(x, R0, dt, half, h2, new, F):
     nominal rotation ``R0`` (a tuple) to the one returned, ``R' = R0 Exp(phi)``
     with ``phi = dt (w + half alpha)``, and ``F`` with the attitude block in
     ``dtheta``: ``Exp(dtheta) R0 Exp(phi + dphi) = Exp(dtheta + R' J_r(phi) dphi) R'``."""
-    n = x.shape[0]
-    for i in range(n):
-        new[i] = x[i]
-        for j in range(n):
-            F[i, j] = 0.0
-        F[i, i] = 1.0
-    for i in range(3):
-        new[i] = x[i] + dt * x[3 + i] + h2 * x[6 + i]
-        new[3 + i] = x[3 + i] + dt * x[6 + i]
-        new[12 + i] = x[12 + i] + dt * x[15 + i]
-        F[i, i + 3] = dt
-        F[i, i + 6] = h2
-        F[i + 3, i + 6] = dt
-        F[i + 12, i + 15] = dt
-    Exp, Jr = _so3_exp(dt * (x[12] + half * x[15]), dt * (x[13] + half * x[16]), dt * (x[14] + half * x[17]))
+    Exp, Jr = _chain_into(x, dt, half, h2, new, F)
     R = _mul(R0, Exp)
     new[9], new[10], new[11] = _zyx(R)
     B = _mul(R, Jr)
