@@ -23,7 +23,6 @@ state the layout determines, bias states left out.
 
 from __future__ import annotations
 
-import difflib
 import time
 from dataclasses import dataclass, field
 from math import comb
@@ -53,6 +52,7 @@ from observa.analysis.placement.search import (
     swaps,
 )
 from observa.analysis.views.physical import WINDOW_STEPS
+from observa.layout.reading import did_you_mean
 from observa.errors import InputError
 from observa.sensors import REGISTRY
 
@@ -145,8 +145,7 @@ def check_targets(targets, states: tuple) -> tuple:
         if t not in states:
             from observa.model.physical import FEATURES, KINEMATIC
 
-            hint = difflib.get_close_matches(t, list(states), n=1, cutoff=0.6)
-            extra = f"; did you mean {hint[0]!r}?" if hint else f"; states: {' '.join(states)}"
+            extra = did_you_mean(t, states)
             if t in KINEMATIC and t not in FEATURES:
                 extra = "; it is a state of the local and dynamic views"
             elif t in FEATURES and t not in KINEMATIC:
@@ -161,9 +160,7 @@ def _check_inputs(layout, view, add, count, options, criterion, duration) -> Non
     if criterion not in CRITERIA:
         raise InputError(f"criterion {criterion!r}: one of {', '.join(CRITERIA)}")
     if add is not None and add not in REGISTRY:
-        hint = difflib.get_close_matches(add, list(REGISTRY), n=1, cutoff=0.5)
-        extra = f"; did you mean {hint[0]!r}?" if hint else f"; types: {', '.join(REGISTRY)}"
-        raise PlacementInputError(f"unknown sensor type {add!r}{extra}", "kind")
+        raise PlacementInputError(f"unknown sensor type {add!r}{did_you_mean(add, REGISTRY, 0.5)}", "kind")
     if add is not None and add not in buyable():
         raise PlacementInputError(f"{add}: an assertion, not a part one can add", "kind")
     if count is not None and count < 1:

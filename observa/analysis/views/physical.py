@@ -93,14 +93,12 @@ class ViewReport(GroupedVerdicts):
 def check_point(at: dict, states: tuple) -> dict:
     """An operating point ``{state: value}`` (angles in degrees), checked
     against the view's states; raises :class:`~observa.errors.InputError`."""
-    import difflib
+    from observa.layout.reading import did_you_mean
 
     out = {}
     for name, value in (at or {}).items():
         if name not in states:
-            hint = difflib.get_close_matches(name, list(states), n=1, cutoff=0.6)
-            extra = f"; did you mean {hint[0]!r}?" if hint else f"; states: {' '.join(states)}"
-            raise InputError(f"operating point {name}: not a state of this view{extra}")
+            raise InputError(f"operating point {name}: not a state of this view{did_you_mean(name, states)}")
         number = float(value)
         if not np.isfinite(number):
             raise InputError(f"operating point {name}={value}: not a finite number")
