@@ -4,10 +4,10 @@
 
 Run from the repository root:  python bench/bench_updates.py
 
-The readings enter one at a time (observa.model.kernels._sequential_into),
+The readings enter one at a time (observa.filter.loop._sequential_into),
 so a step should cost in proportion to their number at a fixed state
 count; the baseline in the same run is the batch Joseph update
-(observa.model.kernels.joseph_update: one m x m Cholesky per step), timed
+(observa.filter.loop.joseph_update: one m x m Cholesky per step), timed
 on the same matrices.
 """
 
@@ -30,7 +30,7 @@ from observa.filter.simulate import Motion, record  # noqa: E402
 from observa.filter.stochastic import prior_sigma  # noqa: E402
 from observa.filter.verify import verify  # noqa: E402
 from observa.layout import layout_from_dict  # noqa: E402
-from observa.model import kernels  # noqa: E402
+from observa.filter import loop  # noqa: E402
 from observa.model.physical import PhysicalModel  # noqa: E402
 
 
@@ -57,12 +57,12 @@ def per_step(readings: int, samples: int = 400) -> tuple[float, float]:
     x = np.ascontiguousarray(rec.truth[10])
     hx, H = model.h_and_jacobian(x)
     y, r = np.ascontiguousarray(rec.readings[10] - hx), np.ascontiguousarray(rec.noise**2)
-    kernels.joseph_update(x, P0, y, r, H)
+    loop.joseph_update(x, P0, y, r, H)
     batch = []
     for _ in range(3):
         t = time.perf_counter()
         for _ in range(20):
-            kernels.joseph_update(x, P0, y, r, H)
+            loop.joseph_update(x, P0, y, r, H)
         batch.append((time.perf_counter() - t) / 20 * 1e6)
     return statistics.median(times), statistics.median(batch)
 

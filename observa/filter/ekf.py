@@ -2,7 +2,7 @@
 
 ``ekf_predict`` and ``ekf_update`` are the numpy reference: pure functions
 of arrays, readable, and run beside the compiled loop in a test.  A run
-(:func:`run_filter`) is that loop compiled (:mod:`observa.model.kernels`): the
+(:func:`run_filter`) is that loop compiled (:mod:`observa.filter.loop`): the
 same motion step and measurement function, the readings taken one at a
 time (a scalar update each: the batch Joseph update of the reference, to
 rounding, at a cost linear in the readings), which in numpy would spend its
@@ -37,7 +37,7 @@ PROCESS = {"a": 4.0, "alpha": 4.0, "bias": 1e-8, "floor": 1e-8}
 
 def process_noise(states: tuple, dt: float, process: dict = PROCESS, bias=None) -> np.ndarray:
     """``Q`` for one step of a white-jerk model (compiled:
-    :func:`observa.model.kernels.process_noise`).
+    :func:`observa.filter.loop.process_noise`).
 
     Acceleration is a random walk of intensity ``q_a`` driving ``v`` and ``p``;
     angular acceleration one of ``q_alpha`` driving ``w``; the biases random
@@ -46,13 +46,13 @@ def process_noise(states: tuple, dt: float, process: dict = PROCESS, bias=None) 
     drop, and with them the velocity error that a changing acceleration
     leaves within one step.
     """
-    from observa.model import kernels
+    from observa.filter import loop
 
     if tuple(states[:18]) != KINEMATIC or not all(s.startswith("b_") for s in states[18:]):
         raise ValueError("states must be the kinematic states, then biases")
     q_a, q_alpha, floor = _intensities(process)
     q_bias = np.full(len(states) - 18, float(process["bias"])) if bias is None else np.asarray(bias, float)
-    return kernels.process_noise(len(states), float(dt), q_a, q_alpha, q_bias, floor)
+    return loop.process_noise(len(states), float(dt), q_a, q_alpha, q_bias, floor)
 
 
 def _intensities(process: dict) -> tuple:
@@ -211,7 +211,7 @@ def run_filter(model: PhysicalModel, times, readings, noise, truth, x0, P0, proc
                ideal: bool = False) -> FilterRun:  # fmt: skip
     """Filter a recording from ``(x0, P0)``; returns estimates, sigmas, errors.
 
-    The loop is compiled (:func:`observa.model.kernels.run_filter`): the same
+    The loop is compiled (:func:`observa.filter.loop.run_filter`): the same
     motion step and measurement function as
     :func:`ekf_predict` and :func:`ekf_update`, which a test runs beside it.
 
@@ -246,7 +246,7 @@ def principal_chart(truth: np.ndarray) -> np.ndarray:
 
 
 def _run(model, times, readings, noise, truth, x0, P0, process, ideal, read):
-    from observa.model import kernels
+    from observa.filter import loop
 
     n, T = len(model.states), len(times)
     shapes = (np.shape(readings), np.shape(truth), np.shape(x0), np.shape(P0), np.shape(noise))
@@ -258,28 +258,29 @@ def _run(model, times, readings, noise, truth, x0, P0, process, ideal, read):
                             ideal, read)  # fmt: skip
     ready(model)
     He, Hb = model.linear_rows
-    return kernels.run_filter(*arrays, He, Hb, np.array(_intensities(process)), bias_intensities(model, process),
+    return loop.run_filter(*arrays, He, Hb, np.array(_intensities(process)), bias_intensities(model, process),
                               ideal, read)  # fmt: skip
 
 
 def ready(model: PhysicalModel) -> None:
     """Compile, or load from numba's cache, what a filter run of ``model``
     needs (the motion model and the measurement function too), saying so on
-    stderr when the cache lacks it (:func:`observa.model.kernels.ready`).
+    stderr when the cache lacks it (:func:`observa.filter.loop.ready`).
     A run calls it; a command that calls it before anything else compiled
     gets one such line instead of one for the physical model, then one for
     the filter."""
-    from observa.model import kernels
+    from observa.filter import loop
 
-    kernels.ready("filter" if model.compiled else "stepped")
+    loop.ready("filter" if model.compiled else "stepped")
 
 
 def _run_stepped(model, times, readings, r, truth, x0, P0, q, q_bias, ideal, read):
-    """:func:`observa.model.kernels.run_filter` with the measurement function
+    """:func:`observa.filter.loop.run_filter` with the measurement function
     called from Python (a non-linear kind's ``measure``), compiled steps
     inside: the same error-state filter, its ``H`` in ``dtheta`` through the
     chart (``dh/d(rpy) (R E)^-1``, so such a layout is not filtered through
     pitch +-90 degrees)."""
+    from observa.filter import loop
     from observa.model import kernels
 
     ready(model)
@@ -304,7 +305,7 @@ def _run_stepped(model, times, readings, r, truth, x0, P0, q, q_bias, ideal, rea
         if k:
             dt = times[k] - times[k - 1]
             if abs(dt - dt_prev) > 1e-9 * dt:
-                Q, dt_prev = kernels.process_noise(n, dt, q[0], q[1], q_bias, q[2]), dt
+                Q, dt_prev = loop.process_noise(n, dt, q[0], q[1], q_bias, q[2]), dt
             if ideal:
                 d = error(truth[k - 1], rotation_zyx_rad(*truth[k - 1, 9:12]))
                 ref, F, Rref = kernels.error_ideal_transition(truth[k - 1], truth[k], dt)
@@ -326,9 +327,9 @@ def _run_stepped(model, times, readings, r, truth, x0, P0, q, q_bias, ideal, rea
             got = np.isfinite(y) & np.isfinite(H).all(axis=1)  # a missing reading (NaN) is no reading
             ok = True
             if got.all():
-                d, P, ok = kernels.joseph_update(d, P, y, r, np.ascontiguousarray(H))
+                d, P, ok = loop.joseph_update(d, P, y, r, np.ascontiguousarray(H))
             elif got.any():
-                d, P, ok = kernels.joseph_update(d, P, y[got], r[got], np.ascontiguousarray(H[got]))
+                d, P, ok = loop.joseph_update(d, P, y[got], r[got], np.ascontiguousarray(H[got]))
             if not ok:
                 est[k:], sig[k:] = np.nan, np.inf
                 return est, sig, k, P

@@ -9,7 +9,7 @@ import threading
 
 import pytest
 
-from observa.model import kernels
+from observa.model import compiling, kernels
 
 
 def test_a_second_holder_of_the_compile_lock_waits_for_the_first():
@@ -19,10 +19,10 @@ def test_a_second_holder_of_the_compile_lock_waits_for_the_first():
     entered = threading.Event()
 
     def second():
-        with kernels.compile_lock():
+        with compiling.compile_lock(kernels.h_and_jacobian):
             entered.set()
 
-    with kernels.compile_lock():
+    with compiling.compile_lock(kernels.h_and_jacobian):
         worker = threading.Thread(target=second)
         worker.start()
         assert not entered.wait(0.2)  # blocked while the first holds it
