@@ -22,8 +22,13 @@ class LayoutError(ObservaError, ValueError):
 
 class InputError(ObservaError, ValueError):
     """An analysis input that does not make sense: an operating point, a
-    motion, a duration.  Says what is wrong in the analysis's own words; the
-    command line adds which option carried it."""
+    motion, a duration.  Says what is wrong in the analysis's own words;
+    ``about`` names the input (``"ref"``, ``"targets"``; None: the message
+    says it all), and the command line adds which option carried it."""
+
+    def __init__(self, message: str = "", about: str | None = None):
+        super().__init__(message)
+        self.about = about
 
 
 class ResourceError(InputError):

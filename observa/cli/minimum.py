@@ -31,10 +31,10 @@ def minimum(target: str, view: str, centripetal: str | None, with_: tuple, max_c
         observa minimum layouts/robosub.toml
         observa minimum layouts/depth4.toml --view local
     """
-    import difflib
     from pathlib import Path
 
     from observa.sensors import REGISTRY
+    from observa.vocabulary import did_you_mean
 
     if target in REGISTRY:
         from observa.analysis.minimum import minimum_for_type
@@ -48,8 +48,7 @@ def minimum(target: str, view: str, centripetal: str | None, with_: tuple, max_c
         report = minimum_for_type(target, options, centripetal or "full", max_count, chosen)
         return emit(report, as_json, "minimum", render_minimum, quiet=quiet, verbose=verbose)
     if not Path(target).exists():
-        hint = difflib.get_close_matches(target, list(REGISTRY), n=1, cutoff=0.5)
-        extra = f"; did you mean {hint[0]!r}?" if hint else f" (types: {', '.join(REGISTRY)})"
+        extra = did_you_mean(target, REGISTRY, 0.5, f" (types: {', '.join(REGISTRY)})")
         raise UsageError(f"{target!r} is neither a sensor type nor a layout file{extra}")
     if with_:
         raise UsageError("--with applies to a sensor TYPE, not to a layout")

@@ -30,10 +30,9 @@ def schema(command: str | None, list_: bool) -> int:
     if not command:
         raise UsageError("which command? e.g. observa schema rank (observa schema --list names them)")
     if command not in COMMANDS:
-        import difflib
+        from observa.vocabulary import did_you_mean
 
-        hint = difflib.get_close_matches(command, COMMANDS, n=1, cutoff=0.5)
-        extra = f"; did you mean {hint[0]!r}?" if hint else f"; commands: {', '.join(COMMANDS)}"
+        extra = did_you_mean(command, COMMANDS, 0.5, f"; commands: {', '.join(COMMANDS)}")
         raise UsageError(f"no schema for {command!r}{extra}")
     from observa.render.terminal import print_json
 

@@ -20,14 +20,8 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from observa.model.kinematics import rotation_zyx_array, rotation_zyx_rad
-from observa.model.physical import (
-    ANGLES,
-    KINEMATIC,
-    PhysicalModel,
-    euler_to_body,
-    zyx_angles,
-)
+from observa.model.kinematics import rotation_zyx_array, rotation_zyx_rad, zyx_angles
+from observa.model.physical import ANGLES, KINEMATIC, PhysicalModel, euler_to_body
 from observa.model.symbols import bias_owner
 
 #: Random-walk intensities (per second) of the driven states, and a small
@@ -238,10 +232,7 @@ def principal_chart(truth: np.ndarray) -> np.ndarray:
     it with roll and yaw turned half a turn."""
     truth = np.array(truth, float)
     if len(truth):
-        R = rotation_zyx_array(truth[:, 9], truth[:, 10], truth[:, 11])
-        truth[:, 9] = np.arctan2(R[:, 2, 1], R[:, 2, 2])
-        truth[:, 10] = -np.arcsin(np.clip(R[:, 2, 0], -1.0, 1.0))
-        truth[:, 11] = np.arctan2(R[:, 1, 0], R[:, 0, 0])
+        truth[:, 9:12] = zyx_angles(rotation_zyx_array(truth[:, 9], truth[:, 10], truth[:, 11]))
     return truth
 
 

@@ -6,14 +6,7 @@ checks a file into them.
 'gyroscope1'
 """
 
-from observa.layout.reading import (
-    Layout,
-    Mounting,
-    Requirements,
-    Sensor,
-    layout_from_dict,
-    load_layout,
-    symbol_value,
-)
+from observa.layout.reading import layout_from_dict, load_layout
+from observa.layout.values import Layout, Mounting, Requirements, Sensor, symbol_value
 
 __all__ = ["Layout", "Mounting", "Requirements", "Sensor", "layout_from_dict", "load_layout", "symbol_value"]

@@ -23,12 +23,15 @@ a message can point at ``robot.urdf line 14: joint 'pan'``.
 
 from __future__ import annotations
 
-import difflib
 import io
 import math
 from dataclasses import dataclass
 from pathlib import Path
 from xml.sax.handler import ContentHandler
+
+import numpy as np
+
+from observa.vocabulary import did_you_mean
 
 #: Larger than any URDF (meshes live in files of their own); past it the
 #: file is refused before it is parsed.
@@ -77,8 +80,7 @@ class Robot:
         """Refuse a link the file does not have, with the near miss."""
         if name in self.links:
             return
-        hint = difflib.get_close_matches(name, list(self.links), n=1, cutoff=0.6)
-        extra = f"; did you mean {hint[0]!r}?" if hint else f"; links: {', '.join(self.links)}"
+        extra = did_you_mean(name, self.links, 0.6, f"; links: {', '.join(self.links)}")
         raise UrdfProblem(f"{what} {name!r} is not a link of {self.shown}{extra}")
 
     def chain(self, link: str, base: str) -> list:
@@ -104,14 +106,16 @@ class Robot:
 
     def pose(self, link: str, base: str) -> tuple:
         """``(position m, rotation deg)`` of ``link``'s frame in ``base``'s."""
-        R, p = _IDENTITY, (0.0, 0.0, 0.0)
+        from observa.model.kinematics import rotation_zyx_rad, zyx_from_matrix
+
+        R, p = np.eye(3), np.zeros(3)
         for joint in self.chain(link, base):
             xyz = self.triple(joint, "xyz")
-            rpy = self.triple(joint, "rpy")
+            rpy = self.triple(joint, "rpy")  # Z-Y-X, radians: URDF's rpy is SPEC's rotation
             # p_base = R (R_j p_child + xyz_j) + p: the child's frame placed in the base's
-            p = tuple(p[i] + sum(R[i][k] * xyz[k] for k in range(3)) for i in range(3))
-            R = _mul(R, _rotation(*rpy))
-        return tuple(_clean(v) for v in p), tuple(_clean(v) for v in _angles(R))
+            p = p + R @ np.array(xyz)
+            R = R @ rotation_zyx_rad(*rpy)
+        return tuple(_clean(v) for v in p), tuple(_clean(v) for v in zyx_from_matrix(R))
 
     def triple(self, joint: Joint, attribute: str) -> tuple:
         text = getattr(joint, attribute)
@@ -245,36 +249,5 @@ class _Handler(ContentHandler):
         self.parents[joint.child] = joint
 
 
-_IDENTITY = ((1.0, 0.0, 0.0), (0.0, 1.0, 0.0), (0.0, 0.0, 1.0))
-
-
-def _rotation(roll: float, pitch: float, yaw: float) -> tuple:
-    """``Rz(yaw) Ry(pitch) Rx(roll)``, radians (URDF's rpy; SPEC's Z-Y-X)."""
-    cr, sr, cp, sp = math.cos(roll), math.sin(roll), math.cos(pitch), math.sin(pitch)
-    cy, sy = math.cos(yaw), math.sin(yaw)
-    return (
-        (cy * cp, cy * sp * sr - sy * cr, cy * sp * cr + sy * sr),
-        (sy * cp, sy * sp * sr + cy * cr, sy * sp * cr - cy * sr),
-        (-sp, cp * sr, cp * cr),
-    )
-
-
-def _mul(A: tuple, B: tuple) -> tuple:
-    return tuple(tuple(sum(A[i][k] * B[k][j] for k in range(3)) for j in range(3)) for i in range(3))
-
-
-def _angles(R: tuple) -> tuple:
-    """Z-Y-X ``(roll, pitch, yaw)`` in degrees of a rotation; at pitch ±90
-    degrees (gimbal lock) roll is 0 and yaw carries the turn.
-
-    >>> [round(v, 9) for v in _angles(_rotation(0.1, -0.2, 0.3))] == [round(math.degrees(v), 9) for v in (0.1, -0.2, 0.3)]
-    True
-    """
-    pitch = math.atan2(-R[2][0], math.hypot(R[0][0], R[1][0]))
-    if math.hypot(R[0][0], R[1][0]) < 1e-12:
-        return 0.0, math.degrees(pitch), math.degrees(math.atan2(-R[0][1], R[1][1]))
-    return math.degrees(math.atan2(R[2][1], R[2][2])), math.degrees(pitch), math.degrees(math.atan2(R[1][0], R[0][0]))
-
-
 def _clean(value: float) -> float:
-    return round(value, DECIMALS) + 0.0  # "+ 0.0": no -0.0 in a printed layout
+    return float(round(value, DECIMALS)) + 0.0  # "+ 0.0": no -0.0 in a printed layout

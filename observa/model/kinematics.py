@@ -81,17 +81,41 @@ def quaternion_rotation_unnormalized(q: tuple) -> list[list]:
     ]
 
 
+#: Below this |cos pitch| the Z-Y-X chart is at gimbal lock: roll and yaw
+#: turn about the same axis, and roll is taken as 0.
+GIMBAL_LOCK = 1e-12
+
+
+def zyx_angles(R) -> np.ndarray:
+    """Z-Y-X ``(roll, pitch, yaw)`` in radians of rotation matrices, shape
+    ``(..., 3, 3)`` to ``(..., 3)``: the inverse of :func:`rotation_zyx_rad`
+    in the principal chart (pitch within +-90 degrees).  At gimbal lock roll
+    is 0 and yaw carries the turn.  The one Z-Y-X-from-matrix of observa
+    (the compiled filter loop inlines the same formulas).
+
+    >>> np.round(zyx_angles(rotation_zyx_rad(0.1, -0.2, 0.3)), 12).tolist()
+    [0.1, -0.2, 0.3]
+    >>> np.round(np.degrees(zyx_angles(rotation_zyx(40, 90, 10))), 9).tolist()  # locked: roll folds into yaw
+    [0.0, 90.0, -30.0]
+    """
+    R = np.asarray(R, float)
+    # atan2 of sin and cos rather than asin: exact near +-90 degrees too
+    cos_pitch = np.hypot(R[..., 0, 0], R[..., 1, 0])
+    pitch = np.arctan2(-R[..., 2, 0], cos_pitch)
+    locked = cos_pitch < GIMBAL_LOCK
+    roll = np.where(locked, 0.0, np.arctan2(R[..., 2, 1], R[..., 2, 2]))
+    yaw = np.where(locked, np.arctan2(-R[..., 0, 1], R[..., 1, 1]), np.arctan2(R[..., 1, 0], R[..., 0, 0]))
+    return np.stack([roll, pitch, yaw], axis=-1)
+
+
 def zyx_from_matrix(R: np.ndarray) -> tuple[float, float, float]:
-    """``(roll, pitch, yaw)`` in degrees of a rotation matrix (inverse of
-    :func:`rotation_zyx` away from pitch = +-90 degrees).
+    """``(roll, pitch, yaw)`` in degrees of one rotation matrix
+    (:func:`zyx_angles`).
 
     >>> [round(v, 9) for v in zyx_from_matrix(rotation_zyx(10, -20, 30))]
     [10.0, -20.0, 30.0]
     """
-    pitch = -math.asin(max(-1.0, min(1.0, R[2, 0])))
-    roll = math.atan2(R[2, 1], R[2, 2])
-    yaw = math.atan2(R[1, 0], R[0, 0])
-    return math.degrees(roll), math.degrees(pitch), math.degrees(yaw)
+    return tuple(float(v) for v in np.degrees(zyx_angles(R)))
 
 
 def rotation_zyx_array(roll: np.ndarray, pitch: np.ndarray, yaw: np.ndarray) -> np.ndarray:

@@ -193,13 +193,6 @@ def motion_step(x: np.ndarray, dt: float, scheme: str = "midpoint") -> tuple[np.
     return kernels.motion_step(x, float(dt), scheme == "euler")
 
 
-def zyx_angles(R: np.ndarray) -> np.ndarray:
-    """Z-Y-X angles (radians) of a rotation matrix (numpy: nothing to compile)."""
-    R = np.asarray(R, float)
-    return np.array([math.atan2(R[2, 1], R[2, 2]), -math.asin(min(1.0, max(-1.0, R[2, 0]))),
-                     math.atan2(R[1, 0], R[0, 0])])  # fmt: skip
-
-
 def euler_to_body(roll: float, pitch: float) -> np.ndarray:
     """``E`` with ``w_body = E @ (roll', pitch', yaw')`` for Z-Y-X angles."""
     cr, sr, cp, sp = math.cos(roll), math.sin(roll), math.cos(pitch), math.sin(pitch)

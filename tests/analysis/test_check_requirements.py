@@ -60,7 +60,7 @@ def test_redundancy_is_skipped_when_observable_fails_and_refuses_too_many_subset
     assert statuses(c) == {"observable": "failed", "redundancy": "skipped"}
     with pytest.raises(InputError, match="observable names no state"):
         check_layout(layout(GYRO), req(redundancy=1))
-    monkeypatch.setattr(chk, "MAX_SUBSETS", 2)
+    monkeypatch.setattr(chk.judging, "MAX_SUBSETS", 2)
     g = [dict(GYRO, name=f"g{i}") for i in range(3)]
     with pytest.raises(InputError, match=r"requirements.redundancy: 1 of 3 sensors is 3 reduced layouts"):
         check_layout(layout(*g, requirements={"observable": ["w_x"], "redundancy": 1}))
@@ -161,7 +161,7 @@ def test_a_batch_in_worker_processes_gives_the_answers_of_one_process(monkeypatc
     lays = [load_layout(ROOT / f"examples/ci/{n}.toml") for n in ("pass", "spof", "fail")]
     jobs = [Job(lay, lay.requirements) for lay in lays]
     serial = check_all(jobs, processes=1)
-    monkeypatch.setattr(chk, "PARALLEL_SECONDS", 0.0)
+    monkeypatch.setattr(chk.pool, "PARALLEL_SECONDS", 0.0)
     parallel = check_all(jobs, processes=2)
     assert parallel == serial
 

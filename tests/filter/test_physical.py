@@ -12,9 +12,9 @@ from hypothesis import given, settings
 from hypothesis import strategies as st
 
 from observa.filter.ekf import ideal_transition, run_filter
-from observa.model.kinematics import rotation_zyx_rad
+from observa.model.kinematics import rotation_zyx_rad, zyx_angles
 from observa.layout import load_layout
-from observa.model.physical import PhysicalModel, euler_to_body, motion_step, random_state, zyx_angles
+from observa.model.physical import PhysicalModel, euler_to_body, motion_step, random_state
 from observa.filter.simulate import Motion, gravity_world, record
 from observa.filter.stochastic import prior_sigma
 from observa.filter.verify import verify

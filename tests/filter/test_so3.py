@@ -14,7 +14,8 @@ from observa.filter.verify import verify
 from observa.layout import load_layout
 from observa.model import kernels
 from observa.model.kinematics import rotation_zyx_array, rotation_zyx_rad
-from observa.model.physical import PhysicalModel, random_state, zyx_angles
+from observa.model.kinematics import zyx_angles
+from observa.model.physical import PhysicalModel, random_state
 
 LAYOUTS = Path(__file__).parents[2] / "layouts"
 ROBOSUB = load_layout(LAYOUTS / "robosub.toml")

@@ -196,7 +196,7 @@ def test_wide_encodings_are_named(tmp_path, codec):
 def test_reserved_names_cover_every_state_and_parameter():
     """The reader's list of taken names is written without importing the
     physical model (numpy); it must not drift from it."""
-    from observa.layout.reading import _reserved
+    from observa.layout.checking.base import reserved as _reserved
     from observa.model.physical import KINEMATIC
     from observa.model.symbols import GROUPS, LOCAL_BIAS, PARAMS
 

@@ -18,12 +18,11 @@ Adding a view is one module with a :class:`View` subclass and one line in
 
 from __future__ import annotations
 
-import difflib
-
 from observa.analysis.views.base import View
 from observa.analysis.views.emission import EmissionView
 from observa.analysis.views.physical import DynamicView, LocalView
 from observa import vocabulary
+from observa.vocabulary import did_you_mean
 from observa.errors import InputError
 
 VIEWS: dict[str, View] = {v.name: v for v in (EmissionView(), LocalView(), DynamicView())}
@@ -35,8 +34,7 @@ def get_view(name: str) -> View:
     """The view called ``name``; an :class:`~observa.errors.InputError` with
     the near miss otherwise."""
     if name not in VIEWS:
-        hint = difflib.get_close_matches(name, list(VIEWS), n=1, cutoff=0.5)
-        extra = f"; did you mean {hint[0]!r}?" if hint else f"; views: {', '.join(VIEWS)}"
+        extra = did_you_mean(name, VIEWS, 0.5, f"; views: {', '.join(VIEWS)}")
         raise InputError(f"unknown view {name!r}{extra}")
     return VIEWS[name]
 

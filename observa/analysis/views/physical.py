@@ -93,7 +93,7 @@ class ViewReport(GroupedVerdicts):
 def check_point(at: dict, states: tuple) -> dict:
     """An operating point ``{state: value}`` (angles in degrees), checked
     against the view's states; raises :class:`~observa.errors.InputError`."""
-    from observa.layout.reading import did_you_mean
+    from observa.vocabulary import did_you_mean
 
     out = {}
     for name, value in (at or {}).items():

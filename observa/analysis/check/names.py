@@ -1,0 +1,158 @@
+"""What a layout's requirements name: states of a view (each checked,
+with its near miss), and instruments (the ``[[sensors]]`` tables a
+redundancy requirement loses whole)."""
+
+from __future__ import annotations
+
+import functools
+from dataclasses import dataclass, replace
+
+from observa.layout import Layout, Requirements
+from observa.vocabulary import did_you_mean
+
+@functools.lru_cache(maxsize=8)
+def _every_kind_states(view, centripetal: str) -> tuple:
+    from observa.layout.reading import Sensor
+    from observa.sensors import REGISTRY
+
+    sensors = tuple(Sensor(name, name, axes=kind.row_labels({})) for name, kind in REGISTRY.items())
+    return tuple(view.states(Layout(sensors=sensors, centripetal=centripetal), centripetal))
+
+
+def view_vocabulary(view, layout: Layout) -> tuple:
+    """Every state name ``view`` can have: those of a layout with a sensor of
+    every kind, and ``layout``'s own (its biases).  A name outside it is a
+    typo; a name in it that ``layout`` lacks is a state no sensor brings."""
+    own = view.states(layout)
+    if view.physical:  # the physical views' states are the same for every sensor mix, but for biases
+        return own
+    return own + tuple(s for s in _every_kind_states(view, layout.centripetal) if s not in own)
+
+
+def state_problems(layout: Layout, requirements: Requirements, stated_in: str = "") -> list:
+    """Every requirement state that is not a state of its view, each with
+    the file, the key (or ``stated_in``) and the near miss."""
+    from observa.analysis.views import VIEWS
+
+    view = VIEWS[requirements.view]
+    states = view_vocabulary(view, layout)
+    problems = []
+    where = stated_in or "requirements.observable"
+    for s in requirements.observable:
+        if s not in states:
+            problems.append(f"{layout.source}: {where}: {s!r} is not a state of the {view.name} view"
+                            f"{did_you_mean(s, states)}")  # fmt: skip
+    if requirements.duration is not None:  # the bound over time's own limits, found here with the file's name
+        from observa.errors import ObservaError
+        from observa.filter.verify import check_size
+        from observa.model.physical import PhysicalModel
+
+        samples = requirements.duration * layout.rate
+        if samples < 10:
+            problems.append(f"{layout.source}: requirements.duration: {requirements.duration:g} s at "
+                            f"{layout.rate:g} Hz is {samples:g} samples; the bound over time needs at least 10")
+        else:
+            try:
+                check_size(len(PhysicalModel.of(layout).states), requirements.duration, layout.rate)
+            except ObservaError as exc:
+                problems.append(f"{layout.source}: requirements.duration: {exc}")
+    if requirements.max_sigma:
+        if requirements.duration is not None:
+            from observa.model.physical import PhysicalModel
+
+            sigma_states, what = PhysicalModel.of(layout).states, "the bound over time"
+        else:
+            sigma_states, what = states, f"the {view.name} view"
+        for s, _ in requirements.max_sigma:
+            if s not in sigma_states:
+                problems.append(f"{layout.source}: requirements.max_sigma.{s}: not a state of {what}"
+                                f"{did_you_mean(s, sigma_states)}")  # fmt: skip
+    return problems
+
+
+def sensor_paths(layout: Layout, tables: list | None) -> dict:
+    """``{sensor name: key path}`` of the table each sensor was written in
+    (its ``name`` line when it has one).  A table the reader expanded into
+    several sensors (a DVL's beams, ``<name>_b<k>``) is the table of each."""
+    out = {}
+    if not tables:
+        return {s.name: ("sensors",) for s in layout.sensors}
+    counts: dict = {}
+    parts = list(layout.sensors)
+    k = 0
+    for i, table in enumerate(tables):
+        kind = table.get("type") if isinstance(table, dict) else None
+        counts[kind] = counts.get(kind, 0) + 1
+        name = table.get("name", f"{kind}{counts[kind]}") if isinstance(table, dict) else None
+        path = ("sensors", i, "name") if isinstance(table, dict) and "name" in table else ("sensors", i)
+        if k < len(parts) and parts[k].name == name:
+            out[parts[k].name] = path
+            k += 1
+            continue
+        beam = 1
+        while k < len(parts) and parts[k].name == f"{name}_b{beam}":
+            out[parts[k].name] = path
+            k, beam = k + 1, beam + 1
+    for s in parts[k:]:
+        out.setdefault(s.name, ("sensors",))
+    return out
+
+
+@dataclass(frozen=True)
+class Instrument:
+    """One ``[[sensors]]`` table: what fails as a unit (a DVL and all its beams)."""
+
+    name: str
+    where: tuple  # key path of the table (its name line when it has one)
+    sensors: tuple  # the layout's sensor names it became
+
+
+def instruments(layout: Layout, tables: list | None = None) -> tuple:
+    """The layout's sensors grouped by the ``[[sensors]]`` table each was
+    written in (:func:`sensor_paths`), in order.  Without the tables, a
+    DVL's beams (consecutive ``<name>_b1``, ``<name>_b2``, ...) are one."""
+    paths = sensor_paths(layout, tables)
+    out: list = []
+    for s in layout.sensors:
+        where = paths[s.name]
+        if len(where) > 1:  # a table of the file: its name, even for a beam
+            if out and out[-1].where == where:
+                out[-1] = replace(out[-1], sensors=out[-1].sensors + (s.name,))
+            else:
+                out.append(Instrument(_table_name(tables, where), where, (s.name,)))
+            continue
+        stem, _, k = s.name.rpartition("_b")
+        if stem and k.isdigit() and out and out[-1].name == stem and out[-1].sensors[-1] == f"{stem}_b{int(k) - 1}":
+            out[-1] = replace(out[-1], sensors=out[-1].sensors + (s.name,))
+        else:
+            out.append(Instrument(stem if stem and k == "1" and s.type == "dvl" else s.name, where, (s.name,)))
+    return tuple(out)
+
+
+def _table_name(tables: list, key: tuple) -> str:
+    table = tables[key[1]]
+    kind = table.get("type")
+    count = sum(1 for t in tables[: key[1] + 1] if isinstance(t, dict) and t.get("type") == kind)
+    return table.get("name", f"{kind}{count}")
+
+
+def judgeable(layout: Layout, requirements: Requirements) -> tuple:
+    """``(requirements, missing)``: ``requirements`` restricted to the states
+    ``layout`` has in their view (an earlier version of a layout, before a
+    sensor brought a state), and the states left out, in order."""
+    from observa.analysis.views import VIEWS
+
+    states = set(VIEWS[requirements.view].states(layout))
+    if requirements.duration is not None:
+        from observa.model.physical import PhysicalModel
+
+        sigma_states = set(PhysicalModel.of(layout).states)
+    else:
+        sigma_states = states
+    observable = tuple(s for s in requirements.observable if s in states)
+    bounds = tuple((s, b) for s, b in requirements.max_sigma if s in sigma_states)
+    missing = [s for s in requirements.observable if s not in states]
+    missing += [s for s, _ in requirements.max_sigma if s not in sigma_states and s not in missing]
+    kept = replace(requirements, observable=observable, max_sigma=bounds,
+                   redundancy=requirements.redundancy if observable else 0)  # fmt: skip
+    return kept, tuple(missing)
