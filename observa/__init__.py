@@ -47,8 +47,8 @@ _API = {
     "minimum_for_layout": "observa.analysis.minimum",
     "verify": "observa.filter.verify",
     "bound_over_time": "observa.filter.bound",
-    "to_json": "observa.report",
-    "schema": "observa.report",
+    "to_json": "observa.cli.commands",
+    "schema": "observa.cli.commands",
 }
 
 

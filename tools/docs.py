@@ -144,7 +144,9 @@ def _at_root():
     before = os.getcwd()
     env = {k: v for k, v in os.environ.items() if k not in UNSET}
     env.update(ENV)
-    with mock.patch.dict(os.environ, env, clear=True):
+    # what a doc shows is what the program finds given the time, never what
+    # a busy machine's time budget cut short (rank's exact condition)
+    with mock.patch.dict(os.environ, env, clear=True), mock.patch("observa.vocabulary.CONDITION_SECONDS", 600.0):
         os.chdir(ROOT)
         try:
             _clear_consoles()

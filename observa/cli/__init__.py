@@ -1,6 +1,7 @@
 """The command line: one module per command, each a small function that
 gathers its arguments, calls one analysis function and hands the result to
-one renderer (:mod:`observa.render`) or to :func:`observa.report.to_json`.
+one renderer (:mod:`observa.render`) or to its JSON builder; each declares
+itself once, as the ``SPEC`` of its module (:mod:`observa.cli.commands`).
 Heavy imports (numpy, sympy, rich) happen inside the commands so that
 ``--help`` and ``--version`` stay fast; the options they share are in
 :mod:`observa.cli.options`.
@@ -17,14 +18,12 @@ import sys
 import click
 
 from observa import __version__
-from observa.cli import deps, matrix, minimum, rank, resolve, schema, sensors, sigma, verify
-from observa.cli import check
-from observa.cli import suggest
+from observa.cli.commands import CommandGroup
 
 EXIT_BUG = 70  # EX_SOFTWARE: anything we did not mean to raise
 
 
-@click.group(context_settings={"help_option_names": ["-h", "--help"]})
+@click.group(cls=CommandGroup, context_settings={"help_option_names": ["-h", "--help"]})
 @click.version_option(__version__, prog_name="observa")
 @click.option("--debug", is_flag=True, help="Show a traceback on errors.")
 def cli(debug: bool) -> None:
@@ -34,23 +33,6 @@ def cli(debug: bool) -> None:
     Example:
         observa rank layouts/robosub.toml
     """
-
-
-# the order `observa --help` lists them in
-for _command in (
-    rank.rank,
-    deps.deps,
-    verify.verify,
-    sigma.sigma,
-    suggest.suggest,
-    check.check,
-    minimum.minimum,
-    matrix.matrix,
-    resolve.resolve,
-    sensors.sensors,
-    schema.schema,
-):
-    cli.add_command(_command)
 
 
 def usage_message(exc: click.ClickException) -> str:

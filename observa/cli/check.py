@@ -4,6 +4,9 @@ from __future__ import annotations
 
 import click
 
+from observa.cli.commands import Command
+from observa.report import check_json
+
 from observa.cli.options import VIEWS, UsageError
 from observa.vocabulary import CHECK_TOLERANCE
 
@@ -297,7 +300,7 @@ def _emit(run, fmt: str, output: str | None, texts: dict, quiet: bool) -> None:
     elif fmt == "json":
         import json
 
-        from observa.report import to_json
+        from observa.cli.commands import to_json
 
         # the report holds no NaN or infinity (a σ without a bound is null): strict JSON
         text = json.dumps(to_json("check", run), sort_keys=True, indent=2, allow_nan=False) + "\n"
@@ -322,3 +325,13 @@ def _write(path: str, text: str) -> None:
             fh.write(text)
     except OSError as exc:
         raise InputError(f"--output {path}: cannot write: {exc.strerror or exc}") from None
+
+
+SPEC = Command(
+    check,
+    check_json,
+    contract=("layouts", "passed"),
+    examples=(("layouts/robosub.toml", "--require", "p_z,roll"), ("examples/ci",)),
+    values={"--require": "p_z,roll", "--output": "{tmp}/check.out", "--baseline": "{tmp}/baseline.json",
+            "--tolerance": "0.2", "--diff": "HEAD", "--jobs": "1"},
+)

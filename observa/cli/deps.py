@@ -4,6 +4,9 @@ from __future__ import annotations
 
 import click
 
+from observa.cli.commands import Command
+from observa.report import deps_json
+
 from observa.cli.options import VIEWS, emit, full_physics, load_checked, view_named, layout_options
 
 
@@ -24,3 +27,11 @@ def deps(layout: str, view: str, centripetal: str | None, as_json: bool, quiet: 
     full_physics(chosen, centripetal)
     report = analyze_deps(load_checked(layout, view, VIEWS), centripetal, chosen)
     return emit(report, as_json, "deps", render_deps, quiet=quiet, verbose=verbose)
+
+
+SPEC = Command(
+    deps,
+    deps_json,
+    contract=("states", "rank", "single", "codependent_pairs", "groups"),
+    examples=(("layouts/robosub.toml",), ("layouts/robosub.toml", "--view", "local")),
+)

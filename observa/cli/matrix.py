@@ -4,6 +4,9 @@ from __future__ import annotations
 
 import click
 
+from observa.cli.commands import Command
+from observa.report import matrix_json
+
 from observa.cli.options import UsageError, emit, load_checked, centripetal_option, json_option, layout_argument
 
 #: Entries of a symbolic matrix this command prints: about 160 biased
@@ -41,3 +44,11 @@ def matrix(layout: str, centripetal: str | None, latex: bool, markdown: bool, as
         raise UsageError(f"{layout}: the symbolic matrix would be {rows} × {columns} = {rows * columns:,} entries; "
                          f"observa matrix prints at most {MAX_ENTRIES:,} (observa rank handles the layout)")  # fmt: skip
     return emit(model, as_json, "matrix", render_matrix, fmt=fmt)
+
+
+SPEC = Command(
+    matrix,
+    matrix_json,
+    contract=("states", "measurements", "matrix"),
+    examples=(("layouts/depth3.toml",),),
+)

@@ -4,6 +4,9 @@ from __future__ import annotations
 
 import click
 
+from observa.cli.commands import Command
+from observa.report import minimum_or_spare_json
+
 from observa.cli.options import (VIEWS, UsageError, emit, full_physics, load_checked, parse_with, view_named,
                                  centripetal_option, json_option, quiet_option, view_option)  # fmt: skip
 
@@ -59,3 +62,13 @@ def minimum(target: str, view: str, centripetal: str | None, with_: tuple, max_c
     full_physics(chosen, centripetal)
     report = minimum_for_layout(load_checked(target, view, VIEWS), centripetal, chosen)
     return emit(report, as_json, "minimum", render_spare, quiet=quiet, verbose=verbose)
+
+
+SPEC = Command(
+    minimum,
+    minimum_or_spare_json,
+    contract=("sensor", "view", "counts", "minimum", "max_rank", "residual", "condition"),
+    contract_in="for_type",  # a LAYOUT's report has keys of its own
+    examples=(("depth",), ("layouts/robosub.toml",)),
+    values={"--with": "bias=true", "--max": "4"},
+)

@@ -49,16 +49,19 @@ def layout_options(command):
     return command
 
 
-def emit(result, as_json: bool, command: str, render, **render_args) -> int:
+def emit(result, as_json: bool, command: str, render, *, context: dict | None = None, **render_args) -> int:
     """One result, one renderer: the ``command`` report as JSON on stdout, or
-    the rich view."""
+    the rich view.  ``context``: what the result does not carry and both
+    need (``units``: ``{state: unit}`` from the layout, which knows its
+    biases), passed to the JSON builder and to the renderer."""
+    context = context or {}
     if as_json:
+        from observa.cli.commands import to_json
         from observa.render.terminal import print_json
-        from observa.report import to_json
 
-        print_json(to_json(command, result))
+        print_json(to_json(command, result, **context))
     else:
-        render(result, **render_args)
+        render(result, **context, **render_args)
     return 0
 
 

@@ -4,6 +4,9 @@ from __future__ import annotations
 
 import click
 
+from observa.cli.commands import Command
+from observa.report import rank_or_view_json
+
 from observa.vocabulary import CONDITION_SECONDS
 
 from observa.cli.options import VIEWS, UsageError, emit, full_physics, load_checked, view_named, layout_options, parse_at
@@ -33,6 +36,10 @@ def rank(layout: str, view: str, centripetal: str | None, as_json: bool, quiet: 
         observa rank layouts/robosub.toml --view local --at w_x=0,w_y=0,w_z=0
         observa rank layouts/robosub.toml --view local --sigma
     """
+    if click.get_current_context().get_parameter_source("condition_time") is click.core.ParameterSource.DEFAULT:
+        from observa import vocabulary
+
+        condition_time = vocabulary.CONDITION_SECONDS  # read now: tools/docs.py lifts the budget
     lay = load_checked(layout, view, VIEWS)
     chosen = view_named(view)
     if not chosen.physical and (at or ambiguities):
@@ -49,14 +56,20 @@ def rank(layout: str, view: str, centripetal: str | None, as_json: bool, quiet: 
     from observa.render.sigma import render_snapshot
     from observa.report.units import state_units
 
-    units = state_units(report.states, lay)  # a bias is in its sensor's reading unit
-    if as_json:
-        from observa.render.terminal import print_json
-        from observa.report import to_json
+    def with_bound(r, units, **args):
+        render(r, **args)
+        if not quiet:
+            render_snapshot(r, units)
 
-        print_json(to_json("rank", report, units=units))
-        return 0
-    render(report, quiet=quiet, verbose=verbose)
-    if not quiet:
-        render_snapshot(report, units)
-    return 0
+    units = state_units(report.states, lay)  # a bias is in its sensor's reading unit
+    return emit(report, as_json, "rank", with_bound, context={"units": units}, quiet=quiet, verbose=verbose)
+
+SPEC = Command(
+    rank,
+    rank_or_view_json,
+    contract=("view", "states", "measurements", "rank", "generic_rank", "observable", "confounded", "unseen",
+              "directions", "combinations"),
+    examples=(("layouts/robosub.toml",), ("layouts/robosub.toml", "--view", "dynamic"),
+              ("layouts/depth3.toml", "--view", "local", "--ambiguities")),
+    values={"--at": "roll=10", "--condition-time": "0.5"},
+)

@@ -4,6 +4,9 @@ from __future__ import annotations
 
 import click
 
+from observa.cli.commands import Command
+from observa.report import resolve_json
+
 from observa.cli.options import emit, json_option, layout_argument, warn
 
 
@@ -27,3 +30,11 @@ def resolve(layout: str, as_json: bool) -> int:
     resolved = resolve_file(layout)
     warn(resolved.layout.warnings)
     return emit(resolved, as_json, "resolve", render_resolve)
+
+
+SPEC = Command(
+    resolve,
+    resolve_json,
+    contract=("sensors",),
+    examples=(("layouts/robosub.toml",), ("layouts/urdf/imu_dvl.toml",)),
+)

@@ -4,6 +4,8 @@ from __future__ import annotations
 
 import click
 
+from observa.cli.commands import Command
+
 from observa.cli.options import UsageError
 
 
@@ -20,7 +22,10 @@ def schema(command: str | None, list_: bool) -> int:
     """
     import sys
 
-    from observa.report import COMMANDS, schema as load_schema
+    from observa.cli.commands import schema as load_schema
+    from observa.cli.commands import schema_names
+
+    COMMANDS = schema_names()
 
     if list_:
         if command:
@@ -38,3 +43,6 @@ def schema(command: str | None, list_: bool) -> int:
 
     print_json(load_schema(command))
     return 0
+
+
+SPEC = Command(schema, None, layout=False)

@@ -4,6 +4,9 @@ from __future__ import annotations
 
 import click
 
+from observa.cli.commands import Command
+from observa.report import sensors_json
+
 from observa.cli.options import emit, json_option
 
 
@@ -20,3 +23,6 @@ def sensors(as_json: bool) -> int:
     from observa.sensors import REGISTRY
 
     return emit(tuple(REGISTRY.values()), as_json, "sensors", render_sensors)
+
+
+SPEC = Command(sensors, sensors_json, contract=("sensors",), examples=((),), layout=False)

@@ -4,6 +4,9 @@ from __future__ import annotations
 
 import click
 
+from observa.cli.commands import Command
+from observa.report import sigma_json
+
 from observa.cli.options import MOTIONS, UsageError, emit, json_option, layout_argument, load_checked
 
 
@@ -71,3 +74,12 @@ def sigma(layout: str, motion: str, duration: float, rate: float, seed: int, tar
 
         sys.stderr.write(f"observa: plot written to {plot_path}\n")  # stderr: --json stdout stays JSON
     return emit(report, as_json, "sigma", render_sigma)
+
+
+SPEC = Command(
+    sigma,
+    sigma_json,
+    contract=("states", "times", "sigma", "steady_state", "units"),
+    examples=(("layouts/depth4.toml", "--duration", "2", "--rate", "20"),),
+    values={"--duration": "1", "--rate": "20", "--seed": "1", "--target": "roll=5", "--plot": "{tmp}/sigma.png"},
+)

@@ -4,6 +4,9 @@ from __future__ import annotations
 
 import click
 
+from observa.cli.commands import Command
+from observa.report import suggest_json
+
 from observa.cli.options import (
     MOTIONS,
     VIEWS,
@@ -144,3 +147,13 @@ def suggest(layout: str, add: str | None, with_: tuple, targets: tuple, view: st
             raise UsageError(str(exc) if str(exc).startswith("--plot") else f"--plot {exc}") from None
         sys.stderr.write(f"observa: plot written to {plot_path}\n")
     return emit(result, as_json, "suggest", render_suggest, quiet=quiet)
+
+
+SPEC = Command(
+    suggest,
+    suggest_json,
+    contract=("feasible", "helpful_types", "added", "removable", "before", "after", "criterion", "bound_gap"),
+    examples=(("layouts/depth3_box.toml", "--add", "depth", "--view", "emission"),),
+    values={"--add": "depth", "--with": "noise=0.01", "--target": "p_z", "--step": "0.2", "--remove": "0",
+            "--duration": "1", "--seed": "1", "--write": "{tmp}/new.toml", "--plot": "{tmp}/suggest.png"},
+)

@@ -4,10 +4,14 @@ from __future__ import annotations
 
 import click
 
+from observa.cli.commands import Command
+from observa.report import verify_json
+
 from observa.cli.options import (
     MOTIONS,
     UsageError,
     centripetal_option,
+    emit,
     full_physics,
     json_option,
     layout_argument,
@@ -75,13 +79,7 @@ def verify(layout: str, view: str, centripetal: str | None, as_json: bool, quiet
         import sys
 
         sys.stderr.write(f"observa: plot written to {plot_path}\n")  # stderr: --json stdout stays JSON
-    if as_json:  # emit's two ways, with the units only the layout knows
-        from observa.render.terminal import print_json
-        from observa.report import to_json
-
-        print_json(to_json("verify", report, units=units))
-    else:
-        render_verify(report, quiet=quiet, verbose=verbose, units=units)
+    emit(report, as_json, "verify", render_verify, context={"units": units}, quiet=quiet, verbose=verbose)
     return 0 if report.passed else 1
 
 
@@ -97,3 +95,12 @@ def _check_plot(path: str) -> None:
     folder = Path(path).resolve().parent
     if not folder.is_dir():
         raise UsageError(f"--plot {path}: no folder {folder}")
+
+
+SPEC = Command(
+    verify,
+    verify_json,
+    contract=("view", "states", "agreement"),
+    examples=(("layouts/depth4.toml", "--duration", "5", "--rate", "20"),),
+    values={"--duration": "1", "--rate": "20", "--seed": "1", "--plot": "{tmp}/verify.png"},
+)

@@ -1,11 +1,13 @@
 """The ``--json`` output of every command, built in one place, and its schema.
 
-``to_json(command, result)`` turns the result object a command computed into
-the plain data its ``--json`` prints (:func:`observa.render.terminal.print_json`
-writes it with sorted keys, a non-finite number as ``null``);
-``schema(command)`` is the JSON Schema (draft 2020-12) that data follows,
-shipped as ``observa/report/schemas/<command>.json``.  Change a report here
-and in its schema together: ``tests/test_report.py`` holds them to each other.
+Each builder turns the result object a command computed into the plain
+data its ``--json`` prints (:func:`observa.render.terminal.print_json`
+writes it with sorted keys, a non-finite number as ``null``); a command's
+spec names its builder (:mod:`observa.cli.commands`, whose ``to_json``
+dispatches by command name).  ``schema(command)`` is the JSON Schema
+(draft 2020-12) that data follows, shipped as
+``observa/report/schemas/<command>.json``.  Change a report here and in its
+schema together: ``tests/report/test_report.py`` holds them to each other.
 
 >>> sorted(schema("deps")["required"])[:3]
 ['codependent_pairs', 'groups', 'rank']
@@ -13,46 +15,22 @@ and in its schema together: ``tests/test_report.py`` holds them to each other.
 
 from __future__ import annotations
 
-from observa.vocabulary import CENTRIPETAL_MODELS
-
 import json
 
-from observa.report.check import check_json
+from observa.report.check import check_json  # noqa: F401  (observa check's builder, with the others)
 from observa.report.text import linear_text
-
-#: the commands whose output has a schema (``observa schema --list``)
-COMMANDS = (
-    "rank",
-    "deps",
-    "minimum",
-    "verify",
-    "sigma",
-    "matrix",
-    "sensors",
-    "resolve",
-    "suggest",
-    "check",
-)
-
-
-def to_json(command: str, result, **context) -> dict:
-    """The ``--json`` data of ``command`` for the result it computed.
-
-    ``rank``: a rank report of any view; ``minimum``: the report for a
-    sensor TYPE or for a LAYOUT; ``matrix``: the emission model; ``sensors``:
-    the sensor kinds.  ``context``: what the result does not carry
-    (``verify``: ``units``, ``{state: unit}`` from the layout's sensors).
-    """
-    return _BUILDERS[command](result, **context)
+from observa.vocabulary import CENTRIPETAL_MODELS
 
 
 def schema(command: str) -> dict:
-    """The JSON Schema of ``command``'s ``--json`` output."""
+    """The JSON Schema of ``command``'s ``--json`` output (a KeyError for a
+    command without one)."""
     from importlib.resources import files
 
-    if command not in COMMANDS:
+    path = files(__name__).joinpath("schemas", f"{command}.json")
+    if not command.isidentifier() or not path.is_file():
         raise KeyError(command)
-    return json.loads(files(__name__).joinpath("schemas", f"{command}.json").read_text(encoding="utf-8"))
+    return json.loads(path.read_text(encoding="utf-8"))
 
 
 # --------------------------------------------------------------------------
@@ -60,7 +38,8 @@ def schema(command: str) -> dict:
 # views; the contract keys they share come from verdict_json
 
 
-def _rank(r, units: dict | None = None) -> dict:
+def rank_or_view_json(r, units: dict | None = None) -> dict:
+    """``observa rank``: the emission view's report or another view's."""
     from observa.analysis.rank import RankReport
 
     return rank_json(r, units) if isinstance(r, RankReport) else view_json(r, units)
@@ -215,7 +194,8 @@ def verify_json(v, units: dict | None = None) -> dict:
 # minimum: for a sensor TYPE, or the spare sensors of a LAYOUT
 
 
-def _minimum(m) -> dict:
+def minimum_or_spare_json(m) -> dict:
+    """``observa minimum``: the report for a sensor TYPE or for a LAYOUT."""
     from observa.analysis.minimum import SpareReport
 
     return spare_json(m) if isinstance(m, SpareReport) else minimum_json(m)
@@ -375,16 +355,3 @@ def suggest_json(s) -> dict:
         "units": {t: s.units.get(t, "") for t in s.targets},
     }
 
-
-_BUILDERS = {
-    "rank": _rank,
-    "sigma": sigma_json,
-    "deps": deps_json,
-    "minimum": _minimum,
-    "verify": verify_json,
-    "matrix": matrix_json,
-    "sensors": sensors_json,
-    "resolve": resolve_json,
-    "suggest": suggest_json,
-    "check": check_json,
-}

@@ -117,3 +117,18 @@ def test_inline_commands_must_exist(tmp_path):
 def test_parse_command(line, argv, head, echo):
     c = docs.parse_command(line)
     assert (c.argv, c.head, c.echo) == (argv, head, echo)
+
+
+def test_json_md_names_every_command_and_its_contract_keys():
+    """docs/json.md's list is the commands' declarations (observa.cli.commands):
+    each command with a --json output, and each key of its contract."""
+    import re
+
+    from observa.cli.commands import SPECS, schema_names
+
+    text = (ROOT / "docs" / "json.md").read_text(encoding="utf-8")
+    missing = [name for name in schema_names() if f"observa {name}" not in text]
+    assert missing == []
+    for name in schema_names():
+        for key in SPECS[name].contract:
+            assert re.search(rf"\b{key}\b", text), f"docs/json.md: {name}'s contract key {key!r}"

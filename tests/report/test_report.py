@@ -15,26 +15,16 @@ import pytest
 from jsonschema import Draft202012Validator
 
 from observa.cli import main
-from observa.report import COMMANDS, schema
+from observa.cli.commands import SPECS, schema_names
+from observa.report import schema
 
 ROOT = Path(__file__).parents[2]
 LAYOUTS = sorted(p.stem for p in (ROOT / "layouts").glob("*.toml"))
 TYPES = ("accelerometer", "gyroscope", "magnetometer", "depth", "zero_rate")
 
-# SPEC section 4: the keys a consumer may rely on
-CONTRACT = {
-    "rank": ("view", "states", "measurements", "rank", "generic_rank", "observable", "confounded", "unseen",
-             "directions", "combinations"),
-    "deps": ("states", "rank", "single", "codependent_pairs", "groups"),
-    "minimum": ("sensor", "view", "counts", "minimum", "max_rank", "residual", "condition"),
-    "verify": ("view", "states", "agreement"),
-    "matrix": ("states", "measurements", "matrix"),
-    "sensors": ("sensors",),
-    "sigma": ("states", "times", "sigma", "steady_state", "units"),
-    "resolve": ("sensors",),
-    "check": ("layouts", "passed"),
-    "suggest": ("feasible", "helpful_types", "added", "removable", "before", "after", "criterion", "bound_gap"),
-}
+COMMANDS = schema_names()
+# SPEC section 4: the keys a consumer may rely on, as each command declares them
+CONTRACT = {name: SPECS[name].contract for name in COMMANDS}
 
 
 def run(*args: str) -> tuple[int, str, str]:
@@ -77,7 +67,8 @@ def test_schemas_are_valid_draft_2020_12(command):
     Draft202012Validator.check_schema(s)
     assert s["$schema"] == "https://json-schema.org/draft/2020-12/schema"
     # minimum's contract keys are those of its TYPE report; its LAYOUT report has its own
-    required = s["$defs"]["for_type"]["required"] if command == "minimum" else s["required"]
+    where = SPECS[command].contract_in
+    required = s["$defs"][where]["required"] if where else s["required"]
     assert set(CONTRACT[command]) <= set(required)
 
 
@@ -161,25 +152,19 @@ def test_verify_numbers_may_be_null_and_verdicts_are_an_enum():
     assert not validator("verify").is_valid(data)
 
 
-CASES = {
-    "rank": ("rank", "robosub"),
-    "deps": ("deps", "robosub"),
-    "minimum": ("minimum", "depth"),
-    "verify": ("verify", "depth4", "--duration", "5", "--rate", "20"),
-    "matrix": ("matrix", "depth3"),
-    "sensors": ("sensors",),
-    "sigma": ("sigma", "depth4", "--duration", "2", "--rate", "20"),
-    "resolve": ("resolve", "robosub"),
-    "check": ("check", "robosub", "--require", "p_z,roll"),
-    "suggest": ("suggest", "depth3_box", "--add", "depth", "--view", "emission"),
-}
+EXAMPLES = [(name, args) for name in COMMANDS for args in SPECS[name].examples]
+
+
+@pytest.mark.parametrize(("command", "args"), EXAMPLES, ids=[f"{n} {' '.join(a)}" for n, a in EXAMPLES])
+def test_every_declared_example_follows_its_schema(command, args, monkeypatch):
+    monkeypatch.chdir(ROOT)
+    assert_valid(command, output(command, *args))
 
 
 @pytest.mark.parametrize("command", COMMANDS)
-def test_a_schema_rejects_an_output_without_a_contract_key(command):
-    cmd, *rest = CASES[command]
-    args = [layout(rest[0]) if rest and rest[0] in LAYOUTS else a for a in rest[:1]] + rest[1:]
-    data = output(cmd, *args)
+def test_a_schema_rejects_an_output_without_a_contract_key(command, monkeypatch):
+    monkeypatch.chdir(ROOT)
+    data = output(command, *SPECS[command].examples[0])
     assert_valid(command, data)
     for key in CONTRACT[command]:
         assert not validator(command).is_valid({k: v for k, v in data.items() if k != key}), key
