@@ -20,49 +20,54 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from observa.filter.stochastic import PROCESS, bias_intensities, correlated_errors, process_model
 from observa.model.kinematics import rotation_zyx_array, rotation_zyx_rad, zyx_angles
 from observa.model.physical import ANGLES, KINEMATIC, PhysicalModel, euler_to_body
-from observa.model.symbols import bias_owner
 
-#: Random-walk intensities (per second) of the driven states, and a small
-#: model-error floor on the integrated ones.
-PROCESS = {"a": 4.0, "alpha": 4.0, "bias": 1e-8, "floor": 1e-8}
+#: The default intensity of a bias's random walk where only the states are known.
+_BIAS = 2e-8
+#: Why a run ended early (the compiled loop's reason codes), in words.
+REASONS = {
+    1: "the prior covariance is not positive definite",
+    2: "a reading's innovation variance was not a finite number",
+    3: "the estimate stopped being a finite number",
+    4: "the covariance stopped being a finite number",
+}
 
 
-def process_noise(states: tuple, dt: float, process: dict = PROCESS, bias=None) -> np.ndarray:
+def process_noise(states: tuple, dt: float, process: dict = PROCESS, bias=None, rotation=None,
+                  correlated=None) -> np.ndarray:  # fmt: skip
     """``Q`` for one step of a white-jerk model (compiled:
-    :func:`observa.filter.loop.process_noise`).
+    :func:`observa.filter.loop.process_noise`), the attitude in ``dtheta``.
 
-    Acceleration is a random walk of intensity ``q_a`` driving ``v`` and ``p``;
-    angular acceleration one of ``q_alpha`` driving ``w``; the biases random
-    walks of ``q_bias``.  Integrating the white noise over the step gives the
-    cross terms (``dt^3/3``, ``dt^2/2`` ...) that a diagonal ``q dt`` would
-    drop, and with them the velocity error that a changing acceleration
-    leaves within one step.
+    For each axis, acceleration is a random walk of intensity ``q_a``
+    driving ``v`` and ``p`` (white jerk, in the world), and angular
+    acceleration one of ``q_alpha`` driving ``w`` and the attitude (white
+    angular jerk, in the body: the ``dtheta`` rows, world axes, turned by
+    ``rotation``, the rotation after the step; the identity if not given).
+    Integrating the white noise over the step gives the cross terms
+    (``dt^5/20``, ``dt^4/8`` ...) that a diagonal ``q dt`` would drop, and
+    with them the velocity error that a changing acceleration leaves within
+    one step.  ``process["floor"] dt`` on each kinematic state.  The biases
+    are random walks of ``bias`` (each its own, per second; default
+    ``2e-8``); ``correlated``: rows ``[reading, tau, variance]`` of the
+    Gauss-Markov errors after them
+    (:func:`observa.filter.stochastic.correlated_errors`).
     """
     from observa.filter import loop
 
-    if tuple(states[:18]) != KINEMATIC or not all(s.startswith("b_") for s in states[18:]):
-        raise ValueError("states must be the kinematic states, then biases")
+    gm = np.zeros((0, 3)) if correlated is None else np.ascontiguousarray(correlated, float)
+    nb = len(states) - 18 - len(gm)
+    if tuple(states[:18]) != KINEMATIC or nb < 0:
+        raise ValueError("states must be the kinematic states, then biases, then correlated errors")
     q_a, q_alpha, floor = _intensities(process)
-    q_bias = np.full(len(states) - 18, float(process["bias"])) if bias is None else np.asarray(bias, float)
-    return loop.process_noise(len(states), float(dt), q_a, q_alpha, q_bias, floor)
+    q_bias = np.full(nb, _BIAS) if bias is None else np.asarray(bias, float)
+    R9 = np.eye(3).ravel() if rotation is None else np.ascontiguousarray(rotation, float).ravel()
+    return loop.process_noise(len(states), float(dt), q_a, q_alpha, np.ascontiguousarray(q_bias), floor, gm, R9)
 
 
 def _intensities(process: dict) -> tuple:
     return float(process["a"]), float(process["alpha"]), float(process["floor"])
-
-
-def bias_intensities(model: PhysicalModel, process: dict = PROCESS) -> np.ndarray:
-    """Each bias state's random-walk intensity: the process floor plus its
-    sensor's ``bias_random_walk`` squared (per second)."""
-    sensors = {s.name: s for s in model.layout.sensors}
-    out = []
-    for b in model.biases:
-        sensor = bias_owner(b, sensors)
-        walk = sensor.option("bias_random_walk", 0.0) if sensor is not None else 0.0
-        out.append(float(process["bias"]) + walk**2)
-    return np.array(out, dtype=float)
 
 
 def _turn(P: np.ndarray, A: np.ndarray) -> np.ndarray:
@@ -95,8 +100,10 @@ def _exp(phi: np.ndarray) -> np.ndarray:
     return np.eye(3) + np.sin(theta) / theta * K + (1 - np.cos(theta)) / theta**2 * K @ K
 
 
-def ekf_predict(x: np.ndarray, P: np.ndarray, dt: float, Q: np.ndarray, model: PhysicalModel):
-    """``(x, P)`` one step ahead, ``P`` in the state's angles.
+def ekf_predict(x: np.ndarray, P: np.ndarray, dt: float, Q, model: PhysicalModel):
+    """``(x, P)`` one step ahead, ``P`` in the state's angles; ``Q`` in
+    ``dtheta``, or ``None`` for the layout's (:func:`process_noise` at the
+    rotation after the step).
 
     The compiled filter carries the attitude error as ``dtheta`` (``R_true =
     Exp(dtheta) R``, world axes); here the same filter is written through the
@@ -106,6 +113,9 @@ def ekf_predict(x: np.ndarray, P: np.ndarray, dt: float, Q: np.ndarray, model: P
     back at the new angles.  (``F P F^T + Q`` is symmetric up to rounding;
     the update symmetrises.)"""
     x_new, F = model.step(x, dt)
+    if Q is None:
+        Q = process_noise(model.states, dt, process_model(model.layout), bias_intensities(model),
+                          rotation_zyx_rad(*x_new[9:12]))  # fmt: skip
     E0, E1 = _to_error(x), _to_error(x_new)
     T0, T1 = np.eye(len(x)), np.eye(len(x))
     T0[9:12, 9:12], T1[9:12, 9:12] = E0, E1
@@ -189,8 +199,10 @@ class FilterRun:
     estimates: np.ndarray  # (T, n)
     sigmas: np.ndarray  # (T, n)
     errors: np.ndarray  # (T, n), angles wrapped
-    diverged_at: float | None = None  # time the estimate stopped being finite
+    diverged_at: float | None = None  # time of the first sample the run could not take
     covariance: np.ndarray | None = None  # the last one
+    #: Why the run ended at ``diverged_at``, in words (a numerical reason, never a growing σ).
+    reason: str | None = None
 
 
 def wrap_errors(states: tuple, errors: np.ndarray) -> np.ndarray:
@@ -217,12 +229,23 @@ def run_filter(model: PhysicalModel, times, readings, noise, truth, x0, P0, proc
     along unobservable directions (Jacobians at different estimates do not
     share the true null space), and a wide prior can throw it off the linear
     regime; neither should blur a check of what is observable.
+
+    A reading that is NaN is not taken (missing, or not due at that
+    sample).  A sensor with a ``correlation_time`` has its error carried
+    as a first-order Gauss-Markov state per reading
+    (:func:`observa.filter.stochastic.correlated_errors`): ``truth`` and
+    ``x0`` may hold those errors after the model's states (else they are
+    zero, and ``x0``'s start at zero with their stationary σ); the results
+    cover the model's states.
     """
-    est, sig, bad, P = _run(model, times, readings, noise, truth, x0, P0, process, ideal, read=True)
+    est, sig, bad, why, P = _run(model, times, readings, noise, truth, x0, P0, process, ideal, read=True)
     diverged = float(times[bad]) if bad >= 0 else None
     if diverged is not None:
         P = np.full_like(P, np.inf)
-    return FilterRun(np.asarray(times), est, sig, wrap_errors(model.states, est - principal_chart(truth)), diverged, P)
+    n = len(model.states)
+    errors = wrap_errors(model.states, est[:, :n] - principal_chart(np.asarray(truth, float)[:, :n]))
+    reason = REASONS.get(why) if diverged is not None else None
+    return FilterRun(np.asarray(times), est[:, :n], sig[:, :n], errors, diverged, P[:n, :n], reason)
 
 
 def principal_chart(truth: np.ndarray) -> np.ndarray:
@@ -236,21 +259,46 @@ def principal_chart(truth: np.ndarray) -> np.ndarray:
     return truth
 
 
+def augmented(model: PhysicalModel, noise, truth, x0, P0) -> tuple:
+    """``(r, truth, x0, P0, gm)`` over the model's states and its correlated
+    errors: their rows' white noise removed (``r``: variances), their errors
+    added as states (zero, at their stationary σ, where not given)."""
+    gm = correlated_errors(model)
+    r = np.asarray(noise, float) ** 2
+    n, g = len(model.states), len(gm)
+    if not g:
+        return r, truth, x0, P0, gm
+    r = r.copy()
+    r[gm[:, 0].astype(int)] = 0.0  # the error is the state's: no white part
+    truth = np.asarray(truth, float)
+    if truth.shape[1] == n:
+        truth = np.hstack([truth, np.zeros((len(truth), g))])
+    x0 = np.asarray(x0, float)
+    if len(x0) == n:
+        x0 = np.concatenate([x0, np.zeros(g)])
+    P = np.zeros((n + g, n + g))
+    P[:n, :n] = P0
+    P[n:, n:] = np.diag(gm[:, 2])
+    return r, truth, x0, P, gm
+
+
 def _run(model, times, readings, noise, truth, x0, P0, process, ideal, read):
     from observa.filter import loop
 
-    n, T = len(model.states), len(times)
-    shapes = (np.shape(readings), np.shape(truth), np.shape(x0), np.shape(P0), np.shape(noise))
-    if shapes != ((T, len(model.measurements)), (T, n), (n,), (n, n), (len(model.measurements),)):
+    n, T, m = len(model.states), len(times), len(model.measurements)
+    shapes = (np.shape(readings), np.shape(truth)[:1], np.shape(x0), np.shape(P0), np.shape(noise))
+    if shapes != ((T, m), (T,), np.shape(x0), (n, n), (m,)) or len(x0) < n:
         raise ValueError(f"run shapes {shapes} do not fit {T} samples of {n} states")  # compiled: no bounds checks
-    arrays = [np.ascontiguousarray(a, float) for a in (times, readings, np.asarray(noise, float) ** 2, truth, x0, P0)]
+    r, truth, x0, P0, gm = augmented(model, noise, truth, x0, P0)
+    if np.shape(truth) != (T, len(P0)) or np.shape(x0) != (len(P0),):
+        raise ValueError(f"truth {np.shape(truth)} and x0 {np.shape(x0)} do not fit {len(P0)} states")
+    arrays = [np.ascontiguousarray(a, float) for a in (times, readings, r, truth, x0, P0)]
+    q, q_bias = np.array(_intensities(process)), np.ascontiguousarray(bias_intensities(model))
     if not model.compiled:  # a kind that gives h(x) itself: the same loop, stepped from Python
-        return _run_stepped(model, *arrays, np.array(_intensities(process)), bias_intensities(model, process),
-                            ideal, read)  # fmt: skip
+        return _run_stepped(model, *arrays, q, q_bias, gm, ideal, read)
     ready(model)
     He, Hb = model.linear_rows
-    return loop.run_filter(*arrays, He, Hb, np.array(_intensities(process)), bias_intensities(model, process),
-                              ideal, read)  # fmt: skip
+    return loop.run_filter(*arrays, He, Hb, q, q_bias, gm, ideal, read)
 
 
 def ready(model: PhysicalModel) -> None:
@@ -265,77 +313,94 @@ def ready(model: PhysicalModel) -> None:
     loop.ready("filter" if model.compiled else "stepped")
 
 
-def _run_stepped(model, times, readings, r, truth, x0, P0, q, q_bias, ideal, read):
+def _run_stepped(model, times, readings, r, truth, x0, P0, q, q_bias, gm, ideal, read):
     """:func:`observa.filter.loop.run_filter` with the measurement function
     called from Python (a non-linear kind's ``measure``), compiled steps
-    inside: the same error-state filter, its ``H`` in ``dtheta`` through the
-    chart (``dh/d(rpy) (R E)^-1``, so such a layout is not filtered through
-    pitch +-90 degrees)."""
+    inside: the same square-root error-state filter, its ``H`` in
+    ``dtheta`` through the chart (``dh/d(rpy) (R E)^-1``, so such a layout
+    is not filtered through pitch +-90 degrees)."""
     from observa.filter import loop
     from observa.model import kernels
 
     ready(model)
-    T, n = len(times), len(x0)
-    x, P = x0.copy(), _turn(P0, _to_error(truth[0] if ideal else x0))
+
+    def rot9(M):
+        return np.ascontiguousarray(M, float).ravel()
+
+    T, n, nm = len(times), len(x0), len(model.states)
+    est, sig = np.full((T, n), np.nan), np.full((T, n), np.inf)
+    rows = gm[:, 0].astype(int)
+    S, ok = loop.upper_root(P0)  # P = S S^T, S upper triangular
+    if not ok:
+        return est, sig, 0, 1, P0
+    S = loop.turn_root(S, rot9(_to_error(truth[0] if ideal else x0)))
     R = rotation_zyx_rad(*x0[9:12])
-    est, sig = np.empty((T, n)), np.empty((T, n))
-    Q, dt_prev = np.zeros((n, n)), -1.0
-
-    def log(M):
-        c = np.clip((np.trace(M) - 1) / 2, -1.0, 1.0)
-        theta = np.arccos(c)
-        k = 0.5 + theta**2 / 12 if theta < 1e-5 else 0.5 * theta / np.sin(theta)
-        return k * np.array([M[2, 1] - M[1, 2], M[0, 2] - M[2, 0], M[1, 0] - M[0, 1]])
-
-    def error(at, R_at):
-        d = x - at
-        d[9:12] = log(R @ R_at.T)
-        return d
+    x = x0.copy()
+    e = x0 - truth[0]
+    e[9:12] = _log(R @ rotation_zyx_rad(*truth[0, 9:12]).T)
 
     for k in range(T):
         if k:
             dt = times[k] - times[k - 1]
-            if abs(dt - dt_prev) > 1e-9 * dt:
-                Q, dt_prev = loop.process_noise(n, dt, q[0], q[1], q_bias, q[2]), dt
             if ideal:
-                d = error(truth[k - 1], rotation_zyx_rad(*truth[k - 1, 9:12]))
                 ref, F, Rref = kernels.error_ideal_transition(truth[k - 1], truth[k], dt)
-                x = ref + F @ d
-                R = _exp(x[9:12] - ref[9:12]) @ Rref.reshape(3, 3)
+                Rk = rotation_zyx_rad(*truth[k, 9:12])
+                decay = np.exp(-dt / gm[:, 1])
+                ref[nm:] = decay * truth[k - 1, nm:]
+                w = truth[k] - ref
+                w[9:12] = _log(Rk @ Rref.reshape(3, 3).T)
+                F[nm:, nm:] = np.diag(decay)
+                e = F @ e - w
             else:
-                x, R9, F = kernels.error_motion_step(x, np.ascontiguousarray(R.ravel()), dt)
-                R = R9.reshape(3, 3)
-            x[9:12] = zyx_angles(R)
-            P = F @ P @ F.T + Q
-        if read:
+                x, R9, F = kernels.error_motion_step(x, rot9(R), dt)
+                Rk = R = R9.reshape(3, 3)
+                decay = np.exp(-dt / gm[:, 1])
+                F[nm:, nm:] = np.diag(decay)
+                x[nm:] = decay * x[nm:]
+            S = loop.predict_root(S, np.ascontiguousarray(F), dt, q, q_bias, gm, rot9(Rk))
+        if read and np.isfinite(readings[k]).any():
             at = truth[k] if ideal else x
-            R_at = rotation_zyx_rad(*at[9:12]) if ideal else R
-            hx, H = model.h_and_jacobian(at)
-            H = H.copy()
-            H[:, 9:12] = H[:, 9:12] @ np.linalg.inv(_to_error(at))
-            d = error(at, R_at) if ideal else np.zeros(n)
-            y = readings[k] - hx - H @ d
-            got = np.isfinite(y) & np.isfinite(H).all(axis=1)  # a missing reading (NaN) is no reading
-            ok = True
-            if got.all():
-                d, P, ok = loop.joseph_update(d, P, y, r, np.ascontiguousarray(H))
-            elif got.any():
-                d, P, ok = loop.joseph_update(d, P, y[got], r[got], np.ascontiguousarray(H[got]))
+            hx, Hm = model.h_and_jacobian(at[:nm])
+            H = np.zeros((len(hx), n))
+            H[:, :nm] = Hm
+            H[:, 9:12] = Hm[:, 9:12] @ np.linalg.inv(_to_error(at))
+            H[rows, nm + np.arange(len(gm))] = 1.0
+            y = readings[k] - hx
+            y[rows] -= at[nm:]
+            y = np.where(np.isfinite(H).all(axis=1), y, np.nan)  # a reading with no Jacobian is none
+            H = np.ascontiguousarray(np.nan_to_num(H))
+            if ideal:
+                e, S, ok = loop.update_root(e, S, y, r, H)
+            else:
+                d, S, ok = loop.update_root(np.zeros(n), S, y, r, H)
+                x = x + d
+                R = _exp(d[9:12]) @ R
+                S = loop.turn_root(S, rot9(_left_jacobian(d[9:12])))  # the reset
+                x[9:12] = zyx_angles(R)
             if not ok:
-                est[k:], sig[k:] = np.nan, np.inf
-                return est, sig, k, P
-            x = at + d
-            R = _exp(d[9:12]) @ R_at
-            if not ideal:  # the reset's Jacobian J_l(d) = J_r(d)^T
-                P = _turn(P, _left_jacobian(d[9:12]))
+                return est, sig, k, 2, P0
+        if ideal:
+            x = truth[k] + e
+            R = _exp(e[9:12]) @ rotation_zyx_rad(*truth[k, 9:12])
             x[9:12] = zyx_angles(R)
-        if not np.isfinite(x.sum() + np.trace(P)):
-            est[k:], sig[k:] = np.nan, np.inf
-            return est, sig, k, P
+        if not np.isfinite(x.sum()):
+            return est, sig, k, 3, P0
         G = np.linalg.inv(_to_error(truth[k] if ideal else x))
-        est[k], sig[k] = x, np.sqrt(np.maximum(np.diag(P), 0.0))
-        sig[k, 9:12] = np.sqrt(np.maximum(np.diag(G @ P[9:12, 9:12] @ G.T), 0.0))
-    return est, sig, -1, _turn(P, np.linalg.inv(_to_error(truth[-1] if ideal else x)))
+        s = np.sqrt(np.sum(S**2, axis=1))
+        s[9:12] = np.sqrt(np.sum((G @ S[9:12]) ** 2, axis=1))
+        if not np.isfinite(s.sum()):
+            return est, sig, k, 4, P0
+        est[k], sig[k] = x, s
+    S = loop.turn_root(S, rot9(np.linalg.inv(_to_error(truth[-1] if ideal else x))))
+    return est, sig, -1, 0, S @ S.T
+
+
+def _log(M: np.ndarray) -> np.ndarray:
+    """``Log(M)``: the rotation vector of a rotation (short of a half turn)."""
+    c = np.clip((np.trace(M) - 1) / 2, -1.0, 1.0)
+    theta = np.arccos(c)
+    k = 0.5 + theta**2 / 12 if theta < 1e-5 else 0.5 * theta / np.sin(theta)
+    return k * np.array([M[2, 1] - M[1, 2], M[0, 2] - M[2, 0], M[1, 0] - M[0, 1]])
 
 
 def prior_only_covariance(model: PhysicalModel, times, truth, P0, process: dict = PROCESS) -> np.ndarray:
@@ -346,4 +411,4 @@ def prior_only_covariance(model: PhysicalModel, times, truth, P0, process: dict 
     readings = np.zeros((len(times), len(model.measurements)))
     *_, P = _run(model, times, readings, np.ones(len(model.measurements)), truth, truth[0], P0, process,
                  ideal=True, read=False)  # fmt: skip
-    return P
+    return P[: len(model.states), : len(model.states)]

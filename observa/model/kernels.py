@@ -229,12 +229,12 @@ def so3_log(R):
 
 
 @_inner
-def _load(R9):
+def load(R9):
     return (R9[0], R9[1], R9[2], R9[3], R9[4], R9[5], R9[6], R9[7], R9[8])
 
 
 @_inner
-def _store(R, R9):
+def store(R, R9):
     for i in range(9):
         R9[i] = R[i]
 
@@ -381,7 +381,7 @@ def error_motion_step(x, R9, dt):
     ``x`` and its nominal rotation (nine entries, row by row), ``F`` in ``dtheta``."""
     n = x.shape[0]
     new, F, out = np.empty(n), np.empty((n, n)), np.empty(9)
-    _store(error_motion_into(x, _load(R9), dt, 0.5 * dt, 0.5 * dt * dt, new, F), out)
+    store(error_motion_into(x, load(R9), dt, 0.5 * dt, 0.5 * dt * dt, new, F), out)
     return new, out, F
 
 
@@ -391,7 +391,7 @@ def error_ideal_transition(before, after, dt):
     state (``F`` in ``dtheta``; ``R_ref`` the predicted rotation)."""
     n = before.shape[0]
     ref, F, Rref = np.empty(n), np.empty((n, n)), np.empty(9)
-    _store(error_ideal_into(before, after, dt, ref, F), Rref)
+    store(error_ideal_into(before, after, dt, ref, F), Rref)
     return ref, F, Rref
 
 
@@ -400,7 +400,7 @@ def error_h_and_jacobian(x, R9, He, Hb):
     """:func:`h_and_jacobian` at the nominal rotation ``R9``, the attitude columns in ``dtheta``."""
     m = He.shape[0]
     h, H = np.empty(m), np.empty((m, 18 + Hb.shape[1]))
-    error_measure_into(x, _load(R9), He, Hb, np.empty(He.shape[1]), np.zeros((He.shape[1], 18)), h, H)
+    error_measure_into(x, load(R9), He, Hb, np.empty(He.shape[1]), np.zeros((He.shape[1], 18)), h, H)
     return h, H
 
 

@@ -15,6 +15,11 @@ from typing import Callable
 
 from observa.sensors.keys import AXES, POSITION, ROTATION, Key
 
+#: A bias's drift per √s, in its reading's unit, unless its kind says: the
+#: intensity every bias had when one SI figure served all (2·10⁻⁸ unit²/s,
+#: 10⁻⁸ of drift and as much of numerical floor), kept for the kinds whose
+#: units it suits (rad/s, m/s², m).
+BIAS_DRIFT = 2e-8**0.5
 #: Layout keys every kind accepts.
 COMMON_KEYS = ("type", "name", "noise", "noise_density", "rate")
 
@@ -72,6 +77,10 @@ class SensorKind:
         Standard deviation of the constant biases the simulator draws.
     bias_prior : float
         The filter's prior standard deviation of those biases.
+    bias_drift : float
+        How fast such a bias drifts when the layout gives no
+        ``bias_random_walk``: the σ of its random walk per √s, in the
+        reading's unit (:data:`BIAS_DRIFT` unless the kind says).
     geometry : Callable[[list of Sensor], list of str] or None
         Named placements of this kind that lose information (beyond the
         shared point, line, plane and parallel-axes checks), as sentences.
@@ -105,6 +114,7 @@ class SensorKind:
     row_noise: Callable | None = None
     bias_spread: float = 0.01
     bias_prior: float = 0.05
+    bias_drift: float = BIAS_DRIFT
     geometry: Callable | None = None
     needs_rest: bool = False
     count_note: Callable | None = None

@@ -65,5 +65,6 @@ KIND = SensorKind(
     noise=2e-7,
     bias_spread=5e-6,  # hard iron: a few microtesla
     bias_prior=2e-5,
+    bias_drift=1e-8,  # hard iron moves with temperature: ~0.6 µT in an hour, not teslas
     geometry=geometry,
 )

@@ -278,9 +278,11 @@ def test_verify_plot_errors_are_exit_2(tmp_path):
 
 @pytest.mark.parametrize("name", ["robosub", "depth3"])
 def test_compiled_filter_matches_the_numpy_reference(name):
-    """The compiled loop (observa.model.kernels) against a plain loop over the
-    numpy functions ekf_predict / ekf_update (inverse, not Cholesky)."""
-    from observa.filter.ekf import ekf_predict, ekf_update, process_noise
+    """The compiled loop (observa.filter.loop: a square root of P, Potter's
+    scalar updates) against a plain loop over the numpy functions
+    ekf_predict / ekf_update (P itself, the batch Joseph update with an
+    inverse): the same filter to rounding."""
+    from observa.filter.ekf import ekf_predict, ekf_update
 
     lay = load_layout(LAYOUTS / f"{name}.toml")
     model = PhysicalModel.of(lay)
@@ -289,10 +291,10 @@ def test_compiled_filter_matches_the_numpy_reference(name):
     x0, P0 = rec.truth[0] + 0.5 * sigma0, np.diag(sigma0**2)
     run = run_filter(model, rec.times, rec.readings, rec.noise, rec.truth, x0, P0)
     x, P = x0, P0
-    Rn, Q = np.diag(rec.noise**2), process_noise(model.states, rec.times[1] - rec.times[0])
+    Rn = np.diag(rec.noise**2)
     for k in range(len(rec.times)):
-        if k:
-            x, P = ekf_predict(x, P, rec.times[k] - rec.times[k - 1], Q, model)
+        if k:  # Q at the rotation after the step: the attitude chain's noise is the body's
+            x, P = ekf_predict(x, P, rec.times[k] - rec.times[k - 1], None, model)
         x, P, _ = ekf_update(x, P, rec.readings[k], Rn, model)
         assert np.allclose(run.estimates[k], x, rtol=1e-7, atol=1e-9)
         assert np.allclose(run.sigmas[k], np.sqrt(np.diag(P)), rtol=1e-7, atol=1e-12)
@@ -355,30 +357,37 @@ def test_minimum_layout_in_the_local_and_dynamic_views():
 
 def test_process_noise_is_the_integrated_white_jerk_model():
     """Q against a quadrature of the continuous model: for each axis the chain
-    (p, v, a) driven by white jerk of intensity q_a and (w, alpha) by white
-    angular jerk of q_alpha; Q = q * integral of e^{As} g g^T e^{A^T s} ds."""
+    (p, v, a) driven by white jerk of intensity q_a in the world, and the
+    chain (dtheta, w, alpha) by white angular jerk of q_alpha in the body
+    (dtheta in world axes: its rows turned by the rotation R after the step);
+    Q = q * integral of e^{As} g g^T e^{A^T s} ds, plus the floor."""
     from observa.filter.ekf import PROCESS, process_noise
+    from observa.filter.stochastic import bias_intensities
 
     model = PhysicalModel.of(load_layout(LAYOUTS / "gyroscopes_bias.toml"))
     dt = 0.05
-    Q = process_noise(model.states, dt)
+    R = rotation_zyx_rad(0.3, -0.5, 1.1)
+    Q = process_noise(model.states, dt, bias=bias_intensities(model), rotation=R)
     s = (np.arange(20_000) + 0.5) * (dt / 20_000)  # midpoint rule
-    chain3 = np.stack([s**2 / 2, s, np.ones_like(s)])  # e^{As} g for p'=v, v'=a, a'=noise
-    chain2 = np.stack([s, np.ones_like(s)])
-    want3 = PROCESS["a"] * (chain3 @ chain3.T) * (dt / 20_000)
-    want2 = PROCESS["alpha"] * (chain2 @ chain2.T) * (dt / 20_000)
+    chain = np.stack([s**2 / 2, s, np.ones_like(s)])  # e^{As} g for x'=v, v'=a, a'=noise
+    gram = (chain @ chain.T) * (dt / 20_000)
     floor = PROCESS["floor"] * dt
     for axis in "xyz":
         idx = [model.states.index(f"{k}_{axis}") for k in ("p", "v", "a")]
-        assert np.allclose(Q[np.ix_(idx, idx)], want3 + floor * np.eye(3), rtol=1e-6, atol=0)
-        idx = [model.states.index(f"{k}_{axis}") for k in ("w", "alpha")]
-        assert np.allclose(Q[np.ix_(idx, idx)], want2 + floor * np.eye(2), rtol=1e-6, atol=0)
+        assert np.allclose(Q[np.ix_(idx, idx)], PROCESS["a"] * gram + floor * np.eye(3), rtol=1e-6, atol=0)
+    rot = list(range(9, 18))
+    T = np.eye(9)
+    T[:3, :3] = R
+    want = T @ np.kron(PROCESS["alpha"] * gram, np.eye(3)) @ T.T + floor * np.eye(9)
+    assert np.allclose(Q[np.ix_(rot, rot)], want, rtol=1e-6, atol=1e-9 * np.abs(want).max())
+    # each bias its kind's drift in its own unit (a gyroscope: 2e-8 (rad/s)^2/s), no floor
     biases = [j for j, name in enumerate(model.states) if name.startswith("b_")]
-    assert biases and np.allclose(np.diag(Q)[biases], (PROCESS["bias"] + PROCESS["floor"]) * dt)
+    assert biases and np.allclose(np.diag(Q)[biases], 2e-8 * dt, rtol=1e-12)
     off = Q.copy()
-    for j in range(len(Q)):  # nothing couples different axes or kinds
+    off[np.ix_(rot, rot)] = 0.0
+    for j in range(len(Q)):  # nothing else couples different axes or kinds
         off[j, j] = 0.0
-    assert np.count_nonzero(off) == 3 * (6 + 2)
+    assert np.count_nonzero(off) == 3 * 6
 
 
 def test_physical_views_say_where_they_differ_from_the_page_model():

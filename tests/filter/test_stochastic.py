@@ -57,9 +57,10 @@ def test_a_drifting_bias_is_known_less_well_and_stops_being_learnt():
         j = still.states.index(f"b_gyroscope1_{axis}")
         assert drifting.sigma[-1, j] > 1.5 * still.sigma[-1, j]
     model = PhysicalModel.of(layout({**tables[0], "bias_random_walk": 1e-3}, tables[1]))
-    from observa.filter.ekf import bias_intensities
+    from observa.filter.stochastic import bias_intensities
 
-    assert bias_intensities(model, process_model(model.layout)) == pytest.approx([1e-6 + 1e-8] * 3)
+    # the stated walk squared, in the bias's own unit ((rad/s)^2 per second), and nothing added
+    assert bias_intensities(model) == pytest.approx([1e-6] * 3, rel=1e-12)
 
 
 def test_a_scalar_bias_finds_its_sensor():
