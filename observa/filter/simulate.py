@@ -200,6 +200,11 @@ class Trajectory:
         """World position ``(T, 3)`` of the body point ``p``."""
         return self.positions[4] + np.einsum("tij,j->ti", self.attitude, p)
 
+    def point_velocity(self, p) -> np.ndarray:
+        """World velocity ``(T, 3)`` of the body point ``p``, by finite differences."""
+        point = self.positions + np.einsum("ktij,j->kti", self.attitudes, p)
+        return np.tensordot(_D1, point, axes=1) / self.h
+
     def point_acceleration(self, p) -> np.ndarray:
         """World acceleration ``(T, 3)`` of the body point ``p``, by finite differences."""
         point = self.positions + np.einsum("ktij,j->kti", self.attitudes, p)

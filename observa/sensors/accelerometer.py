@@ -70,4 +70,11 @@ KIND = SensorKind(
     bias_spread=0.05,
     bias_prior=0.2,
     geometry=geometry,
+    # a mounting rotation of each kind of turn, and a biased one keeping two axes
+    example={"sensors": [
+        {"type": "accelerometer", "name": "acc0", "position": [0.45, -0.2, 0.13]},
+        {"type": "accelerometer", "name": "acc1", "position": [-0.3, 0.25, 0.05], "rotation": [0, 0, 90]},
+        {"type": "accelerometer", "name": "acc2", "position": [0.1, 0.4, -0.2], "rotation": [30, -20, 135]},
+        {"type": "accelerometer", "name": "acc3", "position": [0.2, -0.1, 0.3], "rotation": [-75, 40, 10],
+         "axes": ["x", "z"], "bias": True}]},  # fmt: skip
 )

@@ -46,4 +46,8 @@ KIND = SensorKind(
     noise=0.1,
     bias_spread=2.0,
     bias_prior=10.0,
+    example={"sensors": [
+        {"type": "barometer", "name": "baro", "position": [0.3, -0.4, 0.6]},
+        {"type": "barometer", "name": "drifting", "position": [-0.2, 0.1, 0.0], "bias": True,
+         "bias_random_walk": 0.05}]},  # fmt: skip
 )

@@ -46,4 +46,6 @@ KIND = SensorKind(
     simulate=simulate,
     count_note=count_note,
     noise=5e-3,
+    example={"sensors": [{"type": "depth", "name": "d1", "position": [-0.5, 0.12, -0.3]},
+                         {"type": "depth", "name": "d2", "position": [0.4, -0.2, 0.1]}]},  # fmt: skip
 )

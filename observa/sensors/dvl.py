@@ -81,15 +81,8 @@ def derive(centripetal: str, bias: bool):
 
 
 def simulate(sensor, traj):
-    """The first difference of the point's simulated world position, into the sensor frame."""
-    import numpy as np
-
-    from observa.filter.simulate import derivative
-
-    p = traj.body_point(sensor)
-    track = traj.positions + np.einsum("ktij,j->kti", traj.attitudes, p)  # (9, T, 3): t + k h, k = -4..4
-    velocity = derivative(lambda k: track[int(round(k))], 4.0, h=1.0) / traj.h  # the same 9-point stencil
-    return traj.to_sensor(sensor, velocity)
+    """The simulated point's world velocity (finite differences of its track), into the sensor frame."""
+    return traj.to_sensor(sensor, traj.point_velocity(traj.body_point(sensor)))
 
 
 KIND = SensorKind(
@@ -102,4 +95,11 @@ KIND = SensorKind(
     simulate=simulate,
     noise=0.01,
     expand=expand,
+    # three-axis at turned mountings, kept axes (an odometer's one), and a Janus instrument's beams
+    example={"sensors": [
+        {"type": "dvl", "name": "dvl", "position": [0.4, -0.25, -0.3], "rotation": [30, -20, 135]},
+        {"type": "dvl", "name": "wheel", "position": [0.3, 0.25, -0.2], "axes": ["x"]},
+        {"type": "dvl", "name": "pair", "position": [-0.1, 0.0, -0.4], "rotation": [0, 90, 0], "axes": ["x", "z"]},
+        {"type": "dvl", "name": "janus", "position": [0.3, 0.05, 0.2], "rotation": [180, 0, 10],
+         "beams": {"count": 4, "janus": 30}}]},  # fmt: skip
 )

@@ -38,4 +38,7 @@ KIND = SensorKind(
     simulate=simulate,
     noise=1e-3,
     bias_spread=0.01,
+    example={"sensors": [
+        {"type": "gyroscope", "name": "gyro", "rotation": [30, -20, 135], "bias": True},
+        {"type": "gyroscope", "name": "pair", "rotation": [-75, 40, 10], "axes": ["y", "z"]}]},  # fmt: skip
 )

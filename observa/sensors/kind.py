@@ -10,7 +10,7 @@ module compares a sensor's type with a name.
 
 from __future__ import annotations
 
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 from typing import Callable
 
 from observa.sensors.keys import AXES, POSITION, ROTATION, Key
@@ -88,6 +88,14 @@ class SensorKind:
         ray meets the floor, a camera's landmarks are in front of it), for
         a kind whose ``h`` is defined beyond them; the ambiguity search
         keeps only states where every reading exists.
+    example : dict
+        A small layout (the table a layout file holds) with sensors of this
+        kind in the placements and options that matter (mounting rotations,
+        kept axes, biases): the conformance suite
+        (``tests/sensors/test_conformance.py``) runs every kind's example
+        through the simulator, finite differences, the emission view, the
+        JSON schema and an 80-column terminal.  Given without a ``frame``
+        it is run in both body frames.
     """
 
     name: str
@@ -110,6 +118,7 @@ class SensorKind:
     count_note: Callable | None = None
     expand: Callable | None = None
     valid: Callable | None = None
+    example: dict | None = field(default=None, compare=False, hash=False)
 
     def __post_init__(self):
         if (self.derive is None) == (self.reading is None):

@@ -66,4 +66,8 @@ KIND = SensorKind(
     bias_spread=5e-6,  # hard iron: a few microtesla
     bias_prior=2e-5,
     geometry=geometry,
+    example={"sensors": [
+        {"type": "magnetometer", "name": "mag", "field": [1.5e-5, 2.0e-5, -4.0e-5], "rotation": [30, -20, 135]},
+        {"type": "magnetometer", "name": "hard_iron", "rotation": [20, -35, 110], "bias": True},
+        {"type": "magnetometer", "name": "mast", "axes": ["y", "z"], "bias": True}]},  # fmt: skip
 )

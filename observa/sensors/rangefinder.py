@@ -72,4 +72,10 @@ KIND = SensorKind(
     simulate=simulate,
     valid=valid,
     noise=0.02,
+    # rays that look down at the floor of an ENU world (the FLU frame) along the suite's motions
+    example={"frame": "FLU", "sensors": [
+        {"type": "rangefinder", "name": "down", "position": [0.3, -0.2, 0.1], "rotation": [0, 90, 0], "floor": -6.0},
+        {"type": "rangefinder", "name": "slant", "position": [-0.2, 0.1, 0.0], "rotation": [10, 90, 40],
+         "floor": -6.0},
+        {"type": "accelerometer", "position": [0.1, 0.0, 0.0]}]},  # fmt: skip
 )

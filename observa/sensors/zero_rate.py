@@ -33,4 +33,5 @@ KIND = SensorKind(
     derive=derive,
     simulate=simulate,
     noise=1e-4,
+    example={"sensors": [{"type": "zero_rate"}, {"type": "gyroscope", "bias": True}]},
 )

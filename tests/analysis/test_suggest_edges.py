@@ -186,3 +186,25 @@ def test_the_refinement_does_not_put_two_sensors_on_one_point():
     points = [np.array(a.position) for a in s.added]
     assert len(points) == 3
     assert min(np.linalg.norm(p - q) for p, q in itertools.combinations(points, 2)) >= MIN_SPACING
+
+
+def test_a_kind_registered_anywhere_changes_no_other_kinds_draws():
+    """suggest's random draws (generic sensors, invented beacons) are keyed
+    by a kind's name: a kind put first in the registry leaves the others'
+    draws, and so their answers, as they were."""
+    import dataclasses
+
+    from observa.analysis.placement.feasibility import generic_sensors, option_sets
+    from observa.sensors import REGISTRY
+
+    base = lay(IMU + [{"type": "depth", "position": [0.1, 0.0, 0.0]}])
+    before = (generic_sensors(base, "range", 3, None, 0), option_sets("range", 3, None, 0))
+    kept = dict(REGISTRY)
+    try:
+        REGISTRY.clear()
+        REGISTRY.update({"wheel": dataclasses.replace(kept["dvl"], name="wheel"), **kept})
+        assert list(REGISTRY).index("range") != list(kept).index("range")
+        assert (generic_sensors(base, "range", 3, None, 0), option_sets("range", 3, None, 0)) == before
+    finally:
+        REGISTRY.clear()
+        REGISTRY.update(kept)

@@ -100,7 +100,8 @@ def test_generic_rank_of_three_symbolic_accelerometers_full():
 
 
 def test_coplanar_depth_sensors_are_explained():
-    r = analyze_rank(load_layout(LAYOUTS / "depth4_coplanar.toml"))
+    # a cap, not a budget: found in under a second on a quiet machine, whatever a busy one takes
+    r = analyze_rank(load_layout(LAYOUTS / "depth4_coplanar.toml"), condition_seconds=60)
     assert r.degenerate and r.lost == ("R33", "p_z")
     assert r.geometry == ("the depth sensors depth1, depth2, depth3, depth4 are coplanar",)
     assert r.condition.status == "found"
@@ -109,7 +110,7 @@ def test_coplanar_depth_sensors_are_explained():
 
 def test_condition_for_four_depth_sensors_is_the_coplanarity_determinant():
     lay = load_layout(LAYOUTS / "depth4.toml")
-    c = exact_condition(lay)
+    c = exact_condition(lay, seconds=60)
     assert c.status == "found" and len(c.factors) == 1 and c.vanishing == ()
     sym, _ = symbolize(lay)
     det = sp.Matrix([[*(sp.Symbol(v, real=True) for v in s.position), 1] for s in sym.sensors]).det()

@@ -5,21 +5,9 @@ from __future__ import annotations
 import numpy as np
 
 from observa.analysis.views import analyze
-from observa.filter.simulate import Motion, record
 from observa.model.physical import PhysicalModel
 
 from helpers import layout
-
-
-def test_the_model_agrees_with_the_simulator_biased_or_not():
-    lay = layout({"type": "barometer", "position": [0.3, -0.4, 0.6], "noise": 0.0},
-                 {"type": "barometer", "name": "drifting", "position": [-0.2, 0.1, 0.0], "noise": 0.0,
-                  "bias": True, "bias_random_walk": 0.05})  # fmt: skip
-    rec = record(lay, Motion.named("tumble", 2), 3.0, 20.0, seed=2)
-    model = PhysicalModel.of(lay)
-    assert model.biases == ("b_drifting",)
-    predicted = np.array([model.h(x) for x in rec.truth])
-    assert np.abs(predicted - rec.readings).max() <= 1e-6 * np.abs(rec.readings).max()
 
 
 def test_it_reads_the_height_of_its_point():

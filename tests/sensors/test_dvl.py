@@ -3,7 +3,6 @@
 from __future__ import annotations
 
 import numpy as np
-import pytest
 
 from observa.analysis.views import analyze
 from observa.filter.simulate import Motion, record
@@ -21,18 +20,6 @@ def model_against_simulator(*sensors):
     model = PhysicalModel.of(lay)
     predicted = np.array([model.h(x) for x in rec.truth])
     return np.abs(predicted - rec.readings).max() / np.abs(rec.readings).max()
-
-
-@pytest.mark.parametrize("rotation", [(0, 0, 0), (30, -20, 135), (180, 0, 45)])
-def test_the_model_agrees_with_the_simulator(rotation):
-    dvl = {"type": "dvl", "position": [0.4, -0.25, -0.3], "rotation": list(rotation), "noise": 0.0}
-    assert model_against_simulator(dvl) <= 1e-6
-
-
-def test_partial_axes_and_an_odometer_agree_with_the_simulator():
-    wheel = {"type": "dvl", "name": "wheel", "position": [0.3, 0.25, -0.2], "axes": ["x"], "noise": 0.0}
-    pair = {"type": "dvl", "position": [-0.1, 0.0, -0.4], "rotation": [0, 90, 0], "axes": ["x", "z"], "noise": 0.0}
-    assert model_against_simulator(wheel, pair) <= 1e-6
 
 
 def test_the_reading_is_the_points_velocity():

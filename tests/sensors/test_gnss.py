@@ -13,15 +13,6 @@ from observa.model.physical import PhysicalModel
 from helpers import layout
 
 
-def test_the_model_agrees_with_the_simulator():
-    lay = layout({"type": "gnss", "position": [0.8, -0.3, 0.5], "noise": 0.0},
-                 {"type": "gnss", "position": [-0.5, 0.2, 0.1], "axes": ["z", "x"], "noise": 0.0})  # fmt: skip
-    rec = record(lay, Motion.named("tumble", 2), 3.0, 20.0, seed=2)
-    model = PhysicalModel.of(lay)
-    predicted = np.array([model.h(x) for x in rec.truth])
-    assert np.abs(predicted - rec.readings).max() <= 1e-6 * np.abs(rec.readings).max()
-
-
 def test_two_antennas_along_the_body_x_axis_give_position_pitch_and_yaw_not_roll():
     lay = layout({"type": "gnss", "name": "bow", "position": [0.8, 0.0, 0.0]},
                  {"type": "gnss", "name": "stern", "position": [-0.6, 0.0, 0.0]})  # fmt: skip

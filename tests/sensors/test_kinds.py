@@ -1,4 +1,6 @@
-"""Every derived sensor model against the independent finite-difference simulator.
+"""The emission blocks' physics that the conformance suite (test_conformance.py)
+does not state: the page's diagonal centripetal model, a zero-rate assertion
+read while turning, and the simulator's closed form.
 
 The simulator (observa.filter.simulate) moves a rigid body along a smooth random
 trajectory and differentiates positions numerically; it never calls a model.
@@ -12,7 +14,6 @@ import numpy as np
 import pytest
 
 from observa.model.emission import build_emission
-from observa.model.kinematics import rotation_zyx
 from observa.filter.simulate import Motion, gravity_world
 
 from helpers import layout
@@ -50,36 +51,6 @@ def check(sensor, simulated, frame="FLU", biases=None, centripetal="full", seed=
         assert np.abs(predicted - actual).max() <= 1e-6 * scale, (t, predicted, actual)
 
 
-ROTATIONS = [(0, 0, 0), (0, 0, 90), (30, -20, 135), (-75, 40, 10)]
-
-
-@pytest.mark.parametrize("frame", ["FLU", "FRD"])
-@pytest.mark.parametrize("rotation", ROTATIONS)
-def test_accelerometer_matches_finite_differences(frame, rotation):
-    p = np.array([0.45, -0.2, 0.13])
-    M = rotation_zyx(*rotation)
-
-    def simulated(motion, t):
-        specific = motion.point_acceleration(p, t) - gravity_world(frame, G)
-        return M.T @ motion.attitude(t).T @ specific
-
-    check({"type": "accelerometer", "position": list(p), "rotation": list(rotation)}, simulated, frame)
-
-
-def test_accelerometer_bias_and_axis_subset():
-    p = np.array([-0.3, 0.25, 0.05])
-    M = rotation_zyx(10, 20, 30)
-    bias = {"b_accelerometer1_x": 0.3, "b_accelerometer1_z": -0.7}
-
-    def simulated(motion, t):
-        specific = M.T @ motion.attitude(t).T @ (motion.point_acceleration(p, t) - gravity_world("FLU", G))
-        return specific[[0, 2]] + np.array([0.3, -0.7])
-
-    sensor = {"type": "accelerometer", "position": list(p), "rotation": [10, 20, 30],
-              "axes": ["x", "z"], "bias": True}  # fmt: skip
-    check(sensor, simulated, biases=bias)
-
-
 def test_diagonal_model_differs_by_exactly_the_cross_products():
     """The page's model is the physics minus the w_i*w_j (i != j) terms."""
     p = np.array([0.4, -0.3, 0.2])
@@ -103,39 +74,6 @@ def test_diagonal_model_is_wrong_for_the_full_physics():
 
     with pytest.raises(AssertionError):
         check({"type": "accelerometer", "position": list(p)}, simulated, centripetal="diagonal")
-
-
-@pytest.mark.parametrize("rotation", ROTATIONS)
-def test_gyroscope_with_bias_matches_finite_differences(rotation):
-    M = rotation_zyx(*rotation)
-    bias = {"b_gyroscope1_x": 0.01, "b_gyroscope1_y": -0.02, "b_gyroscope1_z": 0.03}
-
-    def simulated(motion, t):
-        return M.T @ motion.body_rate(t) + np.array([0.01, -0.02, 0.03])
-
-    check({"type": "gyroscope", "rotation": list(rotation), "bias": True}, simulated, biases=bias)
-
-
-@pytest.mark.parametrize("frame", ["FLU", "FRD"])
-@pytest.mark.parametrize("rotation", ROTATIONS)
-def test_magnetometer_matches_rotated_field(frame, rotation):
-    m = np.array([1.5e-5, 2.0e-5, -4.0e-5])
-    M = rotation_zyx(*rotation)
-
-    def simulated(motion, t):
-        return M.T @ motion.attitude(t).T @ m
-
-    check({"type": "magnetometer", "field": list(m), "rotation": list(rotation)}, simulated, frame)
-
-
-@pytest.mark.parametrize("frame", ["FLU", "FRD"])
-def test_depth_matches_world_height_of_its_point(frame):
-    p = np.array([-0.5, 0.12, -0.3])
-
-    def simulated(motion, t):
-        return np.array([motion.point(p, t)[2]])
-
-    check({"type": "depth", "position": list(p)}, simulated, frame)
 
 
 def test_zero_rate_reads_the_rates():

@@ -9,7 +9,6 @@ import pytest
 from observa.analysis.ambiguity import find_ambiguities
 from observa.analysis.views import analyze
 from observa.errors import LayoutError
-from observa.filter.simulate import Motion, record
 from observa.model.physical import KINEMATIC, PhysicalModel, random_state
 from observa.sensors import REGISTRY
 
@@ -61,17 +60,6 @@ def test_a_landmark_behind_the_camera_is_allowed_and_read_as_its_reflection():
     assert PhysicalModel.of(reflected).h(x) == pytest.approx([-0.25, 0.2])
     assert not REGISTRY["landmark"].valid(lay.sensors[0], lay, x)
     assert REGISTRY["landmark"].valid(lay.sensors[0], lay, state(yaw=180))
-
-
-@pytest.mark.parametrize("frame", ["FLU", "FRD"])
-def test_the_model_agrees_with_the_independent_simulator(frame):
-    lay = layout({"type": "landmark", "position": [0.2, 0.1, -0.1], "rotation": [3, 4, 5], "landmarks": POINTS,
-                  "noise": 0.0},
-                 {"type": "accelerometer", "position": [0.1, 0.0, 0.0], "noise": 0.0}, frame=frame)  # fmt: skip
-    rec = record(lay, Motion.named("tumble", 2), 3.0, 20.0, seed=2)
-    model = PhysicalModel.of(lay)
-    assert rec.readings.shape[1] == 3 + 6
-    np.testing.assert_allclose([model.h(x) for x in rec.truth], rec.readings, atol=1e-6)
 
 
 def camera(*points):

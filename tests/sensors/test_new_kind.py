@@ -1,5 +1,6 @@
 """The recipe of docs/architecture.md, followed once: a sensor kind written in
-this file, registered with one line, and used by every part of observa.
+this file with its example, registered with one line, tested by the
+conformance suite and used by every part of observa.
 
 The kind is a range to a beacon at a known world position: not polynomial
 in the emission view's feature states, so it gives ``h(x)`` itself.
@@ -14,7 +15,7 @@ from observa.analysis.views import analyze
 from observa.errors import LayoutError
 from observa.layout import layout_from_dict
 from observa.model.kinematics import rotation_zyx_array
-from observa.model.physical import PhysicalModel, random_state
+from observa.model.physical import PhysicalModel
 from observa.sensors import REGISTRY
 from observa.sensors.keys import POSITION, Key
 from observa.sensors.kind import SensorKind
@@ -45,6 +46,11 @@ BEACON_RANGE = SensorKind(
     rows=("",),
     simulate=simulate,
     noise=0.05,
+    # what the conformance suite runs: ranges from two points, and an accelerometer beside them
+    example={"sensors": [
+        {"type": "beacon_range", "name": "r0", "position": [0.3, -0.2, 0.1], "beacon": [10.0, 0.0, -2.0]},
+        {"type": "beacon_range", "name": "r1", "position": [-0.4, 0.1, 0.2], "beacon": [1.0, -2.0, -30.0]},
+        {"type": "accelerometer", "position": [0.1, 0.0, 0.0]}]},  # fmt: skip
 )
 
 BEACONS = ([10.0, 0.0, -2.0], [0.0, 12.0, -3.0], [-9.0, -8.0, -1.0], [1.0, -2.0, -30.0])
@@ -95,26 +101,13 @@ def test_the_emission_view_names_and_leaves_out_a_nonlinear_kind(beacon_kind):
     assert model.measurements == ("depth1", "r0", "r1", "r2", "r3")
 
 
-def test_the_jacobian_of_h_matches_finite_differences(beacon_kind):
-    model = PhysicalModel.of(ranges((0.3, -0.2, 0.1), {"type": "gyroscope", "bias": True}))
-    x = random_state(model, 3)
-    _, J = model.h_and_jacobian(x)
-    step = 1e-6
-    numeric = np.stack([(model.h(x + step * e) - model.h(x - step * e)) / (2 * step)
-                        for e in np.eye(len(x))], axis=1)  # fmt: skip
-    np.testing.assert_allclose(J, numeric, atol=1e-7)
+def test_the_conformance_suite_passes_on_the_registered_kind(beacon_kind, tmp_path):
+    """The model against the simulator and finite differences, the rank
+    schema and 80 columns: what tests/sensors/test_conformance.py runs on
+    every registered kind."""
+    import conformance
 
-
-def test_the_model_agrees_with_the_independent_simulator(beacon_kind):
-    from observa.filter.simulate import Motion, record
-
-    lay = layout_from_dict({"sensors": [
-        {"type": "beacon_range", "position": [0.3, -0.2, 0.1], "beacon": BEACONS[0], "noise": 0.0},
-        {"type": "accelerometer", "position": [0.1, 0.0, 0.0], "noise": 0.0}]})  # fmt: skip
-    rec = record(lay, Motion.named("tumble", 2), 3.0, 20.0, seed=2)
-    model = PhysicalModel.of(lay)
-    predicted = np.array([model.h(x) for x in rec.truth])
-    np.testing.assert_allclose(predicted, rec.readings, atol=1e-6)
+    conformance.check_all("beacon_range", tmp_path)
 
 
 @pytest.mark.slow

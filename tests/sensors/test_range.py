@@ -7,7 +7,6 @@ import pytest
 
 from observa.analysis.views import analyze
 from observa.errors import LayoutError
-from observa.filter.simulate import Motion, record
 from observa.model.physical import KINEMATIC, PhysicalModel
 
 from helpers import layout
@@ -43,16 +42,6 @@ def test_a_missing_or_malformed_beacon_is_a_layout_error():
         "test.toml: sensors[1].beacon: expected 3 numbers, got 2",
         "test.toml: sensors[2].beacon[2]: 2e+06 is beyond 10000 m; is the unit right?",
     ]
-
-
-@pytest.mark.parametrize("frame", ["FLU", "FRD"])
-def test_the_model_agrees_with_the_independent_simulator(frame):
-    lay = layout({"type": "range", "position": [0.3, -0.2, 0.1], "beacon": BEACONS[0], "noise": 0.0},
-                 {"type": "range", "position": [-0.4, 0.1, 0.2], "beacon": BEACONS[3], "noise": 0.0},
-                 {"type": "accelerometer", "position": [0.1, 0.0, 0.0], "noise": 0.0}, frame=frame)  # fmt: skip
-    rec = record(lay, Motion.named("tumble", 2), 3.0, 20.0, seed=2)
-    model = PhysicalModel.of(lay)
-    np.testing.assert_allclose([model.h(x) for x in rec.truth], rec.readings, atol=1e-6)
 
 
 def test_ranges_to_four_beacons_from_the_body_origin_give_position_not_attitude():

@@ -51,19 +51,6 @@ def test_bad_keys_are_layout_errors():
 
 
 @pytest.mark.parametrize("frame", ["FLU", "FRD"])
-def test_the_model_agrees_with_the_independent_simulator(frame):
-    lay = layout({"type": "rangefinder", "position": [0.3, -0.2, 0.1], "rotation": DOWN[frame], "floor": -6.0,
-                  "noise": 0.0},
-                 {"type": "rangefinder", "position": [-0.2, 0.1, 0.0], "rotation": [10, DOWN[frame][1], 40],
-                  "floor": -6.0, "noise": 0.0},
-                 {"type": "accelerometer", "position": [0.1, 0.0, 0.0], "noise": 0.0}, frame=frame)  # fmt: skip
-    rec = record(lay, Motion.named("excite", 2), 3.0, 20.0, seed=2)
-    assert np.isfinite(rec.readings).all()  # the rays stay on the floor along this motion
-    model = PhysicalModel.of(lay)
-    np.testing.assert_allclose([model.h(x) for x in rec.truth], rec.readings, atol=1e-6)
-
-
-@pytest.mark.parametrize("frame", ["FLU", "FRD"])
 def test_a_ray_that_misses_the_floor_has_no_reading(frame):
     """Tumbling turns the ray up at times: the simulator has no reading there,
     the model's formula gives a negative distance, ``valid`` says so; where

@@ -61,17 +61,30 @@ def single_ray(kind: str, options: dict) -> bool:
     return k.mounted and not k.selectable_axes and len(k.row_labels(options)) == 1
 
 
+def kind_key(kind: str) -> int:
+    """The part of a random draw's seed that is the kind's: from its name, so
+    that a kind registered anywhere in the registry changes no other kind's
+    draws.
+
+    >>> kind_key("depth") == kind_key("depth") != kind_key("dvl")
+    True
+    """
+    import zlib
+
+    return zlib.crc32(kind.encode("utf-8"))
+
+
 def option_sets(kind: str, n: int, options: dict | None, seed: int) -> list:
     """The options of ``n`` sensors of ``kind``: the given ones, and each
     sensor its own seeded value of a required key without a default (a
     range sensor its own beacon).  The same for feasibility and placement."""
-    rng = np.random.default_rng([SEED, seed, list(REGISTRY).index(kind), 1])
+    rng = np.random.default_rng([SEED, seed, kind_key(kind), 1])
     return [usual_options(kind, rng) | dict(options or {}) for _ in range(n)]
 
 
 def generic_sensors(layout, kind: str, n: int, options: dict | None, seed: int) -> tuple:
     """``n`` sensors of ``kind`` at seeded random points and rotations."""
-    rng = np.random.default_rng([SEED, seed, n, list(REGISTRY).index(kind)])
+    rng = np.random.default_rng([SEED, seed, n, kind_key(kind)])
     tables = []
     down = 1.0 if layout.frame == "FLU" else -1.0
     for i, opts in enumerate(option_sets(kind, n, options, seed)):
