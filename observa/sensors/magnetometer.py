@@ -67,4 +67,8 @@ KIND = SensorKind(
     bias_prior=2e-5,
     bias_drift=1e-8,  # hard iron moves with temperature: ~0.6 µT in an hour, not teslas
     geometry=geometry,
+    example={"sensors": [
+        {"type": "magnetometer", "name": "mag", "field": [1.5e-5, 2.0e-5, -4.0e-5], "rotation": [30, -20, 135]},
+        {"type": "magnetometer", "name": "hard_iron", "rotation": [20, -35, 110], "bias": True},
+        {"type": "magnetometer", "name": "mast", "axes": ["y", "z"], "bias": True}]},  # fmt: skip
 )
