@@ -18,6 +18,7 @@ from observa.vocabulary import CENTRIPETAL_MODELS
 import json
 
 from observa.report.check import check_json
+from observa.report.sweep import sweep_json
 from observa.report.text import linear_text
 
 #: the commands whose output has a schema (``observa schema --list``)
@@ -32,6 +33,7 @@ COMMANDS = (
     "resolve",
     "suggest",
     "check",
+    "sweep",
 )
 
 
@@ -387,4 +389,5 @@ _BUILDERS = {
     "resolve": resolve_json,
     "suggest": suggest_json,
     "check": check_json,
+    "sweep": sweep_json,
 }

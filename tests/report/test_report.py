@@ -34,6 +34,7 @@ CONTRACT = {
     "resolve": ("sensors",),
     "check": ("layouts", "passed"),
     "suggest": ("feasible", "helpful_types", "added", "removable", "before", "after", "criterion", "bound_gap"),
+    "sweep": ("designs", "columns", "front"),
 }
 
 
@@ -172,6 +173,7 @@ CASES = {
     "resolve": ("resolve", "robosub"),
     "check": ("check", "robosub", "--require", "p_z,roll"),
     "suggest": ("suggest", "depth3_box", "--add", "depth", "--view", "emission"),
+    "sweep": ("sweep", str(ROOT / "layouts" / "sweeps" / "robosub_grades.toml")),
 }
 
 

@@ -1,0 +1,133 @@
+"""``observa sweep``: a trade study over the product of a spec's ``[[vary]]`` tables."""
+
+from __future__ import annotations
+
+import click
+
+from observa.cli.options import UsageError, json_option, quiet_option
+
+
+def where_option(command):
+    """``--workers``, ``--scheduler`` and ``--dashboard``: where the work runs
+    (``sweep`` and ``verify --runs``)."""
+    for option in (
+        click.option("--dashboard", is_flag=True,
+                     help="With --workers: serve dask's dashboard on 127.0.0.1 (off by default; needs bokeh)."),
+        click.option("--scheduler", default=None, metavar="ADDRESS",
+                     help="Join the dask cluster at ADDRESS (tcp://host:8786; default: $DASK_SCHEDULER_ADDRESS). "
+                          "Tasks travel pickled: join only a cluster you trust."),
+        click.option("--workers", type=click.IntRange(min=1, max=4096), default=None, metavar="N",
+                     help="N single-threaded worker processes on this machine (a dask LocalCluster on "
+                          "127.0.0.1, or a process pool without dask)  [default: the cores; a job below a second "
+                          "runs in this process]"),
+    ):
+        command = option(command)
+    return command
+
+
+def where_from(workers: int | None, scheduler: str | None, dashboard: bool):
+    """The :class:`observa.cluster.Where` the options ask for; the scheduler
+    address from the environment only when neither option is given."""
+    import os
+
+    from observa.cluster import Where
+
+    if workers is not None and scheduler:
+        raise UsageError("--workers and --scheduler: one or the other (a joined cluster has its own workers)")
+    if scheduler is None and workers is None:
+        scheduler = os.environ.get("DASK_SCHEDULER_ADDRESS") or None
+    if dashboard and scheduler:
+        raise UsageError("--dashboard: the cluster at --scheduler serves its own dashboard, if any")
+    return Where(workers=workers, scheduler=scheduler, dashboard=dashboard)
+
+
+@click.command()
+@click.argument("spec", type=click.Path(dir_okay=False, path_type=str))
+@click.option("-o", "--output", default=None, metavar="RESULTS.csv|.json",
+              help="The results, one row per design, written as chunks complete (RESULTS.part) and renamed "
+                   "into place at the end  [default: none kept; only the front is shown]")
+@click.option("--resume", is_flag=True, help="Compute only the designs -o's interrupted sweep lacks.")
+@click.option("--force", is_flag=True, help="Allow more than a million designs.")
+@where_option
+@click.option("--plot", "plot_path", default=None, metavar="FILE.png", help="Cost against the worst σ; the front marked.")
+@json_option
+@quiet_option
+def sweep(spec: str, output: str | None, resume: bool, force: bool, workers: int | None, scheduler: str | None,
+          dashboard: bool, plot_path: str | None, as_json: bool, quiet: bool) -> int:  # fmt: skip
+    """A trade study: every design of SPEC's [[vary]] tables, its cost and σ, and the Pareto front.
+
+    Designs run in chunks on --workers N processes of this machine, or on
+    the dask cluster at --scheduler ADDRESS (docs/scale.md); each chunk is
+    kept in RESULTS.part as it completes, and --resume computes the rest.
+
+    \b
+    Examples:
+        observa sweep layouts/sweeps/robosub_grades.toml
+        observa sweep layouts/sweeps/robosub_grades.toml -o grades.csv --json
+        observa sweep layouts/sweeps/robosub_grades.toml -o grades.csv --resume
+    """
+    import sys
+    import tempfile
+
+    from observa.analysis.sweep import open_store, read_spec, run_sweep
+    from observa.render.sweep import SweepBar, plot_front, render_sweep
+
+    if resume and not output:
+        raise UsageError("--resume: give the -o of the interrupted sweep")
+    where = where_from(workers, scheduler, dashboard)
+    spec_ = read_spec(spec, force=force)
+    if plot_path:
+        from observa.errors import InputError
+        from observa.render.suggest import check_plot
+
+        try:
+            check_plot(plot_path)
+        except InputError as exc:
+            raise UsageError(str(exc)) from None
+    scratch = None
+    if output is None:  # nothing kept: the rows stream through a folder of our own, removed after
+        scratch = tempfile.TemporaryDirectory(prefix="observa-sweep-")
+        path = f"{scratch.name}/results.csv"
+    else:
+        path = output
+    try:
+        store = open_store(path, spec_, resume)
+        bar = None if as_json or quiet else SweepBar.on(sys.stderr)
+
+        def show(line: str) -> None:
+            sys.stderr.write(f"observa: {line}\n")
+
+        try:
+            report = run_sweep(spec_, store, where, progress=bar, show=show)
+        except KeyboardInterrupt:
+            if bar:
+                bar.close()
+            if output:
+                sys.stderr.write(f"observa: interrupted; {store.count:,} of {spec_.designs:,} designs are kept in "
+                                 f"{store.journal}: the same command with --resume computes the rest\n")  # fmt: skip
+            else:
+                sys.stderr.write("observa: interrupted (without -o nothing was kept)\n")
+            raise click.exceptions.Exit(130) from None  # the shell's code for Ctrl-C, without click's "aborted"
+        finally:
+            if bar:
+                bar.close()
+        for note in report.notes:
+            show(note)
+        if plot_path:
+            plot_front(report, path, plot_path)
+            show(f"plot written to {plot_path}")
+    finally:
+        if scratch is not None:
+            scratch.cleanup()
+    if output is None:
+        from dataclasses import replace
+
+        report = replace(report, output="")
+    if as_json:
+        from observa.render.terminal import print_json
+        from observa.report import to_json
+
+        print_json(to_json("sweep", report))
+    else:
+        render_sweep(report, quiet=quiet)
+    return 0

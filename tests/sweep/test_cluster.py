@@ -1,0 +1,168 @@
+"""observa sweep on dask.distributed: the same results in one process, on
+a LocalCluster and on a cluster joined by address, a killed worker's
+designs computed elsewhere exactly once, and the safe defaults (loopback
+only, no dashboard, nothing left running).  One LocalCluster and one
+`dask scheduler` + `dask worker` pair for the whole module."""
+
+from __future__ import annotations
+
+import os
+import signal
+import subprocess
+import sys
+import time
+import urllib.error
+import urllib.request
+from pathlib import Path
+
+import psutil
+import pytest
+from conftest import SPEC, write_spec
+from helpers import run_cli
+
+from observa.analysis.sweep import open_store, read_spec, run_sweep
+from observa.cluster import Where, runner
+
+pytest.importorskip("distributed")
+pytestmark = pytest.mark.xdist_group("cluster")  # one xdist worker runs the module: its clusters start once
+
+#: 10 depth grades × 2 gyroscope grades × 2 positions: 40 designs, a few ms each
+WIDE = SPEC.replace("values = [0.001, 0.005, 0.02]\ncost = [400, 160, 40]",
+                    "values = [0.001, 0.002, 0.003, 0.005, 0.007, 0.01, 0.015, 0.02, 0.03, 0.05]\n"
+                    "cost = [400, 300, 250, 160, 120, 90, 70, 40, 30, 20]") + """
+[[vary]]
+sensor = "d3"
+key = "position"
+values = [[0.1, -0.2, -0.12], [0.0, -0.3, -0.12]]
+cost = [0, 10]
+"""
+
+
+@pytest.fixture(scope="module")
+def local():
+    """A LocalCluster of two single-threaded worker processes."""
+    with runner(Where(workers=2), ("model",)) as run:
+        yield run
+
+
+@pytest.fixture(scope="module")
+def joined(tmp_path_factory):
+    """Real `dask scheduler` and `dask worker` processes on 127.0.0.1, stopped after."""
+    folder = tmp_path_factory.mktemp("cluster")
+    file = folder / "scheduler.json"
+    dask = [sys.executable, "-m", "distributed.cli.dask_scheduler"]
+    # --no-dashboard still serves HTTP (health, metrics) on every interface: keep it on loopback too
+    procs = [subprocess.Popen([*dask, "--host", "127.0.0.1", "--port", "0", "--no-dashboard", "--dashboard-address",
+                               "127.0.0.1:0", "--scheduler-file", str(file)],
+                              stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)]  # fmt: skip
+    procs.append(subprocess.Popen([sys.executable, "-m", "distributed.cli.dask_worker", "--scheduler-file", str(file),
+                                   "--nworkers", "2", "--nthreads", "1", "--host", "127.0.0.1", "--no-dashboard",
+                                   "--dashboard-address", "127.0.0.1:0"],
+                                  stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL))  # fmt: skip
+    try:
+        from distributed import Client
+
+        deadline = time.monotonic() + 60
+        while not file.exists() and time.monotonic() < deadline:
+            time.sleep(0.05)
+        with Client(scheduler_file=str(file), timeout=30, set_as_default=False) as client:
+            client.wait_for_workers(2, timeout=60)
+            address = client.scheduler.address
+        yield address, procs
+    finally:
+        family = [psutil.Process(p.pid) for p in procs]
+        family += [c for p in family for c in p.children(recursive=True)]
+        for p in family:  # nothing of theirs is worth a graceful close: stop them now
+            p.kill()
+        psutil.wait_procs(family, timeout=10)
+        for p in procs:
+            p.wait(timeout=10)
+        assert not [p for p in family if p.is_running() and p.status() != psutil.STATUS_ZOMBIE]
+
+
+def sweep(spec_path, out, where, progress=None):
+    spec = read_spec(str(spec_path))
+    return run_sweep(spec, open_store(str(out), spec, resume=False), where, progress=progress)
+
+
+def test_one_process_a_local_cluster_and_a_joined_one_agree_byte_for_byte(tmp_path, local, joined):
+    spec_path = write_spec(tmp_path, WIDE)
+    serial = sweep(spec_path, tmp_path / "serial.csv", Where(workers=0))
+    on_local = sweep(spec_path, tmp_path / "local.csv", local)
+    on_joined = sweep(spec_path, tmp_path / "joined.csv", Where(scheduler=joined[0]))
+    assert serial.where == "in this process" and "2 dask worker processes" in on_local.where
+    assert "dask cluster at tcp://127.0.0.1:" in on_joined.where
+    text = (tmp_path / "serial.csv").read_bytes()
+    assert text.count(b"\n") == 41
+    assert (tmp_path / "local.csv").read_bytes() == text and (tmp_path / "joined.csv").read_bytes() == text
+
+
+def test_a_killed_worker_loses_no_design_and_repeats_none(tmp_path, joined):
+    from distributed import Client
+
+    spec_path = write_spec(tmp_path, WIDE.replace("[[0.1, -0.2, -0.12], [0.0, -0.3, -0.12]]",
+                                                  "[[0.1, -0.2, -0.12], [0.0, -0.3, -0.12], [0.1, -0.3, -0.1], "
+                                                  "[0.2, -0.2, -0.1], [0.2, -0.3, -0.1]]")
+                           .replace("cost = [0, 10]", "cost = [0, 10, 20, 30, 40]"))  # 100 designs
+    with Client(joined[0], set_as_default=False, timeout=10) as client:
+        pids = client.run(os.getpid)
+    victim = sorted(pids.values())[0]
+    seen = []
+
+    def progress(kept, total):  # the first chunk back from the cluster: kill one of its two workers
+        seen.append(kept)
+        if len(seen) == 4:
+            os.kill(victim, signal.SIGKILL)
+
+    report = sweep(spec_path, tmp_path / "r.csv", Where(scheduler=joined[0]), progress=progress)
+    assert not psutil.pid_exists(victim) or psutil.Process(victim).status() == psutil.STATUS_ZOMBIE
+    assert len(seen) > 4  # the sweep went on after the kill
+    lines = (tmp_path / "r.csv").read_text().splitlines()[1:]
+    assert [int(line.split(",")[0]) for line in lines] == list(range(100))  # every design exactly once
+    sweep(spec_path, tmp_path / "serial.csv", Where(workers=0))
+    assert (tmp_path / "r.csv").read_bytes() == (tmp_path / "serial.csv").read_bytes()
+    assert report.computed == 100
+
+
+def test_the_local_cluster_listens_on_loopback_only_and_serves_no_dashboard(local):
+    pids = {os.getpid(), *local.client.run(os.getpid).values()}  # the scheduler and nannies here, the workers
+    listening = [c.laddr for c in psutil.net_connections("inet")
+                 if c.status == psutil.CONN_LISTEN and c.pid in pids]  # fmt: skip
+    assert listening and all(a.ip == "127.0.0.1" for a in listening), listening
+    # the HTTP servers dask keeps (scheduler and workers) answer no route: no dashboard page, no metrics
+    http = [port for sock in local.cluster.scheduler.http_server._sockets.values() for port in [sock.getsockname()[1]]]
+    http += list(local.client.run(lambda dask_worker: dask_worker.http_server.port).values())
+    assert http
+    for port in http:
+        for route in ("/status", "/health", "/metrics"):
+            with pytest.raises(urllib.error.HTTPError) as caught:
+                urllib.request.urlopen(f"http://127.0.0.1:{port}{route}", timeout=5)
+            assert caught.value.code == 404
+
+
+def test_an_unreachable_scheduler_is_refused_before_any_work(tmp_path, monkeypatch):
+    import socket
+
+    import observa.cluster
+
+    monkeypatch.setattr(observa.cluster, "CONNECT_SECONDS", 0.5)
+    with socket.socket() as s:  # a port nobody listens on
+        s.bind(("127.0.0.1", 0))
+        port = s.getsockname()[1]
+    spec_path = write_spec(tmp_path)
+    r = run_cli("sweep", str(spec_path), "-o", str(tmp_path / "r.csv"), "--scheduler", f"tcp://127.0.0.1:{port}")
+    assert r.returncode == 2 and f"scheduler tcp://127.0.0.1:{port}: no dask scheduler answered within 0.5 s" in r.stderr
+    assert list(Path(tmp_path).glob("r.csv*")) == []
+
+
+def test_without_dask_the_workers_are_a_process_pool(tmp_path, monkeypatch):
+    import observa.cluster
+
+    monkeypatch.setattr(observa.cluster, "have_dask", lambda: False)
+    spec_path = write_spec(tmp_path, WIDE)
+    pooled = sweep(spec_path, tmp_path / "pool.csv", Where(workers=2))
+    assert pooled.where.startswith("2 worker processes (a pool")
+    sweep(spec_path, tmp_path / "serial.csv", Where(workers=0))
+    assert (tmp_path / "pool.csv").read_bytes() == (tmp_path / "serial.csv").read_bytes()
+    r = run_cli("sweep", str(spec_path), "--scheduler", "tcp://127.0.0.1:8786")
+    assert r.returncode == 2 and "pip install 'observa-sensors[cluster]'" in r.stderr
