@@ -4,6 +4,9 @@ from __future__ import annotations
 
 import click
 
+from observa.cli.commands import Command
+from observa.report import minimum_or_spare_json
+
 from observa.cli.options import (VIEWS, UsageError, emit, full_physics, load_checked, parse_with, view_named,
                                  centripetal_option, json_option, quiet_option, view_option)  # fmt: skip
 
@@ -31,10 +34,10 @@ def minimum(target: str, view: str, centripetal: str | None, with_: tuple, max_c
         observa minimum layouts/robosub.toml
         observa minimum layouts/depth4.toml --view local
     """
-    import difflib
     from pathlib import Path
 
     from observa.sensors import REGISTRY
+    from observa.vocabulary import did_you_mean
 
     if target in REGISTRY:
         from observa.analysis.minimum import minimum_for_type
@@ -48,8 +51,7 @@ def minimum(target: str, view: str, centripetal: str | None, with_: tuple, max_c
         report = minimum_for_type(target, options, centripetal or "full", max_count, chosen)
         return emit(report, as_json, "minimum", render_minimum, quiet=quiet, verbose=verbose)
     if not Path(target).exists():
-        hint = difflib.get_close_matches(target, list(REGISTRY), n=1, cutoff=0.5)
-        extra = f"; did you mean {hint[0]!r}?" if hint else f" (types: {', '.join(REGISTRY)})"
+        extra = did_you_mean(target, REGISTRY, 0.5, f" (types: {', '.join(REGISTRY)})")
         raise UsageError(f"{target!r} is neither a sensor type nor a layout file{extra}")
     if with_:
         raise UsageError("--with applies to a sensor TYPE, not to a layout")
@@ -60,3 +62,13 @@ def minimum(target: str, view: str, centripetal: str | None, with_: tuple, max_c
     full_physics(chosen, centripetal)
     report = minimum_for_layout(load_checked(target, view, VIEWS), centripetal, chosen)
     return emit(report, as_json, "minimum", render_spare, quiet=quiet, verbose=verbose)
+
+
+SPEC = Command(
+    minimum,
+    minimum_or_spare_json,
+    contract=("sensor", "view", "counts", "minimum", "max_rank", "residual", "condition"),
+    contract_in="for_type",  # a LAYOUT's report has keys of its own
+    examples=(("depth",), ("layouts/robosub.toml",)),
+    values={"--with": "bias=true", "--max": "4"},
+)

@@ -4,7 +4,9 @@ from __future__ import annotations
 
 import click
 
-from observa.cli.options import UsageError, json_option, quiet_option
+from observa.cli.commands import Command
+from observa.cli.options import UsageError, emit, json_option, quiet_option
+from observa.report.sweep import sweep_json
 
 
 def where_option(command):
@@ -123,11 +125,14 @@ def sweep(spec: str, output: str | None, resume: bool, force: bool, workers: int
         from dataclasses import replace
 
         report = replace(report, output="")
-    if as_json:
-        from observa.render.terminal import print_json
-        from observa.report import to_json
+    return emit(report, as_json, "sweep", render_sweep, quiet=quiet)
 
-        print_json(to_json("sweep", report))
-    else:
-        render_sweep(report, quiet=quiet)
-    return 0
+
+SPEC = Command(
+    sweep,
+    sweep_json,
+    contract=("designs", "columns", "front"),
+    examples=(("layouts/sweeps/robosub_grades.toml",),),
+    values={"--output": "{tmp}/sweep.csv", "--workers": "1", "--plot": "{tmp}/front.png"},
+    layout=False,
+)

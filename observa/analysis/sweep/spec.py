@@ -357,7 +357,7 @@ def _check_targets(spec: SweepSpec, fail) -> None:
 
         states, what = PhysicalModel.of(lay).states, "the bound over time"
     else:
-        from observa.analysis.check import view_vocabulary
+        from observa.analysis.check.names import view_vocabulary
         from observa.analysis.views import VIEWS as REGISTERED
 
         states, what = view_vocabulary(REGISTERED[spec.view], lay), f"the {spec.view} view"
