@@ -8,6 +8,11 @@ VIEWS = ("emission", "local", "dynamic")
 CENTRIPETAL_MODELS = ("full", "diagonal")
 MOTIONS = ("excite", "still", "cruise", "tumble", "flip")
 FRAMES = ("FLU", "FRD")
+#: The physical states every layout has, in the filter's order (biases follow).
+KINEMATIC = (
+    "p_x", "p_y", "p_z", "v_x", "v_y", "v_z", "a_x", "a_y", "a_z",
+    "roll", "pitch", "yaw", "w_x", "w_y", "w_z", "alpha_x", "alpha_y", "alpha_z",
+)  # fmt: skip
 
 #: Seconds the exact degeneracy condition may take by default: a bundled
 #: degenerate layout needs 0.3-0.7 s, so a busy machine still finds it.

@@ -24,7 +24,7 @@ the filter's, for the process model's smoothness: what the dynamic view's
 
 from __future__ import annotations
 
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 
 import numpy as np
 
@@ -43,6 +43,10 @@ SHOWN_TIMES = (1.0, 10.0, 60.0)
 STEADY = 0.05
 #: σ at or above this fraction of the prior's σ is held at the prior, not learnt.
 HELD_AT_PRIOR = 0.9
+#: A motion "with a mean speed": its horizontal displacement over the run at
+#: least this (m/s); only then is a horizontal drift given as a share of the
+#: distance travelled (the figure dead-reckoning designers quote).
+MEAN_SPEED = 0.1
 
 
 def learnt(sigma: float, prior: float) -> bool:
@@ -53,6 +57,18 @@ def learnt(sigma: float, prior: float) -> bool:
     (True, False, False)
     """
     return sigma < HELD_AT_PRIOR * prior
+
+
+@dataclass(frozen=True)
+class Drift:
+    """How a σ the readings do not hold grows: ``σ(t) ≈ rate · t^power``
+    (``t`` in seconds, σ in the state's unit), fitted on log axes over the
+    last half of the run; for horizontal position along a motion with a mean
+    speed, σ at the end as a share of the distance travelled (%, else None)."""
+
+    rate: float
+    power: float
+    percent_of_distance: float | None = None
 
 
 @dataclass(frozen=True)
@@ -77,6 +93,12 @@ class BoundOverTime:
         to the target (``None``: not within the run).
     targets : dict
         ``{state: target σ}`` as asked, SI units.
+    drift : dict
+        ``{state: Drift}`` for each state whose σ still grows over the last
+        half of the run (the readings do not hold it): σ ≈ ``rate · t^power``.
+    ended : tuple or None
+        ``(seconds, reason)`` when the run could not go on (a numerical
+        reason, never a growing σ); σ is infinite from there.
     """
 
     layout: str
@@ -92,6 +114,10 @@ class BoundOverTime:
     reached: dict
     targets: dict
     units: dict
+    drift: dict = field(default_factory=dict)
+    ended: tuple | None = None
+    #: ``{sensor: (readings per second, windows)}``: when each reads.
+    sensors: dict = field(default_factory=dict)
 
     def shown_times(self) -> list:
         """Indices of the times the table shows (1 s, 10 s, 60 s, the end)."""
@@ -152,10 +178,13 @@ def bound_over_time(layout: Layout, motion: str = "excite", duration: float = 60
         raise InputError(f"motion {motion!r}: one of {', '.join(MOTIONS)}")
     if not (np.isfinite(duration) and np.isfinite(rate)) or duration <= 0 or rate <= 0 or duration * rate < 10:
         raise InputError("duration and rate: finite, and their product at least 10 samples")
+    layout = layout.at_rate(rate) if rate != layout.rate else layout
     model = PhysicalModel.of(layout)
+    from observa.filter.schedule import check_windows, samples, sensor_rate
     from observa.filter.verify import check_size
 
-    check_size(len(model.states), duration, rate)
+    check_windows(layout, duration)
+    check_size(len(model.states), duration, rate, samples(layout, duration, rate))
     targets = dict(targets or {})
     for name, value in targets.items():
         if name not in model.states:
@@ -164,21 +193,37 @@ def bound_over_time(layout: Layout, motion: str = "excite", duration: float = 60
             raise InputError(f"target {name}={value}: a standard deviation above zero")
     rec = record(layout, Motion.named(motion, seed), duration, rate, seed)
     sigma0 = prior_sigma(model)
-    # the ideal filter reads no numbers, only which readings exist: a missing one (NaN) stays missing
+    # the ideal filter reads no numbers, only which readings exist: one not taken (NaN) stays missing
     absent = np.where(np.isnan(rec.readings), np.nan, 0.0)
     run = run_filter(model, rec.times, absent, rec.noise, rec.truth, rec.truth[0],
                      np.diag(sigma0**2), process_model(layout), ideal=True)  # fmt: skip
     sig = run.sigmas
     half = slice(len(sig) // 2, None)
-    steady = {}
+    steady, drift = {}, {}
+    distance, mean_speed = _travelled(rec.truth, duration)
     for j, s in enumerate(model.states):
         end, track = sig[-1, j], sig[half, j]
         ok = np.isfinite(end) and np.all(track > 0) and np.all(np.isfinite(track)) and len(track) > 2
-        k = np.polyfit(np.log(rec.times[half]), np.log(track), 1)[0] if ok else np.inf
+        k, c = np.polyfit(np.log(rec.times[half]), np.log(track), 1) if ok else (np.inf, 0.0)
         steady[s] = float(end) if abs(k) < STEADY else None
+        if ok and k >= STEADY:  # still growing: the readings do not hold it
+            share = 100.0 * end / distance if s in ("p_x", "p_y") and mean_speed >= MEAN_SPEED else None
+            drift[s] = Drift(float(np.exp(c)), float(k), None if share is None else float(share))
     reached = {}
     for name, value in targets.items():
         below = np.flatnonzero(sig[:, model.states.index(name)] <= value)
         reached[name] = float(rec.times[below[0]]) if below.size else None
+    ended = (run.diverged_at, run.reason) if run.diverged_at is not None else None
+    when = {sn.name: (sensor_rate(sn, layout), tuple(sn.option("available") or ())) for sn in layout.sensors}
     return BoundOverTime(layout.name or layout.source, motion, duration, rate, seed, model.states, rec.times,
-                         sig, sigma0, steady, reached, targets, state_units(model.states, layout))  # fmt: skip
+                         sig, sigma0, steady, reached, targets, state_units(model.states, layout), drift,
+                         ended, when)  # fmt: skip
+
+
+def _travelled(truth: np.ndarray, duration: float) -> tuple:
+    """``(path length, mean speed)`` of the horizontal position along the
+    true motion (m, m/s): the distance travelled, and the net displacement
+    over the run's duration."""
+    xy = truth[:, :2]
+    length = float(np.sum(np.linalg.norm(np.diff(xy, axis=0), axis=1)))
+    return length, float(np.linalg.norm(xy[-1] - xy[0])) / duration

@@ -20,7 +20,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from observa.filter.stochastic import PROCESS, bias_intensities, correlated_errors, process_model
+from observa.filter.stochastic import PROCESS, bias_intensities, correlated_errors, prior_sigma, process_model
 from observa.model.kinematics import rotation_zyx_array, rotation_zyx_rad, zyx_angles
 from observa.model.physical import ANGLES, KINEMATIC, PhysicalModel, euler_to_body
 
@@ -166,31 +166,42 @@ def _update(x, P, y, Rn, H):
 
 def ideal_transition(before: np.ndarray, after: np.ndarray, dt: float):
     """``(f(before), F)``: the motion step from a true state and its Jacobian
-    for the filter linearised about the true trajectory.
+    for the filter linearised about the true trajectory, in the filter's own
+    coordinates (the attitude as ``dtheta``, world axes) and with three more
+    states after ``before``'s: the frame the step's noise is held in.
 
     The true trajectory is not a solution of the noise-free model: its
     acceleration changes, and ``after - f(before)`` in ``p``, ``v`` and ``a``
-    is that step's process noise.  Linearising with the noise held fixed in
-    the world frame treats it as a known input, and a known input makes a
-    rotated trajectory distinguishable: a filter would "learn" tilt from
-    accelerometers alone, although with isotropic noise the rotated input
-    sequence is exactly as likely (the exact symmetry the dynamic view
-    keeps).  So the step's noise is held fixed in the body frame instead,
-    ``after = f(before) + R(attitude) c`` with ``c`` constant (the same
-    stochastic model, as the noise is isotropic), and ``F`` gains its
-    derivative through the attitude, ``-[r]x R E``.  Then the linearised
-    model keeps every symmetry of the nonlinear one: the consistency
-    condition of observability-constrained filters (Huang, Mourikis and
-    Roumeliotis, 2010), met here without knowing the unobservable directions.
-
-    ``F`` here is in the Z-Y-X angles; the filter loop uses the same step
-    with the attitude in ``dtheta`` (:func:`observa.model.kernels.error_ideal_transition`:
-    ``-[r]x`` for ``-[r]x R E``, and the attitude's residual leaves
-    ``dtheta`` as it is), the two the same linearisation in two coordinates.
+    is that step's process noise ``r``.  Linearised with ``r`` held fixed in
+    the world, the noise is a known input, and a known input makes a turned
+    trajectory distinguishable: a filter "learnt" tilt from accelerometers
+    alone, although with isotropic noise the turned increments are exactly as
+    likely.  Held in the body frame (``after = f(before) + R c``), a turn of
+    the whole trajectory was free, but a turn of the attitude alone moved
+    ``a`` by ``-[r]x dtheta``: with the attitude unobservable (a GNSS alone)
+    its growing error leaked into ``p``, up to 12 times the one-axis Kalman
+    recursion between fixes.  So ``r`` is held in a frame ``psi`` of its
+    own, ``after = f(before) + Exp(psi) r``, ``psi`` constant, its prior the
+    attitude's: ``F`` gains ``-[r]x`` in ``psi``'s columns.  A turn of
+    everything (``dtheta = psi = e``, ``p v a`` turned) and a turn of the
+    attitude alone (``psi = 0``) both map onto themselves, and ``H`` sees
+    neither where the readings do not: the symmetries of the nonlinear
+    model, kept without knowing them (the consistency condition of
+    observability-constrained filters, Huang, Mourikis and Roumeliotis,
+    2010).  What it costs: ``psi``'s own uncertainty turns the realised
+    increments too, so a GNSS alone along ``excite`` is up to 8 % above the
+    one-axis recursion until its fixes have pinned ``psi`` (0.8 % along
+    ``cruise``, none at rest).
     """
     from observa.model import kernels
 
-    return kernels.ideal_transition(np.asarray(before, float), np.asarray(after, float), float(dt))
+    before, after = np.ascontiguousarray(before, float), np.ascontiguousarray(after, float)
+    ref, F, _ = kernels.error_ideal_transition(before, after, float(dt))
+    n = len(before)
+    out = np.eye(n + 3)
+    out[:n, :n] = F
+    out[:9, n:], out[:9, 9:12] = F[:9, 9:12], 0.0
+    return ref, out
 
 
 @dataclass(frozen=True)
@@ -290,6 +301,13 @@ def _run(model, times, readings, noise, truth, x0, P0, process, ideal, read):
     if shapes != ((T, m), (T,), np.shape(x0), (n, n), (m,)) or len(x0) < n:
         raise ValueError(f"run shapes {shapes} do not fit {T} samples of {n} states")  # compiled: no bounds checks
     r, truth, x0, P0, gm = augmented(model, noise, truth, x0, P0)
+    if ideal:  # the frame the step's noise is held in: three states after the rest
+        k = len(P0)
+        P = np.zeros((k + 3, k + 3))
+        P[:k, :k] = P0
+        P[k:, k:] = np.diag(np.diag(P0)[9:12])  # as well known as the attitude at the start
+        P0, x0 = P, np.concatenate([x0, np.zeros(3)])
+        truth = np.hstack([np.asarray(truth, float), np.zeros((len(truth), 3))])
     if np.shape(truth) != (T, len(P0)) or np.shape(x0) != (len(P0),):
         raise ValueError(f"truth {np.shape(truth)} and x0 {np.shape(x0)} do not fit {len(P0)} states")
     arrays = [np.ascontiguousarray(a, float) for a in (times, readings, r, truth, x0, P0)]
@@ -298,7 +316,7 @@ def _run(model, times, readings, noise, truth, x0, P0, process, ideal, read):
         return _run_stepped(model, *arrays, q, q_bias, gm, ideal, read)
     ready(model)
     He, Hb = model.linear_rows
-    return loop.run_filter(*arrays, He, Hb, q, q_bias, gm, ideal, read)
+    return loop.run_filter(*arrays, He, Hb, q, q_bias, gm, ideal, ideal, read)
 
 
 def ready(model: PhysicalModel) -> None:
@@ -339,24 +357,25 @@ def _run_stepped(model, times, readings, r, truth, x0, P0, q, q_bias, gm, ideal,
     e = x0 - truth[0]
     e[9:12] = _log(R @ rotation_zyx_rad(*truth[0, 9:12]).T)
 
+    g = slice(nm, nm + len(gm))  # the correlated errors; the noise frame's three states after them (ideal)
     for k in range(T):
         if k:
             dt = times[k] - times[k - 1]
+            decay = np.exp(-dt / gm[:, 1])
             if ideal:
                 ref, F, Rref = kernels.error_ideal_transition(truth[k - 1], truth[k], dt)
+                F[:9, n - 3:], F[:9, 9:12] = F[:9, 9:12], 0.0  # the noise held in its own frame
                 Rk = rotation_zyx_rad(*truth[k, 9:12])
-                decay = np.exp(-dt / gm[:, 1])
-                ref[nm:] = decay * truth[k - 1, nm:]
+                ref[g] = decay * truth[k - 1, g]
                 w = truth[k] - ref
                 w[9:12] = _log(Rk @ Rref.reshape(3, 3).T)
-                F[nm:, nm:] = np.diag(decay)
+                F[g, g] = np.diag(decay)
                 e = F @ e - w
             else:
                 x, R9, F = kernels.error_motion_step(x, rot9(R), dt)
                 Rk = R = R9.reshape(3, 3)
-                decay = np.exp(-dt / gm[:, 1])
-                F[nm:, nm:] = np.diag(decay)
-                x[nm:] = decay * x[nm:]
+                F[g, g] = np.diag(decay)
+                x[g] = decay * x[g]
             S = loop.predict_root(S, np.ascontiguousarray(F), dt, q, q_bias, gm, rot9(Rk))
         if read and np.isfinite(readings[k]).any():
             at = truth[k] if ideal else x
@@ -366,7 +385,7 @@ def _run_stepped(model, times, readings, r, truth, x0, P0, q, q_bias, gm, ideal,
             H[:, 9:12] = Hm[:, 9:12] @ np.linalg.inv(_to_error(at))
             H[rows, nm + np.arange(len(gm))] = 1.0
             y = readings[k] - hx
-            y[rows] -= at[nm:]
+            y[rows] -= at[g]
             y = np.where(np.isfinite(H).all(axis=1), y, np.nan)  # a reading with no Jacobian is none
             H = np.ascontiguousarray(np.nan_to_num(H))
             if ideal:

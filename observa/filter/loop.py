@@ -352,7 +352,7 @@ def upper_root(P):
 
 
 @_jit
-def run_filter(times, readings, r, truth, x0, P0, He, Hb, q, q_bias, gm, ideal, read):
+def run_filter(times, readings, r, truth, x0, P0, He, Hb, q, q_bias, gm, frame, ideal, read):
     """The filter over a recording: estimates and sigmas per sample, the
     index of the first sample it could not take (``-1``: none), why
     (a code of :data:`observa.filter.ekf.REASONS`; 0: none) and the last covariance.
@@ -371,8 +371,11 @@ def run_filter(times, readings, r, truth, x0, P0, He, Hb, q, q_bias, gm, ideal, 
     tau, variance]``: it adds to that reading, decays by ``exp(-dt/tau)``
     and is driven to keep its variance).  ``truth`` holds all of them.
     A reading that is NaN is not taken at that sample.  ``ideal``
-    linearises about ``truth``; ``read=False`` skips the updates (a filter
-    that reads nothing).  ``q``: ``(q_a, q_alpha, floor)``; ``q_bias``:
+    linearises about ``truth``; with ``frame`` the step's process noise, as
+    the truth realised it, is held in a frame of its own, the last three
+    states (:func:`observa.filter.ekf.ideal_transition`): ``F``'s
+    ``-[r]x`` goes to their columns instead of the attitude's.
+    ``read=False`` skips the updates (a filter that reads nothing).  ``q``: ``(q_a, q_alpha, floor)``; ``q_bias``:
     each bias's random-walk intensity.  Every work array is allocated here,
     once.
     """
@@ -404,6 +407,11 @@ def run_filter(times, readings, r, truth, x0, P0, He, Hb, q, q_bias, gm, ideal, 
                 lt, lr, dt_prev = _chain_root(dt, q[0], q[2]), _chain_root(dt, q[1], q[2]), dt
             if ideal:  # e' = F e - w, F at the truth, w the step's noise as realised
                 Rref = error_ideal_into(truth[k - 1], truth[k], dt, ref, F)
+                if frame:  # the noise's realisation held in its own frame (the last three states), not the body's
+                    for i in range(9):
+                        for c in range(3):
+                            F[i, n - 3 + c] = F[i, 9 + c]
+                            F[i, 9 + c] = 0.0
                 Rk = rotation(truth[k, 9], truth[k, 10], truth[k, 11])
                 for g in range(gm.shape[0]):
                     ref[n_model + g] = math.exp(-dt / gm[g, 1]) * truth[k - 1, n_model + g]
@@ -496,7 +504,7 @@ def run_filter(times, readings, r, truth, x0, P0, He, Hb, q, q_bias, gm, ideal, 
 #: pass them), and about how many seconds each takes to compile on an idle
 #: 2-core machine; the physical model's kernels come first, in the same notice.
 _GROUPS = {
-    "filter": ((run_filter, (A1, A2, A1, A2, A1, A2, A2, A2, A1, A1, A2, "boolean", "boolean"), 3.2),),
+    "filter": ((run_filter, (A1, A2, A1, A2, A1, A2, A2, A2, A1, A1, A2, "boolean", "boolean", "boolean"), 3.2),),
     "stepped": ((predict_root, (A2, A2, "float64", A1, A1, A2, A1), 0.6), (update_root, (A1, A2, A1, A1, A2), 0.5),
                 (turn_root, (A2, A1), 0.2), (upper_root, (A2,), 0.2)) + kernels.STEPS,
 }  # fmt: skip

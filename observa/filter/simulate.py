@@ -167,13 +167,18 @@ def gravity_world(frame: str, g: float) -> np.ndarray:
 @dataclass(frozen=True)
 class Recording:
     """What the simulator produced: sample times, true physical states (the
-    order of :data:`observa.model.physical.KINEMATIC` plus biases), readings."""
+    order of :data:`observa.model.physical.KINEMATIC` plus biases), readings
+    (NaN where a reading is not taken at that time: the sensor's own rate
+    and ``available`` windows, :mod:`observa.filter.schedule`)."""
 
     times: np.ndarray  # (T,)
     truth: np.ndarray  # (T, n)
     readings: np.ndarray  # (T, m)
     noise: np.ndarray  # (m,) standard deviations used
     biases: dict  # state name -> turn-on value (the track, drifting with bias_random_walk, is in truth)
+    #: (T, k) the simulated Gauss-Markov error of each reading whose sensor
+    #: gives a ``correlation_time``, in reading order.
+    correlated: np.ndarray | None = None
 
 
 @dataclass(frozen=True)
@@ -222,25 +227,23 @@ def record(layout, motion: Motion, duration: float, rate: float, seed: int = 0, 
     """Simulate ``layout`` along ``motion``: every reading from its kind's
     ``simulate`` on the finite-difference :class:`Trajectory` (never from a
     model), plus the layout's noise (or the kind's default) and a constant
-    bias per biased axis.
+    bias per biased axis, taken at the sensor's own times
+    (:func:`observa.filter.schedule.schedule`: ``rate`` is the steps', and
+    that of a sensor without a rate).  A sensor with a ``correlation_time``
+    has, instead of white noise, a first-order Gauss-Markov error of the
+    same σ, stepped exactly between samples (its own random stream, so the
+    other sensors' noise is what it would be without it).
     """
+    from observa.filter.schedule import schedule
     from observa.sensors import REGISTRY, measurement_order
 
     rng = np.random.default_rng(seed)
-    times = np.arange(0.0, duration + 0.5 / rate, 1.0 / rate)
-    grid = times[None, :] + (_OFFSETS * h)[:, None]  # (9, T)
-    coords = motion.coordinates_many(grid.ravel()).reshape(9, len(times), 6)
-    pos = coords[..., :3]
-    R = rotation_zyx_array(coords[..., 3], coords[..., 4], coords[..., 5])  # (9, T, 3, 3)
-    w = _vee_many(np.einsum("tji,tjk->tik", R[4], np.tensordot(_D1, R, axes=1) / h))
-    # alpha: differentiate the body rate with the same stencil (nested)
-    w_grid = np.stack([_vee_many(np.einsum("tji,tjk->tik", R[k], _rdot_at(motion, grid[k], h))) for k in range(9)])
-    alpha = np.tensordot(_D1, w_grid, axes=1) / h
-    vel = np.tensordot(_D1, pos, axes=1) / h
-    acc = np.tensordot(_D2, pos, axes=1) / h**2
+    plan = schedule(layout, duration, rate)
+    times = plan.times
+    pos, R, vel, acc, w, alpha = _kinematics(motion, times, h)
     traj = Trajectory(pos, R, w, gravity_world(layout.frame, layout.gravity), h, layout.frame)
-    readings, noise, biases = [], [], {}
-    for s in measurement_order(layout):
+    readings, noise, biases, correlated = [], [], {}, []
+    for index, s in enumerate(measurement_order(layout)):
         kind = REGISTRY[s.type]
         if kind.simulate is None:
             raise NotImplementedError(f"sensor kind {s.type!r} has no simulate()")
@@ -257,21 +260,72 @@ def record(layout, motion: Motion, duration: float, rate: float, seed: int = 0, 
             biases.update({f"b_{s.name}_{a}": np.broadcast_to(track, (len(times), len(cols)))[:, k]
                            for k, a in enumerate(s.axes)})  # fmt: skip
             body = body + track
-        readings.append(body + rng.normal(0.0, sd, body.shape))
+        white = rng.normal(0.0, sd, body.shape)
+        tau = s.option("correlation_time")
+        if tau is not None:
+            error = gauss_markov(times, float(tau), sd, np.random.default_rng([seed, 2, index]))
+            correlated.append(error)
+            readings.append(body + error)
+        else:
+            readings.append(body + white)
         noise += list(sd)
     bias_track = np.stack(list(biases.values()), axis=1) if biases else np.zeros((len(times), 0))
-    truth = np.hstack([pos[4], vel, acc, coords[4][:, 3:6], w, alpha, bias_track])
+    truth = np.hstack([pos[4], vel, acc, _angles(motion, times), w, alpha, bias_track])
     biases = {name: float(track[0]) for name, track in biases.items()}  # the turn-on values
-    return Recording(times, truth, np.hstack(readings), np.array(noise), biases)
+    out = np.hstack(readings)
+    if not plan.every_step:
+        out[~plan.mask] = np.nan
+    gm = np.hstack(correlated) if correlated else np.zeros((len(times), 0))
+    return Recording(times, truth, out, np.array(noise), biases, gm)
+
+
+def gauss_markov(times: np.ndarray, tau: float, sd: np.ndarray, rng) -> np.ndarray:
+    """A first-order Gauss-Markov process of stationary σ ``sd`` (one column
+    each) and time constant ``tau`` at ``times``, started in its stationary
+    distribution: ``e' = phi e + sqrt(1 - phi^2) sd xi``, ``phi = exp(-dt/tau)``."""
+    sd = np.asarray(sd, float)
+    out = np.empty((len(times), len(sd)))
+    out[0] = rng.normal(0.0, 1.0, len(sd)) * sd
+    phi = np.exp(-np.diff(times) / tau)
+    drive = rng.normal(0.0, 1.0, (len(times) - 1, len(sd))) * sd * np.sqrt(1.0 - phi**2)[:, None]
+    for k in range(1, len(times)):
+        out[k] = phi[k - 1] * out[k - 1] + drive[k - 1]
+    return out
+
+
+#: Samples per slice of the trajectory's finite differences (their work arrays stay below ~0.2 GB).
+_CHUNK = 20_000
+
+
+def _kinematics(motion: Motion, times: np.ndarray, h: float) -> tuple:
+    """``(positions (9, T, 3), attitudes (9, T, 3, 3), v, a, w, alpha)`` by
+    finite differences: the 9-point stencil around each time for ``p``,
+    ``R``, ``v`` and ``a``; ``w`` from ``R^T dR/dt`` at each of those nine
+    points (the same stencil on 17 points), ``alpha`` its difference."""
+    T = len(times)
+    pos, R = np.empty((9, T, 3)), np.empty((9, T, 3, 3))
+    w, alpha = np.empty((T, 3)), np.empty((T, 3))
+    wide = np.arange(-8, 9) * h
+    for start in range(0, T, _CHUNK):
+        t = times[start:start + _CHUNK]
+        c = motion.coordinates_many((t[None, :] + wide[:, None]).ravel()).reshape(17, len(t), 6)
+        Rw = rotation_zyx_array(c[..., 3], c[..., 4], c[..., 5])  # (17, t, 3, 3)
+        inner = slice(start, start + len(t))
+        pos[:, inner], R[:, inner] = c[4:13, :, :3], Rw[4:13]
+        # w at each of the nine inner points: R^T dR/dt, dR/dt from the stencil around it
+        w_grid = np.stack([_vee_many(np.einsum("tji,tjk->tik", Rw[k + 4], np.tensordot(_D1, Rw[k:k + 9], axes=1) / h))
+                           for k in range(9)])  # fmt: skip
+        w[inner] = w_grid[4]
+        alpha[inner] = np.tensordot(_D1, w_grid, axes=1) / h
+    vel = np.tensordot(_D1, pos, axes=1) / h
+    acc = np.tensordot(_D2, pos, axes=1) / h**2
+    return pos, R, vel, acc, w, alpha
+
+
+def _angles(motion: Motion, times: np.ndarray) -> np.ndarray:
+    return motion.coordinates_many(times)[:, 3:6]
 
 
 def _vee_many(S: np.ndarray) -> np.ndarray:
     A = 0.5 * (S - np.swapaxes(S, -1, -2))
     return np.stack([A[..., 2, 1], A[..., 0, 2], A[..., 1, 0]], axis=-1)
-
-
-def _rdot_at(motion: Motion, t: np.ndarray, h: float) -> np.ndarray:
-    grid = t[None, :] + (_OFFSETS * h)[:, None]
-    c = motion.coordinates_many(grid.ravel()).reshape(9, len(t), 6)
-    R = rotation_zyx_array(c[..., 3], c[..., 4], c[..., 5])
-    return np.tensordot(_D1, R, axes=1) / h

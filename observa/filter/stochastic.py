@@ -27,8 +27,11 @@ def prior_sigma(model) -> np.ndarray:
     ``bias_sigma`` or its kind's prior, else :data:`PRIOR`."""
     out = []
     sensors = {s.name: s for s in model.layout.sensors}
+    given = dict(model.layout.prior)
     for s in model.states:
-        if s.startswith("b_"):
+        if s in given:
+            out.append(np.radians(given[s]) if s in ("roll", "pitch", "yaw") else float(given[s]))
+        elif s.startswith("b_"):
             sensor = bias_owner(s, sensors)
             out.append(sensor.option("bias_sigma", REGISTRY[sensor.type].bias_prior) if sensor else PRIOR["bias"])
         elif s in ("roll", "pitch", "yaw"):

@@ -102,6 +102,8 @@ class StateCheck:
     hidden: dict | None = None  # for a state not observable: the hidden direction judged, {state: coefficient}
     tier: str = ""  # the dynamic view's tier: any_motion, smooth_motion or never
     standard: "Judged | None" = None  # the standard EKF's sigmas along the same direction
+    standard_error: float = float("nan")  # the standard EKF's own final error in this state
+    standard_sigma: float = float("nan")  # and its own final σ of it
 
     @property
     def expected(self) -> bool:
@@ -143,10 +145,11 @@ class VerifyReport:
     errors: np.ndarray  # (T, n), the default-prior run
     sigmas: np.ndarray
     view: str = "dynamic"
-    #: ``{run: time (s)}`` of every filter run whose estimate stopped being
-    #: finite; unless only the standard EKF's wide-prior run did, nothing
-    #: was checked and no state agrees.
+    #: ``{run: time (s)}`` of every filter run that could not go on (a
+    #: numerical reason: ``reasons``); unless only the standard EKF's
+    #: wide-prior run did, nothing was checked and no state agrees.
     diverged: dict = field(default_factory=dict)
+    reasons: dict = field(default_factory=dict)  # {run: why it ended, in words}
 
     @property
     def agreement(self) -> float:
@@ -158,20 +161,23 @@ class VerifyReport:
 
     @property
     def false_confidence(self) -> tuple:
-        """States the standard EKF settles on although they are not observable."""
-        return tuple(c.state for c in self.checks if c.standard_converged and c.predicted != "observable")
+        """States the standard EKF settles on although the bound says no
+        estimator learns them in this run (a state the bound learns is
+        never one, whatever the view's verdict)."""
+        return tuple(c.state for c in self.checks if c.standard_converged and not c.expected)
 
 
-def check_size(states: int, duration: float, rate: float) -> None:
-    """Refuse a run of ``duration × rate`` samples of ``states`` states that
-    would not fit in memory, before it allocates.
+def check_size(states: int, duration: float, rate: float, samples: float | None = None) -> None:
+    """Refuse a run of ``duration × rate`` samples (or ``samples``, a grid
+    with faster sensors' readings) of ``states`` states that would not fit
+    in memory, before it allocates.
 
     >>> check_size(21, 1e6, 1e6)
     Traceback (most recent call last):
     ...
     observa.errors.ResourceError: 1e+12 samples; a run holds at most 1,000,000 samples in memory
     """
-    samples = duration * rate
+    samples = duration * rate if samples is None else samples
     if not samples <= MAX_SAMPLES:
         raise ResourceError(f"{samples:g} samples; a run holds at most {MAX_SAMPLES:,} samples in memory")
     if states * samples > MAX_STATE_SAMPLES:
@@ -190,8 +196,12 @@ def verify(layout: Layout, motion: str = "excite", duration: float = 60.0, rate:
         raise InputError(f"a {resting[0]} sensor asserts w = 0: verify it with the still motion")
     if duration <= 0 or rate <= 0 or duration * rate < 10:
         raise InputError("duration times rate must give at least 10 samples")
+    from observa.filter.schedule import check_windows, samples
+
+    layout = layout.at_rate(rate) if rate != layout.rate else layout
     model = PhysicalModel.of(layout)
-    check_size(len(model.states), duration, rate)
+    check_windows(layout, duration)
+    check_size(len(model.states), duration, rate, samples(layout, duration, rate))
     ready(model)  # one notice on a cold cache: the filter's kernels hold the view's too
     rec = record(layout, Motion.named(motion, seed), duration, rate, seed)
     # the verdicts, and the hidden directions, at the state the filter is judged at
@@ -213,6 +223,7 @@ def verify(layout: Layout, motion: str = "excite", duration: float = 60.0, rate:
     free = prior_only_covariance(model, rec.times, rec.truth, P0, process)
     runs = {"bound": narrow, "bound, wide prior": wide, "standard EKF": standard, "standard EKF, wide prior": standard_wide}
     diverged = {name: r.diverged_at for name, r in runs.items() if r.diverged_at is not None}
+    reasons = {name: r.reason for name, r in runs.items() if r.diverged_at is not None}
     # a wide prior may throw the standard EKF off its linear regime (its judgement then
     # reads no learning); any other run that diverged leaves nothing to check
     fatal = any(name != "standard EKF, wide prior" for name in diverged)
@@ -254,6 +265,7 @@ def verify(layout: Layout, motion: str = "excite", duration: float = 60.0, rate:
         checks.append(StateCheck(s, verdict, em, converged, agrees,
                                  float(narrow.errors[0, j]), float(narrow.errors[-1, j]),
                                  float(narrow.sigmas[-1, j]), float(wide.sigmas[-1, j]), float(sigma0[j]),
-                                 float(np.sqrt(free[j, j])), std.learnt, judged, direction, tier, std))  # fmt: skip
+                                 float(np.sqrt(free[j, j])), std.learnt, judged, direction, tier, std,
+                                 float(standard.errors[-1, j]), float(standard.sigmas[-1, j])))  # fmt: skip
     return VerifyReport(layout.name or layout.source, motion, duration, rate, seed, tuple(checks),
-                        narrow.times, narrow.errors, narrow.sigmas, diverged=diverged)  # fmt: skip
+                        narrow.times, narrow.errors, narrow.sigmas, diverged=diverged, reasons=reasons)  # fmt: skip

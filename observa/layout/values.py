@@ -144,10 +144,13 @@ class Layout:
     frame: str = "FLU"
     gravity: float = DEFAULT_GRAVITY
     centripetal: str = "full"
-    rate: float = DEFAULT_MODEL["rate"]  # Hz: what noise_density is sampled at, unless a sensor says
+    rate: float = DEFAULT_MODEL["rate"]  # Hz: the filter's step, and how often a sensor without a rate reads
     a_random_walk: float = DEFAULT_MODEL["a_random_walk"]  # m/s² per √s
     alpha_random_walk: float = DEFAULT_MODEL["alpha_random_walk"]  # rad/s² per √s
     source: str = "<layout>"
+    #: ``[prior]``: ``((state, σ at the start), ...)`` as written (SI, angles
+    #: in degrees); every other state keeps the filter's default prior.
+    prior: tuple = ()
     requirements: Requirements | None = None
     mounting: Mounting | None = field(default=None)
     #: Likely unit slips the reader noticed (a field in microtesla, a rotation
@@ -162,6 +165,17 @@ class Layout:
         names = [s.name for s in self.sensors]
         if len(set(names)) != len(names):
             raise ValueError("sensor names must be unique")
+
+    def at_rate(self, rate: float) -> "Layout":
+        """This layout with ``[model] rate`` at ``rate`` (``--rate``): each
+        sensor without a rate of its own then reads at it, and one that
+        gives ``noise_density`` has its σ per reading converted at it."""
+        from dataclasses import replace
+
+        sensors = tuple(replace(s, noise=s.option("noise_density") * rate**0.5)
+                        if s.option("noise_density") is not None and s.option("rate") is None else s
+                        for s in self.sensors)  # fmt: skip
+        return replace(self, rate=float(rate), sensors=sensors)
 
     @property
     def gravity_sign(self) -> int:

@@ -183,40 +183,6 @@ def motion_into(x, dt, half, h2, new, F):
 
 
 @_inner
-def ideal_into(before, after, dt, ref, F):
-    """``f(before)`` into ``ref`` and the ideal filter's ``F`` into ``F``: see
-    :func:`observa.filter.ekf.ideal_transition`."""
-    motion_into(before, dt, 0.5 * dt, 0.5 * dt * dt, ref, F)
-    RE = mul(rotation(before[9], before[10], before[11]), euler_to_body(before[9], before[10]))
-    for i in range(0, 9, 3):  # p, v, a
-        C = mul(skew(after[i] - ref[i], after[i + 1] - ref[i + 1], after[i + 2] - ref[i + 2]), RE)
-        F[i, 9], F[i, 10], F[i, 11] = F[i, 9] - C[0], F[i, 10] - C[1], F[i, 11] - C[2]
-        F[i + 1, 9], F[i + 1, 10], F[i + 1, 11] = F[i + 1, 9] - C[3], F[i + 1, 10] - C[4], F[i + 1, 11] - C[5]
-        F[i + 2, 9], F[i + 2, 10], F[i + 2, 11] = F[i + 2, 9] - C[6], F[i + 2, 10] - C[7], F[i + 2, 11] - C[8]
-    # the attitude's own residual, R_after = R_ref D, likewise held in the body frame
-    D = mul(transpose(rotation(ref[9], ref[10], ref[11])), rotation(after[9], after[10], after[11]))
-    M = mul(mul(body_to_euler(after[9], after[10]), transpose(D)), euler_to_body(ref[9], ref[10]))
-    for j in range(F.shape[1]):
-        f0, f1, f2 = F[9, j], F[10, j], F[11, j]
-        F[9, j] = M[0] * f0 + M[1] * f1 + M[2] * f2
-        F[10, j] = M[3] * f0 + M[4] * f1 + M[5] * f2
-        F[11, j] = M[6] * f0 + M[7] * f1 + M[8] * f2
-
-
-# -- the error state: a nominal rotation R and a body-frame attitude error --------
-#
-# The filter's covariance carries the attitude as a 3-vector dtheta with
-# R_true = Exp(dtheta) R (a left perturbation: world axes), not as Z-Y-X
-# angles, so a motion through pitch +-90 degrees passes; x[9:12] still
-# reports the angles of R.  Rows and columns 9-11 of F, H and P are dtheta's.
-# World axes, not body axes: a turn of the world (about gravity, about the
-# field, or with a, v and p) is then the same dtheta at every estimate, so a
-# standard EKF's Jacobians at its own estimates keep the symmetry, as the
-# chart's yaw did; with R Exp(dtheta) the direction moves with each update
-# and the EKF drew heading from depth sensors (yaw sigma 0.33 deg, cruise).
-
-
-@_inner
 def so3_log(R):
     """``Log(R)``: the rotation vector of ``R`` (an error: small angles, or
     anything short of a half turn)."""
@@ -258,10 +224,12 @@ def error_motion_into(x, R0, dt, half, h2, new, F):
 
 @_inner
 def error_ideal_into(before, after, dt, ref, F):
-    """:func:`ideal_into` in the error state: ``f(before)`` into ``ref``, ``F``
-    with the attitude in ``dtheta``; returns ``R_ref``, the predicted rotation.
-    The step's noise held in the body frame: ``after = ref + R c`` gives
-    ``d(R c) = [dtheta]x R c = -[r]x dtheta``; the attitude's residual
+    """The ideal filter's step (:func:`observa.filter.ekf.ideal_transition`)
+    in the error state: ``f(before)`` into ``ref``, ``F`` with the attitude
+    in ``dtheta``; returns ``R_ref``, the predicted rotation.  The step's
+    noise ``r`` held in the body frame: ``after = ref + R c`` gives ``d(R c)
+    = [dtheta]x R c = -[r]x dtheta`` in ``F``'s attitude columns of ``p v a``
+    (the filter moves them to a frame of their own); the attitude's residual
     ``R_after = R_ref D`` with ``D`` held leaves ``dtheta`` as it is."""
     Rb = rotation(before[9], before[10], before[11])
     Rref = error_motion_into(before, Rb, dt, 0.5 * dt, 0.5 * dt * dt, ref, F)
@@ -352,17 +320,6 @@ def motion_step(x, dt, euler):
 
 
 @_jit
-def ideal_transition(before, after, dt):
-    """``(f(before), F)`` for the filter linearised about the true trajectory,
-    with the step's process noise held in the body frame: see
-    :func:`observa.filter.ekf.ideal_transition`."""
-    n = before.shape[0]
-    ref, F = np.empty(n), np.empty((n, n))
-    ideal_into(before, after, dt, ref, F)
-    return ref, F
-
-
-@_jit
 def h_and_jacobian(x, He, Hb):
     """``h = He phi(x) + Hb b`` and ``dh/dx = [He dphi/dx, Hb]``."""
     m = He.shape[0]
@@ -387,8 +344,10 @@ def error_motion_step(x, R9, dt):
 
 @_jit
 def error_ideal_transition(before, after, dt):
-    """``(f(before), F, R_ref)``: :func:`ideal_transition` in the error
-    state (``F`` in ``dtheta``; ``R_ref`` the predicted rotation)."""
+    """``(f(before), F, R_ref)``: the ideal filter's step in the error state
+    with the noise held in the body frame (``F`` in ``dtheta``; ``R_ref``
+    the predicted rotation; :func:`observa.filter.ekf.ideal_transition`
+    moves the noise's columns to a frame of their own)."""
     n = before.shape[0]
     ref, F, Rref = np.empty(n), np.empty((n, n)), np.empty(9)
     store(error_ideal_into(before, after, dt, ref, F), Rref)
@@ -411,7 +370,7 @@ def error_h_and_jacobian(x, R9, He, Hb):
 #: machine (a function's callees compile with the first caller).
 MODEL = ((h_and_jacobian, (A1, A2, A2), 1.4), (motion_step, (A1, "float64", "boolean"), 0.9))
 #: The error-state steps a filter stepped from Python calls (a kind that gives h(x) itself).
-STEPS = ((ideal_transition, (A1, A1, "float64"), 0.5), (error_motion_step, (A1, A1, "float64"), 0.4),
+STEPS = ((error_motion_step, (A1, A1, "float64"), 0.4),
          (error_ideal_transition, (A1, A1, "float64"), 0.3), (error_h_and_jacobian, (A1, A1, A2, A2), 0.6))
 _ready: set = set()
 

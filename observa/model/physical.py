@@ -33,11 +33,8 @@ from observa.model.emission import EmissionModel, build_emission
 from observa.layout import Layout
 from observa.model.symbols import GROUPS
 from observa.sensors import REGISTRY, measurement_order
+from observa.vocabulary import KINEMATIC  # p v a in the world, Z-Y-X angles, w alpha in the body
 
-KINEMATIC = (
-    "p_x", "p_y", "p_z", "v_x", "v_y", "v_z", "a_x", "a_y", "a_z",
-    "roll", "pitch", "yaw", "w_x", "w_y", "w_z", "alpha_x", "alpha_y", "alpha_z",
-)  # fmt: skip
 ANGLES = ("roll", "pitch", "yaw")
 #: Emission features that phi computes, in order (the full model's groups).
 FEATURES = (GROUPS["a"] + GROUPS["alpha"] + GROUPS["products"] + GROUPS["R"] + GROUPS["w"] + GROUPS["u"]

@@ -9,17 +9,30 @@ from observa.report.units import ANGLES, shown_unit, shown_value
 
 
 def _number(value) -> str:
-    return "—" if value is None or value != value or value == float("inf") else f"{value:.3g}"
+    """Three significant digits in at most 8 characters: ``0.0123``, ``9.75e-4``, ``2.23e-8``."""
+    if value is None or value != value or value == float("inf"):
+        return "—"
+    text = f"{value:.3g}"
+    if len(text) > 7 and "e" not in text:  # 0.000975
+        text = f"{value:.2e}"
+    if "e" in text:
+        mantissa, exponent = text.split("e")
+        text = f"{mantissa}e{int(exponent)}"
+    return text
 
 
 def render_sigma(b) -> None:
+    from rich import box
     from rich.table import Table
 
     con = out()
     con.print(f"[bold]{escape(b.layout)}[/bold] · Cramér–Rao σ along the {b.motion} motion "
               f"({b.duration:g} s at {b.rate:g} Hz, seed {b.seed})")  # fmt: skip
+    own = [_when(name, r, w) for name, (r, w) in b.sensors.items() if r != b.rate or w]
+    if own:
+        con.print("reading on their own: " + ", ".join(own))
     picks = b.shown_times()
-    table = Table(title_justify="left")
+    table = Table(title_justify="left", box=box.SIMPLE_HEAD, padding=(0, 1), pad_edge=False)
     table.add_column("state", no_wrap=True)
     table.add_column("unit", no_wrap=True)
     table.add_column("prior", justify="right", no_wrap=True)
@@ -45,7 +58,22 @@ def render_sigma(b) -> None:
         when = f"after {t:g} s" if t is not None else f"not within {b.duration:g} s"
         unit = shown_unit(name) if name in ANGLES else b.units.get(name, "")
         con.print(f"{escape(name)} reaches σ = {target} {escape(unit)} {when}")
-    con.print("The bound assumes the filter's motion model (random-walk a and alpha) and this one trajectory.")
+    if b.drift:
+        con.print("drift, σ ≈ rate·t^power over the last half (what the readings do not hold):")
+        for name, d in b.drift.items():
+            unit = shown_unit(name) if name in ANGLES else b.units.get(name, "")
+            share = "" if d.percent_of_distance is None else f", {d.percent_of_distance:.3g} % of the distance travelled"
+            con.print(f"  {escape(name)}: {_number(shown_value(name, d.rate))} {escape(unit)} · t^{d.power:.2f}{share}")
+    if b.ended is not None:
+        con.print(f"[bold]the run ended at {b.ended[0]:g} s[/bold]: {escape(b.ended[1])}; σ is not known after")
+    con.print("The bound assumes the filter's motion model (random-walk a and alpha), white reading errors (or "
+              "Gauss-Markov, where a sensor gives correlation_time), the prior shown and this one trajectory.")
+
+
+def _when(name: str, rate: float, windows: tuple) -> str:
+    """``gnss 1 Hz in 0-60, 540-600 s``."""
+    inside = f" in {', '.join(f'{t0:g}–{t1:g}' for t0, t1 in windows)} s" if windows else ""
+    return f"{escape(name)} {rate:g} Hz{inside}"
 
 
 def render_snapshot(r, units: dict) -> None:

@@ -48,8 +48,9 @@ def render_verify(v, quiet: bool = False, verbose: bool = False, units: dict | N
               f"seed {v.seed}")  # fmt: skip
     con.print(f"[bold]{summary}[/bold] ({v.agreement:.0%})")
     if v.diverged:
-        runs = ", ".join(f"{name} at {t:.2f} s" for name, t in v.diverged.items())
-        con.print(f"nothing checked: the filter's estimate stopped being finite ({runs})")
+        runs = ", ".join(f"{name} at {t:.2f} s ({v.reasons.get(name, 'not finite')})" for name, t in v.diverged.items())
+        fatal = any(name != "standard EKF, wide prior" for name in v.diverged)
+        con.print(f"{'nothing checked: ' if fatal else ''}a filter run could not go on: {escape(runs)}")
     table = Table(box=box.SIMPLE_HEAD, padding=(0, 1), pad_edge=False)
     tiers = {"any_motion": "any", "smooth_motion": "smooth", "never": "never", "": "—"}
     table.add_column("state", no_wrap=True)
@@ -83,7 +84,7 @@ def render_verify(v, quiet: bool = False, verbose: bool = False, units: dict | N
     if v.false_confidence:
         con.print(
             f"[yellow]a standard EKF (linearised at its own estimates) grows confident about "
-            f"{escape(' '.join(v.false_confidence))}, which the layout cannot observe[/yellow]"
+            f"{escape(' '.join(v.false_confidence))}, which the bound says no estimator learns in this run[/yellow]"
         )
     con.print("The bound assumes the filter's motion model (random-walk a and alpha) along this trajectory; "
               "the tiers: a and alpha may change in any way (any motion) or change smoothly.")

@@ -180,13 +180,15 @@ def verify_json(v, units: dict | None = None) -> dict:
                         "prior": c.judged.prior, "sigma_uninformed": c.judged.uninformed},
              "tier": c.tier or None, "expected": c.expected, "slow": c.slow, "consistent": c.consistent,
              "attains_bound": c.attains,
-             "standard_sigma": c.standard.sigma if c.standard is not None else None}
+             "standard_sigma": c.standard.sigma if c.standard is not None else None,
+             "standard_final_error": c.standard_error, "standard_final_sigma": c.standard_sigma}
             for c in v.checks
         ],  # fmt: skip
         "agreement": v.agreement,
         "passed": v.passed,
         "false_confidence": list(v.false_confidence),
         "diverged": dict(v.diverged),
+        "diverged_reasons": dict(v.reasons),
     }
 
 
@@ -283,6 +285,11 @@ def sigma_json(b) -> dict:
         "steady_state": {s: num(v) for s, v in b.steady_state.items()},
         "targets": [{"state": s, "sigma": b.targets[s], "reached_at": t} for s, t in b.reached.items()],
         "units": dict(b.units),
+        "drift": {s: {"rate": d.rate, "power": d.power, "percent_of_distance": d.percent_of_distance}
+                  for s, d in b.drift.items()},  # fmt: skip
+        "sensors": {name: {"rate": r, "available": [list(w) for w in windows] or None}
+                    for name, (r, windows) in b.sensors.items()},  # fmt: skip
+        "ended": None if b.ended is None else {"time": b.ended[0], "reason": b.ended[1]},
     }
 
 

@@ -13,7 +13,7 @@ from dataclasses import dataclass
 from typing import Callable
 
 #: The forms of value the layout reader understands.
-FORMS = ("number", "boolean", "triple", "position", "axes", "points", "table")
+FORMS = ("number", "boolean", "triple", "position", "axes", "points", "table", "windows")
 
 
 @dataclass(frozen=True)
@@ -79,6 +79,23 @@ BIAS_SIGMA = Key("bias_sigma", "number", "turn-on uncertainty of the bias (σ, t
 BIAS_RANDOM_WALK = Key("bias_random_walk", "number",
                        "drift of the bias, the reading's unit per √s (Kalibr's *_random_walk; with bias = true)",
                        check=_non_negative)  # fmt: skip
+
+
+
+def _positive(value) -> str | None:
+    return f"must be positive, got {value:g}" if not value > 0 else None
+
+
+#: When a sensor reads, and how its error is correlated: keys every kind
+#: takes (with ``noise`` and ``noise_density``), read before its noise.
+RATE = Key("rate", "number", "how often it reads, Hz (default [model] rate); noise_density is converted at it",
+           limit=(1e4, "Hz"), check=_positive)  # fmt: skip
+AVAILABLE = Key("available", "windows",
+                "when it reads: [[t0, t1], ...] seconds from the start (GNSS while surfaced); default always")
+CORRELATION_TIME = Key("correlation_time", "number",
+                       "its error a first-order Gauss-Markov process of this time constant, s (default white)",
+                       check=_positive)  # fmt: skip
+TIMING = (RATE, AVAILABLE, CORRELATION_TIME)
 
 #: Sensor attributes with a field of their own on :class:`observa.layout.Sensor`;
 #: any other key a kind declares is kept in ``Sensor.options``.

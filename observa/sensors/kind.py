@@ -21,7 +21,7 @@ from observa.sensors.keys import AXES, POSITION, ROTATION, Key
 #: units it suits (rad/s, m/s², m).
 BIAS_DRIFT = 2e-8**0.5
 #: Layout keys every kind accepts.
-COMMON_KEYS = ("type", "name", "noise", "noise_density", "rate")
+COMMON_KEYS = ("type", "name", "noise", "noise_density", "rate", "available", "correlation_time")
 
 
 @dataclass(frozen=True)

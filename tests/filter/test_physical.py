@@ -153,36 +153,51 @@ def test_verify_reports_the_standard_ekf_false_confidence():
 
 def _world_rotation(x, t, e, g):
     """The direction in which turning the whole trajectory about ``e`` moves
-    the physical state (``a - g``, ``v - g t`` and ``p - g t^2/2`` turn;
-    the body-frame rates do not)."""
-    n = np.zeros(len(x))
+    the ideal filter's state (``a - g``, ``v - g t`` and ``p - g t^2/2`` turn,
+    the attitude's error ``dtheta = e`` in world axes, and the frame the
+    noise is held in with it; the body-frame rates do not)."""
+    n = np.zeros(len(x) + 3)
     n[0:3] = np.cross(e, x[0:3] - g * t**2 / 2)
     n[3:6] = np.cross(e, x[3:6] - g * t)
     n[6:9] = np.cross(e, x[6:9] - g)
-    R = rotation_zyx_rad(*x[9:12])
-    n[9:12] = np.linalg.solve(R @ euler_to_body(x[9], x[10]), e)
+    n[9:12] = n[-3:] = e
     return n
 
 
-def test_ideal_filter_keeps_the_world_rotation_symmetry_of_accelerometers():
+def test_ideal_filter_keeps_the_rotation_symmetries():
     """Accelerometers cannot tell a trajectory from the same one turned about
-    any axis (a, v, p and the attitude turn together).  The ideal filter's
-    linearisation must keep that: F maps the direction at one sample to the
-    direction at the next, and H does not see it.  Linearised with the
-    process noise fixed in the world frame, it did not (0.02 per step in
-    a), and the filter "learnt" tilt."""
+    any axis (a, v, p and the attitude turn together); nothing that reads
+    only positions can tell the attitude turned alone.  The ideal filter's
+    linearisation must keep both: F maps each direction at one sample to
+    the direction at the next, and H does not see it.  Linearised with the
+    process noise fixed in the world frame, the first broke (0.02 per step
+    in a, and the filter "learnt" tilt); held in the body frame, the second
+    (the attitude's error leaked into a, and a GNSS's position bound grew
+    twelve-fold between fixes)."""
+    from observa.model import kernels
+
     lay = load_layout(LAYOUTS / "accelerometers4_full.toml")
     model = PhysicalModel.of(lay)
     rec = record(lay, Motion.named("excite", 0), 5.0, 100.0, seed=0)
     g = gravity_world(lay.frame, lay.gravity)
     for k in (1, 200, 450):
+        dt = rec.times[k + 1] - rec.times[k]
+        _, F = ideal_transition(rec.truth[k], rec.truth[k + 1], dt)
+        H = np.hstack([model.jacobian(rec.truth[k]), np.zeros((len(model.measurements), 3))])
+        H[:, 9:12] = H[:, 9:12] @ np.linalg.inv(rotation_zyx_rad(*rec.truth[k, 9:12]) @
+                                                 euler_to_body(*rec.truth[k, 9:11]))  # fmt: skip
+        body = kernels.error_ideal_transition(rec.truth[k], rec.truth[k + 1], dt)[1]
         for e in np.eye(3):
             now, later = (_world_rotation(rec.truth[j], rec.times[j], e, g) for j in (k, k + 1))
-            _, F = ideal_transition(rec.truth[k], rec.truth[k + 1], rec.times[k + 1] - rec.times[k])
             assert np.abs(F @ now - later).max() < 1e-9
-            assert np.abs(model.jacobian(rec.truth[k]) @ now).max() < 1e-9
-            plain = model.step(rec.truth[k], rec.times[k + 1] - rec.times[k])[1]
+            assert np.abs(H @ now).max() < 1e-9
+            plain = F.copy()
+            plain[:9, -3:] = 0.0  # the noise fixed in the world
             assert np.abs(plain @ now - later).max() > 1e-4  # the naive linearisation breaks it
+            alone = np.zeros(len(F))
+            alone[9:12] = e  # the attitude turned alone
+            assert np.abs(F @ alone - alone).max() < 1e-12
+            assert np.abs(body @ alone[:-3] - alone[:-3]).max() > 1e-4  # held in the body frame it leaked
 
 
 @pytest.mark.slow

@@ -52,10 +52,18 @@ def state_problems(layout: Layout, requirements: Requirements, stated_in: str = 
             problems.append(f"{layout.source}: requirements.duration: {requirements.duration:g} s at "
                             f"{layout.rate:g} Hz is {samples:g} samples; the bound over time needs at least 10")
         else:
+            from observa.filter.schedule import check_windows
+            from observa.filter.schedule import samples as grid_samples
+
             try:
-                check_size(len(PhysicalModel.of(layout).states), requirements.duration, layout.rate)
+                check_size(len(PhysicalModel.of(layout).states), requirements.duration, layout.rate,
+                           grid_samples(layout, requirements.duration, layout.rate))  # fmt: skip
             except ObservaError as exc:
                 problems.append(f"{layout.source}: requirements.duration: {exc}")
+            try:  # a sensor's windows within the run's duration
+                check_windows(layout, requirements.duration)
+            except ObservaError as exc:
+                problems += str(exc).splitlines()
     if requirements.max_sigma:
         if requirements.duration is not None:
             from observa.model.physical import PhysicalModel

@@ -14,10 +14,10 @@ from pathlib import Path
 from observa.layout.checking.base import NO_URDF, ValueChecks, describe
 from observa.layout.checking.sensors import SensorChecks
 from observa.layout.values import DEFAULT_MODEL, REQUIRED_TIERS, Layout, Mounting, Requirements
-from observa.vocabulary import FRAMES, VIEWS
+from observa.vocabulary import FRAMES, VIEWS, did_you_mean
 
-TOP_KEYS = ("name", "frame", "gravity", "units_checked", "urdf", "base_link", "model", "sensors", "requirements",
-            "mounting")  # fmt: skip
+TOP_KEYS = ("name", "frame", "gravity", "units_checked", "urdf", "base_link", "model", "sensors", "prior",
+            "requirements", "mounting")  # fmt: skip
 MODEL_KEYS = ("centripetal", "rate", "a_random_walk", "alpha_random_walk")
 REQUIREMENT_KEYS = ("view", "observable", "tier", "redundancy", "max_sigma", "duration", "motion")
 #: Seconds of simulated motion ``duration`` may ask for: past it the run
@@ -79,6 +79,8 @@ class Checker(SensorChecks, ValueChecks):
         sensors = self.sensors(data.get("sensors"), frame or "FLU")
         if self.robot not in (None, NO_URDF) and not self.linked_sensors and sensors:
             self.fail("urdf", 'no sensor names a link; give a sensor link = "..." or remove urdf and base_link')
+        if "prior" in data:
+            kwargs["prior"] = self.prior(data["prior"], sensors)
         requirements = self.requirements(data["requirements"]) if "requirements" in data else None
         mounting = self.mounting(data["mounting"]) if "mounting" in data else None
         if self.problems or frame is None or None in kwargs.values():
@@ -92,6 +94,25 @@ class Checker(SensorChecks, ValueChecks):
             warnings=() if units_checked else self.unit_warnings(data.get("sensors"), sensors),
             **kwargs,
         )
+
+    def prior(self, table, sensors: tuple):
+        """``[prior]``: a state's σ at the start, as ``max_sigma`` is written
+        (SI, angles in degrees), for states of this layout."""
+        from observa.model.symbols import bias_state
+        from observa.vocabulary import KINEMATIC
+
+        if not isinstance(table, dict) or not table:
+            self.fail("prior", f"expected a table of state = σ at the start, got {describe(table)}")
+            return None
+        states = KINEMATIC + tuple(bias_state(s.name, a) for s in sensors if s.bias for a in s.axes)
+        out = []
+        for name, value in table.items():
+            if name not in states:
+                extra = did_you_mean(name, states, 0.6, f"; the states: {' '.join(states)}")
+                self.fail(f"prior.{name}", f"not a state of this layout{extra}")
+                continue
+            out.append((name, self.number(value, f"prior.{name}", positive=True)))
+        return None if any(v is None for _, v in out) or len(out) < len(table) else tuple(out)
 
     def frame(self, value) -> str | None:
         """``frame`` is the body frame; a world frame's name gets the body frame that goes with it."""

@@ -121,6 +121,32 @@ class ValueChecks:
         out = [self.triple(p, f"{where}[{i}]", limit=limit) for i, p in enumerate(value)]
         return None if None in out else tuple(out)
 
+    def windows(self, value, where: str):
+        """``[[t0, t1], ...]``: seconds from the start, each window forward,
+        in order and apart (a sensor reads inside them)."""
+        if not isinstance(value, list) or not value:
+            self.fail(where, f"expected a non-empty list of [t0, t1] windows (seconds), got {describe(value)}")
+            return None
+        out = []
+        for i, w in enumerate(value):
+            at = f"{where}[{i}]"
+            if not isinstance(w, list) or len(w) != 2:
+                self.fail(at, f"expected a window [t0, t1] (seconds from the start), got {describe(w)}")
+                out.append(None)
+                continue
+            t0, t1 = (self.number(t, f"{at}[{k}]", minimum=0.0) for k, t in enumerate(w))
+            if t0 is not None and t1 is not None and not t0 < t1:
+                self.fail(at, f"[{t0:g}, {t1:g}] is reversed or empty: the window starts before it ends")
+                t0 = None
+            out.append(None if t0 is None or t1 is None else (t0, t1))
+        for i in range(1, len(out)):
+            if out[i] is not None and out[i - 1] is not None and out[i][0] <= out[i - 1][1]:
+                self.fail(f"{where}[{i}]", f"[{out[i][0]:g}, {out[i][1]:g}] overlaps or precedes "
+                                           f"available[{i - 1}] = [{out[i - 1][0]:g}, {out[i - 1][1]:g}]: "
+                                           "give the windows in order, apart")  # fmt: skip
+                return None
+        return None if None in out else tuple(out)
+
     def axes(self, value, where: str):
         if not isinstance(value, list) or not value or not all(isinstance(a, str) for a in value):
             self.fail(where, f"expected a non-empty list of 'x', 'y', 'z', got {describe(value)}")

@@ -163,24 +163,25 @@ class SensorChecks:
         return Sensor(**kwargs)
 
     def sensor_noise(self, table, where, kwargs, options) -> None:
-        """``noise`` (σ per sample) or ``noise_density`` (per √Hz) at ``rate``
-        (Hz, default the layout's ``[model] rate``): σ = density·√rate."""
+        """When it reads (``rate``, ``available``, ``correlation_time``:
+        :data:`observa.sensors.keys.TIMING`), then ``noise`` (σ per reading)
+        or ``noise_density`` (per √Hz), converted at its rate (Hz, default the
+        layout's ``[model] rate``): σ = density·√rate."""
+        from observa.sensors.keys import TIMING
+
+        for key in TIMING:
+            self.sensor_key(key, table, where, "", "", "FLU", kwargs, options)
         if "noise" in table and "noise_density" in table:
             self.fail(where, "give noise (σ per sample) or noise_density (per √Hz), not both")
-            return
-        if "rate" in table and "noise_density" not in table:
-            self.fail(join(where, "rate"), "rate is the sample rate of noise_density; give noise_density too")
             return
         if "noise" in table:
             kwargs["noise"] = self.number(table["noise"], join(where, "noise"), minimum=0.0)
         elif "noise_density" in table:
             density = self.number(table["noise_density"], join(where, "noise_density"), minimum=0.0)
-            rate = self.model_rate
-            if "rate" in table:
-                rate = self.number(table["rate"], join(where, "rate"), positive=True, limit=(1e6, "Hz"))
+            rate = options.get("rate") if "rate" in table else self.model_rate
             if density is not None and rate is not None:
                 kwargs["noise"] = density * rate**0.5
-                options["noise_density"], options["rate"] = density, rate
+                options["noise_density"] = density
             else:
                 kwargs["noise"] = None
 
@@ -213,6 +214,8 @@ class SensorChecks:
             parsed = self.axes(value, at)
         elif key.form == "table":
             parsed = self.table_value(value, at, key)
+        elif key.form == "windows":
+            parsed = self.windows(value, at)
         else:  # points: a list of three-number lists
             parsed = self.points(value, at, key.limit)
         if parsed is not None and key.check is not None:
