@@ -149,3 +149,37 @@ def parse_at(text: str | None, states: tuple) -> dict:
         return check_point(out, states)
     except InputError as exc:
         raise UsageError("--at " + str(exc).removeprefix("operating point ")) from None
+
+
+def where_option(command):
+    """``--workers``, ``--scheduler`` and ``--dashboard``: where the work runs
+    (``sweep`` and ``verify --runs``)."""
+    for option in (
+        click.option("--dashboard", is_flag=True,
+                     help="With --workers: serve dask's dashboard on 127.0.0.1 (off by default; needs bokeh)."),
+        click.option("--scheduler", default=None, metavar="ADDRESS",
+                     help="Join the dask cluster at ADDRESS (tcp://host:8786; default: $DASK_SCHEDULER_ADDRESS). "
+                          "Tasks travel pickled: join only a cluster you trust."),
+        click.option("--workers", type=click.IntRange(min=1, max=4096), default=None, metavar="N",
+                     help="N single-threaded worker processes on this machine (a dask LocalCluster on "
+                          "127.0.0.1, or a process pool without dask)  [default: the cores; a job below a second "
+                          "runs in this process]"),
+    ):
+        command = option(command)
+    return command
+
+
+def where_from(workers: int | None, scheduler: str | None, dashboard: bool):
+    """The :class:`observa.cluster.Where` the options ask for; the scheduler
+    address from the environment only when neither option is given."""
+    import os
+
+    from observa.cluster import Where
+
+    if workers is not None and scheduler:
+        raise UsageError("--workers and --scheduler: one or the other (a joined cluster has its own workers)")
+    if scheduler is None and workers is None:
+        scheduler = os.environ.get("DASK_SCHEDULER_ADDRESS") or None
+    if dashboard and scheduler:
+        raise UsageError("--dashboard: the cluster at --scheduler serves its own dashboard, if any")
+    return Where(workers=workers, scheduler=scheduler, dashboard=dashboard)

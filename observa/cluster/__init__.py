@@ -69,9 +69,9 @@ class Where:
 
 def runner(where: Where, ready=(), show=None):
     """The :class:`Runner` for ``where``: dask when it is asked for or
-    installed, the process pool otherwise.  ``ready``: the compiled kernels
-    (:data:`observa.model.kernels.NEEDS` names) every worker loads once,
-    under numba's cache lock, before its first task.  ``show(line)``:
+    installed, the process pool otherwise.  ``ready``: callables (picklable:
+    module functions, or partials of them) every worker calls once before
+    its first task, to load the compiled kernels under numba's cache lock.  ``show(line)``:
     where to say what was started (the dashboard's link)."""
     if where.scheduler:
         if not have_dask():
@@ -116,24 +116,19 @@ class Runner:
 
 def prepare(ready: tuple) -> None:
     """What a worker does once before its first task: one BLAS thread (the
-    matrices are small), and the compiled kernels loaded, under the lock."""
+    matrices are small), and each of ``ready`` called: the callables that
+    load the compiled kernels its tasks use (under numba's cache lock)."""
     from threadpoolctl import threadpool_limits
 
     _LIMITS.append(threadpool_limits(limits=1, user_api="blas"))  # for the worker's life: it runs observa's tasks only
-    if ready:
-        from observa.model import kernels
-
-        for need in ready:
-            kernels.ready(need)
+    for load in ready:
+        load()
 
 
 class InProcess(Runner):
     def map_unordered(self, fn, shared, tasks):
-        if self.ready:
-            from observa.model import kernels
-
-            for need in self.ready:
-                kernels.ready(need)
+        for load in self.ready:
+            load()
         for task in tasks:
             yield task, fn(shared, task)
 

@@ -124,26 +124,27 @@ class SweepBar:
     the ``progress(kept, total)`` callback of
     :func:`observa.analysis.sweep.run_sweep`."""
 
-    def __init__(self, console):
-        self.console = console
+    def __init__(self, console, title: str = "observa sweep", unit: str = "designs"):
+        self.console, self.title, self.unit = console, title, unit
         self.bar = self.task = None
 
     @classmethod
-    def on(cls, stream):
+    def on(cls, stream, title: str = "observa sweep", unit: str = "designs"):
+        """A bar on ``stream``, or ``None`` when it is not a terminal (a log gets no bar)."""
         if not stream.isatty():
             return None
         from rich.console import Console
 
-        return cls(Console(file=stream, highlight=False))
+        return cls(Console(file=stream, highlight=False), title, unit)
 
     def __call__(self, kept: int, total: int) -> None:
         if self.bar is None:
             from rich.progress import BarColumn, MofNCompleteColumn, Progress, TextColumn, TimeRemainingColumn
 
-            self.bar = Progress(TextColumn("observa sweep"), BarColumn(), MofNCompleteColumn(),
-                                TextColumn("designs, ETA"), TimeRemainingColumn(), console=self.console,
+            self.bar = Progress(TextColumn(self.title), BarColumn(), MofNCompleteColumn(),
+                                TextColumn(f"{self.unit}, ETA"), TimeRemainingColumn(), console=self.console,
                                 transient=True)  # fmt: skip
-            self.task = self.bar.add_task("designs", total=total, completed=kept)
+            self.task = self.bar.add_task(self.unit, total=total, completed=kept)
             self.bar.start()
         self.bar.update(self.task, completed=kept)
 

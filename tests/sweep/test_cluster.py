@@ -22,6 +22,7 @@ from helpers import run_cli
 
 from observa.analysis.sweep import open_store, read_spec, run_sweep
 from observa.cluster import Where, runner
+from observa.model import kernels
 
 pytest.importorskip("distributed")
 pytestmark = pytest.mark.xdist_group("cluster")  # one xdist worker runs the module: its clusters start once
@@ -41,7 +42,7 @@ cost = [0, 10]
 @pytest.fixture(scope="module")
 def local():
     """A LocalCluster of two single-threaded worker processes."""
-    with runner(Where(workers=2), ("model",)) as run:
+    with runner(Where(workers=2), (kernels.ready,)) as run:
         yield run
 
 

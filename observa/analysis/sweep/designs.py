@@ -60,10 +60,15 @@ def rows(spec: SweepSpec, designs) -> list:
 
 
 def needs(spec: SweepSpec) -> tuple:
-    """The compiled kernels a worker loads before its first chunk."""
+    """What a worker calls before its first chunk: the compiled kernels its designs use, loaded."""
+    from functools import partial
+
+    from observa.filter import loop
+    from observa.model import kernels
+
     if spec.analysis == "sigma":
-        return ("filter",)
-    return ("model",) if spec.view != "emission" else ()
+        return (partial(loop.ready, "filter"),)
+    return (kernels.ready,) if spec.view != "emission" else ()
 
 
 def _plain(value):
