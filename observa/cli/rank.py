@@ -54,7 +54,7 @@ def rank(layout: str, view: str, centripetal: str | None, as_json: bool, quiet: 
     if not with_sigma:
         return emit(report, as_json, "rank", render, quiet=quiet, verbose=verbose)
     from observa.render.sigma import render_snapshot
-    from observa.report.units import state_units
+    from observa.model.units import state_units
 
     def with_bound(r, units, **args):
         render(r, **args)

@@ -14,7 +14,7 @@ def parse_targets(pairs: tuple) -> dict:
     """``STATE=VALUE`` targets (SI units; angles in degrees, as people read them)."""
     import math
 
-    from observa.report.units import ANGLES
+    from observa.model.units import ANGLES
 
     out = {}
     for pair in pairs:

@@ -65,7 +65,7 @@ def verify(layout: str, view: str, centripetal: str | None, as_json: bool, quiet
         report = run_verify(lay, motion, duration, rate, seed)
     except ResourceError as exc:
         raise UsageError(f"--duration {duration:g} × --rate {rate:g} = {exc}; lower --duration or --rate") from None
-    from observa.report.units import state_units
+    from observa.model.units import state_units
 
     units = state_units([c.state for c in report.checks], lay)  # a bias is in its sensor's reading unit
     if plot_path:

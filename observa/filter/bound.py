@@ -99,6 +99,15 @@ class BoundOverTime:
         return sorted(set(picks)) + [len(self.times) - 1]
 
 
+@dataclass(frozen=True)
+class WindowBound:
+    """The bound at the end of the dynamic view's window: ``sigma``
+    (``{state: σ}``) and ``combination_sigma`` (one per combination asked)."""
+
+    sigma: dict
+    combination_sigma: tuple
+
+
 def bound_over_window(model: PhysicalModel, x: np.ndarray, combinations: tuple = (), steps: int = 30,
                       dt: float = 0.1):  # fmt: skip
     """The bound the dynamic view's window reaches: the same recursion from
@@ -114,7 +123,6 @@ def bound_over_window(model: PhysicalModel, x: np.ndarray, combinations: tuple =
     >>> b.sigma["p_z"] < 0.01 < b.sigma["p_x"]
     True
     """
-    from observa.analysis.bounds import SnapshotBound
     from observa.filter.stochastic import prior_sigma, process_model
     from observa.model.physical import motion_step
 
@@ -132,7 +140,7 @@ def bound_over_window(model: PhysicalModel, x: np.ndarray, combinations: tuple =
     for c in combinations:
         v = np.array([c.get(s, 0.0) for s in model.states])
         combo.append(float(np.sqrt(max(v @ P @ v, 0.0))))
-    return SnapshotBound(sigma, tuple(combo))
+    return WindowBound(sigma, tuple(combo))
 
 
 def bound_over_time(layout: Layout, motion: str = "excite", duration: float = 60.0, rate: float = 100.0,
@@ -146,14 +154,14 @@ def bound_over_time(layout: Layout, motion: str = "excite", duration: float = 60
     True
     """
     from observa.filter.stochastic import prior_sigma, process_model
-    from observa.report.units import state_units
+    from observa.model.units import state_units
 
     if motion not in MOTIONS:
         raise InputError(f"motion {motion!r}: one of {', '.join(MOTIONS)}")
     if not (np.isfinite(duration) and np.isfinite(rate)) or duration <= 0 or rate <= 0 or duration * rate < 10:
         raise InputError("duration and rate: finite, and their product at least 10 samples")
     model = PhysicalModel.of(layout)
-    from observa.filter.verify import check_size
+    from observa.filter.simulate import check_size
 
     check_size(len(model.states), duration, rate)
     targets = dict(targets or {})

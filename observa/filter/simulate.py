@@ -13,6 +13,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from observa.errors import ResourceError
 from observa.model.kinematics import rotation_zyx, rotation_zyx_array, rotation_zyx_rad
 
 # Central-difference weights of order 8 (error O(h^8)) for the first and
@@ -216,6 +217,31 @@ class Trajectory:
     def to_sensor(self, sensor, world: np.ndarray) -> np.ndarray:
         """World vectors ``(T, 3)`` into the sensor frame: ``M^T R^T v``."""
         return np.einsum("tji,tj->ti", self.attitude, world) @ self.mount(sensor)
+
+
+#: What one run holds in memory: measured, a run keeps about 110 floats per
+#: sample plus 14 per state and sample (the recording, four filter runs and
+#: their sigmas), so these two bounds keep it under about 4 GB.
+MAX_SAMPLES = 1_000_000
+MAX_STATE_SAMPLES = 30_000_000
+
+
+def check_size(states: int, duration: float, rate: float) -> None:
+    """Refuse a run of ``duration × rate`` samples of ``states`` states that
+    would not fit in memory, before it allocates.
+
+    >>> check_size(21, 1e6, 1e6)
+    Traceback (most recent call last):
+    ...
+    observa.errors.ResourceError: 1e+12 samples; a run holds at most 1,000,000 samples in memory
+    """
+    samples = duration * rate
+    if not samples <= MAX_SAMPLES:
+        raise ResourceError(f"{samples:g} samples; a run holds at most {MAX_SAMPLES:,} samples in memory")
+    if states * samples > MAX_STATE_SAMPLES:
+        raise ResourceError(f"{samples:g} samples of {states} states; a run holds at most "
+                            f"{MAX_STATE_SAMPLES:,} state-samples in memory ({MAX_STATE_SAMPLES // states:,} "
+                            f"samples of {states} states)")  # fmt: skip
 
 
 def record(layout, motion: Motion, duration: float, rate: float, seed: int = 0, h: float = 1e-2) -> Recording:

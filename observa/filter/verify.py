@@ -41,21 +41,16 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from observa.filter.ekf import prior_only_covariance, ready, run_filter
-from observa.errors import InputError, ResourceError
+from observa.errors import InputError
 from observa.layout import Layout
 from observa.filter.stochastic import prior_sigma, process_model
 from observa.sensors import REGISTRY
 from observa.vocabulary import MOTIONS
 from observa.analysis.linalg import orthonormal
 from observa.model.physical import PhysicalModel
-from observa.filter.simulate import Motion, record
+from observa.filter.simulate import Motion, check_size, record
 from observa.analysis.views import VIEWS
 
-#: What one run holds in memory: measured, a run keeps about 110 floats per
-#: sample plus 14 per state and sample (the recording, four filter runs and
-#: their sigmas), so these two bounds keep it under about 4 GB.
-MAX_SAMPLES = 1_000_000
-MAX_STATE_SAMPLES = 30_000_000
 WIDEN = 10.0
 SHRINK = 0.3
 #: The standard EKF may sit above the bound (it wastes information) but not
@@ -160,24 +155,6 @@ class VerifyReport:
     def false_confidence(self) -> tuple:
         """States the standard EKF settles on although they are not observable."""
         return tuple(c.state for c in self.checks if c.standard_converged and c.predicted != "observable")
-
-
-def check_size(states: int, duration: float, rate: float) -> None:
-    """Refuse a run of ``duration × rate`` samples of ``states`` states that
-    would not fit in memory, before it allocates.
-
-    >>> check_size(21, 1e6, 1e6)
-    Traceback (most recent call last):
-    ...
-    observa.errors.ResourceError: 1e+12 samples; a run holds at most 1,000,000 samples in memory
-    """
-    samples = duration * rate
-    if not samples <= MAX_SAMPLES:
-        raise ResourceError(f"{samples:g} samples; a run holds at most {MAX_SAMPLES:,} samples in memory")
-    if states * samples > MAX_STATE_SAMPLES:
-        raise ResourceError(f"{samples:g} samples of {states} states; a run holds at most "
-                            f"{MAX_STATE_SAMPLES:,} state-samples in memory ({MAX_STATE_SAMPLES // states:,} "
-                            f"samples of {states} states)")  # fmt: skip
 
 
 def verify(layout: Layout, motion: str = "excite", duration: float = 60.0, rate: float = 100.0,

@@ -59,6 +59,9 @@ class Sensor:
     noise: float | None = None
     bias: bool = False
     options: tuple = ()  # ((key, value), ...): the kind's own keys, sorted by key
+    #: The name of the ``[[sensors]]`` table this sensor is a part of, when
+    #: its kind made several of one (a Janus DVL's beams); "" for a table of its own.
+    instrument: str = ""
 
     def __post_init__(self):
         kind = REGISTRY.get(self.type)
@@ -70,6 +73,12 @@ class Sensor:
             raise ValueError(f"a {self.type} always reads axes {kind.row_labels(dict(self.options))}")
         if self.noise is not None and not self.noise >= 0:
             raise ValueError("noise must be a non-negative number")
+
+    @property
+    def unit(self) -> str:
+        """The instrument it belongs to, which fails, is bought and is removed
+        as a whole: its table's name (a DVL for each of its beams)."""
+        return self.instrument or self.name
 
     @property
     def noise_sd(self) -> float:

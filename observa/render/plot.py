@@ -41,7 +41,7 @@ def plot(report, states: tuple, path: str, units: dict | None = None) -> None:
     unit}), angles in degrees."""
     import numpy as np
 
-    from observa.report.units import ANGLES, shown_unit
+    from observa.model.units import ANGLES, shown_unit
     plt = pyplot()
     n = len(states)
     cols = 3

@@ -35,7 +35,7 @@ def print_lines(con, head: str, items, sep: str = " ", style: str = "") -> None:
 
 
 def family(state: str) -> str:
-    from observa.report.units import ANGLES
+    from observa.model.units import ANGLES
 
     if state in ANGLES:
         return "attitude"
@@ -49,7 +49,7 @@ def family(state: str) -> str:
 
 def units_line(states, angles: str = "rad") -> list:
     """``a in m/s²``, ... for the families of ``states``: what a coefficient multiplies."""
-    from observa.report.units import state_unit
+    from observa.model.units import state_unit
 
     seen = {family(s): s for s in reversed(tuple(states))}
     parts = []
@@ -190,7 +190,7 @@ def render_verdicts(r) -> None:
 
 def point_items(point: dict) -> list:
     """``p = (0.27, −0.46, −0.92) m``, ... : an operating point (angles in degrees) with its units."""
-    from observa.report.units import shown_unit
+    from observa.model.units import shown_unit
 
     groups: dict = {}
     for state, value in point.items():

@@ -5,7 +5,7 @@ from __future__ import annotations
 from observa.filter.bound import learnt
 from observa.render.terminal import out
 from observa.render.text import escape
-from observa.report.units import ANGLES, shown_unit, shown_value
+from observa.model.units import ANGLES, shown_unit, shown_value
 
 
 def _number(value) -> str:

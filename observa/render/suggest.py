@@ -8,21 +8,17 @@ from math import comb
 
 from observa.render.terminal import out
 from observa.render.text import escape
-from observa.report.units import ANGLES, shown_unit, shown_value
+from observa.model.units import ANGLES, shown_unit, shown_value
 from observa.sensors import REGISTRY
 
 #: A search shows its progress bar once it has run this long (seconds).
 AFTER = 1.0
 WORDS = ("no", "one", "two", "three", "four", "five", "six", "seven", "eight", "nine", "ten", "eleven", "twelve")
 #: How people name a part of each kind (singular, plural); others: the type name.
-NOUNS = {"gnss": ("GNSS antenna", "GNSS antennas"), "dvl": ("DVL", "DVLs"), "depth": ("depth sensor", "depth sensors"),
-         "range": ("range sensor", "range sensors"), "landmark": ("landmark camera", "landmark cameras"),
-         "zero_rate": ("zero-rate assertion", "zero-rate assertions")}  # fmt: skip
-
-
 def noun(kind: str, n: int) -> str:
-    one, many = NOUNS.get(kind, (kind, kind + "s"))
-    return one if n == 1 else many
+    from observa.sensors import REGISTRY
+
+    return REGISTRY[kind].called(n) if kind in REGISTRY else (kind if n == 1 else kind + "s")
 
 
 def counted(kind: str, n: int) -> str:

@@ -30,7 +30,7 @@ def render_verify(v, quiet: bool = False, verbose: bool = False, units: dict | N
     from rich import box
     from rich.table import Table
 
-    from observa.report.units import shown_unit, shown_value
+    from observa.model.units import shown_unit, shown_value
 
     con = out()
     summary = f"{sum(c.agrees for c in v.checks)} of {len(v.checks)} states: the filter learns what the bound predicts"

@@ -77,7 +77,7 @@ def sigma_keys(r, units: dict | None = None) -> dict:
     unit of each state (``units``: from the layout, which knows its biases)."""
     if r.sigma is None:
         return {}
-    from observa.report.units import state_units
+    from observa.model.units import state_units
 
     return {"sigma": dict(r.sigma), "combination_sigma": list(r.combination_sigma),
             "sigma_units": dict(units) if units else state_units(r.states)}
@@ -160,7 +160,7 @@ def deps_json(d) -> dict:
 def verify_json(v, units: dict | None = None) -> dict:
     """``units``: the SI unit of each state (angles in rad); without it a
     bias's unit is named as its sensor's reading unit."""
-    from observa.report.units import state_units
+    from observa.model.units import state_units
 
     return {
         "units": {**state_units([c.state for c in v.checks]), **(units or {})},

@@ -46,6 +46,7 @@ KIND = SensorKind(
     simulate=simulate,
     count_note=count_note,
     noise=5e-3,
+    noun=("depth sensor", "depth sensors"),
     example={"sensors": [{"type": "depth", "name": "d1", "position": [-0.5, 0.12, -0.3]},
                          {"type": "depth", "name": "d2", "position": [0.4, -0.2, 0.1]}]},  # fmt: skip
 )

@@ -96,6 +96,7 @@ KIND = SensorKind(
     noise=0.01,
     expand=expand,
     # three-axis at turned mountings, kept axes (an odometer's one), and a Janus instrument's beams
+    noun=("DVL", "DVLs"),
     example={"sensors": [
         {"type": "dvl", "name": "dvl", "position": [0.4, -0.25, -0.3], "rotation": [30, -20, 135]},
         {"type": "dvl", "name": "wheel", "position": [0.3, 0.25, -0.2], "axes": ["x"]},

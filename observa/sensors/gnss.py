@@ -76,6 +76,7 @@ KIND = SensorKind(
     simulate=simulate,
     noise=DEFAULT_NOISE[0],
     geometry=geometry,
+    noun=("GNSS antenna", "GNSS antennas"),
     example={"sensors": [{"type": "gnss", "name": "bow", "position": [0.8, -0.3, 0.5]},
                          {"type": "gnss", "name": "stern", "position": [-0.5, 0.2, 0.1], "axes": ["z", "x"]}]},  # fmt: skip
 )

@@ -88,6 +88,9 @@ class SensorKind:
         ray meets the floor, a camera's landmarks are in front of it), for
         a kind whose ``h`` is defined beyond them; the ambiguity search
         keeps only states where every reading exists.
+    noun : tuple of str
+        How a sentence names one and several (``("DVL", "DVLs")``); by
+        default the name and the name with an ``s``.
     example : dict
         A small layout (the table a layout file holds) with sensors of this
         kind in the placements and options that matter (mounting rotations,
@@ -118,6 +121,7 @@ class SensorKind:
     count_note: Callable | None = None
     expand: Callable | None = None
     valid: Callable | None = None
+    noun: tuple = ()
     example: dict | None = field(default=None, compare=False, hash=False)
 
     def __post_init__(self):
@@ -127,6 +131,11 @@ class SensorKind:
             raise ValueError(f"sensor kind {self.name!r}: biases enter through an emission block (derive)")
         if not all(isinstance(k, Key) for k in self.keys):
             raise ValueError(f"sensor kind {self.name!r}: keys must be Key objects")
+
+    def called(self, n: int) -> str:
+        """What a sentence calls ``n`` sensors of this kind (without the number)."""
+        one, many = self.noun or (self.name, self.name + "s")
+        return one if n == 1 else many
 
     @property
     def linear(self) -> bool:

@@ -83,6 +83,7 @@ KIND = SensorKind(
     simulate=simulate,
     valid=valid,
     noise=2e-3,
+    noun=("landmark camera", "landmark cameras"),
     example={"sensors": [
         {"type": "landmark", "name": "cam", "position": [0.2, 0.1, -0.1], "rotation": [3, 4, 5],
          "landmarks": [[8.0, 1.0, 0.0], [9.0, -2.0, 1.0], [7.0, 0.0, -2.0]]},

@@ -46,6 +46,7 @@ KIND = SensorKind(
     rows=("",),
     simulate=simulate,
     noise=0.05,
+    noun=("range sensor", "range sensors"),
     example={"sensors": [
         {"type": "range", "name": "r0", "position": [0.3, -0.2, 0.1], "beacon": [10.0, 0.0, -2.0]},
         {"type": "range", "name": "r1", "position": [-0.4, 0.1, 0.2], "beacon": [1.0, -2.0, -30.0]},

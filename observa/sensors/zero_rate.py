@@ -33,5 +33,6 @@ KIND = SensorKind(
     derive=derive,
     simulate=simulate,
     noise=1e-4,
+    noun=("zero-rate assertion", "zero-rate assertions"),
     example={"sensors": [{"type": "zero_rate"}, {"type": "gyroscope", "bias": True}]},
 )

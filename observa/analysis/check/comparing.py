@@ -57,7 +57,7 @@ def compare(before: dict | None, c: LayoutCheck, tolerance: float = TOLERANCE, a
     >>> [(x.kind, x.regression) for x in compare(old, c)]
     [('gained', False)]
     """
-    from observa.report.units import shown_value
+    from observa.model.units import shown_value
 
     if before is None:
         return (Change("new", NEW, False),)

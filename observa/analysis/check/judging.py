@@ -124,7 +124,7 @@ def check_layout(layout: Layout, requirements: Requirements | None = None, table
     sigma, basis, prior = {}, "", {}
     if req.max_sigma or with_sigma:
         sigma, basis, prior = _bound(layout, req, view, seen)
-    from observa.report.units import bias_units, shown_unit, state_units
+    from observa.model.units import bias_units, shown_unit, state_units
 
     # a σ from the prior is the view's only when the state is observable there (at the tier asked)
     held = set(held_states(seen.states, seen.verdicts, seen.tier, req.tier))
@@ -263,7 +263,7 @@ def _sigma_outcome(state: str, bound: float, sigma: dict, basis: str, stated: tu
     """``unseen``: why ``state`` falls short in the view when the bound came
     from the prior without it being observable there ("" when it is)."""
     from observa.filter.bound import HELD_AT_PRIOR, learnt
-    from observa.report.units import shown_value
+    from observa.model.units import shown_value
 
     where = stated + ("max_sigma", state) if stated else ()
     value = sigma.get(state)

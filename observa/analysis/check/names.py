@@ -44,7 +44,7 @@ def state_problems(layout: Layout, requirements: Requirements, stated_in: str = 
                             f"{did_you_mean(s, states)}")  # fmt: skip
     if requirements.duration is not None:  # the bound over time's own limits, found here with the file's name
         from observa.errors import ObservaError
-        from observa.filter.verify import check_size
+        from observa.filter.simulate import check_size
         from observa.model.physical import PhysicalModel
 
         samples = requirements.duration * layout.rate
@@ -109,8 +109,8 @@ class Instrument:
 
 def instruments(layout: Layout, tables: list | None = None) -> tuple:
     """The layout's sensors grouped by the ``[[sensors]]`` table each was
-    written in (:func:`sensor_paths`), in order.  Without the tables, a
-    DVL's beams (consecutive ``<name>_b1``, ``<name>_b2``, ...) are one."""
+    written in (:func:`sensor_paths`), in order.  Without the tables, the
+    parts of one instrument (a DVL's beams: :attr:`Sensor.unit`) are one."""
     paths = sensor_paths(layout, tables)
     out: list = []
     for s in layout.sensors:
@@ -121,11 +121,10 @@ def instruments(layout: Layout, tables: list | None = None) -> tuple:
             else:
                 out.append(Instrument(_table_name(tables, where), where, (s.name,)))
             continue
-        stem, _, k = s.name.rpartition("_b")
-        if stem and k.isdigit() and out and out[-1].name == stem and out[-1].sensors[-1] == f"{stem}_b{int(k) - 1}":
+        if out and s.instrument and out[-1].name == s.instrument:
             out[-1] = replace(out[-1], sensors=out[-1].sensors + (s.name,))
         else:
-            out.append(Instrument(stem if stem and k == "1" and s.type == "dvl" else s.name, where, (s.name,)))
+            out.append(Instrument(s.unit, where, (s.name,)))
     return tuple(out)
 
 

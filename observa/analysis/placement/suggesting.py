@@ -307,7 +307,7 @@ def _bias_warnings(layout, view, duration, removable) -> tuple:
 
 
 def _useless(targets, after) -> tuple:
-    from observa.report.units import ANGLES
+    from observa.model.units import ANGLES
 
     bad = [t for t in targets if t in ANGLES and after.sigma.get(t) is not None and after.sigma[t] > USELESS_ANGLE]
     if not bad:
@@ -316,7 +316,7 @@ def _useless(targets, after) -> tuple:
 
 
 def _units(layout, states) -> dict:
-    from observa.report.units import state_units
+    from observa.model.units import state_units
 
     return state_units(states, layout)
 

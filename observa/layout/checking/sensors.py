@@ -4,6 +4,8 @@ the URDF, a kind that stands for several sensors expanded."""
 
 from __future__ import annotations
 
+from dataclasses import replace
+
 from observa.layout.checking.base import IDENTIFIER, NO_URDF, another_name, article, describe, join
 from observa.layout.values import Sensor
 from observa.sensors import REGISTRY
@@ -86,6 +88,8 @@ class SensorChecks:
             except ValueError as exc:  # the kind's own word on a combination of keys
                 self.fail(f"sensors[{i}]", str(exc))
                 continue
+            if parts != (sensor,):  # each part knows the instrument it is one of
+                parts = tuple(replace(part, instrument=sensor.name) for part in parts)
             for part in parts:
                 if part.name in seen:
                     self.fail(
