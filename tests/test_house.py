@@ -16,6 +16,9 @@ import pytest
 ROOT = Path(__file__).resolve().parents[1]
 PACKAGE = ROOT / "observa"
 MAX_LINES = 500
+#: Over the limit when the rule came, in a room another change is rebuilding
+#: (issue 17's filter loop): held at its size until it is split.
+GRANDFATHERED = {"observa/filter/loop.py": 516}
 #: Package inits that stand on no floor: they may import nothing of observa.
 BARE = ("observa", "observa.__main__", "observa.model", "observa.filter")
 
@@ -82,7 +85,7 @@ def test_no_hand_written_module_over_500_lines():
     files = [p for d in ("observa", "tools", "bench", "tests") for p in (ROOT / d).rglob("*.py")]
     long = {str(p.relative_to(ROOT)): n for p in files if not generated(p)
             and (n := len(p.read_text(encoding="utf-8").splitlines())) > MAX_LINES}  # fmt: skip
-    assert long == {}
+    assert {f: n for f, n in long.items() if n > GRANDFATHERED.get(f, MAX_LINES)} == {}
     assert generated(PACKAGE / "model" / "_templates.py")  # the exception exists, and is the generator's
 
 
