@@ -33,7 +33,7 @@ error's, without the standard EKF's reset Jacobian ``J_l(d)`` on the
 attitude: that turn would carry the symmetric axis ``e`` to ``J_l(d) e``,
 and the large first corrections from a 20° prior would leak information
 onto it.  Nothing else changes: the same motion step and readings (the
-compiled kernels), the same Joseph update, prior and process noise.
+compiled kernels), the same square-root update, prior and process noise.
 
 What it buys, measured by ``observa verify --runs`` (docs/filter.md): on
 gyroscope + magnetometer and on robosub the standard EKF's ANEES of the
@@ -54,7 +54,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from observa.filter.ekf import PROCESS, FilterRun, bias_intensities, principal_chart, wrap_errors
+from observa.filter.ekf import PROCESS, FilterRun, principal_chart, wrap_errors
 from observa.model.kinematics import rotation_zyx_rad, zyx_angles
 from observa.model.physical import PhysicalModel, euler_to_body
 
@@ -110,65 +110,76 @@ def run_invariant(model: PhysicalModel, times, readings, noise, truth, x0, P0, p
     """Filter a recording from ``(x0, P0)`` (``P0`` in the angles, as
     :func:`observa.filter.ekf.run_filter` takes it) with the invariant
     error; the run reported as the standard EKF's is (angles, sigmas in the
-    Z-Y-X chart, errors against the truth in its principal chart)."""
+    Z-Y-X chart, errors against the truth in its principal chart).  The
+    square-root filter of :mod:`observa.filter.loop` (its prediction and
+    update of ``P = S S^T``), stepped from Python."""
     from observa.filter import loop
-    from observa.filter.ekf import ready
+    from observa.filter.ekf import augmented, ready
+    from observa.filter.stochastic import bias_intensities
+    from observa.model import kernels
 
     ready(model)
     times = np.asarray(times, float)
     readings = np.asarray(readings, float)
-    r = np.asarray(noise, float) ** 2
-    T, n = len(times), len(x0)
-    q = (float(process["a"]), float(process["alpha"]), float(process["floor"]))
-    q_bias = bias_intensities(model, process)
-    x = np.array(x0, float)
+    r, truth_all, x, P0, gm = augmented(model, noise, truth, np.asarray(x0, float), np.asarray(P0, float))
+    q = np.array([float(process["a"]), float(process["alpha"]), float(process["floor"])])
+    q_bias = np.ascontiguousarray(bias_intensities(model))
+    T, n, nm = len(times), len(x), len(model.states)
+    rows = gm[:, 0].astype(int)
+    est, sig = np.full((T, n), np.nan), np.full((T, n), np.inf)
+    S, ok = loop.upper_root(np.ascontiguousarray(P0))  # P = S S^T
+    bad = -1 if ok else 0
+    x = np.array(x, float)
     R = rotation_zyx_rad(*x[9:12])
-    P = _turn(np.asarray(P0, float), _to_error(x))
-    est, sig = np.empty((T, n)), np.empty((T, n))
-    Q, dt_prev = np.zeros((n, n)), -1.0
-    zero = np.zeros(n)
-    bad = -1
-    for k in range(T):
+    S = loop.turn_root(S, _rot9(_to_error(x)))
+    for k in range(T if ok else 0):
         if k:
             dt = times[k] - times[k - 1]
-            if abs(dt - dt_prev) > 1e-9 * dt:
-                Q, dt_prev = loop.process_noise(n, dt, q[0], q[1], q_bias, q[2]), dt
-            from observa.model import kernels
-
-            x, R9, F = kernels.error_motion_step(x, np.ascontiguousarray(R.ravel()), dt)
+            x, R9, F = kernels.error_motion_step(x, _rot9(R), dt)
             R = R9.reshape(3, 3)
+            decay = np.exp(-dt / gm[:, 1])
+            F[nm:, nm:] = np.diag(decay)
+            x[nm:] = decay * x[nm:]
+            S = loop.predict_root(S, np.ascontiguousarray(F), dt, q, q_bias, gm, _rot9(R))
+        if np.isfinite(readings[k]).any():
+            hx, Hm = model.h_and_jacobian(x[:nm])
+            H = np.zeros((len(hx), n))
+            H[:, :nm] = Hm
+            H[:, 9:12] = Hm[:, 9:12] @ np.linalg.inv(_to_error(x))
+            H[rows, nm + np.arange(len(gm))] = 1.0
+            y = readings[k] - hx
+            y[rows] -= x[nm:]
+            y = np.where(np.isfinite(H).all(axis=1), y, np.nan)  # a reading with no Jacobian is none
+            d, S, ok = loop.update_root(np.zeros(n), S, y, r, np.ascontiguousarray(np.nan_to_num(H)))
+            if not ok:
+                bad = k
+                break
+            before = x.copy()
+            x = x + d
+            R = _exp(d[9:12]) @ R
             x[9:12] = zyx_angles(R)
-            P = F @ P @ F.T + Q
-            P = 0.5 * (P + P.T)
-        hx, H = model.h_and_jacobian(x)
-        H = np.array(H, float)
-        H[:, 9:12] = H[:, 9:12] @ np.linalg.inv(_to_error(x))
-        y = readings[k] - hx
-        got = np.isfinite(y) & np.isfinite(H).all(axis=1)  # a missing reading (NaN) is no reading
-        ok = True
-        d = zero
-        if got.any():
-            d, P, ok = loop.joseph_update(zero.copy(), P, np.ascontiguousarray(y[got]), np.ascontiguousarray(r[got]),
-                                          np.ascontiguousarray(H[got]))  # fmt: skip
-        if not ok or not np.isfinite(x.sum() + d.sum() + np.trace(P)):
+            # no reset Jacobian on the attitude (the standard EKF turns P by J_l(d)): it would turn the
+            # world's symmetric axis e with it, J_l(d) e != e, and information would leak onto it
+            S = reanchor(before, x, n) @ S  # the vectors' errors kept invariant: P <- M P M^T
+        G = np.linalg.inv(_to_error(x))
+        s_ = np.sqrt(np.sum(S**2, axis=1))
+        s_[9:12] = np.sqrt(np.sum((G @ S[9:12]) ** 2, axis=1))
+        if not np.isfinite(x.sum() + s_.sum()):
             bad = k
             break
-        before = x.copy()
-        x = x + d
-        R = _exp(d[9:12]) @ R
-        x[9:12] = zyx_angles(R)
-        # no reset Jacobian on the attitude (the standard EKF turns P by J_l(d)): it would turn the
-        # world's symmetric axis e with it, J_l(d) e != e, and information would leak onto it
-        M = reanchor(before, x, n)  # the vectors' errors kept invariant
-        P = M @ P @ M.T
-        G = np.linalg.inv(_to_error(x))
-        est[k], sig[k] = x, np.sqrt(np.maximum(np.diag(P), 0.0))
-        sig[k, 9:12] = np.sqrt(np.maximum(np.diag(G @ P[9:12, 9:12] @ G.T), 0.0))
+        est[k], sig[k] = x, s_
     diverged = None
+    P = S @ S.T
     if bad >= 0:
         est[bad:], sig[bad:] = np.nan, np.inf
         diverged = float(times[bad])
         P = np.full_like(P, np.inf)
     else:
         P = _turn(P, np.linalg.inv(_to_error(x)))
-    return FilterRun(times, est, sig, wrap_errors(model.states, est - principal_chart(truth)), diverged, P)
+    truth_model = np.asarray(truth_all, float)[:, :nm]
+    errors = wrap_errors(model.states, est[:, :nm] - principal_chart(truth_model))
+    return FilterRun(times, est[:, :nm], sig[:, :nm], errors, diverged, P[:nm, :nm])
+
+
+def _rot9(M) -> np.ndarray:
+    return np.ascontiguousarray(M, float).ravel()
