@@ -99,7 +99,7 @@ def nees_bounds(runs: int, confidence: float = CONFIDENCE) -> tuple:
     one state over ``runs`` runs of a consistent filter.
 
     >>> [round(b, 4) for b in nees_bounds(40)]
-    [0.6108, 1.5144]
+    [0.6108, 1.4835]
     """
     tail = (1.0 - confidence) / 2
     return chi2_quantile(tail, runs) / runs, chi2_quantile(1.0 - tail, runs) / runs
@@ -167,7 +167,7 @@ def monte_carlo(layout: Layout, motion: str = "excite", duration: float = 20.0, 
     from observa.filter import loop
     from observa.filter.verify import check_size
     from observa.model.physical import PhysicalModel
-    from observa.report.units import state_units
+    from observa.model.units import state_units
     from observa.sensors import REGISTRY
     from observa.vocabulary import MOTIONS
 
