@@ -4,6 +4,8 @@ from __future__ import annotations
 
 import click
 
+from observa.cli.commands import Command
+
 from observa.cli.options import UsageError
 
 
@@ -20,7 +22,10 @@ def schema(command: str | None, list_: bool) -> int:
     """
     import sys
 
-    from observa.report import COMMANDS, schema as load_schema
+    from observa.cli.commands import schema as load_schema
+    from observa.cli.commands import schema_names
+
+    COMMANDS = schema_names()
 
     if list_:
         if command:
@@ -30,12 +35,14 @@ def schema(command: str | None, list_: bool) -> int:
     if not command:
         raise UsageError("which command? e.g. observa schema rank (observa schema --list names them)")
     if command not in COMMANDS:
-        import difflib
+        from observa.vocabulary import did_you_mean
 
-        hint = difflib.get_close_matches(command, COMMANDS, n=1, cutoff=0.5)
-        extra = f"; did you mean {hint[0]!r}?" if hint else f"; commands: {', '.join(COMMANDS)}"
+        extra = did_you_mean(command, COMMANDS, 0.5, f"; commands: {', '.join(COMMANDS)}")
         raise UsageError(f"no schema for {command!r}{extra}")
     from observa.render.terminal import print_json
 
     print_json(load_schema(command))
     return 0
+
+
+SPEC = Command(schema, None, layout=False)
