@@ -159,16 +159,40 @@ def reading_jets(model: PhysicalModel, x: np.ndarray, inputs: np.ndarray, order:
     return Y[:, :, 0].real, Y.imag / STEP
 
 
+def frequency(x: np.ndarray, inputs: np.ndarray) -> float:
+    """The motion's characteristic angular frequency (rad/s): the rates and
+    the accelerations over a metre, and the input jets' growth, whichever is
+    fastest (at least 1e-3).  The jets are read in the time unit ``1/ω``, so
+    that their coefficients are of one size whatever the speed."""
+    x = np.asarray(x, float)
+    terms = [np.linalg.norm(x[12:15]), np.sqrt(np.linalg.norm(x[15:18])), np.linalg.norm(x[3:6]),
+             np.sqrt(np.linalg.norm(x[6:9]))]  # fmt: skip
+    for k, row in enumerate(np.asarray(inputs, float), start=1):
+        terms += [np.linalg.norm(row[:3]) ** (1 / (k + 2)), np.linalg.norm(row[3:]) ** (1 / (k + 1))]
+    return max(max(terms), 1e-3)
+
+
 def jet_matrix(model: PhysicalModel, x: np.ndarray, inputs: np.ndarray | None = None, order: int = ORDER):
     """``(J_x, J_u)``: the readings' jets (rows: reading-major, order minor)
     over the start state and over the input jets (zero inputs: a path of
-    constant ``a`` and ``alpha``)."""
+    constant ``a`` and ``alpha``), in the time unit ``1/ω``
+    (:func:`frequency`): the row of order ``k`` times ``ω^-k``, an input
+    jet of order ``j`` per ``ω^j`` (exact scalings: the rank is the same,
+    but the rows stay of one size, so that none is taken for rounding)."""
     if inputs is None:
         inputs = np.zeros((order, 6))
     _, J = reading_jets(model, x, inputs, order)
-    J = J.reshape(-1, J.shape[-1])
+    unit = 1.0 / frequency(x, inputs)
+    J = J * (unit ** np.arange(order + 1))[None, :, None]
     n = len(model.states)
+    J[:, :, n:] *= np.repeat(unit ** -np.arange(1.0, order + 1), 6)
+    J = J.reshape(-1, J.shape[-1])
     return J[:, :n], J[:, n:]
+
+
+#: A null vector of ``[J_x J_u]`` whose state part is below this (its hiding
+#: needs inputs this many times larger than the state change) hides nothing.
+STATE_PART = 1e-5
 
 
 def hidden(O: np.ndarray, T: np.ndarray, rtol: float = RTOL) -> tuple[np.ndarray, np.ndarray]:
@@ -193,19 +217,24 @@ def hidden(O: np.ndarray, T: np.ndarray, rtol: float = RTOL) -> tuple[np.ndarray
         return np.zeros((n, 0)), scale[:n]
     U, s2, _ = np.linalg.svd(parts, full_matrices=False)
     # state parts of rounding size belong to input changes that reach no reading (d = 0)
-    return U[:, s2 > np.sqrt(rtol)], scale[:n]
+    return U[:, s2 > STATE_PART], scale[:n]
 
 
-def modulo_inputs(O: np.ndarray, T: np.ndarray, rtol: float = RTOL) -> np.ndarray:
-    """A matrix whose null space is the hidden subspace of :func:`hidden`:
-    the orthogonal projector onto its complement (singular values 0 or 1),
-    in the caller's coordinates."""
-    n = O.shape[1]
-    Q, scale = hidden(O, T, rtol)
+def projector(Q: np.ndarray, scale: np.ndarray) -> np.ndarray:
+    """The orthogonal projector onto the complement of the span of ``Q``
+    (given in the coordinates ``scale * x``), in the caller's coordinates:
+    a matrix whose null space is that span (singular values 0 or 1)."""
+    n = len(scale)
     if Q.shape[1] == 0:
         return np.eye(n)
     B = orthonormal(Q / scale[:, None])
     return np.eye(n) - B @ B.T
+
+
+def modulo_inputs(O: np.ndarray, T: np.ndarray, rtol: float = RTOL) -> np.ndarray:
+    """A matrix whose null space is the hidden subspace of :func:`hidden`
+    (:func:`projector`)."""
+    return projector(*hidden(O, T, rtol))
 
 
 def tier_matrices(model: PhysicalModel, x: np.ndarray, seed: int = 0, order: int = ORDER):

@@ -16,7 +16,7 @@ sensor kind's ``reading``): ``+ - * / @``, ``np.sqrt``, ``np.sin``,
 >>> t = Series.variable(4)          # f(t) = t
 >>> (1 / (1 - t)).real().tolist()   # 1 + t + t^2 + ...
 [1.0, 1.0, 1.0, 1.0, 1.0]
->>> [round(c, 12) for c in np.sin(t).real()]
+>>> np.sin(t).real().round(12).tolist()
 [0.0, 1.0, 0.0, -0.166666666667, 0.0]
 """
 

@@ -260,16 +260,17 @@ def pivots(layout) -> list:
     the point whose path keeps its acceleration turned (an accelerometer's),
     its velocity turned (a DVL's) or its place (a sensor that reads where
     its point is, or the body origin)."""
+    levels = {"accelerometer": ("acceleration", "with {}'s acceleration turned with it"),
+              "dvl": ("velocity", "with {}'s velocity turned with it")}  # fmt: skip
     out = []
-    for s in layout.sensors:
-        r = np.array(s.numeric_position(), float)
-        if s.type == "accelerometer":
-            out.append(("acceleration", r, f"with {s.name}'s acceleration turned with it"))
-        elif s.type == "dvl":
-            out.append(("velocity", r, f"with {s.name}'s velocity turned with it"))
-        elif s.type in POINT_KINDS:
-            out.append(("position", r, f"about {s.name}'s point"))
+    for kind in ("accelerometer", "dvl"):
+        for s in layout.sensors:
+            if s.type == kind:
+                level, words = levels[kind]
+                out.append((level, np.array(s.numeric_position(), float), words.format(s.name)))
     out.append(("position", np.zeros(3), "about the body origin"))
+    out += [("position", np.array(s.numeric_position(), float), f"about {s.name}'s point")
+            for s in layout.sensors if s.type in POINT_KINDS]
     unique, seen = [], set()
     for level, r, words in out:
         key = (level, tuple(np.round(r, 12)))
@@ -297,20 +298,23 @@ def library(model: PhysicalModel, x: np.ndarray) -> list:
     for f in fields(lay)[:1]:
         axes["field"] = [f / np.linalg.norm(f)]
     # moving the whole path
-    words = ("moving the whole path {}", "adding a constant velocity {}", "adding a constant acceleration {}")
-    where = {"xy": "horizontally", "z": "vertically", "x": "along the world x axis", "y": "along the world y axis"}
-    for order, text in enumerate(words):
+    where = {"xy": ("horizontally", "horizontal {}"), "z": ("vertically", "vertical {}"),
+             "x": ("along the world x axis", "{} along the world x axis"),
+             "y": ("along the world y axis", "{} along the world y axis")}  # fmt: skip
+    for order, what in enumerate(("", "velocity", "acceleration")):
         for key in ("xy", "z", "x", "y"):
             vecs = [E3["xyz".index(c)] for c in key]
-            out.append(Symmetry(text.format(where[key]), np.array([shift(model, order, e) for e in vecs])))
+            name = f"moving the whole path {where[key][0]}" if not what else \
+                f"adding a constant {where[key][1].format(what)}"
+            out.append(Symmetry(name, np.array([shift(model, order, e) for e in vecs])))
     # turning the whole path by a constant rotation
     for here, o in [("", np.zeros(3))] + anchors(lay):
         through = f" through {here}" if here else ""
         for key, ks in axes.items():
-            out.append(Symmetry(f"turning the whole path about {AXIS_WORDS[key]}{through}",
+            out.append(Symmetry(f"turning about {AXIS_WORDS[key]}{through}",
                                 np.array([rigid(model, x, k, o, False) for k in ks])))  # fmt: skip
             if key != "z" and not here:
-                tilted = "tilting the whole path" if key == "xy" else f"turning the whole path about {AXIS_WORDS[key]}"
+                tilted = "tilting" if key == "xy" else f"turning about {AXIS_WORDS[key]}"
                 out.append(Symmetry(f"{tilted}, with an acceleration standing in for gravity",
                                     np.array([rigid(model, x, k, o, True) for k in ks])))  # fmt: skip
     named = anchors(lay)
@@ -318,7 +322,7 @@ def library(model: PhysicalModel, x: np.ndarray) -> list:
         for wb, ob in named[i + 1 :]:
             if np.linalg.norm(ob - oa) > 1e-9:
                 k = (ob - oa) / np.linalg.norm(ob - oa)
-                out.append(Symmetry(f"turning the whole path about the line through {wa} and {wb}",
+                out.append(Symmetry(f"turning about the line through {wa} and {wb}",
                                     np.array([rigid(model, x, k, oa, False)])))  # fmt: skip
     # turning the body at any rate about a world axis
     turn_axes = [("z", E3[2]), ("x", E3[0]), ("y", E3[1])] + [("field", k) for k in axes.get("field", [])]

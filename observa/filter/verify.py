@@ -244,13 +244,13 @@ def verify(layout: Layout, motion: str = "excite", duration: float = 60.0, rate:
         tier = predicted.tier.get(s, "")
         # The prediction is the bound's, by the number (whatever the tier); the evidence is
         # the standard EKF, linearised at its own estimates, learning it and staying consistent
-        # with the bound; a tier of never must not be contradicted by the bound.
+        # with the bound.  A never state the bound learns is learnt from the motion model (the
+        # random walks' intensities make the other motion's inputs unlikely), not from the readings.
         converged = std.learnt and std.sigma >= judged.sigma / BAND
         line = SHRINK * min(judged.prior, judged.uninformed)
         borderline = line / NEAR <= judged.sigma <= line * NEAR  # the bound sits at the line: either is fair
         attains = judged.sigma / BAND <= std.sigma <= judged.sigma * BAND  # the EKF sits in the bound's band
-        agrees = ((converged == judged.learnt or borderline or attains) and not (tier == "never" and judged.learnt)
-                  and not fatal)  # fmt: skip
+        agrees = (converged == judged.learnt or borderline or attains) and not fatal
         checks.append(StateCheck(s, verdict, em, converged, agrees,
                                  float(narrow.errors[0, j]), float(narrow.errors[-1, j]),
                                  float(narrow.sigmas[-1, j]), float(wide.sigmas[-1, j]), float(sigma0[j]),

@@ -227,14 +227,16 @@ def render_tiers(con, r) -> None:
     smooth = [s for s, t in r.tier.items() if t == "smooth_motion"]
     never = [s for s, t in r.tier.items() if t == "never"]
     if smooth:
-        print_lines(con, "observable through smooth motion only (if a and alpha change slowly, as a "
-                         "Lie-derivative test assumes; not whatever the motion):", smooth)  # fmt: skip
+        print_lines(con, "observable along a generic smooth motion only (a path of constant a and alpha "
+                         "hides them):", smooth)  # fmt: skip
     if never:
         print_lines(con, "never observable, by any motion:", never)
     for sym in r.symmetries:
         moved = [s for s in sym["states"] if s in never]
         if moved:
             print_lines(con, f"  hidden by {sym['name']}:", moved)
+    if r.unexplained:
+        print_lines(con, "  hidden by a symmetry observa does not name:", r.unexplained)
 
 
 def render_view(r, quiet: bool = False, verbose: bool = False) -> None:
@@ -287,7 +289,8 @@ def render_view(r, quiet: bool = False, verbose: bool = False) -> None:
         f"{r.rtol:g}·σmax count as zero",
     ]
     if r.window:
-        lines.append("a and alpha increments are unknown inputs: every reading direction they can produce is "
-                     "projected out before the rank is read")  # fmt: skip
+        lines.append(f"the Taylor coefficients of a and alpha (orders 1 to {r.jets['order']}) are unknown inputs: "
+                     "a state direction some change of them hides counts as hidden; jets in the time unit "
+                     f"{r.jets['time_unit']:.3g} s")  # fmt: skip
     lines.append(("operating point:", point_items(r.operating_point)))
     details(con, lines)

@@ -67,11 +67,19 @@ def test_redundancy_is_skipped_when_observable_fails_and_refuses_too_many_subset
 
 
 def test_the_dynamic_tier_is_judged_as_required():
-    lay = load_layout(ROOT / "layouts/depth3.toml")
-    any_motion = check_layout(lay, req(view="dynamic", observable=("w_x", "p_z")))
+    # GNSS at the origin with an accelerometer and a gyroscope: along a constant acceleration the
+    # body may turn about the specific force unseen; as soon as the acceleration changes direction
+    # the attitude is learnt (the smooth-motion tier), so yaw fails any_motion and passes smooth_motion
+    lay = layout({"type": "gnss", "position": [0, 0, 0]}, {"type": "accelerometer", "position": [0, 0, 0]},
+                 {"type": "gyroscope"})  # fmt: skip
+    any_motion = check_layout(lay, req(view="dynamic", observable=("yaw", "p_z")))
     assert not any_motion.passed
-    assert any_motion.failures == ("w_x only with smooth motion in the dynamic view (any_motion required)",)
-    assert check_layout(lay, req(view="dynamic", observable=("w_x", "p_z"), tier="smooth_motion")).passed
+    assert any_motion.failures == ("yaw only with smooth motion in the dynamic view (any_motion required)",)
+    assert check_layout(lay, req(view="dynamic", observable=("yaw", "p_z"), tier="smooth_motion")).passed
+    # depth sensors never see the vertical rate: no tier passes it
+    depth3 = load_layout(ROOT / "layouts/depth3.toml")
+    never = check_layout(depth3, req(view="dynamic", observable=("w_x",), tier="smooth_motion"))
+    assert never.failures == ("w_x never observable in the dynamic view (smooth_motion required)",)
 
 
 def test_max_sigma_against_a_bound_worked_out_by_hand():

@@ -22,12 +22,21 @@ def tiers(name: str) -> tuple[dict, dict]:
     return by_tier, {d["name"]: set(d["states"]) for d in r.symmetries}
 
 
-def test_four_depth_sensors_learn_rates_only_through_smooth_motion():
+def test_four_depth_sensors_never_learn_the_rates():
+    """Depth sensors read only the heights of their points: turning the body
+    about the vertical at any rate ψ(t) changes no height, so the rate about
+    the vertical (w along Rᵀe_z, every w_i at a generic attitude) and its
+    angular acceleration are hidden along every motion, not only along one
+    of constant angular acceleration (which an Euler window held constant
+    and so called them smooth_motion)."""
     by_tier, symmetries = tiers("depth4")
     assert by_tier["any_motion"] == {"p_z", "v_z", "a_z", "roll", "pitch"}
-    assert by_tier["smooth_motion"] == {"w_x", "w_y", "w_z", "alpha_x", "alpha_y", "alpha_z"}
-    assert by_tier["never"] == {"p_x", "p_y", "v_x", "v_y", "a_x", "a_y", "yaw"}
+    assert "smooth_motion" not in by_tier
+    assert by_tier["never"] == {"p_x", "p_y", "v_x", "v_y", "a_x", "a_y", "yaw",
+                                "w_x", "w_y", "w_z", "alpha_x", "alpha_y", "alpha_z"}  # fmt: skip
     assert "yaw" in symmetries["turning about the vertical"]
+    assert {"w_x", "w_y", "w_z", "alpha_x", "alpha_y", "alpha_z"} <= \
+        symmetries["turning the body about the vertical at any rate, about the body origin"]
     assert symmetries["moving the whole path horizontally"] == {"p_x", "p_y"}
     assert "moving the whole path vertically" not in symmetries  # depth sees it
 
@@ -47,13 +56,13 @@ def test_a_magnetometer_leaves_the_turn_about_its_field():
 
 
 @pytest.mark.parametrize("path", sorted(LAYOUTS.glob("*.toml")), ids=lambda p: p.stem)
-def test_every_never_state_is_hidden_by_a_named_symmetry_or_a_combination(path):
+def test_every_never_state_is_hidden_by_a_named_symmetry(path):
+    """The named symmetries' hidden parts span the whole hidden subspace of
+    the smooth-motion test: no direction is left without a name."""
     r = analyze(load_layout(path), "dynamic")
     named = {s for d in r.symmetries for s in d["states"]}
-    combined = {s for g in r.groups for s in g.states}
-    for state, tier in r.tier.items():
-        if tier == "never":
-            assert state in named or state in combined, state
+    assert r.unexplained == ()
+    assert {s for s, t in r.tier.items() if t == "never"} <= named
 
 
 def test_symmetries_hold_at_a_heading_of_180_degrees():
@@ -69,4 +78,4 @@ def test_json_never_is_the_never_tier():
 
     data = json.loads(run_cli("rank", str(LAYOUTS / "depth4.toml"), "--view", "dynamic", "--json").stdout)
     assert data["never"] == [s for s in data["states"] if data["tier"][s] == "never"]
-    assert "w_x" not in data["never"] and data["tier"]["w_x"] == "smooth_motion"
+    assert "w_x" in data["never"] and data["tier"]["p_z"] == "any_motion"

@@ -25,9 +25,11 @@ def test_six_accelerometers_on_a_cube_pass_verify():
     report = verify(layout(*CUBE))
     assert report.passed, [(c.state, c.tier, c.expected, c.converged) for c in report.checks if not c.agrees]
     checks = {c.state: c for c in report.checks}
-    # the rates are known only through the smoothness of the motion (the dynamic view alone
-    # called them hidden), and the bound says a minute teaches them: judged by the number
-    assert checks["w_x"].tier == "smooth_motion" and checks["w_x"].expected and checks["w_x"].converged
+    # the readings give w' + w_j w_k and the specific force, so any start rate fits them with its own
+    # alpha(t): w is never observable (a witness gives two motions), but the bound's motion model
+    # (alpha a random walk of known intensity) finds the other motion's alpha unlikely, and a minute
+    # teaches it: judged by the number
+    assert checks["w_x"].tier == "never" and checks["w_x"].expected and checks["w_x"].converged
     assert checks["roll"].tier == "never" and not checks["roll"].expected
 
 

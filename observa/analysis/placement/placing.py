@@ -15,9 +15,9 @@ from observa.analysis.placement.common import NEW_NAME, Added, PlacementInputErr
 from observa.analysis.placement.criteria import Problem
 from observa.analysis.placement.feasibility import option_sets, single_ray
 from observa.analysis.placement.removal import Setting
-from observa.analysis.placement.rows import INPUTS, candidate_rows
+from observa.analysis.placement.rows import candidate_rows
 from observa.analysis.placement.search import choose, exhaustive, greedy, refine, swaps
-from observa.analysis.views.physical import WINDOW_STEPS
+from observa.analysis.jets import input_names
 from observa.errors import InputError
 from observa.sensors import REGISTRY
 
@@ -91,9 +91,9 @@ def candidates_of(layout, at: Setting, kind, n, options, step) -> tuple:
                                   + (f" × {len(sets)} option sets" if len(sets) > 1 else "")
                                   + f" = {total:,} candidates; at most {MAX_CANDIDATES:,}: take a coarser grid "
                                   "step or fewer points", "step")  # fmt: skip
-    columns = len(at.view.states(layout)) + (len(INPUTS) * (WINDOW_STEPS - 1) if at.how == "window" else 0)
+    columns = len(at.view.states(layout)) + (len(input_names()) if at.how == "window" else 0)
     if total * columns**2 * 8 > MEMORY:
-        raise PlacementInputError(f"{total:,} candidates over {columns} columns (the window's input increments "
+        raise PlacementInputError(f"{total:,} candidates over {columns} columns (the input jets "
                                   f"included) need {total * columns**2 * 8 / 1e9:.1f} GB; at most "
                                   f"{MEMORY / 1e9:g} GB: take a coarser grid step or fewer points", "step")  # fmt: skip
     return points, sets, invented, directions

@@ -1,10 +1,10 @@
 """The rows of a layout and of candidate sensors, from the model machinery.
 
 Every matrix here is one the views build: the physical model's Jacobian at
-the operating point (local view), the dynamic view's window (each reading's
-rows ``J_k Φ_k`` over the start state, with the unknown input increments
-as extra nuisance columns: the information with the inputs projected out,
-as the view's matrix is), the Jacobians at points along a motion, stacked
+the operating point (local view), the dynamic view's jets (each reading's
+Taylor coefficients over the start state, with the unknown input jets as
+extra nuisance columns: the information with the inputs projected out, as
+the view's matrix is), the Jacobians at points along a motion, stacked
 (``--duration``: a proxy for the bound over time), or the emission matrix.  Candidates are added to a copy
 of the layout as ordinary sensors, and their rows are read off by the
 measurement names.
@@ -42,8 +42,6 @@ def with_sensors(layout: Layout, sensors: tuple) -> Layout:
 #: How a layout's rows are read: the emission matrix, the Jacobians at the
 #: operating points stacked, or the dynamic view's window from the first point.
 HOWS = ("emission", "points", "window")
-#: The motion model's unknown inputs (the dynamic view projects them out).
-INPUTS = ("a_x", "a_y", "a_z", "alpha_x", "alpha_y", "alpha_z")
 
 
 def matrix(layout: Layout, how: str, points) -> tuple:
@@ -66,30 +64,20 @@ def matrix(layout: Layout, how: str, points) -> tuple:
 
 
 def window_matrix(model, x: np.ndarray) -> tuple:
-    """``(states, H)``: the dynamic view's window from ``x`` (its steps and
-    spacing, the Euler motion step), reading ``k``'s rows ``J_k M_k`` over
-    the start state and every input increment (``M_k = [Φ_k, C_1k, ...]``,
-    ``C_jk`` how the input entering after step ``j`` reaches step ``k``).
-    With the increments as nuisance without a prior, the information on
-    the start state is the view's matrix's (inputs projected out), and it
+    """``(states, H)``: the dynamic view's rows at ``x``: each reading's
+    Taylor coefficients of orders 0 to K (order-major, as the readings of
+    successive samples) over the start state and the input jets
+    (:func:`observa.analysis.jets.jet_matrix`, along the constant-input
+    path).  With the input jets nuisance without a prior, the information
+    on the start state is the view's matrix's (inputs projected out), and it
     adds up over readings, as the search needs."""
-    from observa.analysis.views.physical import WINDOW_DT, WINDOW_STEPS
-    from observa.model.physical import motion_step
+    from observa.analysis.jets import input_names, jet_matrix
 
-    n = len(x)
-    inputs = [model.states.index(s) for s in INPUTS]
-    q = len(inputs)
-    M = np.zeros((n, n + q * (WINDOW_STEPS - 1)))
-    M[:, :n] = np.eye(n)
-    blocks = []
-    for k in range(WINDOW_STEPS):
-        blocks.append(model.jacobian(x) @ M)
-        x, Fk = motion_step(x, WINDOW_DT, scheme="euler")
-        M = Fk @ M
-        if k < WINDOW_STEPS - 1:
-            M[inputs, n + k * q + np.arange(q)] += 1.0
-    names = tuple(f"input{k + 1}.{s}" for k in range(WINDOW_STEPS - 1) for s in INPUTS)
-    return tuple(model.states) + names, np.vstack(blocks)
+    Jx, Ju = jet_matrix(model, x)
+    H = np.hstack([Jx, Ju])
+    m = len(model.measurements)
+    H = H.reshape(m, -1, H.shape[1]).transpose(1, 0, 2).reshape(-1, H.shape[1])
+    return tuple(model.states) + input_names(), H
 
 
 def _plain(value):

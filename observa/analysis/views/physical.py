@@ -3,18 +3,15 @@ operating point, and over time under the motion model.
 
 - ``local``: the Jacobian of the measurement function at one operating point
   (a seeded generic point by default, or ``--at name=value,...``).
-- ``dynamic``: the linearised discrete-time observability matrix over a
-  window, ``[J_0; J_1 F_0; J_2 F_1 F_0; ...]``, along the noise-free
-  motion from the operating point (``F_k`` the exact Jacobians of the
-  forward-Euler step of :func:`observa.model.physical.motion_step`), with the
-  random walks of ``a`` and ``alpha`` as *unknown inputs*: every output
-  direction an arbitrary input sequence can produce is projected out before
-  the rank is read.  Treating them as constants instead would let a
-  layout "know" things only a perfectly constant angular acceleration
-  reveals (three depth sensors would seem to sense the vertical rate);
-  no filter with process noise can use that, and ``verify`` shows it.
-  A state is observable over time when its unit vector lies in the row
-  space of what remains.
+- ``dynamic``: the readings' Taylor jets at the operating point under the
+  continuous-time motion model, with the Taylor coefficients of ``a`` and
+  ``alpha`` as *unknown inputs* (:mod:`observa.analysis.jets`): a state
+  direction is hidden when some change of the inputs hides it, along a
+  path whose inputs are constant (the verdicts, tier ``any_motion``) or
+  along a generic smooth motion (tier ``smooth_motion``); what no generic
+  motion reveals is ``never``, with the symmetry that hides it named
+  (:mod:`observa.analysis.symmetries`).  No step in time: the rank is the
+  continuous model's.
 
 Both report the same verdicts, groups and directions as the emission view,
 read by the same code (:func:`observa.analysis.verdicts.verdicts`), and the special
@@ -27,7 +24,10 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from observa.analysis.linalg import RTOL, equilibrate, orthonormal, right_svd, structure, without_negligible
+from observa.analysis.jets import ORDER, frequency, generic_inputs, hidden, jet_matrix, modulo_inputs, projector
+from observa.analysis.jets import tier_matrices
+from observa.analysis.linalg import RTOL, structure
+from observa.analysis.symmetries import hidings
 from observa.analysis.verdicts import GroupedVerdicts, levels, verdict_map, verdicts
 from observa.analysis.views.base import View
 from observa.errors import InputError
@@ -42,10 +42,11 @@ SPECIAL_POINTS = {
     "a = 0 (no acceleration)": ("a_x", "a_y", "a_z"),
     "level (roll = pitch = 0)": ("roll", "pitch"),
 }
+#: The window of the bound ``rank --view dynamic --sigma`` reports (samples, seconds apart).
 WINDOW_STEPS = 30
-#: Operating-point values past this overflow the window's products.
-POINT_LIMIT = 1e4
 WINDOW_DT = 0.1
+#: Operating-point values past this overflow the jets' products.
+POINT_LIMIT = 1e4
 
 
 @dataclass(frozen=True)
@@ -67,7 +68,10 @@ class ViewReport(GroupedVerdicts):
     window: dict = field(default_factory=dict)
     ambiguities: tuple | None = None  # local view, when searched: ambiguity.Ambiguity
     tier: dict = field(default_factory=dict)  # over time: {state: any_motion | smooth_motion | never}
-    symmetries: tuple = ()  # over time: ({"name", "states"}, ...) the symmetries the layout does not break
+    symmetries: tuple = ()  # over time: ({"name", "states"}, ...) the symmetries hiding the never states
+    unexplained: tuple = ()  # over time: never states moved by a hidden direction no named symmetry spans
+    smooth_rank: int = 0  # over time: the rank along a generic smooth motion
+    jets: dict = field(default_factory=dict)  # over time: {"order", "time_unit" (s)} of the jets
     sigma: dict | None = None  # with the snapshot bound: {state: σ or None}, SI (radians)
     combination_sigma: tuple = ()
     emission: dict = field(default_factory=dict)  # the emission view's verdicts of the states both views have
@@ -114,153 +118,16 @@ def local_matrix(model: PhysicalModel, x: np.ndarray) -> np.ndarray:
     return model.jacobian(x)
 
 
-def dynamic_matrix(model: PhysicalModel, x: np.ndarray, steps: int = WINDOW_STEPS, dt: float = WINDOW_DT):
-    """The observability matrix over ``steps`` samples ``dt`` apart, with the
-    output directions of unknown ``a``/``alpha`` increments projected out."""
-    return dynamic_matrices(model, x, steps, dt)[0]
+def dynamic_matrix(model: PhysicalModel, x: np.ndarray) -> np.ndarray:
+    """The dynamic view's matrix at ``x``: its null space is what some change
+    of the inputs hides along the constant-input path (tier ``any_motion``)."""
+    return modulo_inputs(*jet_matrix(model, x))
 
 
-def dynamic_matrices(model: PhysicalModel, x: np.ndarray, steps: int = WINDOW_STEPS, dt: float = WINDOW_DT):
-    """``(any motion, smooth motion)``: the observability matrix over the
-    window with the inputs' output directions projected out (what holds
-    whatever ``a`` and ``alpha`` do), and the same matrix with the inputs
-    held at their values (the drift alone, what a Lie-derivative test
-    holding the inputs constant reads)."""
-    from observa.model.physical import motion_step
-
-    n = len(x)
-    inputs = [model.states.index(s) for s in ("a_x", "a_y", "a_z", "alpha_x", "alpha_y", "alpha_z")]
-    J, F = [], []
-    for _ in range(steps):
-        Jk = model.jacobian(x)
-        if Jk.shape[0] > 2 * n:
-            # Many readings, few states: the triangular factor of J_k (J_k = Q R) has the same
-            # null space, so every product below and the hidden directions are the same, with
-            # n rows a step instead of one per reading.
-            Jk = np.linalg.qr(Jk, mode="r")
-        J.append(Jk)
-        x, Fk = motion_step(x, dt, scheme="euler")
-        F.append(Fk)
-    m = J[0].shape[0]
-    O = np.zeros((steps * m, n))
-    T = np.zeros((steps * m, len(inputs) * (steps - 1)))
-    Phi = np.eye(n)
-    # carried[j] = F_{k-1} ... F_{j+1} G: how the input entering after step j reaches step k
-    carried = []
-    for k in range(steps):
-        rows = slice(k * m, (k + 1) * m)
-        O[rows] = J[k] @ Phi
-        for j, C in enumerate(carried):
-            T[rows, j * len(inputs) : (j + 1) * len(inputs)] = J[k] @ C
-        Phi = F[k] @ Phi
-        carried = [F[k] @ C for C in carried] + [np.eye(n)[:, inputs]]
-    return (modulo_inputs(O, T) if T.size else O), O
-
-
-def modulo_inputs(O: np.ndarray, T: np.ndarray, rtol: float = RTOL) -> np.ndarray:
-    """A matrix whose null space is ``{d : O d = T u for some u}``: the state
-    directions that some input sequence can hide.
-
-    Read from the null space of ``[O T]`` (rows and columns equilibrated,
-    one SVD): its state parts span the hidden directions, and the result is
-    the orthogonal projector onto their complement (singular values 0 or 1).
-    Projecting the inputs out of ``O`` instead and handing the remainder on
-    leaves rows that are mostly cancellation (their rounding is that of the
-    rows before the projection), and equilibrating them blew rounding up
-    into rank: four accelerometers "observed" yaw along a tumbling window.
-    """
-    n = O.shape[1]
-    M, _ = without_negligible(np.hstack([O, T]), rtol)
-    M, scale = equilibrate(M)
-    # every right singular vector, and no more left ones than needed (U of a tall M is big)
-    _, sv, vt = right_svd(M)
-    rank = int(np.sum(sv > rtol * sv[0])) if sv.size and sv[0] > 0 else 0
-    hidden = vt[rank:, :n].T  # state parts of unit null vectors, in scaled coordinates
-    if hidden.size == 0:
-        return np.eye(n)
-    U, s2, _ = np.linalg.svd(hidden, full_matrices=False)
-    # state parts of rounding size belong to input sequences that reach no reading (d = 0)
-    basis = U[:, s2 > np.sqrt(rtol)] / scale[:n, None]  # back to the caller's coordinates
-    Q = orthonormal(basis)
-    return np.eye(n) - Q @ Q.T
-
-
-#: Continuous symmetries of the physics a layout may fail to break, each
-#: with the generators of its action on the state at the start of the
-#: window: a state's unit change, or ``turn <axis>`` (the whole path turned
-#: about a world axis through the origin: positions, velocities and
-#: accelerations turn with it, body rates do not), or ``tilt <axis>`` (the
-#: same turn with a constant horizontal acceleration standing in for the
-#: gravity that did not turn: what an accelerometer cannot tell apart).
-SYMMETRIES = (
-    ("moving the whole path horizontally", ("p_x", "p_y")),
-    ("moving the whole path vertically", ("p_z",)),
-    ("adding a constant horizontal velocity", ("v_x", "v_y")),
-    ("adding a constant vertical velocity", ("v_z",)),
-    ("adding a constant horizontal acceleration", ("a_x", "a_y")),
-    ("adding a constant vertical acceleration", ("a_z",)),
-    ("turning about the vertical", ("turn z",)),
-    ("turning about a horizontal axis", ("turn x", "turn y")),
-    ("tilting, with an acceleration standing in for gravity", ("tilt x", "tilt y")),
-    ("turning about the magnetic field", ("turn field",)),
-    ("turning about the magnetic field, with an acceleration standing in for gravity", ("tilt field",)),
-)
-#: A generator is hidden when the window's matrix moves it by less than this,
-#: relative to the matrix's largest gain (columns at unit norm).
-SYMMETRY_RTOL = 1e-8
-
-
-def _generator(model: PhysicalModel, x: np.ndarray, name: str) -> np.ndarray | None:
-    """The state perturbation of one generator at ``x`` (``None``: it does
-    not apply to this layout, e.g. no magnetic field)."""
-    from observa.model.kinematics import rotation_zyx_rad, zyx_from_matrix
-
-    g = np.zeros(len(x))
-    if " " not in name:
-        g[model.states.index(name)] = 1.0
-        return g
-    how, axis_name = name.split()
-    if axis_name == "field":
-        fields = [s.field for s in model.layout.sensors if s.field is not None]
-        if not fields:
-            return None
-        axis = np.array(fields[0], float) / np.linalg.norm(fields[0])
-    else:
-        axis = np.eye(3)["xyz".index(axis_name)]
-    lay = model.layout
-    felt = np.array([0.0, 0.0, lay.gravity_sign * lay.gravity])  # a + this is what accelerometers feel
-    for k in (0, 3, 6):  # p, v, a in the world frame
-        g[k : k + 3] = np.cross(axis, x[k : k + 3] + (felt if how == "tilt" and k == 6 else 0.0))
-    K = np.array([[0, -axis[2], axis[1]], [axis[2], 0, -axis[0]], [-axis[1], axis[0], 0]])
-    R = rotation_zyx_rad(*x[9:12])
-
-    def angles(t):  # the attitude turned by t about the world axis (Rodrigues, exact)
-        return np.radians(zyx_from_matrix((np.eye(3) + np.sin(t) * K + (1 - np.cos(t)) * K @ K) @ R))
-
-    eps = 1e-5
-    step = angles(eps) - angles(-eps)
-    g[9:12] = ((step + np.pi) % (2 * np.pi) - np.pi) / (2 * eps)  # central, wrapped at ±180 degrees
-    return g
-
-
-def hidden_symmetries(model: PhysicalModel, x: np.ndarray, O: np.ndarray) -> tuple:
-    """``({"name", "states"}, ...)``: the symmetries of :data:`SYMMETRIES`
-    whose every generator the matrix ``O`` does not see, with the states
-    they move."""
-    scale = np.linalg.norm(O, axis=0)
-    scale[scale == 0] = 1.0
-    Os = O / scale
-    top = np.linalg.norm(Os, 2) if Os.size else 0.0
-    found = []
-    for name, generators in SYMMETRIES:
-        gens = [_generator(model, x, g) for g in generators]
-        if any(g is None for g in gens):
-            continue
-        if top == 0 or all(np.linalg.norm(Os @ (g * scale)) <= SYMMETRY_RTOL * top * np.linalg.norm(g * scale)
-                           for g in gens):  # fmt: skip
-            moved = [s for j, s in enumerate(model.states) if any(abs(g[j]) > 1e-9 for g in gens)]
-            found.append({"name": name, "states": moved})
-    return tuple(found)
+def dynamic_matrices(model: PhysicalModel, x: np.ndarray, seed: int = 0):
+    """``(any motion, smooth motion)``: the matrices of the two tests
+    (:func:`observa.analysis.jets.tier_matrices`)."""
+    return tier_matrices(model, x, seed)
 
 
 def emission_verdicts(layout: Layout, states: tuple) -> dict:
@@ -275,11 +142,11 @@ def emission_verdicts(layout: Layout, states: tuple) -> dict:
     return {s: found[s] for s in states if s in found and not s.startswith("a_")}
 
 
-def tiers(states: tuple, observable: tuple, held: np.ndarray) -> dict:
-    """``{state: any_motion | smooth_motion | never}``: ``observable`` with
-    the inputs unknown, and what ``held`` (the window with the inputs held,
-    :func:`dynamic_matrices`) adds."""
-    smooth = set(verdicts(states, structure(held))[0])
+def tiers(states: tuple, observable: tuple, smooth: np.ndarray) -> dict:
+    """``{state: any_motion | smooth_motion | never}``: ``observable`` along
+    the constant-input path, and what ``smooth`` (the smooth-motion test's
+    matrix, :func:`dynamic_matrices`) adds."""
+    smooth = set(verdicts(states, structure(smooth))[0])
     return {s: "any_motion" if s in observable else "smooth_motion" if s in smooth else "never" for s in states}
 
 
@@ -314,13 +181,20 @@ def _report(view, layout, model, x, st, generic: int, seed: int, ambiguities: bo
             drops.append({"at": name, "rank": sst.rank, "lost": [s for s in states if there[s] < here[s]]})
     local_obs = ()
     window = {}
-    tier, symmetries = {}, ()
+    tier, symmetries, unexplained, smooth_rank, jet = {}, (), (), 0, {}
     if view.over_time:
         local_obs, _, _, _ = verdicts(states, structure(local_matrix(model, x)))
         window = {"steps": WINDOW_STEPS, "dt": WINDOW_DT}
-        _, O = dynamic_matrices(model, x)
-        tier = tiers(states, observable, O)
-        symmetries = hidden_symmetries(model, x, O)
+        inputs = generic_inputs(seed)
+        Q, scale = hidden(*jet_matrix(model, x, inputs))
+        smooth = projector(Q, scale)
+        smooth_rank = structure(smooth).rank
+        tier = tiers(states, observable, smooth)
+        found, unexplained = hidings(model, x, Q, scale)
+        never = {s for s in states if tier[s] == "never"}
+        symmetries = tuple({"name": h.symmetry.name, "states": [s for s in h.states if s in never]}
+                           for h in found if never & set(h.states))  # fmt: skip
+        jet = {"order": ORDER, "time_unit": 1.0 / frequency(x, inputs)}
     found = None
     if ambiguities:
         from observa.analysis.ambiguity import find_ambiguities
@@ -347,6 +221,9 @@ def _report(view, layout, model, x, st, generic: int, seed: int, ambiguities: bo
         ambiguities=found,
         tier=tier,
         symmetries=symmetries,
+        unexplained=tuple(s for s in unexplained if tier.get(s) == "never"),
+        smooth_rank=smooth_rank,
+        jets=jet,
     )
 
 
@@ -401,7 +278,7 @@ class LocalView(_PhysicalView):
 
 class DynamicView(_PhysicalView):
     name = "dynamic"
-    summary = "the observability matrix over {steps} samples {dt} s apart, under the motion model"
+    summary = f"the readings' Taylor jets to order {ORDER} at the operating point, under the motion model"
     assumption = "a and alpha may change in any way (unknown inputs); biases are constant"
     over_time = True
 
