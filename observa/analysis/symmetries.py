@@ -3,16 +3,18 @@
 A symmetry is a change of the motion (the path, the attitude, the biases)
 that leaves every reading as it was.  Its *generators* are the changes it
 makes to the start state, to first order, at the generic point: closed
-forms of the kinematics, written here once, never read from the readings'
-matrix.  A symmetry of the library is *hidden* by a layout where the
-dynamic view's smooth-motion test leaves some of its generators' span
-hidden; the hidden subspace must be the sum of those spans (else a
-direction is hidden that no named symmetry explains, which a test forbids
-on every bundled and random layout).  :mod:`observa.analysis.witness`
-applies each symmetry's finite action to a motion and runs both through
-the independent simulator.
+forms of the kinematics (the bias trades take the readings' Jacobian at
+the start to say what a bias must take up).  A symmetry is *hidden* by a
+layout where some combination of its generators lies in the hidden
+subspace of the dynamic view's smooth-motion test
+(:mod:`observa.analysis.jets`).  The symmetries are tried from the most
+specific to the widest, each said when it hides something the ones before
+it did not, and their hidden parts must span the whole subspace (a test
+holds every bundled layout and random layouts of every kind to it).
+:mod:`observa.analysis.witness` then builds two motions that differ along
+one of them and runs both through the independent simulator.
 
-The families:
+The families, in the order they are tried:
 
 - **moving the whole path** by a constant, a constant velocity or a
   constant acceleration (horizontally, vertically, along one world axis);
@@ -22,22 +24,25 @@ The families:
   acceleration standing in for gravity (*tilting*) when the axis is not
   vertical;
 - **turning the body at any rate** ``ψ(t)`` about a world axis (its start
-  value, rate and angular acceleration are three generators), with the
-  path of the one accelerometer's point carrying its acceleration turned
-  with it (gravity included), or the one DVL's point its velocity, or else
-  the body origin's path unchanged;
-- **bias trades**: a constant body rate the gyroscopes' biases take up, a
-  constant body-frame acceleration the accelerometers' biases take up, a
-  height the barometers' biases take up;
-- **the path moved to keep the readings**, for layouts whose readings see
-  the path only through where it is (no accelerometer, no DVL): the
-  attitude turned by a constant rotation and the path moved wherever the
-  position readings allow.
+  value, rate and angular acceleration are three generators), with a
+  point's path keeping its specific force turned with it (a sensor that
+  reads one), its velocity (one that reads a velocity), or its place (the
+  body origin, or a sensor that reads where its point is);
+- **bias trades**: a constant body rate, a constant body-frame
+  acceleration or a vertical move of the path, the biases taking up what
+  it changes in their readings;
+- **what a partial sensor does not read** along its missing axes (its
+  point's acceleration or velocity, the body rate, the attitude);
+- **the widest**: the attitude turned by a constant rotation with the path
+  moved to keep the readings, and last the body turned at any rate with
+  the path moved to keep them: what is left when the readings pin neither
+  the path nor the turning (a layout without rate or acceleration
+  sensors), named by what is free.
 """
 
 from __future__ import annotations
 
-from dataclasses import dataclass, field
+from dataclasses import dataclass
 
 import numpy as np
 
@@ -58,12 +63,10 @@ E3 = np.eye(3)
 
 @dataclass(frozen=True)
 class Symmetry:
-    """One named symmetry: its generators at the start state (rows) and how
-    the witness applies it (``action``: a kind and its parameters)."""
+    """One named symmetry: its generators at the start state (rows)."""
 
     name: str
     generators: np.ndarray  # (k, n)
-    action: dict = field(default_factory=dict)
 
 
 @dataclass(frozen=True)
@@ -96,38 +99,14 @@ def anchors(layout) -> list:
     """``[(words, world point)]``: the beacons and landmarks a layout's readings are tied to."""
     out = []
     for s in layout.sensors:
-        if s.type == "range":
-            out.append((f"{s.name}'s beacon", np.array(s.option("beacon"), float)))
-        elif s.type == "landmark":
-            for i, point in enumerate(s.option("landmarks")):
-                out.append((f"{s.name}'s landmark {i}", np.array(point, float)))
+        kind = REGISTRY[s.type]
+        if kind.anchors is not None:
+            out += [(words, np.array(point, float)) for words, point in kind.anchors(s)]
     return out
 
 
 def fields(layout) -> list:
     return [np.array(s.field, float) for s in layout.sensors if getattr(s, "field", None) is not None]
-
-
-def _points(layout, kind: str) -> list:
-    return sorted({tuple(s.numeric_position()) for s in layout.sensors if s.type == kind})
-
-
-def pivot(layout) -> tuple:
-    """``(level, body point, words)``: how turning the body at any rate keeps
-    the readings that see the path: the one accelerometer point's
-    acceleration turned with it, or the one DVL point's velocity, or the
-    body origin's path unchanged; ``None`` when accelerometers (or DVLs)
-    sit at several points (their differences see the rates)."""
-    acc, dvl = _points(layout, "accelerometer"), _points(layout, "dvl")
-    if len(acc) > 1 or len(dvl) > 1 or (acc and dvl):
-        return None
-    if acc:
-        name = next(s.name for s in layout.sensors if s.type == "accelerometer")
-        return "acceleration", np.array(acc[0]), f"{name}'s acceleration turned with it"
-    if dvl:
-        name = next(s.name for s in layout.sensors if s.type == "dvl")
-        return "velocity", np.array(dvl[0]), f"{name}'s velocity turned with it"
-    return "position", np.zeros(3), "the body origin's path unchanged"
 
 
 # --------------------------------------------------------------------------
@@ -181,44 +160,16 @@ def turning(model, x, k, level: str, r, order: int) -> np.ndarray:
     return g
 
 
-def _bias_index(model, sensor, axis: str):
-    name = f"b_{sensor.name}_{axis}" if axis else f"b_{sensor.name}"
-    return model.states.index(name) if name in model.states else None
-
-
-def rate_bias(model, e) -> np.ndarray | None:
-    """A constant body rate ``e`` added, every gyroscope's bias taking it up."""
+def bias_trade(model, x, dx: np.ndarray) -> np.ndarray:
+    """The motion change ``dx`` (kinematic states) with the biases taking up
+    what it changes in their readings at the start (least squares over the
+    bias columns of the readings' Jacobian: exact where a bias reads what
+    changed)."""
     g = np.zeros(len(model.states))
-    g[W] = e
-    for s in model.layout.sensors:
-        if s.type != "gyroscope" or not s.bias:
-            continue
-        seen = rotation_zyx(*s.rotation).T @ e
-        for axis in s.axes:
-            g[_bias_index(model, s, axis)] = -seen["xyz".index(axis)]
-    return g
-
-
-def acceleration_bias(model, x, e) -> np.ndarray:
-    """A constant body-frame acceleration ``−e`` added, every accelerometer's bias taking it up."""
-    g = np.zeros(len(model.states))
-    g[A] = -rotation_zyx_rad(*x[ANG]) @ e
-    for s in model.layout.sensors:
-        if s.type != "accelerometer" or not s.bias:
-            continue
-        seen = rotation_zyx(*s.rotation).T @ e
-        for axis in s.axes:
-            g[_bias_index(model, s, axis)] = seen["xyz".index(axis)]
-    return g
-
-
-def height_bias(model) -> np.ndarray:
-    """The path moved up, every barometer's bias taking it up."""
-    g = np.zeros(len(model.states))
-    g[2] = 1.0
-    for s in model.layout.sensors:
-        if s.type == "barometer" and s.bias:
-            g[_bias_index(model, s, "")] = -1.0
+    g[:18] = dx
+    J = model.jacobian(x)
+    if J.shape[1] > 18:
+        g[18:] = -np.linalg.lstsq(J[:, 18:], J[:, :18] @ dx, rcond=None)[0]
     return g
 
 
@@ -245,8 +196,6 @@ def path(model, x) -> np.ndarray:
 
 AXIS_WORDS = {"z": "the vertical", "xy": "a horizontal axis", "x": "the world x axis", "y": "the world y axis",
               "field": "the magnetic field"}  # fmt: skip
-#: Kinds whose readings see where a body point is, and nothing of the attitude.
-POINT_KINDS = ("depth", "barometer", "gnss", "range")
 
 
 def _unit(n: int, j: int) -> np.ndarray:
@@ -257,20 +206,17 @@ def _unit(n: int, j: int) -> np.ndarray:
 
 def pivots(layout) -> list:
     """``[(level, body point, words)]`` for turning the body at any rate:
-    the point whose path keeps its acceleration turned (an accelerometer's),
-    its velocity turned (a DVL's) or its place (a sensor that reads where
-    its point is, or the body origin)."""
-    levels = {"accelerometer": ("acceleration", "with {}'s acceleration turned with it"),
-              "dvl": ("velocity", "with {}'s velocity turned with it")}  # fmt: skip
+    the point whose path keeps its acceleration turned (what reads a
+    specific force), its velocity turned (what reads a velocity) or its
+    place (the body origin, or what reads where its point is)."""
+    levels = {"acceleration": "with {}'s acceleration turned with it", "velocity": "with {}'s velocity turned with it"}
     out = []
-    for kind in ("accelerometer", "dvl"):
-        for s in layout.sensors:
-            if s.type == kind:
-                level, words = levels[kind]
-                out.append((level, np.array(s.numeric_position(), float), words.format(s.name)))
+    for level, words in levels.items():
+        out += [(level, np.array(s.numeric_position(), float), words.format(s.name))
+                for s in layout.sensors if REGISTRY[s.type].motion == level]  # fmt: skip
     out.append(("position", np.zeros(3), "about the body origin"))
     out += [("position", np.array(s.numeric_position(), float), f"about {s.name}'s point")
-            for s in layout.sensors if s.type in POINT_KINDS]
+            for s in layout.sensors if REGISTRY[s.type].motion == "point"]  # fmt: skip
     unique, seen = [], set()
     for level, r, words in out:
         key = (level, tuple(np.round(r, 12)))
@@ -331,32 +277,28 @@ def library(model: PhysicalModel, x: np.ndarray) -> list:
             out.append(Symmetry(f"turning the body about {AXIS_WORDS[key]} at any rate, {how}",
                                 np.array([turning(model, x, k, level, r, j) for j in range(3)])))  # fmt: skip
     # bias trades
-    kinds = {s.type for s in lay.sensors if s.bias}
-    if "gyroscope" in kinds:
-        out.append(Symmetry("a constant body rate, the gyroscopes' biases taking it up",
-                            np.array([rate_bias(model, e) for e in E3])))  # fmt: skip
-    if "accelerometer" in kinds:
-        out.append(Symmetry("a constant acceleration in the body frame, the accelerometers' biases taking it up",
-                            np.array([acceleration_bias(model, x, e) for e in E3])))  # fmt: skip
-    if "barometer" in kinds:
-        out.append(Symmetry("moving the whole path vertically, the barometers' biases taking it up",
-                            np.array([height_bias(model)])))  # fmt: skip
+    if n > 18:
+        trades = (("a constant body rate", [np.concatenate([np.zeros(12), e, np.zeros(3)]) for e in E3]),
+                  ("a constant acceleration in the body frame",
+                   [np.concatenate([np.zeros(6), -R @ e, np.zeros(9)]) for e in E3]),
+                  ("moving the whole path vertically", [np.concatenate([E3[2], np.zeros(15)])]))  # fmt: skip
+        for words, moves in trades:
+            out.append(Symmetry(f"{words}, the biases taking it up", np.array([bias_trade(model, x, d) for d in moves])))
     # what a partial sensor does not read
     for s in lay.sensors:
-        unseen = _unseen_axes(s) if REGISTRY[s.type].selectable_axes and s.type != "gnss" else []
-        if not unseen:
-            continue
+        kind = REGISTRY[s.type]
+        unseen = _unseen_axes(s) if kind.selectable_axes else []
         rows = []
         for e in unseen:
-            if s.type == "accelerometer":  # its point's acceleration changed along the axis at any rate
+            if kind.motion == "acceleration":  # its point's acceleration changed along the axis at any rate
                 rows.append(np.concatenate([np.zeros(6), R @ e, np.zeros(n - 9)]))
-            elif s.type == "dvl":  # its point's velocity
+            elif kind.motion == "velocity":  # its point's velocity
                 rows += [np.concatenate([np.zeros(3), R @ e, R @ np.cross(x[W], e), np.zeros(n - 9)]),
                          np.concatenate([np.zeros(6), R @ e, np.zeros(n - 9)])]
-            elif s.type == "gyroscope":  # the body rate about the axis
+            elif kind.motion == "rate":  # the body rate about the axis
                 rows += [np.concatenate([np.zeros(12), e, np.zeros(n - 15)]),
                          np.concatenate([np.zeros(15), e, np.zeros(n - 18)])]
-            elif s.type == "magnetometer":  # the attitude turned about the axis (through the field's reading)
+            elif kind.motion == "attitude":  # the attitude turned about the axis
                 rows.append(np.concatenate([np.zeros(9), np.linalg.solve(euler_to_body(x[9], x[10]), e),
                                             np.zeros(n - 12)]))  # fmt: skip
         if rows:

@@ -60,6 +60,7 @@ def geometry(sensors) -> list:
 
 KIND = SensorKind(
     name="accelerometer",
+    motion="acceleration",
     unit="m/s²",
     measures="specific force at its point: a + alpha x p + w x (w x p) + gravity term",
     keys=(POSITION, ROTATION, AXES_KEY, BIAS, BIAS_SIGMA, BIAS_RANDOM_WALK),

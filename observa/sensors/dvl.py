@@ -87,6 +87,7 @@ def simulate(sensor, traj):
 
 KIND = SensorKind(
     name="dvl",
+    motion="velocity",
     unit="m/s",
     measures="velocity over ground of its point, sensor frame: R^T v + w x p",
     keys=(POSITION, ROTATION, AXES_KEY, BEAMS),

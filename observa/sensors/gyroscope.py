@@ -30,6 +30,7 @@ def simulate(sensor, traj):
 
 KIND = SensorKind(
     name="gyroscope",
+    motion="rate",
     unit="rad/s",
     measures="angular rate w (+ bias when bias = true)",
     keys=(ROTATION, AXES_KEY, BIAS, BIAS_SIGMA, BIAS_RANDOM_WALK),

@@ -20,6 +20,8 @@ from observa.sensors.keys import AXES, POSITION, ROTATION, Key
 #: 10⁻⁸ of drift and as much of numerical floor), kept for the kinds whose
 #: units it suits (rad/s, m/s², m).
 BIAS_DRIFT = 2e-8**0.5
+#: What of the motion a reading may depend on (:attr:`SensorKind.motion`).
+MOTIONS = ("point", "pose", "velocity", "acceleration", "rate", "attitude")
 #: Layout keys every kind accepts.
 COMMON_KEYS = ("type", "name", "noise", "noise_density", "rate")
 
@@ -92,6 +94,18 @@ class SensorKind:
     count_note : Callable[[int], str | None] or None
         What ``count`` sensors of this kind leave that a rank does not count
         (a global ambiguity), said where a minimum count is shown.
+    motion : str
+        What of the motion its reading depends on, for the symmetries that
+        hide what no motion reveals (:mod:`observa.analysis.symmetries`):
+        ``"point"`` where its point is, ``"pose"`` where its point is and
+        which way it looks, ``"velocity"`` its point's velocity in its
+        frame, ``"acceleration"`` its point's specific force, ``"rate"``
+        the body rate, ``"attitude"`` the attitude through a world
+        direction (a field).
+    anchors : Callable[[Sensor], list] or None
+        The world points its reading is tied to, ``[(words, (x, y, z))]``
+        (a range's beacon, a camera's landmarks): the pivots of the turns
+        that keep its readings.
     valid : Callable[[Sensor, Layout, ndarray], bool] or None
         Whether a reading exists at the kinematic states (a rangefinder's
         ray meets the floor, a camera's landmarks are in front of it), for
@@ -133,12 +147,16 @@ class SensorKind:
     valid: Callable | None = None
     noun: tuple = ()
     example: dict | None = field(default=None, compare=False, hash=False)
+    motion: str = "point"
+    anchors: Callable | None = None
 
     def __post_init__(self):
         if (self.derive is None) == (self.reading is None):
             raise ValueError(f"sensor kind {self.name!r}: give exactly one of derive (linear) and reading")
         if self.reading is not None and any(k.name == "bias" for k in self.keys):
             raise ValueError(f"sensor kind {self.name!r}: biases enter through an emission block (derive)")
+        if self.motion not in MOTIONS:
+            raise ValueError(f"sensor kind {self.name!r}: motion is one of {', '.join(MOTIONS)}")
         if not all(isinstance(k, Key) for k in self.keys):
             raise ValueError(f"sensor kind {self.name!r}: keys must be Key objects")
 

@@ -72,8 +72,15 @@ def simulate(sensor, traj):
     return np.stack(out, axis=1)
 
 
+def anchors(sensor) -> list:
+    """Its landmarks: the points the turns that keep its bearings pivot on."""
+    return [(f"{sensor.name}'s landmark {i}", tuple(p)) for i, p in enumerate(sensor.option("landmarks"))]
+
+
 KIND = SensorKind(
     name="landmark",
+    motion="pose",
+    anchors=anchors,
     unit="1",
     measures="camera bearings to known world points (normalised image coordinates)",
     keys=(POSITION, ROTATION, LANDMARKS),

@@ -56,6 +56,7 @@ def geometry(sensors) -> list:
 
 KIND = SensorKind(
     name="magnetometer",
+    motion="attitude",
     unit="T",
     measures="Earth field in the body frame, R^T m (+ hard-iron bias when bias = true)",
     keys=(FIELD, ROTATION, AXES_KEY, BIAS, BIAS_SIGMA, BIAS_RANDOM_WALK),

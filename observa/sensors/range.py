@@ -37,8 +37,14 @@ def simulate(sensor, traj):
     return np.linalg.norm(d, axis=1)[:, None]
 
 
+def anchors(sensor) -> list:
+    """Its beacon: the point the turns that keep its range pivot on."""
+    return [(f"{sensor.name}'s beacon", tuple(sensor.option("beacon")))]
+
+
 KIND = SensorKind(
     name="range",
+    anchors=anchors,
     unit="m",
     measures="distance from its point to a beacon at a known world position",
     keys=(POSITION, BEACON),

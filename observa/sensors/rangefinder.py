@@ -64,6 +64,7 @@ def simulate(sensor, traj):
 
 KIND = SensorKind(
     name="rangefinder",
+    motion="pose",
     unit="m",
     measures="distance along its x axis to a flat floor at a known height",
     keys=(POSITION, ROTATION, FLOOR),

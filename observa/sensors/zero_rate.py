@@ -26,6 +26,7 @@ def simulate(sensor, traj):
 
 KIND = SensorKind(
     name="zero_rate",
+    motion="rate",
     unit="rad/s",
     measures="calibration pseudo-sensor: asserts w = 0",
     needs_rest=True,
