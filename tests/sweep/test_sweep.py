@@ -245,3 +245,24 @@ def test_parquet_is_refused_with_the_way_to_get_it(spec_path, tmp_path):
     r = run_cli("sweep", str(spec_path), "-o", str(tmp_path / "r.parquet"))
     assert r.returncode == 2 and "pyarrow" in r.stderr and "to_parquet" in r.stderr
     assert list(tmp_path.glob("r.*")) == []
+
+
+def test_the_bound_over_time_as_the_analysis(tmp_path):
+    # analysis = "sigma": each design's σ after the motion; a depth reading never tells yaw, which
+    # stays held at its prior (not observable), while p_z is learnt and follows the depth noise
+    spec = read_spec(str(write_spec(tmp_path, SPEC.replace('targets = ["p_z", "roll"]\nview = "local"',
+                                                         'targets = ["p_z", "yaw"]\nanalysis = "sigma"\n'
+                                                         'duration = 2\nrate = 20\nmotion = "cruise"'))))
+    got = rows(spec, range(spec.designs))
+    assert all(r[6] and not r[7] for r in got)  # observable.p_z, not observable.yaw
+    by = {tuple(r[1:3]): r for r in got}
+    assert by[(0.02, 1e-4)][4] > 2 * by[(0.001, 1e-4)][4]  # noisier depth sensors, a worse p_z
+    report = sweep_to(spec.source, tmp_path / "r.csv")
+    assert report.front == () and report.feasible == 0  # yaw is reached by no design: no front
+
+
+def test_a_rank_spec_takes_no_motion(tmp_path):
+    bad = write_spec(tmp_path, SPEC.replace('view = "local"', 'view = "local"\nduration = 5\nmotion = "cruise"'))
+    with pytest.raises(SpecError) as caught:
+        read_spec(str(bad))
+    assert sum('is for analysis = "sigma"' in p for p in caught.value.problems) == 2

@@ -57,5 +57,16 @@ def check_all(jobs: list, processes: int | None = None) -> list:
     fork = "fork" in multiprocessing.get_all_start_methods()
     if workers < 2 or not fork or sum(_cost(j) for j in jobs) < PARALLEL_SECONDS:
         return [_run(j) for j in jobs]
-    with multiprocessing.get_context("fork").Pool(workers) as pool:
-        return pool.map(_run, jobs, chunksize=max(1, len(jobs) // (4 * workers)))
+    from observa.cluster import PoolRunner
+
+    size = max(1, len(jobs) // (4 * workers))
+    done = {}
+    with PoolRunner(workers) as pool:  # the pool observa sweep and verify --runs fall back to without dask
+        for (first, _), results in pool.map_unordered(_run_chunk, jobs, [(a, min(a + size, len(jobs)))
+                                                                         for a in range(0, len(jobs), size)]):
+            done.update(enumerate(results, first))
+    return [done[k] for k in range(len(jobs))]
+
+
+def _run_chunk(jobs: list, chunk: tuple) -> list:
+    return [_run(jobs[k]) for k in range(*chunk)]
