@@ -21,3 +21,16 @@ from hypothesis import settings  # noqa: E402
 # max_examples read OBSERVA_EXAMPLES (400 for a deeper search).
 settings.register_profile("observa", derandomize=True, deadline=None)
 settings.load_profile("observa")
+
+
+def pytest_collection_modifyitems(config, items):
+    """Tests marked ``long`` (Monte Carlo beyond the suite's 60 s budget) run
+    only with ``OBSERVA_LONG=1``; the suite checks the same facts on smaller cases."""
+    if os.environ.get("OBSERVA_LONG") == "1":
+        return
+    import pytest
+
+    skip = pytest.mark.skip(reason="long: run with OBSERVA_LONG=1")
+    for item in items:
+        if "long" in item.keywords:
+            item.add_marker(skip)

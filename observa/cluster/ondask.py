@@ -26,14 +26,21 @@ class DaskRunner(Runner):
     def __init__(self, where: Where, ready: tuple = (), show=None):
         super().__init__(ready)
         import logging
+        import multiprocessing
 
         import dask
         from distributed import Client, LocalCluster
 
         self.cluster = None
         self.futures = []
-        self._config = dask.config.set(_dask_config() if not where.dashboard else {})
+        config = {} if where.dashboard else _dask_config()
+        local = not where.scheduler
+        if local and "forkserver" in multiprocessing.get_all_start_methods():
+            config["distributed.worker.multiprocessing-method"] = "forkserver"
+        self._config = dask.config.set(config)
         self._config.__enter__()
+        if local and config.get("distributed.worker.multiprocessing-method") == "forkserver":
+            _preload()
         try:
             if where.scheduler:
                 import observa.cluster
@@ -106,6 +113,20 @@ class DaskRunner(Runner):
         config, self._config = getattr(self, "_config", None), None
         if config is not None:
             config.__exit__(None, None, None)
+
+
+#: What the forkserver imports once, before it forks each worker of a
+#: LocalCluster: a worker then starts in a tenth of a second instead of
+#: importing dask, numpy and numba itself (spawn's 2 s of CPU each).
+PRELOAD = ("distributed", "numpy", "numba", "observa.cluster", "observa.model.kernels", "observa.filter.loop")
+
+
+def _preload() -> None:
+    """Set the forkserver's preload (after dask's own first call, which
+    would otherwise set its shorter list when the first worker starts)."""
+    from distributed.utils import get_mp_context
+
+    get_mp_context().set_forkserver_preload(list(PRELOAD))
 
 
 class Prepare(WorkerPlugin):

@@ -96,14 +96,16 @@ def test_the_invariant_ekf_learns_nothing_about_the_turn_about_the_field():
     assert along_field(run_filter(*args)) < 0.5 * prior
 
 
-def test_where_the_runs_go_changes_no_number(gyro_mag):
+def test_where_the_runs_go_changes_no_number():
     from observa.cluster import Where
 
-    pooled = monte_carlo(load_layout(GYRO_MAG), "excite", 5.0, 50.0, 0, 16, Where(workers=2, pool=True))
-    assert "pool" in pooled.where
-    for a, b in zip(gyro_mag.filters, pooled.filters):
+    lay = load_layout(GYRO_MAG)
+    here = monte_carlo(lay, "excite", 2.0, 20.0, 0, 6)
+    pooled = monte_carlo(lay, "excite", 2.0, 20.0, 0, 6, Where(workers=2, pool=True))
+    assert "pool" in pooled.where and here.where == "in this process"
+    for a, b in zip(here.filters, pooled.filters):
         assert a.anees == b.anees and a.rmse == b.rmse
-    assert pooled.sigma_bound == gyro_mag.sigma_bound
+    assert pooled.sigma_bound == here.sigma_bound
 
 
 def test_cli_says_it_and_exits_1_when_overconfident(tmp_path):
@@ -121,7 +123,7 @@ def test_cli_says_it_and_exits_1_when_overconfident(tmp_path):
     assert r.returncode == 2
 
 
-@pytest.mark.slow
+@pytest.mark.long
 def test_robosub_yaw_and_gyro_bias_are_consistent_only_in_the_invariant_ekf():
     # 16 runs of 10 s: the standard EKF's yaw and b_gyro_z ANEES above the bounds, the invariant EKF's within
     r = monte_carlo(load_layout(ROOT / "layouts" / "robosub.toml"), "excite", 10.0, 50.0, 0, 16)
