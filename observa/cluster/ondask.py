@@ -54,7 +54,7 @@ class DaskRunner(Runner):
                                      f"({type(exc).__name__})") from None  # fmt: skip
                 self.workers = max(1, sum(w.get("nthreads", 1) for w in
                                           self.client.scheduler_info()["workers"].values()))  # fmt: skip
-                self.where = f"the dask cluster at {address} ({self.workers} worker threads)"
+                self.where = f"on the dask cluster at {address} ({self.workers} worker threads)"
             else:
                 if where.dashboard:
                     import importlib.util
@@ -68,7 +68,7 @@ class DaskRunner(Runner):
                                             scheduler_kwargs={"dashboard": where.dashboard},
                                             worker_dashboard_address=None, silence_logs=logging.ERROR)  # fmt: skip
                 self.client = Client(self.cluster, set_as_default=False)
-                self.where = f"{where.workers} dask worker processes on this machine"
+                self.where = f"on {where.workers} dask worker processes of this machine"
                 if where.dashboard and show is not None:
                     show(f"dask dashboard at {self.cluster.dashboard_link}")
             self.client.register_plugin(Prepare(self.ready), name="observa-prepare")

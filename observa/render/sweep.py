@@ -105,7 +105,7 @@ def render_sweep(r, quiet: bool = False) -> None:
     done = f"{r.computed:,} designs computed" + (f", {r.kept:,} kept from the interrupted run" if r.kept else "")
     if not r.computed and not r.kept:
         done = "nothing to compute"
-    con.print(f"{done} {escape(r.where)}; {escape(where)}" if r.computed else f"{done}; {escape(where)}")
+    con.print(f"{done} {escape(r.where)}; {escape(where)}" if r.computed else f"{done}; {escape(where)}")  # fmt: skip
 
 
 def _natural_width(table) -> int:

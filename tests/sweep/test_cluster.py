@@ -162,7 +162,7 @@ def test_without_dask_the_workers_are_a_process_pool(tmp_path, monkeypatch):
     monkeypatch.setattr(observa.cluster, "have_dask", lambda: False)
     spec_path = write_spec(tmp_path, WIDE)
     pooled = sweep(spec_path, tmp_path / "pool.csv", Where(workers=2))
-    assert pooled.where.startswith("2 worker processes (a pool")
+    assert pooled.where.startswith("on 2 worker processes (a pool")
     sweep(spec_path, tmp_path / "serial.csv", Where(workers=0))
     assert (tmp_path / "pool.csv").read_bytes() == (tmp_path / "serial.csv").read_bytes()
     r = run_cli("sweep", str(spec_path), "--scheduler", "tcp://127.0.0.1:8786")

@@ -29,8 +29,14 @@ CHUNK_SECONDS = 0.5
 #: and an interruption loses little.
 CHUNKS_PER_WORKER = 4
 #: A sweep estimated below this many seconds runs in this process unless
-#: workers or a scheduler are asked for: starting workers costs more.
+#: workers or a scheduler are asked for: starting workers costs more.  The
+#: estimate is by table (:func:`estimate`), never by a clock, so that where a
+#: sweep runs, and what it says, does not depend on how busy the machine is.
 IN_PROCESS_SECONDS = 1.0
+#: Rough seconds per design of ``analysis = "rank"`` by view, measured on
+#: robosub on an idle 2-core machine; the bound over time costs per sample.
+SECONDS_EACH = {"emission": 0.007, "local": 0.004, "dynamic": 0.08}
+SECONDS_PER_SAMPLE = 5e-5
 
 
 @dataclass(frozen=True)
@@ -90,6 +96,18 @@ def chunk_size(seconds_each: float, remaining: int, workers: int) -> int:
     return max(1, min(by_time, by_balance))
 
 
+def estimate(spec: SweepSpec) -> float:
+    """Seconds one design takes, by table.
+
+    >>> from types import SimpleNamespace
+    >>> estimate(SimpleNamespace(analysis="rank", view="local"))
+    0.004
+    """
+    if spec.analysis == "sigma":
+        return spec.duration * (spec.rate or 100.0) * SECONDS_PER_SAMPLE
+    return SECONDS_EACH[spec.view]
+
+
 def _compute(spec: SweepSpec, chunk: tuple) -> list:
     """A worker's task: the rows of the designs ``chunk = (first, stop)``."""
     return rows(spec, range(*chunk))
@@ -138,7 +156,7 @@ def run_sweep(spec: SweepSpec, store: Store, where, progress=None, show=None) ->
                 progress(store.count, spec.designs)
         remaining = todo - done_here
         if remaining and run is None:
-            workers = cluster.cores() if each * remaining >= IN_PROCESS_SECONDS else 0
+            workers = cluster.cores() if estimate(spec) * remaining >= IN_PROCESS_SECONDS else 0
             run = stack.enter_context(cluster.runner(replace(where, workers=workers), needs(spec), show))
         if remaining:
             label = run.where
