@@ -107,7 +107,7 @@ def geometry_findings(layout: Layout) -> tuple:
                 found.append(f"the {kind} sensors {names} are coplanar")
         if REGISTRY[kind].geometry is not None:
             found.extend(REGISTRY[kind].geometry(sensors))
-        if REGISTRY[kind].selectable_axes and REGISTRY[kind].mounted:
+        if REGISTRY[kind].selectable_axes and REGISTRY[kind].mounted and REGISTRY[kind].rows == ("x", "y", "z"):
             axes = [rotation_zyx(*s.rotation)[:, "xyz".index(a)] for s in sensors for a in s.axes]
             span = np.linalg.matrix_rank(np.array(axes), tol=1e-9)
             if span < min(3, len(axes)):

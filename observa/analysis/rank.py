@@ -70,6 +70,7 @@ class RankReport(GroupedVerdicts):
     left_out: tuple = ()  # sensors not linear in the feature states: no row in this view
     sigma: dict | None = None  # with the snapshot bound: {state: σ or None}
     combination_sigma: tuple = ()
+    fixed: tuple = ()  # states the [motion] envelope holds at zero (in observable too: they are known)
 
     @property
     def generic_rank(self) -> int:
@@ -140,6 +141,7 @@ def rank_report(layout: Layout, model: EmissionModel, st, condition_seconds: flo
     """Read verdicts, groups and combinations off a computed structure."""
     from observa.analysis import degeneracy
     from observa.layout import symbol_value
+    from observa.model.envelope import fixed_states
 
     centripetal = model.centripetal
     states = model.states
@@ -181,5 +183,6 @@ def rank_report(layout: Layout, model: EmissionModel, st, condition_seconds: flo
         symbol_values={name: symbol_value(name) for name in model.symbols},
         left_out=model.left_out,
         other_model=other,
+        fixed=fixed_states(layout.envelope, states),
         **extra,
     )

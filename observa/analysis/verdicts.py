@@ -36,8 +36,17 @@ class GroupedVerdicts:
     def combinations(self) -> tuple:
         return tuple(c for g in self.groups for c in g.combinations)
 
+    @property
+    def learnt(self) -> tuple:
+        """The observable states the readings determine: not those the
+        ``[motion]`` envelope holds (``fixed``)."""
+        held = set(getattr(self, "fixed", ()))
+        return tuple(s for s in self.observable if s not in held)
+
     def verdict(self, state: str) -> str:
-        """``observable``, ``unseen`` or ``confounded``."""
+        """``fixed`` (held by the envelope), ``observable``, ``unseen`` or ``confounded``."""
+        if state in getattr(self, "fixed", ()):
+            return "fixed"
         if state in self.observable:
             return "observable"
         return "unseen" if state in self.unseen else "confounded"

@@ -221,6 +221,11 @@ def record(layout, motion: Motion, duration: float, rate: float, seed: int = 0, 
     """
     from observa.sensors import REGISTRY, measurement_order
 
+    from observa.filter.envelope import EnvelopedMotion
+    from observa.model.envelope import ENVELOPE_SIGMA, constraints
+
+    if layout.envelope:  # the body moves within [motion]
+        motion = EnvelopedMotion.of(motion, layout.envelope)
     rng = np.random.default_rng(seed)
     times = np.arange(0.0, duration + 0.5 / rate, 1.0 / rate)
     grid = times[None, :] + (_OFFSETS * h)[:, None]  # (9, T)
@@ -235,7 +240,15 @@ def record(layout, motion: Motion, duration: float, rate: float, seed: int = 0, 
     acc = np.tensordot(_D2, pos, axes=1) / h**2
     traj = Trajectory(pos, R, w, gravity_world(layout.frame, layout.gravity), h, layout.frame)
     readings, noise, biases = [], [], {}
-    for s in measurement_order(layout):
+    held = constraints(layout.envelope)
+    ordered = measurement_order(layout)
+    linear = sum(REGISTRY[s.type].linear for s in ordered)
+    for k, s in enumerate(ordered + (None,)):
+        if k == linear and held:  # the envelope's rows follow the emission block's sensors, as in the model
+            readings.append(_envelope(held, pos, vel, acc, R, w, alpha, rng))
+            noise += [ENVELOPE_SIGMA] * len(held)
+        if s is None:
+            break
         kind = REGISTRY[s.type]
         if kind.simulate is None:
             raise NotImplementedError(f"sensor kind {s.type!r} has no simulate()")
@@ -258,6 +271,15 @@ def record(layout, motion: Motion, duration: float, rate: float, seed: int = 0, 
     truth = np.hstack([pos[4], vel, acc, coords[4][:, 3:6], w, alpha, bias_track])
     biases = {name: float(track[0]) for name, track in biases.items()}  # the turn-on values
     return Recording(times, truth, np.hstack(readings), np.array(noise), biases)
+
+
+def _envelope(held, pos, vel, acc, R, w, alpha, rng) -> np.ndarray:
+    """The envelope's zero readings as the trajectory gives them, with their noise."""
+    from observa.filter.envelope import envelope_readings
+    from observa.model.envelope import ENVELOPE_SIGMA
+
+    true = envelope_readings(held, pos[4], vel, acc, R[4], w, alpha)
+    return true + rng.normal(0.0, ENVELOPE_SIGMA, true.shape)
 
 
 def _vee_many(S: np.ndarray) -> np.ndarray:

@@ -7,6 +7,6 @@ checks a file into them.
 """
 
 from observa.layout.reading import layout_from_dict, load_layout
-from observa.layout.values import Layout, Mounting, Requirements, Sensor, symbol_value
+from observa.layout.values import Envelope, Layout, Mounting, Requirements, Sensor, symbol_value
 
-__all__ = ["Layout", "Mounting", "Requirements", "Sensor", "layout_from_dict", "load_layout", "symbol_value"]
+__all__ = ["Envelope", "Layout", "Mounting", "Requirements", "Sensor", "layout_from_dict", "load_layout", "symbol_value"]

@@ -13,21 +13,28 @@ from observa.errors import LayoutError
 def read_table(path: str | Path) -> dict:
     """A layout file's TOML, parsed but not yet checked (``observa resolve``
     rewrites it)."""
+    text = read_text(path, "a layout file")
+    try:
+        data = tomllib.loads(text)
+    except tomllib.TOMLDecodeError as exc:
+        raise LayoutError([f"{path}: TOML syntax error: {exc}"]) from None
+    return data
+
+
+def read_text(path: str | Path, what: str = "a layout file") -> str:
+    """A text file's content, decoded as :func:`read_table` decodes a
+    layout (also the YAML of ``observa ros``); ``what`` names what the file
+    should have been in the message for a folder."""
     source = str(path)
     try:
         raw = Path(path).read_bytes()
     except IsADirectoryError:
-        raise LayoutError([f"{source}: is a directory, not a layout file"]) from None
+        raise LayoutError([f"{source}: is a directory, not {what}"]) from None
     except FileNotFoundError:
         raise LayoutError([f"{source}: no such file"]) from None
     except OSError as exc:
         raise LayoutError([f"{source}: cannot read: {exc.strerror or exc}"]) from None
-    text = _decode(raw, source)
-    try:
-        data = tomllib.loads(text)
-    except tomllib.TOMLDecodeError as exc:
-        raise LayoutError([f"{source}: TOML syntax error: {exc}"]) from None
-    return data
+    return _decode(raw, source)
 
 
 #: Byte-order marks of encodings a text editor may save a layout in, longest first.

@@ -14,10 +14,10 @@ from pathlib import Path
 from observa.errors import LayoutError
 from observa.layout.checking import Checker
 from observa.layout.decoding import read_table
-from observa.layout.values import Layout, Mounting, Requirements, Sensor, symbol_value
+from observa.layout.values import Envelope, Layout, Mounting, Requirements, Sensor, symbol_value
 from observa.vocabulary import did_you_mean
 
-__all__ = ["Layout", "Mounting", "Requirements", "Sensor", "did_you_mean", "layout_from_dict", "load_layout",
+__all__ = ["Envelope", "Layout", "Mounting", "Requirements", "Sensor", "did_you_mean", "layout_from_dict", "load_layout",
            "read_table", "symbol_value"]
 
 

@@ -136,6 +136,23 @@ class Mounting:
 
 
 @dataclass(frozen=True)
+class Envelope:
+    """``[motion]``: what the vehicle's motion is held to (exact constraints).
+
+    ``planar``: it moves in the plane z = 0, level (robot_localization's
+    ``two_d_mode``): ``p_z v_z a_z roll pitch w_x w_y alpha_x alpha_y`` are
+    zero.  ``nonholonomic``: it moves along its own x axis only (a wheeled
+    robot that neither slips nor skids): no lateral or vertical body velocity.
+    """
+
+    planar: bool = False
+    nonholonomic: bool = False
+
+    def __bool__(self) -> bool:
+        return self.planar or self.nonholonomic
+
+
+@dataclass(frozen=True)
 class Layout:
     """A whole layout file, validated."""
 
@@ -150,6 +167,7 @@ class Layout:
     source: str = "<layout>"
     requirements: Requirements | None = None
     mounting: Mounting | None = field(default=None)
+    envelope: Envelope = field(default_factory=Envelope)  # [motion]
     #: Likely unit slips the reader noticed (a field in microtesla, a rotation
     #: in radians), one line each with its location; the CLI prints them.
     warnings: tuple = field(default=(), compare=False)

@@ -63,6 +63,9 @@ class EmissionModel:
     measurements: tuple
     blocks: tuple
     left_out: tuple = ()
+    #: Feature states the layout's ``[motion]`` envelope holds at zero: one
+    #: zero reading each, after the sensors' rows (:mod:`observa.model.envelope`).
+    envelope: tuple = ()
 
     @property
     def shape(self) -> tuple:
@@ -71,7 +74,10 @@ class EmissionModel:
     @property
     def noise(self) -> np.ndarray:
         """Standard deviation of each row's reading (the layout's, or the kind's default)."""
-        return np.array([sd for b in self.blocks for sd in REGISTRY[b.sensor.type].noise_of(b.sensor)], dtype=float)
+        from observa.model.envelope import ENVELOPE_SIGMA
+
+        sensors = [sd for b in self.blocks for sd in REGISTRY[b.sensor.type].noise_of(b.sensor)]
+        return np.array(sensors + [ENVELOPE_SIGMA] * len(self.envelope), dtype=float)
 
     @property
     def symbols(self) -> tuple:
@@ -98,6 +104,8 @@ class EmissionModel:
                 keep = cols >= 0
                 rows = np.arange(start, start + len(b.rows))
                 H[np.ix_(rows, cols[keep])] = vals[np.ix_(b.rows, np.flatnonzero(keep))]
+        for k, feature in enumerate(self.envelope):  # a zero reading of the held feature
+            H[row + k, self.states.index(feature)] = 1
         return H
 
     def numeric(self, symbol_values: dict | None = None) -> np.ndarray:
@@ -221,6 +229,8 @@ class EmissionModel:
                     if col >= 0:
                         row[col] = sp.expand(expr[r, j])
                 rows.append(row)
+        for feature in self.envelope:
+            rows.append([sp.Integer(1 if name == feature else 0) for name in self.states])
         return sp.Matrix(rows)
 
 
@@ -261,9 +271,11 @@ def build_emission(layout: Layout, centripetal: str | None = None) -> EmissionMo
     >>> model.numeric().tolist()
     [[0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 1.0, 0.0, 0.0, 1.0]]
     """
+    from observa.model.envelope import brings, constraints, measurement_name
+
     centripetal = centripetal or layout.centripetal
     linear = [s for s in layout.sensors if REGISTRY[s.type].linear]
-    brought = {g for s in linear for g in REGISTRY[s.type].brings}
+    brought = {g for s in linear for g in REGISTRY[s.type].brings} | brings(layout.envelope)
     states = [n for g in GROUP_ORDER if g in brought for n in group_states(g, centripetal)]
     for s in linear:
         if s.bias:
@@ -272,7 +284,7 @@ def build_emission(layout: Layout, centripetal: str | None = None) -> EmissionMo
     blocks, measurements = [], []
     for s in linear:
         tpl = template(s.type, centripetal, s.bias)
-        rows = tuple(AXES.index(a) for a in s.axes) if s.axes != ("",) else (0,)
+        rows = tuple(REGISTRY[s.type].columns(s)) if s.axes != ("",) else (0,)
         columns = []
         for name in tpl.states:
             if name in LOCAL_BIAS:
@@ -283,4 +295,6 @@ def build_emission(layout: Layout, centripetal: str | None = None) -> EmissionMo
         blocks.append(Block(s, tpl, rows, tuple(columns)))
         measurements += [f"{s.name}.{a}" if a else s.name for a in s.axes]
     left_out = tuple(s.name for s in layout.sensors if not REGISTRY[s.type].linear)
-    return EmissionModel(layout, centripetal, tuple(states), tuple(measurements), tuple(blocks), left_out)
+    held = constraints(layout.envelope)
+    measurements += [measurement_name(f) for f in held]
+    return EmissionModel(layout, centripetal, tuple(states), tuple(measurements), tuple(blocks), left_out, held)

@@ -67,7 +67,13 @@ class PhysicalModel:
 
     @cached_property
     def biases(self) -> tuple:
-        return tuple(s for s in self.emission.states if s.startswith("b_"))
+        """The emission model's bias states, then the offsets of the kinds that
+        give ``h(x)`` themselves (a ``relative`` orientation or pose: one
+        constant per reading, added to it), in measurement order."""
+        from observa.model.symbols import bias_state
+
+        emitted = tuple(s for s in self.emission.states if s.startswith("b_"))
+        return emitted + tuple(bias_state(s.name, a) for s in self.nonlinear if s.bias for a in s.axes)
 
     @property
     def states(self) -> tuple:
@@ -104,7 +110,9 @@ class PhysicalModel:
         He = np.zeros((H.shape[0], len(FEATURES)))
         for k in feature_cols:
             He[:, k] = H[:, index[FEATURES[k]]]
-        Hb = np.stack([H[:, index[b]] for b in self.biases], axis=1) if self.biases else np.zeros((H.shape[0], 0))
+        # an offset of a non-linear kind's reading is no column of the emission rows
+        Hb = (np.stack([H[:, index[b]] if b in index else np.zeros(H.shape[0]) for b in self.biases], axis=1)
+              if self.biases else np.zeros((H.shape[0], 0)))  # fmt: skip
         return np.ascontiguousarray(He), np.ascontiguousarray(Hb)  # the compiled kernels' argument types
 
     def h(self, x: np.ndarray) -> np.ndarray:
@@ -123,12 +131,18 @@ class PhysicalModel:
         if not self.nonlinear:
             return h, H
         parts, jacobians = [h], [H]
+        offset = 18 + len(self.biases) - sum(len(s.axes) for s in self.nonlinear if s.bias)
         for s in self.nonlinear:
             z, J = reading_and_jacobian(s, self.layout, x[:18])
             rows = REGISTRY[s.type].columns(s)
             full = np.zeros((len(rows), len(self.states)))
             full[:, :18] = np.asarray(J, float)[rows]
-            parts.append(np.asarray(z, float)[rows])
+            z = np.asarray(z, float)[rows]
+            if s.bias:  # reading + its constant offset
+                z = z + x[offset : offset + len(rows)]
+                full[:, offset : offset + len(rows)] = np.eye(len(rows))
+                offset += len(rows)
+            parts.append(z)
             jacobians.append(full)
         return np.concatenate(parts), np.vstack(jacobians)
 
@@ -213,6 +227,27 @@ def random_state(model: PhysicalModel, seed: int = 0, overrides: dict | None = N
             rng.uniform(-0.05, 0.05, len(model.biases)),
         ]
     )
+    if model.layout.envelope:
+        x = within_envelope(x, model.layout.envelope)
     for name, value in (overrides or {}).items():
         x[model.states.index(name)] = np.radians(value) if name in ANGLES else value
+    return x
+
+
+def within_envelope(x: np.ndarray, envelope) -> np.ndarray:
+    """The operating point ``x`` moved into the ``[motion]`` envelope: level on
+    z = 0 (``planar``); moving along its own x axis at its speed, with the
+    acceleration that keeps it so while it turns (``nonholonomic``)."""
+    from observa.model.envelope import PLANAR_STATES
+    from observa.model.kinematics import rotation_zyx_rad
+
+    x = x.copy()
+    if envelope.planar:
+        for name in PLANAR_STATES:
+            x[KINEMATIC.index(name)] = 0.0
+    if envelope.nonholonomic:
+        R = rotation_zyx_rad(*x[9:12])
+        speed, forward = float(np.linalg.norm(x[3:6])), float(x[6])
+        x[3:6] = R @ np.array([speed, 0.0, 0.0])
+        x[6:9] = R @ (np.array([forward, 0.0, 0.0]) + np.cross(x[12:15], [speed, 0.0, 0.0]))
     return x

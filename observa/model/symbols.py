@@ -45,7 +45,9 @@ def bias_owner(state: str, sensors: dict):
     if name in sensors:
         return sensors[name]
     stem, _, axis = name.rpartition("_")
-    return sensors.get(stem) if axis in AXES else None
+    owner = sensors.get(stem)
+    # x, y, z, or a row of the kind's own (an orientation's yaw)
+    return owner if owner is not None and (axis in AXES or axis in getattr(owner, "axes", ())) else None
 
 
 def bias_state(sensor: str, axis: str) -> str:

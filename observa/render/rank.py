@@ -175,8 +175,10 @@ def render_verdicts(r) -> None:
     table.add_column("verdict", no_wrap=True)
     table.add_column("states", ratio=1)
     table.add_column("what the layout knows of them", ratio=1)
-    if r.observable:
-        table.add_row("[green]observable[/]", escape(" ".join(r.observable)), "each on its own")
+    if r.learnt:
+        table.add_row("[green]observable[/]", escape(" ".join(r.learnt)), "each on its own")
+    if r.fixed:
+        table.add_row("[blue]fixed[/]", escape(" ".join(r.fixed)), escape("held at 0 by [motion], not learnt"))
     for k, g in enumerate(r.groups, 1):
         known = "\n".join(" ".join(linear_terms(c)) for c in g.combinations)
         table.add_row(f"[yellow]confounded[/] (group {k})", escape(" ".join(g.states)), escape(known))

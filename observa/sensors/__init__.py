@@ -13,6 +13,7 @@ from functools import lru_cache, partial
 from observa.sensors import accelerometer, depth, gyroscope, magnetometer, zero_rate
 from observa.sensors import barometer, dvl, gnss
 from observa.sensors import landmark, range, rangefinder  # noqa: A004 (range the kind; no builtin range() here)
+from observa.sensors import orientation, pose, twist
 from observa.sensors.base import Derivation
 from observa.sensors.kind import SensorKind
 from observa.sensors.tables import Template
@@ -25,6 +26,7 @@ REGISTRY: dict[str, SensorKind] = {
         rangefinder,
         range,
         landmark,
+        orientation, pose, twist,
     )  # fmt: skip
 }
 

@@ -40,6 +40,10 @@ class Key:
     fields : tuple, optional
         For the ``table`` form: ``((field, form, doc), ...)``, each field a
         ``number``; every field is required.
+    stores : str, optional
+        Where the value is kept when not under its own name: a field of
+        :class:`observa.layout.Sensor` or an option (an orientation's
+        ``relative`` is its ``bias``: one offset state per reading).
     """
 
     name: str
@@ -50,10 +54,16 @@ class Key:
     limit: tuple | None = None
     check: Callable | None = None
     fields: tuple = ()
+    stores: str = ""
 
     def __post_init__(self):
         if self.form not in FORMS:
             raise ValueError(f"key {self.name!r}: form {self.form!r} is not one of {FORMS}")
+
+    @property
+    def target(self) -> str:
+        """The Sensor field or option name the value is kept under."""
+        return self.stores or self.name
 
     def default_for(self, frame: str):
         return self.default(frame) if callable(self.default) else self.default

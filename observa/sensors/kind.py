@@ -77,6 +77,9 @@ class SensorKind:
         shared point, line, plane and parallel-axes checks), as sentences.
     needs_rest : bool
         Its reading is only true at rest (a calibration pseudo-sensor).
+    estimate : bool
+        Its reading is another estimator's output (an AHRS's attitude, a
+        SLAM pose), not a part's: placement never proposes it.
     expand : Callable[[Sensor], tuple of Sensor] or None
         A sensor of this kind that stands for several (a Janus DVL's beams,
         each a single-axis reading): the layout reader puts these in its place.
@@ -107,6 +110,7 @@ class SensorKind:
     bias_prior: float = 0.05
     geometry: Callable | None = None
     needs_rest: bool = False
+    estimate: bool = False
     count_note: Callable | None = None
     expand: Callable | None = None
     valid: Callable | None = None
@@ -115,7 +119,8 @@ class SensorKind:
         if (self.derive is None) == (self.reading is None):
             raise ValueError(f"sensor kind {self.name!r}: give exactly one of derive (linear) and reading")
         if self.reading is not None and any(k.name == "bias" for k in self.keys):
-            raise ValueError(f"sensor kind {self.name!r}: biases enter through an emission block (derive)")
+            raise ValueError(f"sensor kind {self.name!r}: biases enter through an emission block (derive); a kind "
+                             "with h(x) takes an offset per reading as a key stored as the bias")
         if not all(isinstance(k, Key) for k in self.keys):
             raise ValueError(f"sensor kind {self.name!r}: keys must be Key objects")
 
@@ -130,7 +135,8 @@ class SensorKind:
 
     @property
     def selectable_axes(self) -> bool:
-        return AXES in self.keys
+        """A layout may keep a subset of its rows (``axes``: x, y, z, or the kind's own labels)."""
+        return any(k.name == AXES.name and k.form == AXES.form for k in self.keys)
 
     @property
     def mounted(self) -> bool:

@@ -115,7 +115,10 @@ def test_sensors_lists_every_kind():
     data = json.loads(run_cli("sensors", "--json").stdout)
     kinds = {s["type"]: s for s in data["sensors"]}
     assert sorted(kinds) == ["accelerometer", "barometer", "depth", "dvl", "gnss", "gyroscope", "landmark",
-                             "magnetometer", "range", "rangefinder", "zero_rate"]  # fmt: skip
+                             "magnetometer", "orientation", "pose", "range", "rangefinder", "twist",
+                             "zero_rate"]  # fmt: skip
+    # the twist has an emission block (linear in u and w); orientation and pose give h(x)
+    assert kinds["twist"]["states"]["full"] == ["w_x", "w_y", "w_z", "u_x", "u_y", "u_z"]
     assert kinds["gnss"]["states"]["full"][-3:] == ["p_x", "p_y", "p_z"]
     assert kinds["depth"]["states"]["full"][-1] == "p_z" and kinds["depth"]["position_matters"]
     assert "bias" in kinds["gyroscope"]["parameters"] and "position" not in kinds["gyroscope"]["parameters"]

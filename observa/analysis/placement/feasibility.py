@@ -50,9 +50,11 @@ class Reach:
 
 def buyable(physical: bool = True) -> tuple:
     """Kinds a designer can add, in registry order (a pseudo-sensor that
-    holds only at rest, the zero-rate assertion, is not a part); for the
+    holds only at rest, the zero-rate assertion, is not a part, nor is
+    another estimator's output, an AHRS's attitude or a SLAM pose); for the
     emission view (``physical`` false) only kinds it has rows for."""
-    return tuple(name for name, kind in REGISTRY.items() if not kind.needs_rest and (physical or kind.linear))
+    return tuple(name for name, kind in REGISTRY.items()
+                 if not kind.needs_rest and not kind.estimate and (physical or kind.linear))  # fmt: skip
 
 
 def single_ray(kind: str, options: dict) -> bool:

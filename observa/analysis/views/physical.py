@@ -71,6 +71,7 @@ class ViewReport(GroupedVerdicts):
     sigma: dict | None = None  # with the snapshot bound: {state: σ or None}, SI (radians)
     combination_sigma: tuple = ()
     emission: dict = field(default_factory=dict)  # the emission view's verdicts of the states both views have
+    fixed: tuple = ()  # states the [motion] envelope holds at zero (in observable too: they are known)
 
     @property
     def emission_differs(self) -> tuple:
@@ -270,8 +271,11 @@ def emission_verdicts(layout: Layout, states: tuple) -> dict:
     the verdicts: no generic rank, no degeneracy search."""
     from observa.analysis.rank import emission_structure
 
+    from observa.model.envelope import fixed_states
+
     model, _, st = emission_structure(layout, "full")
     found = verdict_map(model.states, st)
+    found.update({s: "fixed" for s in fixed_states(layout.envelope, model.states)})
     return {s: found[s] for s in states if s in found and not s.startswith("a_")}
 
 
@@ -327,7 +331,10 @@ def _report(view, layout, model, x, st, generic: int, seed: int, ambiguities: bo
 
         found = find_ambiguities(layout, local_obs if view.over_time else observable, seed)
     point = {s: float(np.degrees(v)) if s in ANGLES else float(v) for s, v in zip(states, x)}
+    from observa.model.envelope import fixed_states
+
     return ViewReport(
+        fixed=fixed_states(layout.envelope, states),
         emission=emission_verdicts(layout, states) if compare else {},
         view=view.name,
         layout=layout.name or layout.source,

@@ -13,11 +13,12 @@ from pathlib import Path
 
 from observa.layout.checking.base import NO_URDF, ValueChecks, describe
 from observa.layout.checking.sensors import SensorChecks
-from observa.layout.values import DEFAULT_MODEL, REQUIRED_TIERS, Layout, Mounting, Requirements
+from observa.layout.values import DEFAULT_MODEL, REQUIRED_TIERS, Envelope, Layout, Mounting, Requirements
 from observa.vocabulary import FRAMES, VIEWS
 
 TOP_KEYS = ("name", "frame", "gravity", "units_checked", "urdf", "base_link", "model", "sensors", "requirements",
-            "mounting")  # fmt: skip
+            "mounting", "motion")  # fmt: skip
+MOTION_KEYS = ("planar", "nonholonomic")
 MODEL_KEYS = ("centripetal", "rate", "a_random_walk", "alpha_random_walk")
 REQUIREMENT_KEYS = ("view", "observable", "tier", "redundancy", "max_sigma", "duration", "motion")
 #: Seconds of simulated motion ``duration`` may ask for: past it the run
@@ -81,6 +82,8 @@ class Checker(SensorChecks, ValueChecks):
             self.fail("urdf", 'no sensor names a link; give a sensor link = "..." or remove urdf and base_link')
         requirements = self.requirements(data["requirements"]) if "requirements" in data else None
         mounting = self.mounting(data["mounting"]) if "mounting" in data else None
+        if "motion" in data:
+            kwargs["envelope"] = self.envelope(data["motion"])
         if self.problems or frame is None or None in kwargs.values():
             return None
         return Layout(
@@ -197,6 +200,15 @@ class Checker(SensorChecks, ValueChecks):
         if len(self.problems) > before:
             return None
         return Requirements(**kwargs)
+
+    def envelope(self, table) -> Envelope | None:
+        """``[motion]``: ``planar`` and ``nonholonomic``, each true or false."""
+        if not isinstance(table, dict):
+            self.fail("motion", f"expected a table (planar, nonholonomic), got {describe(table)}")
+            return None
+        self.unknown_keys(table, MOTION_KEYS, "motion")
+        values = {k: self.boolean(table[k], f"motion.{k}") for k in MOTION_KEYS if k in table}
+        return None if None in values.values() else Envelope(**values)
 
     def mounting(self, table) -> Mounting | None:
         if not isinstance(table, dict):

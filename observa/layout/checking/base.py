@@ -121,13 +121,15 @@ class ValueChecks:
         out = [self.triple(p, f"{where}[{i}]", limit=limit) for i, p in enumerate(value)]
         return None if None in out else tuple(out)
 
-    def axes(self, value, where: str):
+    def axes(self, value, where: str, labels: tuple = ("x", "y", "z")):
+        """A non-empty subset of a kind's row ``labels`` (x, y, z for most)."""
+        listed = ", ".join(map(repr, labels))
         if not isinstance(value, list) or not value or not all(isinstance(a, str) for a in value):
-            self.fail(where, f"expected a non-empty list of 'x', 'y', 'z', got {describe(value)}")
+            self.fail(where, f"expected a non-empty list of {listed}, got {describe(value)}")
             return None
-        bad = [a for a in value if a not in ("x", "y", "z")]
+        bad = [a for a in value if a not in labels]
         if bad:
-            self.fail(where, f"unknown axis {bad[0]!r}; axes are 'x', 'y', 'z'")
+            self.fail(where, f"unknown axis {bad[0]!r}; axes are {listed}")
             return None
         if len(set(value)) != len(value):
             self.fail(where, "an axis is listed twice")

@@ -152,12 +152,17 @@ class SensorChecks:
         self.sensor_noise(table, where, kwargs, options)
         for key in [k for k in ordered if k.name not in KEY_ORDER[:3]]:
             self.sensor_key(key, table, where, name, kind_name, frame, kwargs, options)
+        stored = {k.target: k.name for k in kind.keys}
         for key in ("bias_sigma", "bias_random_walk"):
             if key in options and not kwargs.get("bias"):
-                self.fail(join(where, key), f"{key} describes the bias: it needs bias = true")
+                self.fail(join(where, stored.get(key, key)),
+                          f"{stored.get(key, key)} describes the {'offset' if stored.get('bias') != 'bias' else 'bias'}"
+                          f": it needs {stored.get('bias', 'bias')} = true")  # fmt: skip
         kwargs["options"] = tuple(sorted(options.items()))
         if not kind.selectable_axes:
             kwargs["axes"] = kind.row_labels(options)
+        elif "axes" not in kwargs:
+            kwargs["axes"] = kind.rows
         if len(self.problems) > before:
             return None
         return Sensor(**kwargs)
@@ -188,14 +193,14 @@ class SensorChecks:
         """Read one key a kind declares (:class:`observa.sensors.keys.Key`)."""
         from observa.sensors.keys import SENSOR_FIELDS
 
-        target = kwargs if key.name in SENSOR_FIELDS else options
+        target = kwargs if key.target in SENSOR_FIELDS else options
         at = join(where, key.name)
         if key.name not in table:
             if key.required:
                 why = f" ({article(kind_name)}'s reading depends on its point)" if key.form == "position" else ""
                 self.fail(where, f"missing key {key.name!r}{why}")
             elif key.default is not None:
-                target[key.name] = key.default_for(frame)
+                target[key.target] = key.default_for(frame)
             return
         value = table[key.name]
         if key.form == "position":
@@ -210,7 +215,7 @@ class SensorChecks:
         elif key.form == "boolean":
             parsed = self.boolean(value, at)
         elif key.form == "axes":
-            parsed = self.axes(value, at)
+            parsed = self.axes(value, at, REGISTRY[kind_name].rows)
         elif key.form == "table":
             parsed = self.table_value(value, at, key)
         else:  # points: a list of three-number lists
@@ -219,4 +224,4 @@ class SensorChecks:
             message = key.check(parsed)
             if message:
                 self.fail(at, message)
-        target[key.name] = parsed
+        target[key.target] = parsed

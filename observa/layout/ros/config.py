@@ -1,0 +1,548 @@
+"""A robot_localization parameter file read into its filter nodes, each
+problem with its line.
+
+A file is ROS 2 when a node's parameters sit under ``ros__parameters``
+(node names may carry namespaces, ``/coug1/ekf_node``; several nodes per
+file; ``/**`` applies to every node), else ROS 1: flat parameters (the file
+is loaded inside one ``<node>``) or one mapping per node name.  A mapping
+is a filter node when it names an input (``odomN``, ``poseN``, ``twistN``,
+``imuN``) or one of the filter's own parameters; navsat_transform and
+anything else are named as skipped, with why.
+
+Types are read as the node reads them.  ROS 2 refuses a wrong type at
+start-up (``frequency: 50`` is an integer where a double is expected; a
+covariance mixing ``0`` and ``0.1`` is not one type): an error.  ROS 1
+falls back on the default: a warning, and observa uses the default too.
+"""
+
+from __future__ import annotations
+
+import math
+import re
+from dataclasses import dataclass, field
+from pathlib import Path
+
+from observa.errors import LayoutError
+from observa.layout.ros.params import (
+    DEFAULTS, FAMILIES, FILTER_MARKS, INPUT_SUFFIXES, NAVSAT_MARKS, NODE_PARAMS, VARIABLES,
+)  # fmt: skip
+from observa.layout.ros.yamltext import Problem, Value, YamlRefused, load
+
+INPUT = re.compile(r"(odom|pose|twist|imu)([0-9]+)\Z")
+INPUT_KEY = re.compile(r"(odom|pose|twist|imu)([0-9]+)(_[a-z_]+)\Z")
+#: Namespaces searched for node mappings in a ROS 1 file.
+NAMESPACE_DEPTH = 3
+
+
+@dataclass(frozen=True)
+class Input:
+    """One input of a filter node (``odom0``, ``imu1``, ...)."""
+
+    name: str
+    family: str
+    topic: str
+    line: int
+    flags: tuple  # 15 booleans as configured (missing ones False)
+    flag_lines: tuple  # the line of each flag (the _config line when not one a line)
+    config_line: int  # 0: no _config
+    differential: bool = False
+    relative: bool = False
+    remove_gravity: bool = False
+    pose_use_child_frame: bool = False
+    lines: dict = field(default_factory=dict, compare=False)  # its keys -> line
+
+    @property
+    def message(self) -> str:
+        return FAMILIES[self.family][0]
+
+    @property
+    def fuses(self) -> tuple:
+        """The variables its ``_config`` sets true, in state order."""
+        return tuple(v for v, on in zip(VARIABLES, self.flags) if on)
+
+    @property
+    def carried(self) -> tuple:
+        """Those of :attr:`fuses` its message type carries (the node drops the others)."""
+        return tuple(v for v in self.fuses if v in FAMILIES[self.family][1])
+
+    def line_of(self, variable: str) -> int:
+        return self.flag_lines[VARIABLES.index(variable)] or self.config_line or self.line
+
+
+@dataclass(frozen=True)
+class FilterNode:
+    """One ekf_node / ukf_node's parameters, as the node reads them."""
+
+    name: str
+    kind: str  # "ekf" or "ukf"
+    line: int
+    inputs: tuple
+    two_d_mode: bool = False
+    world_frame: str = "odom"
+    frame_role: str = "odom"  # "odom" or "map": which of the node's frames world_frame is
+    frequency: float = DEFAULTS["frequency"]
+    gravity: float = DEFAULTS["gravitational_acceleration"]
+    use_control: bool = False
+    process_noise: tuple | None = None  # 15 x 15, per second, or None: the default
+    initial_covariance: tuple | None = None  # 15 x 15, or None: the default
+    lines: dict = field(default_factory=dict, compare=False)  # parameter -> line
+    findings: tuple = field(default=(), compare=False)  # Problem, warnings on this node
+
+    def line_of(self, key: str) -> int:
+        return self.lines.get(key, self.line)
+
+
+@dataclass(frozen=True)
+class Skipped:
+    name: str
+    line: int
+    why: str
+
+
+@dataclass(frozen=True)
+class RosConfig:
+    """A parameter file's filter nodes and what was skipped."""
+
+    source: str
+    ros: int  # 1 or 2
+    nodes: tuple
+    skipped: tuple = ()
+    findings: tuple = ()  # every Problem of the file (errors and warnings), in line order
+
+    @property
+    def warnings(self) -> tuple:
+        return tuple(p for p in self.findings if p.severity == "warning")
+
+    def node(self, name: str) -> FilterNode:
+        for n in self.nodes:
+            if n.name == name or n.name.rsplit("/", 1)[-1] == name:
+                return n
+        raise KeyError(name)
+
+
+def describe_problem(source: str, p: Problem) -> str:
+    """``file:line: key: message`` (``warning:`` before a warning's message)."""
+    where = f"{source}:{p.line}" + (f": {p.key}" if p.key else "")
+    return f"{where}: {'warning: ' if p.severity == 'warning' else ''}{p.message}"
+
+
+def read_ros(path: str | Path) -> RosConfig:
+    """Read a robot_localization parameter file.
+
+    Raises
+    ------
+    LayoutError
+        When the file has an error: every problem, errors first, each as
+        ``file:line: key: message``.
+    """
+    from observa.layout.decoding import read_text
+
+    return ros_from_text(read_text(path, "a parameter file"), str(path))
+
+
+def ros_from_text(text: str, source: str = "<yaml>") -> RosConfig:
+    """:func:`read_ros` on a file's text.
+
+    >>> cfg = ros_from_text("ekf:\\n  ros__parameters:\\n    frequency: 30.0\\n    odom0: wheel/odom\\n"
+    ...                     "    odom0_config: [false, false, false, false, false, false,\\n"
+    ...                     "                   true, false, false, false, false, true,\\n"
+    ...                     "                   false, false, false]\\n")
+    >>> cfg.ros, [n.name for n in cfg.nodes], cfg.nodes[0].inputs[0].fuses
+    (2, ['ekf'], ('vx', 'vyaw'))
+    """
+    try:
+        root, problems = load(text)
+    except YamlRefused as exc:
+        raise LayoutError([f"{source}:{exc.line}: {exc.message}"]) from None
+    reader = _Reader(source, problems)
+    config = reader.read(root, Path(source).stem)
+    errors = [p for p in reader.problems if p.severity == "error"]
+    if errors:
+        ordered = errors + [p for p in reader.problems if p.severity != "error"]
+        raise LayoutError([describe_problem(source, p) for p in ordered])
+    return config
+
+
+class _Reader:
+    def __init__(self, source: str, problems: list):
+        self.source = source
+        self.problems: list[Problem] = list(problems)
+        self.ros = 1
+
+    def fail(self, line: int, key: str, message: str) -> None:
+        self.problems.append(Problem(line, key, message))
+
+    def warn(self, line: int, key: str, message: str) -> None:
+        self.problems.append(Problem(line, key, message, "warning"))
+
+    # -- the file's nodes ------------------------------------------------------------------------
+
+    def read(self, root: Value | None, stem: str) -> RosConfig:
+        if root is None or not root.is_map:
+            self.fail(root.line if root else 1, "", "expected parameters (a mapping of names to values), got "
+                      + ("nothing" if root is None or root.value is None else "a list or a value"))  # fmt: skip
+            return RosConfig(self.source, 1, ())
+        found: list = []  # (name, line, params: dict of Value)
+        skipped: list = []
+        ros2 = _has_ros2(root)
+        self.ros = 2 if ros2 else 1
+        if ros2:
+            shared = self.ros2_nodes(root, "", found, skipped)
+            found = [(n, line, {**shared, **params}) for n, line, params in found]
+        elif _is_filter(root.value) or _is_navsat(root.value):
+            found.append((stem, 1, root.value))
+        else:
+            self.ros1_nodes(root, "", 0, found, skipped)
+        nodes = []
+        for name, line, params in found:
+            if _is_navsat(params) and not _is_filter(params):
+                skipped.append(Skipped(name, line, "navsat_transform: it turns GPS fixes into an odometry input of "
+                                                   "a filter node and estimates nothing itself"))  # fmt: skip
+                continue
+            nodes.append(self.node(name, line, params))
+        if not nodes and not any(p.severity == "error" for p in self.problems):
+            self.fail(1, "", "no robot_localization filter node here (no odomN, poseN, twistN or imuN input and "
+                             "none of its parameters)")  # fmt: skip
+        ordered = sorted(self.problems, key=lambda p: (p.line, p.severity != "error"))
+        return RosConfig(self.source, self.ros, tuple(nodes), tuple(skipped), tuple(ordered))
+
+    def ros2_nodes(self, table: Value, prefix: str, found: list, skipped: list) -> dict:
+        """Nodes under ``ros__parameters``; returns the ``/**`` parameters, which apply to every node."""
+        shared: dict = {}
+        for key, value in table.value.items():
+            name = f"{prefix}/{key}" if prefix and not key.startswith("/") else (prefix + key if prefix else key)
+            if not value.is_map:
+                self.fail(value.key_line, key, "a ROS 2 parameter file holds node names, each with ros__parameters: "
+                                               "put this parameter under its node's ros__parameters")  # fmt: skip
+                continue
+            if "ros__parameters" in value.value:
+                params = value.value["ros__parameters"]
+                if not params.is_map:
+                    self.fail(params.key_line, f"{key}.ros__parameters", "expected the node's parameters (a mapping)")
+                    continue
+                if key in ("/**", "**"):
+                    shared = dict(params.value)
+                elif "*" in key:
+                    skipped.append(Skipped(name, value.key_line, "a wildcard node name: which nodes it reaches is "
+                                                                 "decided at launch"))  # fmt: skip
+                elif _is_filter(params.value) or _is_navsat(params.value):
+                    found.append((name.lstrip("/") if name.startswith("/") and name.count("/") == 1 else name,
+                                  value.key_line, params.value))  # fmt: skip
+                else:
+                    skipped.append(Skipped(name, value.key_line, _NOT_A_FILTER))
+                extra = [k for k in value.value if k != "ros__parameters"]
+                for k in extra:
+                    self.warn(value.value[k].key_line, f"{key}.{k}", "beside ros__parameters: ROS 2 reads only "
+                                                                     "what is under it")  # fmt: skip
+            elif _is_filter(value.value):
+                self.fail(value.key_line, key, "node parameters without ros__parameters: ROS 2 refuses the file "
+                                               f"(write {key}: then ros__parameters: above them)")  # fmt: skip
+            else:
+                shared.update(self.ros2_nodes(value, name, found, skipped))
+        return shared
+
+    def ros1_nodes(self, table: Value, prefix: str, depth: int, found: list, skipped: list) -> None:
+        for key, value in table.value.items():
+            name = f"{prefix}/{key}" if prefix else key
+            if value.is_map and (_is_filter(value.value) or _is_navsat(value.value)):
+                found.append((name, value.key_line, value.value))
+            elif value.is_map and depth < NAMESPACE_DEPTH and any(v.is_map for v in value.value.values()):
+                self.ros1_nodes(value, name, depth + 1, found, skipped)
+            elif value.is_map:
+                skipped.append(Skipped(name, value.key_line, _NOT_A_FILTER))
+            else:
+                skipped.append(Skipped(name, value.key_line, "a parameter outside any node: robot_localization "
+                                                             "does not read it"))  # fmt: skip
+
+    # -- one node --------------------------------------------------------------------------------
+
+    def node(self, name: str, line: int, params: dict) -> FilterNode:
+        from observa.layout.ros.rules import node_findings
+
+        before = len(self.problems)
+        lines = {k: v.key_line or v.line for k, v in params.items()}
+        kind = "ukf" if "ukf" in name.lower() or any(k in params for k in ("alpha", "kappa", "beta")) else "ekf"
+        values = {}
+        for key, value in params.items():
+            if key in NODE_PARAMS:
+                values[key] = self.typed(value, NODE_PARAMS[key], key)
+        inputs = self.inputs(params)
+        self.unknown(params)
+        role, world = self.frames(values, lines)
+        node = FilterNode(
+            name=name, kind=kind, line=line, inputs=inputs, lines=lines,
+            two_d_mode=_given(values, "two_d_mode"), world_frame=world, frame_role=role,
+            frequency=self.frequency(values, lines), gravity=_given(values, "gravitational_acceleration"),
+            use_control=_given(values, "use_control"),
+            process_noise=values.get("process_noise_covariance"),
+            initial_covariance=values.get("initial_estimate_covariance"),
+        )  # fmt: skip
+        for p in node_findings(node):
+            self.problems.append(p)
+        mine = tuple(p for p in self.problems[before:] if p.severity == "warning")
+        from dataclasses import replace
+
+        return replace(node, findings=mine)
+
+    def frequency(self, values: dict, lines: dict) -> float:
+        f = values.get("frequency")
+        if f is None:
+            return DEFAULTS["frequency"]
+        if not f > 0:
+            self.fail(lines["frequency"], "frequency", f"must be above 0 Hz, got {f:g}")
+            return DEFAULTS["frequency"]
+        return f
+
+    def frames(self, values: dict, lines: dict) -> tuple:
+        names = {k: values.get(k) or DEFAULTS.get(k) for k in ("map_frame", "odom_frame", "base_link_frame")}
+        world = values.get("world_frame") or names["odom_frame"]
+        if len(set(names.values())) < 3:
+            self.warn(lines.get("map_frame", lines.get("odom_frame", 1)), "map_frame",
+                      "map_frame, odom_frame and base_link_frame must differ (robot_localization logs "
+                      "'Invalid frame configuration')")  # fmt: skip
+        return ("odom" if world == names["odom_frame"] else "map"), world
+
+    def inputs(self, params: dict) -> tuple:
+        topics: dict = {}
+        for key, value in params.items():
+            m = INPUT.match(key)
+            if m:
+                topics[(m.group(1), int(m.group(2)))] = (key, value)
+        out = []
+        for family in FAMILIES:
+            numbers = sorted(n for f, n in topics if f == family)
+            expected = 0
+            for n in numbers:
+                key, value = topics[(family, n)]
+                if n != expected:
+                    self.warn(value.key_line, key, f"robot_localization reads {family}0, {family}1, ... and stops at "
+                                                   f"the first gap (no {family}{expected}): {key} is never read; "
+                                                   f"rename it {family}{expected}")  # fmt: skip
+                    continue
+                expected += 1
+                topic = self.typed(value, "string", key)
+                if topic is not None:
+                    out.append(self.input(family, n, topic, value.key_line, params))
+        return tuple(out)
+
+    def input(self, family: str, n: int, topic: str, line: int, params: dict) -> Input:
+        name = f"{family}{n}"
+        suffixes = INPUT_SUFFIXES[family]
+        got, lines = {}, {name: line}
+        for suffix, form in suffixes.items():
+            key = name + suffix
+            if key in params:
+                lines[key] = params[key].key_line
+                if suffix == "_config":
+                    got["config"] = self.config(params[key], key)
+                else:
+                    got[suffix] = self.typed(params[key], form, key)
+        flags, flag_lines = got.get("config") or ((False,) * 15, (0,) * 15)
+        return Input(name, family, topic, line, flags, flag_lines, lines.get(name + "_config", 0),
+                     differential=bool(got.get("_differential")), relative=bool(got.get("_relative")),
+                     remove_gravity=bool(got.get("_remove_gravitational_acceleration")),
+                     pose_use_child_frame=bool(got.get("_pose_use_child_frame")), lines=lines)  # fmt: skip
+
+    def config(self, value: Value, key: str):
+        """``(flags, lines)`` of a ``_config``: 15 booleans."""
+        if not value.is_seq:
+            self.fail(value.line, key, f"expected a list of 15 true/false, got {_what(value)}")
+            return None
+        flags, lines, bad = [], [], False
+        for i, item in enumerate(value.value):
+            where = f"{key}[{i}]"
+            if isinstance(item.value, bool):
+                flags.append(item.value)
+            elif isinstance(item.value, str) and set(item.value.lower().split()) <= {"true", "false"} \
+                    and len(item.value.split()) > 1:
+                words = item.value.split()
+                self.fail(item.line, where, f"{item.value!r} is one string: a comma is missing between "
+                                            f"{' and '.join(words)}; write {', '.join(words)}")  # fmt: skip
+                bad = True
+            elif item.value in (0, 1) and isinstance(item.value, int):
+                self.fail(item.line, where, f"{item.value} is a number: write {'true' if item.value else 'false'}")
+                bad = True
+            else:
+                self.fail(item.line, where, f"expected true or false, got {_what(item)}")
+                bad = True
+            lines.append(item.line)
+        if bad:
+            return None
+        if len(flags) != 15:
+            return self.config_length(value, key, flags, lines)
+        return tuple(flags), tuple(lines)
+
+    def config_length(self, value: Value, key: str, flags: list, lines: list):
+        count = len(flags)
+        order = "x y z roll pitch yaw vx vy vz vroll vpitch vyaw ax ay az"
+        if self.ros == 1 and count < 15:
+            old = " (the old 12-value form, without accelerations)" if count == 12 else ""
+            self.warn(value.line, key, f"{count} flags{old}: robot_localization wants 15 ({order}) and reads the "
+                                       "missing ones as false; write all 15")  # fmt: skip
+            return tuple(flags + [False] * (15 - count)), tuple(lines + [0] * (15 - count))
+        self.fail(value.line, key, f"{count} flags; a _config has 15, one per variable: {order}")
+        return None
+
+    def unknown(self, params: dict) -> None:
+        from observa.vocabulary import did_you_mean
+
+        known = set(NODE_PARAMS)
+        names = {f"{f}{n}" for f in FAMILIES for n in range(64)}
+        for key, value in params.items():
+            if key in known or INPUT.match(key):
+                continue
+            m = INPUT_KEY.match(key)
+            if m:
+                family, n, suffix = m.group(1), m.group(2), m.group(3)
+                if suffix not in INPUT_SUFFIXES[family]:
+                    options = [f"{family}{n}{s}" for s in INPUT_SUFFIXES[family]]
+                    self.warn(value.key_line, key, f"not a parameter of {'an' if family in ('imu', 'odom') else 'a'} {family} input: robot_localization does "
+                                                   f"not read it{did_you_mean(key, options, 0.75, '')}")  # fmt: skip
+                elif f"{family}{n}" not in params:
+                    self.warn(value.key_line, key, f"there is no {family}{n} (its topic) in this node, so it is never "
+                                                   f"read; add {family}{n}: <topic> or remove it")  # fmt: skip
+                continue
+            hint = did_you_mean(key, sorted(known | {k for k in params if INPUT.match(k)}), 0.8, "")
+            if not hint and any(key.startswith(f) for f in FAMILIES):
+                hint = did_you_mean(key, sorted(names), 0.8, "")
+            self.warn(value.key_line, key, f"not a robot_localization parameter: the node ignores it{hint}")
+
+    # -- typed values ----------------------------------------------------------------------------
+
+    def typed(self, value: Value, form: str, key: str):
+        """The value as the node reads ``form``; None (and a problem) otherwise."""
+        v = value.value
+        if form == "bool":
+            if isinstance(v, bool):
+                return v
+            return self.wrong(value, key, "true or false")
+        if form == "string":
+            if isinstance(v, str):
+                return v
+            return self.wrong(value, key, "a name (a string)")
+        if form == "int":
+            if isinstance(v, int) and not isinstance(v, bool):
+                return v
+            return self.wrong(value, key, "a whole number")
+        if form == "double":
+            return self.double(value, key)
+        if form.startswith(("bools", "doubles")):
+            size = int(form.lstrip("bools").lstrip("doubles") or 0)
+            return self.array(value, key, "bool" if form.startswith("bools") else "double", size)
+        if form == "covariance":
+            return self.covariance(value, key)
+        raise ValueError(f"unknown form {form}")  # a mistake in NODE_PARAMS, not in the file
+
+    def double(self, value: Value, key: str, array: bool = False):
+        v = value.value
+        if isinstance(v, bool) or not isinstance(v, (int, float)):
+            return self.wrong(value, key, "a number")
+        if not math.isfinite(v):
+            self.fail(value.line, key, f"expected a finite number, got {value.text}")
+            return None
+        if isinstance(v, int) and self.ros == 2 and not array:
+            self.fail(value.line, key, f"{v} is an integer, and ROS 2 refuses it where the node expects a double "
+                                       f"('expected [double] got [integer]'): write {v}.0")  # fmt: skip
+            return None
+        return float(v)
+
+    def wrong(self, value: Value, key: str, expected: str):
+        text = _what(value)
+        hint = ""
+        if isinstance(value.value, str) and re.fullmatch(r"\s*[-+0-9.eE]+\s*[-+*/]\s*[-+0-9.eE]+\s*", value.value):
+            hint = " (YAML does not compute: write the value itself)"
+        elif isinstance(value.value, str) and value.value.lower() in ("true", "false"):
+            hint = f" (quoted: write {value.value.lower()} without quotes)"
+        if self.ros == 1:
+            self.warn(value.line, key, f"expected {expected}, got {text}{hint}: ROS 1 ignores it and the node "
+                                       "uses its default (so does observa)")  # fmt: skip
+        else:
+            self.fail(value.line, key, f"expected {expected}, got {text}{hint}: ROS 2 refuses the file")
+        return None
+
+    def array(self, value: Value, key: str, form: str, size: int):
+        if not value.is_seq:
+            return self.wrong(value, key, f"a list of {size or 'some'} {'true/false' if form == 'bool' else 'numbers'}")
+        out = []
+        for i, item in enumerate(value.value):
+            if form == "bool":
+                out.append(self.typed(item, "bool", f"{key}[{i}]"))
+            else:
+                out.append(self.double(item, f"{key}[{i}]", array=True))
+        if None in out:
+            return None
+        if form == "double" and self.ros == 2:
+            self.same_type(value, key)
+        if size and len(out) != size:
+            self.fail(value.line, key, f"{len(out)} values; it takes {size}")
+            return None
+        return tuple(out)
+
+    def same_type(self, value: Value, key: str) -> None:
+        """ROS 2's parser wants one type per list: ``[0.1, 0]`` is refused."""
+        kinds = [isinstance(i.value, int) for i in value.value]
+        if any(kinds) and not all(kinds):
+            first = value.value[kinds.index(True) if not kinds[0] else kinds.index(False)]
+            self.fail(first.line, key, f"mixes integers and decimals ({first.text} at line {first.line}); ROS 2 "
+                                       "refuses the file ('Sequence should be of same type'): write every "
+                                       "value with a decimal point, 0.0 for 0")  # fmt: skip
+
+    def covariance(self, value: Value, key: str):
+        values = self.array(value, key, "double", 0)
+        if values is None:
+            return None
+        if len(values) == 15:
+            matrix = [[values[i] if i == j else 0.0 for j in range(15)] for i in range(15)]
+        elif len(values) == 225:
+            matrix = [list(values[15 * i: 15 * i + 15]) for i in range(15)]
+        else:
+            self.fail(value.line, key, f"{len(values)} values; robot_localization takes 15 (the diagonal) or "
+                                       "225 (the whole 15 x 15 matrix, row by row)")  # fmt: skip
+            return None
+        for i, name in enumerate(VARIABLES):
+            if matrix[i][i] < 0:
+                self.fail(value.line, key, f"the variance of {name} is {matrix[i][i]:g}: a variance is at least 0")
+                return None
+        if any(abs(matrix[i][j] - matrix[j][i]) > 1e-12 * (1 + abs(matrix[i][j])) for i in range(15)
+               for j in range(i)):  # fmt: skip
+            self.warn(value.line, key, "not symmetric: a covariance is; observa uses its symmetric part")
+            matrix = [[(matrix[i][j] + matrix[j][i]) / 2 for j in range(15)] for i in range(15)]
+        return tuple(tuple(row) for row in matrix)
+
+
+_NOT_A_FILTER = ("not a robot_localization filter node: no odomN, poseN, twistN or imuN input and none of its "
+                 "parameters")  # fmt: skip
+
+
+def _is_filter(params: dict) -> bool:
+    return any(INPUT.match(k) for k in params) or any(k in params for k in FILTER_MARKS)
+
+
+def _is_navsat(params: dict) -> bool:
+    return any(k in params for k in NAVSAT_MARKS)
+
+
+def _has_ros2(root: Value, depth: int = 0) -> bool:
+    if not root.is_map or depth > NAMESPACE_DEPTH:
+        return False
+    return any(k == "ros__parameters" or (v.is_map and _has_ros2(v, depth + 1)) for k, v in root.value.items())
+
+
+def _given(values: dict, key: str):
+    v = values.get(key)
+    return DEFAULTS[key] if v is None else v
+
+
+def _what(value: Value) -> str:
+    v = value.value
+    if v is None:
+        return "nothing"
+    if isinstance(v, bool):
+        return "true" if v else "false"
+    if isinstance(v, str):
+        return f"the string {v!r}"
+    if isinstance(v, (int, float)):
+        return f"the number {value.text or v}"
+    if isinstance(v, tuple):
+        return f"a list of {len(v)}"
+    return "a mapping"
