@@ -159,7 +159,8 @@ class VerifyReport:
     @property
     def false_confidence(self) -> tuple:
         """States the standard EKF settles on although they are not observable."""
-        return tuple(c.state for c in self.checks if c.standard_converged and c.predicted != "observable")
+        known = ("observable", "fixed")  # fixed: held by the [motion] envelope
+        return tuple(c.state for c in self.checks if c.standard_converged and c.predicted not in known)
 
 
 def check_size(states: int, duration: float, rate: float) -> None:
@@ -230,7 +231,7 @@ def verify(layout: Layout, motion: str = "excite", duration: float = 60.0, rate:
         e = np.eye(len(sigma0))[j]
         direction = None
         d = e
-        if verdict == "observable":
+        if verdict in ("observable", "fixed"):  # a state [motion] holds is known: judge it itself
             judged = along(e)
         else:  # the view's claim is a hidden direction through this state: test that direction
             d = sigma0 * (basis @ (basis.T @ (e / sigma0)))

@@ -119,7 +119,7 @@ class EmissionModel:
         providers = {
             "position": lambda s: s.numeric_position(symbol_values),
             "rotation": lambda s: list(rotation_zyx(*s.rotation).ravel()),
-            "gravity": lambda s: [g],
+            "gravity": lambda s: [0.0 if s.option("gravity_removed") else g],
             "field": lambda s: list(s.field),
         }
         values_of = partial(_parameter_values, providers=providers)
@@ -154,7 +154,7 @@ class EmissionModel:
         providers = {
             "position": position_of or (lambda s: draw(3)),
             "rotation": rotation_of or rotation,
-            "gravity": lambda s: [g],
+            "gravity": lambda s: [0 if s.option("gravity_removed") else g],
             "field": field,
         }
         values_of = partial(_parameter_values, providers=providers)
@@ -181,7 +181,7 @@ class EmissionModel:
         providers = {
             "position": lambda s: list(rng.uniform(-1, 1, 3)),
             "rotation": rotation,
-            "gravity": lambda s: [g],
+            "gravity": lambda s: [0.0 if s.option("gravity_removed") else g],
             "field": field,
         }
         return self._assemble(partial(_parameter_values, providers=providers), float)
@@ -197,7 +197,7 @@ class EmissionModel:
         providers = {
             "position": lambda s: [symbol_values[c] if isinstance(c, str) else exact(c) for c in s.position],
             "rotation": lambda s: [exact(v) for v in rotation_zyx(*s.rotation).ravel()],
-            "gravity": lambda s: [exact(g)],
+            "gravity": lambda s: [0 if s.option("gravity_removed") else exact(g)],
             "field": lambda s: [exact(v) for v in s.field],
         }
         values_of = partial(_parameter_values, providers=providers)
@@ -215,7 +215,7 @@ class EmissionModel:
                 sp.Symbol(c, real=True) if isinstance(c, str) else number(c) for c in s.position
             ],
             "rotation": lambda s: [number(v) for v in rotation_zyx(*s.rotation).ravel()],
-            "gravity": lambda s: [number(g)],
+            "gravity": lambda s: [number(0.0 if s.option("gravity_removed") else g)],
             "field": lambda s: [number(v) for v in s.field],
         }
         rows = []

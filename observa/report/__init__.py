@@ -32,6 +32,7 @@ COMMANDS = (
     "resolve",
     "suggest",
     "check",
+    "ros",
 )
 
 
@@ -377,7 +378,14 @@ def suggest_json(s) -> dict:
     }
 
 
+def _ros(r) -> dict:
+    from observa.report.ros import ros_json
+
+    return ros_json(r)
+
+
 _BUILDERS = {
+    "ros": _ros,
     "rank": _rank,
     "sigma": sigma_json,
     "deps": deps_json,

@@ -7,6 +7,11 @@ the Coriolis term vanishes because ``p`` is fixed in the body).  The sensor
 feels that minus gravity: ``- R^T g_world = s g R^T e_z``, with ``s = +1`` in
 ENU (FLU bodies) and ``-1`` in NED (FRD bodies).  The sensor frame is turned
 by its mounting rotation ``M``: ``reading = M^T (...)``.
+
+``gravity_removed = true``: a driver (or robot_localization's
+``imuN_remove_gravitational_acceleration``) has subtracted gravity with an
+attitude estimate of its own, so the reading is the point's acceleration
+alone and tells nothing of tilt: the gravity parameter of its block is 0.
 """
 
 from __future__ import annotations
@@ -23,7 +28,7 @@ from observa.sensors.base import (
 )
 from observa.model.symbols import AXES, Sym, group_states
 from observa.sensors.kind import SensorKind
-from observa.sensors.keys import AXES as AXES_KEY, BIAS, BIAS_RANDOM_WALK, BIAS_SIGMA, POSITION, ROTATION
+from observa.sensors.keys import AXES as AXES_KEY, BIAS, BIAS_RANDOM_WALK, BIAS_SIGMA, POSITION, ROTATION, Key
 
 
 def derive(centripetal: str, bias: bool):
@@ -45,11 +50,17 @@ def derive(centripetal: str, bias: bool):
     return make_template(reading, states, ("position", "rotation", "gravity"), AXES)
 
 
+GRAVITY_REMOVED = Key("gravity_removed", "boolean", "gravity already subtracted (with another attitude "
+                      "estimate): the point's acceleration alone, nothing of tilt")  # fmt: skip
+
+
 def simulate(sensor, traj):
     """Specific force at the sensor's point: the second difference of the
-    point's world position, minus gravity, into the sensor frame."""
-    specific = traj.point_acceleration(traj.body_point(sensor)) - traj.gravity
-    return traj.to_sensor(sensor, specific)
+    point's world position, minus gravity (unless removed), into the sensor frame."""
+    felt = traj.point_acceleration(traj.body_point(sensor))
+    if not sensor.option("gravity_removed"):
+        felt = felt - traj.gravity
+    return traj.to_sensor(sensor, felt)
 
 
 def geometry(sensors) -> list:
@@ -62,7 +73,7 @@ KIND = SensorKind(
     name="accelerometer",
     unit="m/s²",
     measures="specific force at its point: a + alpha x p + w x (w x p) + gravity term",
-    keys=(POSITION, ROTATION, AXES_KEY, BIAS, BIAS_SIGMA, BIAS_RANDOM_WALK),
+    keys=(POSITION, ROTATION, AXES_KEY, BIAS, BIAS_SIGMA, BIAS_RANDOM_WALK, GRAVITY_REMOVED),
     brings=("a", "alpha", "products", "R"),
     derive=derive,
     simulate=simulate,

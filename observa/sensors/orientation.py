@@ -21,9 +21,12 @@ magnetic heading's, and without it nothing bounds yaw.
 
 from __future__ import annotations
 
+import math
+from functools import lru_cache
+
 import numpy as np
 
-from observa.model.kinematics import rotation_zyx, rotation_zyx_array
+from observa.model.kinematics import rotation_zyx, rotation_zyx_array, rotation_zyx_rad
 from observa.sensors.keys import ROTATION, Key
 from observa.sensors.kind import SensorKind
 
@@ -60,13 +63,51 @@ def atan2(y, x):
 
 def angles(S) -> np.ndarray:
     """Z-Y-X angles of one rotation matrix ``S`` (complex-safe)."""
+    if not np.iscomplexobj(S):
+        return np.array([math.atan2(S[2, 1], S[2, 2]), -math.asin(min(1.0, max(-1.0, S[2, 0]))),
+                         math.atan2(S[1, 0], S[0, 0])])  # fmt: skip
     return np.array([atan2(S[2, 1], S[2, 2]), -np.arcsin(S[2, 0]), atan2(S[1, 0], S[0, 0])])
+
+
+@lru_cache(maxsize=256)
+def mount(rotation: tuple) -> np.ndarray:
+    """The mounting rotation of a sensor's ``rotation`` (degrees), once per process."""
+    M = rotation_zyx(*rotation)
+    M.setflags(write=False)
+    return M
+
+
+def attitude(x) -> np.ndarray:
+    """``R(roll, pitch, yaw)`` of the kinematic states: complex-safe, and quick for floats."""
+    if np.iscomplexobj(x):
+        return rotation_zyx_array(x[9], x[10], x[11])
+    return rotation_zyx_rad(float(x[9]), float(x[10]), float(x[11]))
 
 
 def reading(sensor, layout, x):
     """The sensor frame's Z-Y-X angles at the kinematic states ``x``."""
-    S = rotation_zyx_array(x[9], x[10], x[11]) @ rotation_zyx(*sensor.rotation)
-    return angles(S)
+    return angles(attitude(x) @ mount(tuple(sensor.rotation)))
+
+
+def angle_rates(S_angles, M, body_angles) -> np.ndarray:
+    """``d(sensor angles)/d(body angles)``: the body's angular velocity is
+    ``E(roll, pitch) (roll', pitch', yaw')``, the sensor frame's is ``M^T``
+    of it, and its angles' rates are ``E(roll_s, pitch_s)^-1`` of that."""
+    from observa.model.physical import euler_to_body
+
+    r, p = float(S_angles[0]), float(S_angles[1])
+    cr, sr, cp, tp = math.cos(r), math.sin(r), math.cos(p), math.tan(p)
+    inverse = np.array([[1.0, sr * tp, cr * tp], [0.0, cr, -sr], [0.0, sr / cp, cr / cp]])  # E(r, p)^-1
+    return inverse @ (M.T @ euler_to_body(float(body_angles[0]), float(body_angles[1])))
+
+
+def jacobian(sensor, layout, x):
+    """``dh/dx`` in closed form: only the angles' columns (:func:`angle_rates`)."""
+    x = np.asarray(x, float)
+    M = mount(tuple(sensor.rotation))
+    J = np.zeros((3, 18))
+    J[:, 9:12] = angle_rates(angles(attitude(x) @ M), M, x[9:11])
+    return J
 
 
 def simulate(sensor, traj):
@@ -82,6 +123,7 @@ KIND = SensorKind(
     measures="Z-Y-X angles of its own frame in the world (an AHRS), of R M",
     keys=(ROTATION, AXES, RELATIVE, OFFSET_SIGMA),
     reading=reading,
+    jacobian=jacobian,
     rows=ROWS,
     simulate=simulate,
     noise=0.01,

@@ -21,10 +21,9 @@ from __future__ import annotations
 
 import numpy as np
 
-from observa.model.kinematics import rotation_zyx, rotation_zyx_array
 from observa.sensors.keys import POSITION, ROTATION, Key
 from observa.sensors.kind import SensorKind
-from observa.sensors.orientation import OFFSET_SIGMA, RELATIVE, angles
+from observa.sensors.orientation import OFFSET_SIGMA, RELATIVE, angles, attitude, mount
 
 ROWS = ("x", "y", "z", "roll", "pitch", "yaw")
 AXES = Key("axes", "axes", "the readings kept, a subset of x y z (m, world) roll pitch yaw (rad)")
@@ -43,9 +42,28 @@ DEFAULT_NOISE = (0.1, 0.02)
 
 def reading(sensor, layout, x):
     """The point's world position and the sensor frame's angles at ``x``."""
-    R = rotation_zyx_array(x[9], x[10], x[11])
+    R = attitude(x)
     point = x[0:3] + R @ np.array(sensor.numeric_position(), float)
-    return np.concatenate([point, angles(R @ rotation_zyx(*sensor.rotation))])
+    return np.concatenate([point, angles(R @ mount(tuple(sensor.rotation)))])
+
+
+def jacobian(sensor, layout, x):
+    """``dh/dx`` in closed form: the point moves with ``p`` and, as the body
+    turns by ``dtheta = E dangles`` (body frame), by ``R (dtheta x p_s) =
+    -R [p_s]x E dangles``; the angles as :func:`observa.sensors.orientation.angle_rates`."""
+    from observa.model.physical import euler_to_body
+    from observa.sensors.orientation import angle_rates
+
+    x = np.asarray(x, float)
+    R = attitude(x)
+    p = np.array(sensor.numeric_position(), float)
+    skew = np.array([[0.0, -p[2], p[1]], [p[2], 0.0, -p[0]], [-p[1], p[0], 0.0]])
+    J = np.zeros((6, 18))
+    J[0:3, 0:3] = np.eye(3)
+    J[0:3, 9:12] = -R @ skew @ euler_to_body(float(x[9]), float(x[10]))
+    M = mount(tuple(sensor.rotation))
+    J[3:6, 9:12] = angle_rates(angles(R @ M), M, x[9:11])
+    return J
 
 
 def row_noise(sensor) -> list:
@@ -68,6 +86,7 @@ KIND = SensorKind(
     measures="world position of its point, r + R p, and Z-Y-X angles of R M",
     keys=(POSITION, ROTATION, AXES, NOISE_POSITION, NOISE_ATTITUDE, RELATIVE, OFFSET_SIGMA),
     reading=reading,
+    jacobian=jacobian,
     rows=ROWS,
     simulate=simulate,
     noise=DEFAULT_NOISE[0],

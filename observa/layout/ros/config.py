@@ -50,6 +50,7 @@ class Input:
     remove_gravity: bool = False
     pose_use_child_frame: bool = False
     lines: dict = field(default_factory=dict, compare=False)  # its keys -> line
+    broken: bool = field(default=False, compare=False)  # its _config had an error (the rules skip it)
 
     @property
     def message(self) -> str:
@@ -80,6 +81,7 @@ class FilterNode:
     two_d_mode: bool = False
     world_frame: str = "odom"
     frame_role: str = "odom"  # "odom" or "map": which of the node's frames world_frame is
+    base_link: str = "base_link"  # base_link_frame: the body frame
     frequency: float = DEFAULTS["frequency"]
     gravity: float = DEFAULTS["gravitational_acceleration"]
     use_control: bool = False
@@ -196,8 +198,8 @@ class _Reader:
         nodes = []
         for name, line, params in found:
             if _is_navsat(params) and not _is_filter(params):
-                skipped.append(Skipped(name, line, "navsat_transform: it turns GPS fixes into an odometry input of "
-                                                   "a filter node and estimates nothing itself"))  # fmt: skip
+                skipped.append(Skipped(name, line, "a navsat_transform node: it turns GPS fixes into an odometry input "
+                                                   "of a filter node, and estimates nothing itself"))  # fmt: skip
                 continue
             nodes.append(self.node(name, line, params))
         if not nodes and not any(p.severity == "error" for p in self.problems):
@@ -246,8 +248,9 @@ class _Reader:
             name = f"{prefix}/{key}" if prefix else key
             if value.is_map and (_is_filter(value.value) or _is_navsat(value.value)):
                 found.append((name, value.key_line, value.value))
-            elif value.is_map and depth < NAMESPACE_DEPTH and any(v.is_map for v in value.value.values()):
-                self.ros1_nodes(value, name, depth + 1, found, skipped)
+            elif value.is_map and depth < NAMESPACE_DEPTH and value.value and all(v.is_map for v in
+                                                                                 value.value.values()):
+                self.ros1_nodes(value, name, depth + 1, found, skipped)  # a namespace of nodes  # fmt: skip
             elif value.is_map:
                 skipped.append(Skipped(name, value.key_line, _NOT_A_FILTER))
             else:
@@ -268,10 +271,10 @@ class _Reader:
                 values[key] = self.typed(value, NODE_PARAMS[key], key)
         inputs = self.inputs(params)
         self.unknown(params)
-        role, world = self.frames(values, lines)
+        role, world, base = self.frames(values, lines)
         node = FilterNode(
             name=name, kind=kind, line=line, inputs=inputs, lines=lines,
-            two_d_mode=_given(values, "two_d_mode"), world_frame=world, frame_role=role,
+            two_d_mode=_given(values, "two_d_mode"), world_frame=world, frame_role=role, base_link=base,
             frequency=self.frequency(values, lines), gravity=_given(values, "gravitational_acceleration"),
             use_control=_given(values, "use_control"),
             process_noise=values.get("process_noise_covariance"),
@@ -300,7 +303,7 @@ class _Reader:
             self.warn(lines.get("map_frame", lines.get("odom_frame", 1)), "map_frame",
                       "map_frame, odom_frame and base_link_frame must differ (robot_localization logs "
                       "'Invalid frame configuration')")  # fmt: skip
-        return ("odom" if world == names["odom_frame"] else "map"), world
+        return ("odom" if world == names["odom_frame"] else "map"), world, names["base_link_frame"]
 
     def inputs(self, params: dict) -> tuple:
         topics: dict = {}
@@ -341,7 +344,8 @@ class _Reader:
         return Input(name, family, topic, line, flags, flag_lines, lines.get(name + "_config", 0),
                      differential=bool(got.get("_differential")), relative=bool(got.get("_relative")),
                      remove_gravity=bool(got.get("_remove_gravitational_acceleration")),
-                     pose_use_child_frame=bool(got.get("_pose_use_child_frame")), lines=lines)  # fmt: skip
+                     pose_use_child_frame=bool(got.get("_pose_use_child_frame")), lines=lines,
+                     broken="config" in got and got["config"] is None)  # fmt: skip
 
     def config(self, value: Value, key: str):
         """``(flags, lines)`` of a ``_config``: 15 booleans."""
@@ -388,6 +392,7 @@ class _Reader:
 
         known = set(NODE_PARAMS)
         names = {f"{f}{n}" for f in FAMILIES for n in range(64)}
+        strangers = []
         for key, value in params.items():
             if key in known or INPUT.match(key):
                 continue
@@ -405,7 +410,15 @@ class _Reader:
             hint = did_you_mean(key, sorted(known | {k for k in params if INPUT.match(k)}), 0.8, "")
             if not hint and any(key.startswith(f) for f in FAMILIES):
                 hint = did_you_mean(key, sorted(names), 0.8, "")
-            self.warn(value.key_line, key, f"not a robot_localization parameter: the node ignores it{hint}")
+            if hint:
+                self.warn(value.key_line, key, f"not a robot_localization parameter: the node ignores it{hint}")
+            else:
+                strangers.append((key, value.key_line))
+        if strangers:  # no near miss: one line for all (a file's own anchors, another node's keys)
+            keys = ", ".join(k for k, _ in strangers)
+            what = "not a robot_localization parameter" if len(strangers) == 1 else "not robot_localization parameters"
+            self.warn(strangers[0][1], strangers[0][0], f"{keys}: {what}; the node ignores "
+                                                        f"{'it' if len(strangers) == 1 else 'them'}")  # fmt: skip
 
     # -- typed values ----------------------------------------------------------------------------
 

@@ -52,9 +52,11 @@ def node_findings(node) -> list:
     """Every rule's warnings on one :class:`~observa.layout.ros.config.FilterNode`."""
     out = []
     for i in node.inputs:
-        out += _input_findings(node, i)
-    out += _absolute_sources(node)
-    out += _unmeasured(node)
+        if not i.broken:  # its _config's error is said already; what it fuses is unknown
+            out += _input_findings(node, i)
+    if not any(i.broken for i in node.inputs):  # else what the node fuses is not known
+        out += _absolute_sources(node)
+        out += _unmeasured(node)
     if node.use_control:
         out.append(_warn(node.line_of("use_control"), "use_control",
                          "the control term (cmd_vel turned into an acceleration) is not modelled: observa's "

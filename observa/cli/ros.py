@@ -1,0 +1,94 @@
+"""``observa ros``: a robot_localization parameter file, node by node: what
+each filter can and cannot estimate, and how well; ``observa ros import``
+writes a node as a layout, ``observa ros export`` a layout as a node."""
+
+from __future__ import annotations
+
+import click
+
+from observa.cli.options import UsageError, emit, json_option
+
+DEFAULT = "analyze"
+
+
+class _FileOrCommand(click.Group):
+    """``observa ros FILE ...`` runs the analysis; ``observa ros import|export ...`` the others."""
+
+    def resolve_command(self, ctx, args):
+        if args and args[0] in self.commands and args[0] != DEFAULT:
+            return super().resolve_command(ctx, args)
+        return DEFAULT, self.commands[DEFAULT], args
+
+    def format_usage(self, ctx, formatter):
+        formatter.write_usage("observa ros", "FILE [--node NAME] [--urdf F] [--noise F] [--duration S] [--json]\n"
+                                             "       observa ros import FILE --node NAME [-o LAYOUT.toml]\n"
+                                             "       observa ros export LAYOUT [-o FILE.yaml]")  # fmt: skip
+
+    def list_commands(self, ctx):
+        return [c for c in super().list_commands(ctx) if c != DEFAULT]
+
+
+@click.group(cls=_FileOrCommand, context_settings={"ignore_unknown_options": True, "allow_interspersed_args": False})
+def ros() -> None:
+    """What each robot_localization filter node of a parameter file can and
+    cannot estimate, and how well: each of its 15 variables bounded, learnt
+    only with motion, drifting (how fast) or fixed by two_d_mode, with
+    robot_localization's own rules as warnings at their line.
+
+    \b
+    Examples:
+        observa ros params/dual_ekf_navsat_example.yaml
+        observa ros params/ekf.yaml --node ekf_filter_node --json
+        observa ros import params/ekf.yaml --node ekf_filter_node -o ekf.toml
+        observa ros export layouts/robosub.toml
+    """
+
+
+@ros.command(DEFAULT, hidden=True)
+@click.argument("file", type=click.Path(dir_okay=True, path_type=str))
+@click.option("--node", default=None, help="The one filter node to analyse (by default every one in FILE).")
+@click.option("--urdf", "urdf", default=None, metavar="F", help="The robot's URDF or xacro: each topic's frame from "
+              "it (the noise file's link, or a link named after the topic).")
+@click.option("--noise", "noise_path", default=None, metavar="F", help="A TOML of topic -> σ (and link) for what "
+              "the messages carry; without it each kind's default is assumed, and said.")
+@click.option("--duration", type=click.FloatRange(min=0, min_open=True), default=60.0, show_default=True,
+              help="Seconds of simulated motion the σ are taken after.")
+@click.option("--seed", type=int, default=0, show_default=True, help="Seed of the motion and operating point.")
+@json_option
+def analyze(file: str, node: str | None, urdf: str | None, noise_path: str | None, duration: float, seed: int,
+            as_json: bool) -> int:  # fmt: skip
+    """Analyse every filter node of FILE (or --node NAME)."""
+    from observa.analysis.ros import analyze_ros
+    from observa.errors import InputError
+    from observa.render.ros import render_ros
+
+    config, noise, links = load(file, urdf, noise_path)
+    try:
+        report = analyze_ros(config, node, duration, noise, links, seed)
+    except InputError as exc:
+        raise UsageError(f"--{exc.about} {node if exc.about == 'node' else duration}: {exc}"
+                         if exc.about else str(exc)) from None  # fmt: skip
+    return emit(report, as_json, "ros", render_ros)
+
+
+def load(file: str, urdf: str | None, noise_path: str | None):
+    """``(config, {topic: {variable: σ}}, {topic: (position, rotation)})``."""
+    from observa.layout.ros import read_ros
+    from observa.layout.ros.noise import read_noise
+
+    config = read_ros(file)
+    noise = read_noise(noise_path) if noise_path else {}
+    sigma = {topic: entry["sigma"] for topic, entry in noise.items()}
+    links = {}
+    if urdf:
+        from observa.layout.ros.robot import read_robot, topic_frames
+
+        robot = read_robot(urdf)
+        named = {topic: entry["link"] for topic, entry in noise.items() if entry["link"]}
+        topics = {i.topic for n in config.nodes for i in n.inputs}
+        for base in sorted({n.base_link for n in config.nodes}):
+            frames = topic_frames(sorted(topics), robot, base, named)
+            links.update({t: (f.position, f.rotation) for t, f in frames.items()})
+    elif any(entry["link"] for entry in noise.values()):
+        raise UsageError(f"--noise {noise_path}: it names links; give the robot's --urdf too")
+    return config, sigma, links

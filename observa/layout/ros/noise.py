@@ -1,0 +1,79 @@
+"""``--noise FILE``: what the messages of each topic carry, for ``observa ros``.
+
+robot_localization reads each message's covariance at run time; a
+parameter file has none.  A small TOML gives them, a table per topic (the
+topic as the parameter file names it)::
+
+    ["odometry/gps"]
+    position = 1.5            # σ of x y z, metres
+    link = "gps_link"         # the frame the messages are in: a link of --urdf
+
+    ["imu/data"]
+    orientation = 0.01        # rad
+    angular_velocity = 0.002  # rad/s
+    linear_acceleration = 0.05
+    yaw = 0.05                # one variable: overrides its family
+
+Keys: a variable (``x`` ... ``az``), a family (``position``,
+``orientation``, ``linear_velocity``, ``angular_velocity``,
+``linear_acceleration``), ``sigma`` (every variable), ``link``.  σ are SI
+(m, rad, m/s, rad/s, m/s²), above zero.
+"""
+
+from __future__ import annotations
+
+import math
+
+from observa.errors import LayoutError
+from observa.layout.ros.mapping import FAMILY_VARIABLES
+from observa.layout.ros.params import VARIABLES
+
+KEYS = ("sigma", *FAMILY_VARIABLES, *VARIABLES, "link")
+
+
+def read_noise(path) -> dict:
+    """``{topic: {"sigma": {variable: σ}, "link": name or None}}``; every
+    problem of the file at once (:class:`~observa.errors.LayoutError`)."""
+    from observa.layout.decoding import read_table
+
+    return noise_from_table(read_table(path), str(path))
+
+
+def noise_from_table(table: dict, source: str = "<noise>") -> dict:
+    """:func:`read_noise` on a parsed table.
+
+    >>> noise_from_table({"imu/data": {"orientation": 0.01, "yaw": 0.05}})["imu/data"]["sigma"]["yaw"]
+    0.05
+    """
+    from observa.vocabulary import did_you_mean
+
+    problems, out = [], {}
+    for topic, entry in table.items():
+        where = f"{source}: {topic}"
+        if not isinstance(entry, dict):
+            problems.append(f"{where}: expected a table of σ per variable (e.g. [\"{topic}\"] then position = 0.1), "
+                            f"got {type(entry).__name__}")  # fmt: skip
+            continue
+        sigma, link = {}, None
+        order = sorted(entry, key=lambda k: 0 if k == "sigma" else 1 if k in FAMILY_VARIABLES else 2)
+        for key in order:  # general first: a variable overrides its family, a family the whole
+            value = entry[key]
+            if key not in KEYS:
+                problems.append(f"{where}.{key}: unknown key{did_you_mean(key, KEYS)}")
+                continue
+            if key == "link":
+                if isinstance(value, str) and value:
+                    link = value
+                else:
+                    problems.append(f"{where}.link: expected the name of a URDF link")
+                continue
+            if isinstance(value, bool) or not isinstance(value, (int, float)) or not math.isfinite(value) \
+                    or value <= 0:
+                problems.append(f"{where}.{key}: expected a σ above zero (SI units), got {value!r}")
+                continue
+            names = VARIABLES if key == "sigma" else FAMILY_VARIABLES.get(key, (key,))
+            sigma.update({v: float(value) for v in names})
+        out[topic] = {"sigma": sigma, "link": link}
+    if problems:
+        raise LayoutError(problems)
+    return out
