@@ -6,7 +6,9 @@ from __future__ import annotations
 
 import click
 
+from observa.cli.commands import Command
 from observa.cli.options import UsageError, emit, json_option
+from observa.report.ros import ros_json
 
 DEFAULT = "analyze"
 
@@ -92,3 +94,14 @@ def load(file: str, urdf: str | None, noise_path: str | None):
     elif any(entry["link"] for entry in noise.values()):
         raise UsageError(f"--noise {noise_path}: it names links; give the robot's --urdf too")
     return config, sigma, links
+
+
+SPEC = Command(
+    ros,
+    ros_json,
+    contract=("nodes", "skipped"),
+    examples=(("tests/ros/configs/rl_dual_ekf_navsat_example.yaml", "--duration", "2"),),
+    values={"--node": "ekf_filter_node_map", "--duration": "2", "--seed": "1", "--urdf": "{tmp}/robot.urdf",
+            "--noise": "{tmp}/noise.toml"},
+    layout=False,
+)

@@ -130,4 +130,7 @@ KIND = SensorKind(
     bias_spread=0.3,
     bias_prior=1.0,
     estimate=True,
+    example={"sensors": [
+        {"type": "orientation", "name": "ahrs", "rotation": [5, 10, -40]},
+        {"type": "orientation", "name": "compass", "axes": ["yaw"], "relative": True, "offset_sigma": 0.2}]},  # fmt: skip
 )

@@ -94,4 +94,7 @@ KIND = SensorKind(
     bias_spread=0.3,
     bias_prior=1.0,
     estimate=True,
+    example={"sensors": [
+        {"type": "pose", "name": "slam", "position": [0.2, 0.1, -0.3], "rotation": [0, 0, 90], "axes": ["x", "y", "yaw"]},
+        {"type": "pose", "name": "vo", "position": [-0.1, 0.0, 0.2], "rotation": [20, -30, 0], "relative": True}]},  # fmt: skip
 )

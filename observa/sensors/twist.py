@@ -78,4 +78,7 @@ KIND = SensorKind(
     simulate=simulate,
     noise=DEFAULT_NOISE[0],
     row_noise=row_noise,
+    example={"sensors": [
+        {"type": "twist", "name": "odometry", "position": [0.3, -0.2, 0.1], "rotation": [10, -20, 30]},
+        {"type": "twist", "name": "wheels", "position": [0.0, 0.25, -0.1], "axes": ["vx", "wz"]}]},  # fmt: skip
 )
