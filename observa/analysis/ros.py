@@ -110,11 +110,7 @@ def analyze_node(node, duration: float | None = 60.0, noise: dict | None = None,
         variables = {v: Variable(v, "fixed" if node.two_d_mode and v in TWO_D_FIXED else "drifting", None)
                      for v in VARIABLES}  # fmt: skip
         return NodeReport(node, variables, p, duration, node.frequency, node.findings)
-    table = dict(p.table)
-    acceleration = _acceleration_walk(node)
-    if acceleration is not None:
-        table["model"] = {"a_random_walk": acceleration}
-    layout = layout_from_dict(table, node.name)
+    layout = layout_from_dict(p.table, node.name)
     verdicts = _verdicts(node, layout, seed)
     if duration is None:
         variables = {v: Variable(v, verdicts[v], None, None, _sources(p, v)) for v in VARIABLES}
@@ -126,21 +122,6 @@ def analyze_node(node, duration: float | None = 60.0, noise: dict | None = None,
         end = float(sigmas[v][-1]) if np.isfinite(sigmas[v][-1]) else None
         variables[v] = Variable(v, verdicts[v], end, growth, _sources(p, v))
     return NodeReport(node, variables, p, duration, node.frequency, node.findings)
-
-
-def _acceleration_walk(node) -> float | None:
-    """observa's acceleration random walk (m/s² per √s) from the node's process
-    noise of ax ay az (m²/s⁴ per s): the largest of those it estimates."""
-    if node.process_noise is None:
-        from observa.layout.ros.params import PROCESS_NOISE_DEFAULT
-
-        q = PROCESS_NOISE_DEFAULT[12:]
-    else:
-        q = [node.process_noise[k][k] for k in (12, 13, 14)]
-    if node.two_d_mode:
-        q = q[:2]
-    top = max(q)
-    return float(np.sqrt(top)) if top > 0 else None
 
 
 def _sources(p, variable: str) -> tuple:
@@ -175,7 +156,6 @@ def gradients(model, x: np.ndarray) -> dict:
 
 
 def _verdicts(node, layout, seed: int) -> dict:
-    from observa.analysis.linalg import structure
     from observa.analysis.views.physical import dynamic_matrices
     from observa.model.physical import PhysicalModel, random_state
 
@@ -189,21 +169,44 @@ def _verdicts(node, layout, seed: int) -> dict:
     any_motion, smooth = dynamic_matrices(model, x)
     still = dynamic_matrices(model, rest)[0]
     grads, grads_rest = gradients(model, x), gradients(model, rest)
-    reads = {"generic": structure(any_motion[:, keep]), "smooth": structure(smooth[:, keep]),
-             "rest": structure(still[:, keep])}  # fmt: skip
-
-    def known(M, st, g) -> bool:
-        return structure(np.vstack([M[:, keep], g[keep][None]])).rank == st.rank
-
+    moving = [_hidden(any_motion[:, keep]), _hidden(smooth[:, keep])]
+    resting = _hidden(still[:, keep])
     out = {}
     for v in VARIABLES:
         if node.two_d_mode and v in TWO_D_FIXED:
             out[v] = "fixed"
             continue
-        moving = known(any_motion, reads["generic"], grads[v]) or known(smooth, reads["smooth"], grads[v])
-        at_rest = known(still, reads["rest"], grads_rest[v])
-        out[v] = "bounded" if moving and at_rest else "with_motion" if moving else "bounded" if at_rest else "drifting"
+        learnt = any(_known(h, grads[v][keep]) for h in moving)
+        at_rest = _known(resting, grads_rest[v][keep])
+        out[v] = "bounded" if at_rest else "with_motion" if learnt else "drifting"
     return out
+
+
+#: A gradient is in the row space when its part along the hidden directions is
+#: below this, relative (both in the equilibrated coordinates the rank is read in).
+KNOWN_RTOL = 1e-6
+
+
+def _hidden(M: np.ndarray):
+    """``(hidden directions, column scale)``: an orthonormal basis of the null
+    space of ``M`` in the coordinates :func:`observa.analysis.linalg.structure`
+    reads its rank in (rows, then columns, at unit norm), and that scale."""
+    from observa.analysis.linalg import RTOL, equilibrate, right_svd, without_negligible
+
+    cleaned, _ = without_negligible(M)
+    scaled, scale = equilibrate(cleaned)
+    _, sigma, vt = right_svd(scaled)
+    rank = int(np.sum(sigma > RTOL * sigma[0])) if sigma.size and sigma[0] > 0 else 0
+    return vt[rank:], scale
+
+
+def _known(hidden, g: np.ndarray) -> bool:
+    """Whether ``g · x`` is determined: ``g`` has no part along a hidden direction
+    (``d = d' / scale``, so ``g · d = (g / scale) · d'``)."""
+    basis, scale = hidden
+    gs = g / scale
+    norm = np.linalg.norm(gs)
+    return norm == 0 or np.linalg.norm(basis @ gs) <= KNOWN_RTOL * norm
 
 
 def _anchored(layout) -> set:

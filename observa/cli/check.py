@@ -11,6 +11,8 @@ from observa.cli.options import VIEWS, UsageError
 from observa.vocabulary import CHECK_TOLERANCE
 
 FORMATS = ("text", "json", "junit", "github", "markdown", "sarif")
+#: A robot_localization file's requirements sit beside it: ``<file>.requirements.toml``.
+SIDECAR = ".requirements.toml"
 GLOB = set("*?[")
 
 
@@ -29,12 +31,15 @@ def gather(arguments: tuple) -> tuple[list, list]:
     for arg in arguments:
         p = Path(arg)
         if p.is_dir():
-            found = sorted(q for q in p.rglob("*.toml")
-                           if q.is_file() and not any(part.startswith(".") for part in q.relative_to(p).parts[:-1]))  # fmt: skip
-            layouts = _layouts_only(found, skipped)
+            found = sorted(q for pattern in ("*.toml", "*.yaml", "*.yml") for q in p.rglob(pattern)
+                           if q.is_file() and not any(part.startswith(".") for part in q.relative_to(p).parts[:-1])
+                           and not q.name.endswith(SIDECAR))  # fmt: skip
+            layouts = _layouts_only([q for q in found if q.suffix == ".toml"], skipped)
+            layouts += [q for q in found if q.suffix != ".toml" and _names_inputs(q)]
             if not layouts:
-                problems.append(f"{arg}: a directory without .toml layout files (TOML with a sensors array)")
-            paths += layouts
+                problems.append(f"{arg}: a directory without .toml layout files (TOML with a sensors array) or "
+                                "robot_localization parameter files")  # fmt: skip
+            paths += sorted(layouts)
         elif p.exists() or not GLOB & set(arg):
             paths.append(p)
         else:
@@ -54,6 +59,23 @@ def gather(arguments: tuple) -> tuple[list, list]:
         names = sorted({os.path.normpath(p).replace(os.sep, "/") for p in skipped})
         sys.stderr.write(f"observa: note: not layouts (no sensors array), skipped: {', '.join(names)}\n")
     return out, problems
+
+
+def is_parameter_file(path) -> bool:
+    """A YAML file: read as robot_localization parameters."""
+    return str(path).endswith((".yaml", ".yml"))
+
+
+def _names_inputs(path) -> bool:
+    """Whether a YAML file found in a directory is robot_localization's: it
+    names an input (``odom0:``, ``imu1:``) at the start of a line."""
+    import re
+
+    try:
+        text = path.read_text(encoding="utf-8", errors="replace")
+    except OSError:
+        return False
+    return re.search(r"^\s*(odom|pose|twist|imu)[0-9]+\s*:", text, re.MULTILINE) is not None
 
 
 def _layouts_only(found: list, skipped: list) -> list:
@@ -93,6 +115,15 @@ def load(paths: list, require: tuple | None, view: str | None):
 
     jobs, texts, problems, own = [], {}, [], []
     for path in paths:
+        if is_parameter_file(path):
+            found, more = _ros_jobs(path, require)
+            jobs += found
+            problems += more
+            if found:
+                from pathlib import Path
+
+                texts[path] = Path(path).read_text(encoding="utf-8-sig")
+            continue
         try:
             table = read_table(path)
             lay = layout_from_dict(table, path)
@@ -123,6 +154,42 @@ def load(paths: list, require: tuple | None, view: str | None):
         warn((f"--require not used for {shown}: {'each has' if len(own) > 1 else 'it has'} its own "
               "[requirements]",))  # fmt: skip
     return jobs, texts, problems
+
+
+def _ros_jobs(path: str, require: tuple | None) -> tuple[list, list]:
+    """A robot_localization file's nodes, each with the requirements it is judged by."""
+    from observa.analysis.check.ros import RosJob, read_requirements, sidecar_of, variable_problems
+    from observa.cli.options import warn
+    from observa.errors import LayoutError
+    from observa.layout import Requirements
+    from observa.layout.ros import describe_problem, read_ros
+
+    try:
+        config = read_ros(path)
+    except LayoutError as exc:
+        return [], exc.problems
+    warn(tuple(describe_problem(path, p) for p in config.warnings))
+    req, nodes, problems = read_requirements(path)
+    if problems:
+        return [], problems
+    stated = ""
+    if req is None:
+        if require is None:
+            return [], [f"{path}: no requirements: give --require VARIABLES (x,y,yaw) or a sidecar "
+                        f"{sidecar_of(path).name} with [requirements] (docs/ros.md)"]  # fmt: skip
+        problems = variable_problems(require, f"{path}: --require")
+        if problems:
+            return [], problems
+        req, stated = Requirements(view="ros", observable=require), "--require"
+    names = [n.name for n in config.nodes]
+    chosen = nodes or names
+    unknown = [n for n in chosen if n not in names]
+    if unknown:
+        from observa.vocabulary import did_you_mean
+
+        return [], [f"{sidecar_of(path)}: requirements.node: {n!r} is not a filter node of {path}"
+                    f"{did_you_mean(n, names)}" for n in unknown]  # fmt: skip
+    return [RosJob(path, config, n, req, stated) for n in chosen], []
 
 
 @click.command()
@@ -181,6 +248,9 @@ def check(layouts: tuple, require: str | None, view: str | None, fmt: str, as_js
     paths, problems = gather(layouts)
     jobs_, texts, more = load(paths, parse_states(require) if require is not None else None, view)
     problems += more
+    if (baseline or ref) and any(is_parameter_file(p) for p in paths):
+        raise UsageError(f"--{'baseline' if baseline else 'diff'}: compares layouts; a robot_localization file "
+                         "is judged on its own (give layouts only)")  # fmt: skip
     stored = _read_baseline(baseline, must_exist=not update_baseline) if baseline else None
     if problems:
         raise LayoutError(problems)

@@ -39,9 +39,9 @@ def ros() -> None:
 
     \b
     Examples:
-        observa ros params/dual_ekf_navsat_example.yaml
-        observa ros params/ekf.yaml --node ekf_filter_node --json
-        observa ros import params/ekf.yaml --node ekf_filter_node -o ekf.toml
+        observa ros layouts/ros/dual_ekf_navsat_example.yaml --duration 10
+        observa ros layouts/ros/dual_ekf_navsat_example.yaml --node ekf_filter_node_map --json
+        observa ros import layouts/ros/dual_ekf_navsat_example.yaml --node ekf_filter_node_map -o map.toml
         observa ros export layouts/robosub.toml
     """
 
@@ -73,6 +73,78 @@ def analyze(file: str, node: str | None, urdf: str | None, noise_path: str | Non
     return emit(report, as_json, "ros", render_ros)
 
 
+@ros.command("import")
+@click.argument("file", type=click.Path(dir_okay=True, path_type=str))
+@click.option("--node", default=None, help="The filter node to write (needed when FILE has several).")
+@click.option("--urdf", "urdf", default=None, metavar="F", help="The robot's URDF or xacro: each topic's frame from "
+              "it (the noise file's link, or a link named after the topic).")
+@click.option("--noise", "noise_path", default=None, metavar="F", help="A TOML of topic -> σ (and link) for what "
+              "the messages carry; without it each kind's default, said in a comment.")
+@click.option("-o", "--output", default=None, metavar="LAYOUT.toml", help="Write the layout there (default: stdout).")
+def import_(file: str, node: str | None, urdf: str | None, noise_path: str | None, output: str | None) -> int:
+    """Write a filter node of FILE as an observa layout, each table with a
+    comment citing the lines it comes from; every command then takes it.
+
+    \b
+    Example:
+        observa ros import layouts/ros/dual_ekf_navsat_example.yaml --node ekf_filter_node_map -o map.toml
+    """
+    from observa.layout import layout_from_dict
+    from observa.layout.ros.importing import layout_text
+    from observa.layout.ros.mapping import plan
+
+    config, noise, links = load(file, urdf, noise_path)
+    names = [n.name for n in config.nodes]
+    if node is None and len(names) > 1:
+        raise UsageError(f"{file} has {len(names)} filter nodes: give --node (one of: {' '.join(names)})")
+    try:
+        chosen = config.node(node) if node else config.nodes[0]
+    except KeyError:
+        from observa.vocabulary import did_you_mean
+
+        raise UsageError(f"--node {node}: no filter node of that name in {file}{did_you_mean(node, names)}") from None
+    p = plan(chosen, noise, links)
+    if not p.parts:
+        raise UsageError(f"{file}: {chosen.name} fuses nothing its inputs carry: no layout to write")
+    layout_from_dict(p.table, chosen.name)  # what is written reads back
+    _write(layout_text(chosen, p, file), output)
+    return 0
+
+
+@ros.command("export")
+@click.argument("layout", type=click.Path(dir_okay=True, path_type=str))
+@click.option("--node", default="ekf_filter_node", show_default=True, help="The node's name in the file written.")
+@click.option("-o", "--output", default=None, metavar="FILE.yaml", help="Write the parameters there (default: stdout).")
+def export(layout: str, node: str, output: str | None) -> int:
+    """Write LAYOUT as robot_localization parameters (ROS 2) whose inputs fuse
+    exactly what each sensor can give, with a comment on every flag.
+
+    \b
+    Example:
+        observa ros export layouts/robosub.toml
+    """
+    from observa.cli.options import load_checked
+    from observa.layout.ros.exporting import export_text
+
+    _write(export_text(load_checked(layout), node), output)
+    return 0
+
+
+def _write(text: str, output: str | None) -> None:
+    import sys
+
+    if output is None:
+        sys.stdout.write(text)
+        return
+    from pathlib import Path
+
+    try:
+        Path(output).write_text(text, encoding="utf-8")
+    except OSError as exc:
+        raise UsageError(f"-o {output}: cannot write: {exc.strerror or exc}") from None
+    sys.stderr.write(f"observa: written to {output}\n")
+
+
 def load(file: str, urdf: str | None, noise_path: str | None):
     """``(config, {topic: {variable: σ}}, {topic: (position, rotation)})``."""
     from observa.layout.ros import read_ros
@@ -100,7 +172,7 @@ SPEC = Command(
     ros,
     ros_json,
     contract=("nodes", "skipped"),
-    examples=(("tests/ros/configs/rl_dual_ekf_navsat_example.yaml", "--duration", "2"),),
+    examples=(("layouts/ros/dual_ekf_navsat_example.yaml", "--duration", "2"),),
     values={"--node": "ekf_filter_node_map", "--duration": "2", "--seed": "1", "--urdf": "{tmp}/robot.urdf",
             "--noise": "{tmp}/noise.toml"},
     layout=False,

@@ -30,12 +30,12 @@ def _rule(requirement: str) -> str:
 def _failures(run, texts: dict):
     """``(check, outcome, failure, line)`` for every failure, in order."""
     for c in run.checks:
-        lines = key_lines(texts.get(c.source, ""))
+        lines = key_lines(texts.get(c.source, "")) if c.view != "ros" else {}  # a parameter file: its flag's line
         for o in c.outcomes:
             if o.status != "failed":
                 continue
             for f in o.failures:
-                yield c, o, f, line_of(lines, f.where or o.where)
+                yield c, o, f, f.line or line_of(lines, f.where or o.where)
 
 
 def junit(run, texts: dict | None = None) -> str:

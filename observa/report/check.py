@@ -30,7 +30,8 @@ def _outcome(o) -> dict:
         "status": o.status,
         "summary": o.summary,
         "key": key_text(o.where),
-        "failures": [{"text": f.text, "key": key_text(f.where)} for f in o.failures],
+        "failures": [{"text": f.text, "key": key_text(f.where), **({"line": f.line} if f.line else {})}
+                     for f in o.failures],
     }
     if o.bound is not None:
         out.update(bound=o.bound, value=_number(o.value), unit=o.unit)

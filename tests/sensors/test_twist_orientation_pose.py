@@ -1,6 +1,7 @@
 """The kinds ROS drivers publish: twist (wheel or visual odometry), orientation
-(an AHRS), pose (SLAM, VO, GPS odometry), each against the independent
-simulator and with one fact a wrong model would break."""
+(an AHRS), pose (SLAM, VO, GPS odometry), by hand and with the facts a wrong
+model would break (the conformance suite runs their examples against the
+simulator)."""
 
 from __future__ import annotations
 
@@ -20,21 +21,6 @@ def state(**values):
     for name, v in values.items():
         x[KINEMATIC.index(name)] = np.radians(v) if name in ("roll", "pitch", "yaw") else v
     return x
-
-
-@pytest.mark.parametrize("frame", ["FLU", "FRD"])
-def test_the_three_models_agree_with_the_independent_simulator(frame):
-    lay = layout({"type": "twist", "position": [0.3, -0.2, 0.1], "rotation": [10, -20, 30], "noise": 0.0},
-                 {"type": "twist", "position": [0.0, 0.2, 0.0], "axes": ["vx", "wz"], "noise": 0.0},
-                 {"type": "orientation", "rotation": [5, 10, -40], "noise": 0.0},
-                 {"type": "pose", "position": [0.2, 0.1, -0.3], "rotation": [0, 0, 90], "noise": 0.0,
-                  "axes": ["x", "y", "yaw", "pitch"]}, frame=frame)  # fmt: skip
-    rec = record(lay, Motion.named("tumble", 2), 3.0, 20.0, seed=2)
-    model = PhysicalModel.of(lay)
-    predicted = np.array([model.h(x) for x in rec.truth])
-    # angles are compared on the circle: a reading at +179.9 degrees and one at -179.9 are 0.2 apart
-    difference = np.angle(np.exp(1j * (predicted - rec.readings)))
-    np.testing.assert_allclose(difference, 0.0, atol=1e-6)
 
 
 def test_a_twist_by_hand():

@@ -24,6 +24,7 @@ class Failure:
 
     text: str
     where: tuple  # key path: ("requirements", "observable") or ("sensors", 3, "name")
+    line: int = 0  # the file's line when the key path does not give it (a robot_localization flag's)
 
 
 @dataclass(frozen=True)

@@ -32,6 +32,8 @@ class Job:
 
 
 def _cost(job: Job) -> float:
+    if hasattr(job, "judge"):  # a robot_localization node (analysis.check.ros.RosJob)
+        return job.cost()
     req = job.requirements
     n = len(instruments(job.layout, job.tables))
     judged = 1 + sum(math.comb(n, j) for j in range(1, min(req.redundancy, n) + 1))
@@ -42,6 +44,8 @@ def _cost(job: Job) -> float:
 
 
 def _run(job: Job) -> LayoutCheck:
+    if hasattr(job, "judge"):
+        return job.judge()
     return check_layout(job.layout, job.requirements, job.tables, job.stated_in, job.with_sigma)
 
 

@@ -108,6 +108,9 @@ def plan(node, noise: dict | None = None, links: dict | None = None) -> Plan:
         if accel:
             parts += _split(i, "accelerometer", "accel", accel, ACCEL_ROWS, sigma, where)
     table: dict = {"name": node.name}
+    walk = acceleration_walk(node)
+    if walk is not None:
+        table["model"] = {"a_random_walk": walk}
     if node.two_d_mode:
         table["motion"] = {"planar": True}
     table["sensors"] = [p.table for p in parts]
@@ -155,3 +158,20 @@ def _start_sigma(node, variables: list) -> float:
     P = node.initial_covariance
     variances = [P[VARIABLES.index(v)][VARIABLES.index(v)] if P else INITIAL_COVARIANCE_DEFAULT for v in variables]
     return float(max(variances)) ** 0.5
+
+
+def acceleration_walk(node) -> float | None:
+    """observa's acceleration random walk (m/s² per √s) from the node's process
+    noise of ax ay az (m²/s⁴ per s, robot_localization's default where it
+    gives none): the largest of those it estimates.  The rest of its process
+    noise has no counterpart in observa's motion model (white jerk)."""
+    from observa.layout.ros.params import PROCESS_NOISE_DEFAULT
+
+    if node.process_noise is None:
+        q = list(PROCESS_NOISE_DEFAULT[12:])
+    else:
+        q = [node.process_noise[k][k] for k in (12, 13, 14)]
+    if node.two_d_mode:
+        q = q[:2]
+    top = max(q)
+    return float(top**0.5) if top > 0 else None
