@@ -11,8 +11,6 @@ from observa.cli.options import VIEWS, UsageError
 from observa.vocabulary import CHECK_TOLERANCE
 
 FORMATS = ("text", "json", "junit", "github", "markdown", "sarif")
-#: A robot_localization file's requirements sit beside it: ``<file>.requirements.toml``.
-SIDECAR = ".requirements.toml"
 GLOB = set("*?[")
 
 
@@ -22,7 +20,10 @@ def gather(arguments: tuple) -> tuple[list, list]:
     sorted, skipping hidden folders (``.git``, ``.venv``) and TOML files
     without a ``sensors`` array (named once on stderr); an argument with
     ``* ? [`` that is not a file is expanded as a glob (``**`` recursive),
-    for shells and CI runners that pass it on unexpanded."""
+    for shells and CI runners that pass it on unexpanded.  A ``.yaml`` or
+    ``.yml`` file is a robot_localization parameter file: named, or matched
+    by a glob when it names an input (a directory's YAML is left alone: a
+    ROS package holds many other parameter files)."""
     import glob
     import os
     from pathlib import Path
@@ -31,22 +32,20 @@ def gather(arguments: tuple) -> tuple[list, list]:
     for arg in arguments:
         p = Path(arg)
         if p.is_dir():
-            found = sorted(q for pattern in ("*.toml", "*.yaml", "*.yml") for q in p.rglob(pattern)
-                           if q.is_file() and not any(part.startswith(".") for part in q.relative_to(p).parts[:-1])
-                           and not q.name.endswith(SIDECAR))  # fmt: skip
-            layouts = _layouts_only([q for q in found if q.suffix == ".toml"], skipped)
-            layouts += [q for q in found if q.suffix != ".toml" and _names_inputs(q)]
+            found = sorted(q for q in p.rglob("*.toml")
+                           if q.is_file() and not any(part.startswith(".") for part in q.relative_to(p).parts[:-1]))  # fmt: skip
+            layouts = _layouts_only(found, skipped)
             if not layouts:
-                problems.append(f"{arg}: a directory without .toml layout files (TOML with a sensors array) or "
-                                "robot_localization parameter files")  # fmt: skip
-            paths += sorted(layouts)
+                problems.append(f"{arg}: a directory without .toml layout files (TOML with a sensors array)")
+            paths += layouts
         elif p.exists() or not GLOB & set(arg):
             paths.append(p)
         else:
             matches = sorted(Path(m) for m in glob.glob(arg, recursive=True) if Path(m).is_file())
             if not matches:
                 problems.append(f"{arg}: no file matches")
-            paths += _layouts_only(matches, skipped)
+            paths += _layouts_only([m for m in matches if not is_parameter_file(m)], skipped)
+            paths += [m for m in matches if is_parameter_file(m) and _names_inputs(m)]  # a glob's other YAML: not ours
     seen, out = set(), []
     for p in paths:
         key = os.path.normpath(p).replace(os.sep, "/")
@@ -225,7 +224,8 @@ def check(layouts: tuple, require: str | None, view: str | None, fmt: str, as_js
     when one fails, 2 on bad input.
 
     LAYOUT... are files, directories (their .toml files, recursively) and
-    globs.
+    globs; a .yaml file is a robot_localization parameter file, each filter
+    node judged on its variables (docs/ros.md).
 
     \b
     Examples:

@@ -61,13 +61,14 @@ def test_a_sidecar_states_the_requirements_and_a_bad_one_is_named(tmp_path):
     assert missing.returncode == 2 and "give --require VARIABLES (x,y,yaw) or a sidecar" in missing.stderr
 
 
-def test_a_directory_gives_its_parameter_files_and_layouts(tmp_path):
+def test_a_glob_gives_the_parameter_files_a_directory_its_layouts(tmp_path):
     copy(tmp_path)
     (tmp_path / "workflow.yaml").write_text("on: push\njobs: {}\n")  # not robot_localization's: left alone
     shutil.copy(ROOT / "layouts" / "depth4.toml", tmp_path / "depth4.toml")
+    data = json.loads(run_cli("check", str(tmp_path / "*.yaml"), "--require", "roll,pitch", "--json").stdout)
+    assert {Path(d["layout"]).name for d in data["layouts"]} == {"rl_dual_ekf_navsat_example.yaml"}
     data = json.loads(run_cli("check", str(tmp_path), "--require", "roll,pitch", "--json").stdout)
-    assert sorted({Path(d["layout"]).name for d in data["layouts"]}) == ["depth4.toml",
-                                                                        "rl_dual_ekf_navsat_example.yaml"]
+    assert {Path(d["layout"]).name for d in data["layouts"]} == {"depth4.toml"}  # a ROS package has other YAML
 
 
 def test_import_writes_a_layout_every_command_takes(tmp_path):
