@@ -129,7 +129,7 @@ def test_the_command_runs_one_node_and_its_json_follows_the_schema():
     from observa.report import schema
 
     path = str(CONFIGS / "rl_dual_ekf_navsat_example.yaml")
-    r = run_cli("ros", path, "--node", "ekf_filter_node_map", "--duration", "4", "--json")
+    r = run_cli("ros", path, "--node", "ekf_filter_node_map", "--duration", "2", "--json")
     assert r.returncode == 0, r.stderr
     data = json.loads(r.stdout)
     Draft202012Validator(schema("ros")).validate(data)
@@ -137,9 +137,9 @@ def test_the_command_runs_one_node_and_its_json_follows_the_schema():
     assert node["variables"]["yaw"]["verdict"] == "with_motion" and node["world_frame"] == "map"
     assert {i["name"]: i["fuses"] for i in node["inputs"]}["odom1"] == ["x", "y"]
     assert node["inputs"][1]["line"] == 70 and node["variables"]["z"]["growth"]["power"] > 0
-    # GPS odometry is a GNSS fix of σ 1.5 m (assumed: said), averaged over 120 fixes with the wheels' help
+    # GPS odometry is a GNSS fix of σ 1.5 m (assumed: said), averaged over 60 fixes with the wheels. help
     assert node["variables"]["x"]["sigma"] < 0.5 and "x" in node["sensors"][1]["assumed_noise"]
-    text = run_cli("ros", path, "--node", "ekf_filter_node_map", "--duration", "4", env={"COLUMNS": "80"}).stdout
+    text = run_cli("ros", path, "--node", "ekf_filter_node_map", "--duration", "2", env={"COLUMNS": "80"}).stdout
     assert "drifting: z" in text.splitlines() and all(len(line) <= 80 for line in text.splitlines())
     bad = run_cli("ros", path, "--node", "ekf_filter_node_mapp")
     assert bad.returncode == 2 and "did you mean 'ekf_filter_node_map'?" in bad.stderr

@@ -134,20 +134,34 @@ class _Walker:
     def __init__(self):
         self.problems: list[Problem] = []
         self.count = 0
+        self.seen: dict = {}  # id(node) -> (Value, values it expands to): an alias is walked once
 
     def fail(self, line: int, message: str, key: str = "") -> None:
         self.problems.append(Problem(line, key, message))
 
     def walk(self, node, depth: int, key: str = ""):
-        from ruamel.yaml.nodes import MappingNode, SequenceNode
-
-        self.count += 1
         line = node.start_mark.line + 1
+        if depth > MAX_DEPTH:
+            raise YamlRefused(line, f"nested deeper than {MAX_DEPTH} levels: not a parameter file")
+        if id(node) in self.seen:  # an alias: counted as what it expands to, built once
+            value, size = self.seen[id(node)]
+            self.grow(size, line)
+            return value
+        before = self.count
+        value = self.build(node, depth, key, line)
+        self.seen[id(node)] = (value, self.count - before)
+        return value
+
+    def grow(self, size: int, line: int) -> None:
+        self.count += size
         if self.count > MAX_VALUES:
             raise YamlRefused(line, f"its aliases expand past {MAX_VALUES:,} values (a 'billion laughs' file); "
                                     "refused")  # fmt: skip
-        if depth > MAX_DEPTH:
-            raise YamlRefused(line, f"nested deeper than {MAX_DEPTH} levels: not a parameter file")
+
+    def build(self, node, depth: int, key: str, line: int):
+        from ruamel.yaml.nodes import MappingNode, SequenceNode
+
+        self.grow(1, line)
         tag = str(node.tag) if node.tag is not None else ""
         if not self.tag_allowed(tag, line, key):
             return Value(None, line)
