@@ -15,6 +15,11 @@ from typing import Callable
 
 from observa.sensors.keys import AXES, POSITION, ROTATION, Key
 
+#: A bias's drift per √s, in its reading's unit, unless its kind says: the
+#: intensity every bias had when one SI figure served all (2·10⁻⁸ unit²/s,
+#: 10⁻⁸ of drift and as much of numerical floor), kept for the kinds whose
+#: units it suits (rad/s, m/s², m).
+BIAS_DRIFT = 2e-8**0.5
 #: Layout keys every kind accepts.
 COMMON_KEYS = ("type", "name", "noise", "noise_density", "rate")
 
@@ -72,6 +77,10 @@ class SensorKind:
         Standard deviation of the constant biases the simulator draws.
     bias_prior : float
         The filter's prior standard deviation of those biases.
+    bias_drift : float
+        How fast such a bias drifts when the layout gives no
+        ``bias_random_walk``: the σ of its random walk per √s, in the
+        reading's unit (:data:`BIAS_DRIFT` unless the kind says).
     geometry : Callable[[list of Sensor], list of str] or None
         Named placements of this kind that lose information (beyond the
         shared point, line, plane and parallel-axes checks), as sentences.
@@ -91,6 +100,9 @@ class SensorKind:
         ray meets the floor, a camera's landmarks are in front of it), for
         a kind whose ``h`` is defined beyond them; the ambiguity search
         keeps only states where every reading exists.
+    noun : tuple of str
+        How a sentence names one and several (``("DVL", "DVLs")``); by
+        default the name and the name with an ``s``.
     example : dict
         A small layout (the table a layout file holds) with sensors of this
         kind in the placements and options that matter (mounting rotations,
@@ -116,12 +128,14 @@ class SensorKind:
     row_noise: Callable | None = None
     bias_spread: float = 0.01
     bias_prior: float = 0.05
+    bias_drift: float = BIAS_DRIFT
     geometry: Callable | None = None
     needs_rest: bool = False
     estimate: bool = False
     count_note: Callable | None = None
     expand: Callable | None = None
     valid: Callable | None = None
+    noun: tuple = ()
     example: dict | None = field(default=None, compare=False, hash=False)
 
     def __post_init__(self):
@@ -132,6 +146,11 @@ class SensorKind:
                              "with h(x) takes an offset per reading as a key stored as the bias")
         if not all(isinstance(k, Key) for k in self.keys):
             raise ValueError(f"sensor kind {self.name!r}: keys must be Key objects")
+
+    def called(self, n: int) -> str:
+        """What a sentence calls ``n`` sensors of this kind (without the number)."""
+        one, many = self.noun or (self.name, self.name + "s")
+        return one if n == 1 else many
 
     @property
     def linear(self) -> bool:

@@ -65,6 +65,7 @@ KIND = SensorKind(
     noise=2e-7,
     bias_spread=5e-6,  # hard iron: a few microtesla
     bias_prior=2e-5,
+    bias_drift=1e-8,  # hard iron moves with temperature: ~0.6 µT in an hour, not teslas
     geometry=geometry,
     example={"sensors": [
         {"type": "magnetometer", "name": "mag", "field": [1.5e-5, 2.0e-5, -4.0e-5], "rotation": [30, -20, 135]},
