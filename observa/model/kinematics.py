@@ -134,3 +134,9 @@ def rotation_zyx_array(roll: np.ndarray, pitch: np.ndarray, yaw: np.ndarray) -> 
     R[..., 2, 1] = cp * sr
     R[..., 2, 2] = cp * cr
     return R
+
+
+def euler_to_body(roll: float, pitch: float) -> np.ndarray:
+    """``E`` with ``w_body = E @ (roll', pitch', yaw')`` for Z-Y-X angles (radians)."""
+    cr, sr, cp, sp = math.cos(roll), math.sin(roll), math.cos(pitch), math.sin(pitch)
+    return np.array([[1.0, 0.0, -sp], [0.0, cr, sr * cp], [0.0, -sr, cr * cp]])

@@ -30,6 +30,7 @@ from functools import cached_property
 import numpy as np
 
 from observa.model.emission import EmissionModel, build_emission
+from observa.model.kinematics import euler_to_body  # noqa: F401  (where the filter has read it from)
 from observa.layout import Layout
 from observa.model.symbols import GROUPS
 from observa.sensors import REGISTRY, measurement_order
@@ -205,12 +206,6 @@ def motion_step(x: np.ndarray, dt: float, scheme: str = "midpoint") -> tuple[np.
         raise ValueError(f"state of shape {x.shape}: the 18 kinematic states, then biases")
     kernels.ready("model")
     return kernels.motion_step(x, float(dt), scheme == "euler")
-
-
-def euler_to_body(roll: float, pitch: float) -> np.ndarray:
-    """``E`` with ``w_body = E @ (roll', pitch', yaw')`` for Z-Y-X angles."""
-    cr, sr, cp, sp = math.cos(roll), math.sin(roll), math.cos(pitch), math.sin(pitch)
-    return np.array([[1.0, 0.0, -sp], [0.0, cr, sr * cp], [0.0, -sr, cr * cp]])
 
 
 def random_state(model: PhysicalModel, seed: int = 0, overrides: dict | None = None) -> np.ndarray:

@@ -18,7 +18,7 @@ def shown(variable: str, value: float | None) -> str:
     """σ as a person reads it: angles and rates in degrees."""
     import math
 
-    from observa.report.ros import UNITS
+    from observa.layout.ros.params import UNITS
 
     if value is None or not math.isfinite(value):
         return "—"

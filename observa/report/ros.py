@@ -6,10 +6,7 @@ from __future__ import annotations
 
 import math
 
-#: The SI unit of each of robot_localization's variables.
-UNITS = {**dict.fromkeys(("x", "y", "z"), "m"), **dict.fromkeys(("roll", "pitch", "yaw"), "rad"),
-         **dict.fromkeys(("vx", "vy", "vz"), "m/s"), **dict.fromkeys(("vroll", "vpitch", "vyaw"), "rad/s"),
-         **dict.fromkeys(("ax", "ay", "az"), "m/s²")}  # fmt: skip
+from observa.layout.ros.params import UNITS  # noqa: F401  (the unit of each variable, as the JSON gives σ)
 
 
 def _number(v):

@@ -27,7 +27,7 @@ from observa.sensors.base import (
     transpose,
 )
 from observa.model.symbols import AXES, Sym, group_states
-from observa.sensors.kind import SensorKind
+from observa.sensors.kind import RosInput, SensorKind
 from observa.sensors.keys import AXES as AXES_KEY, BIAS, BIAS_RANDOM_WALK, BIAS_SIGMA, POSITION, ROTATION, Key
 
 
@@ -88,4 +88,6 @@ KIND = SensorKind(
         {"type": "accelerometer", "name": "acc2", "position": [0.1, 0.4, -0.2], "rotation": [30, -20, 135]},
         {"type": "accelerometer", "name": "acc3", "position": [0.2, -0.1, 0.3], "rotation": [-75, 40, 10],
          "axes": ["x", "z"], "bias": True}]},  # fmt: skip
+    ros=RosInput("imu", (("x", "ax"), ("y", "ay"), ("z", "az")), role="acceleration",
+                 options=(("gravity_removed", True),)),
 )

@@ -17,7 +17,7 @@ from __future__ import annotations
 from observa.model.symbols import Sym, group_states
 from observa.sensors.base import add, bias_states, make_template, matvec
 from observa.sensors.keys import BIAS, BIAS_RANDOM_WALK, BIAS_SIGMA, POSITION
-from observa.sensors.kind import SensorKind
+from observa.sensors.kind import RosInput, SensorKind
 
 
 def derive(centripetal: str, bias: bool):
@@ -50,4 +50,5 @@ KIND = SensorKind(
         {"type": "barometer", "name": "baro", "position": [0.3, -0.4, 0.6]},
         {"type": "barometer", "name": "drifting", "position": [-0.2, 0.1, 0.0], "bias": True,
          "bias_random_walk": 0.05}]},  # fmt: skip
+    ros=RosInput("pose", (("", "z"),), relative=True),
 )

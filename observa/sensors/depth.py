@@ -10,7 +10,7 @@ from __future__ import annotations
 
 from observa.sensors.base import make_template, matvec
 from observa.sensors.keys import POSITION
-from observa.sensors.kind import SensorKind
+from observa.sensors.kind import RosInput, SensorKind
 from observa.model.symbols import Sym, group_states
 
 
@@ -49,4 +49,5 @@ KIND = SensorKind(
     noun=("depth sensor", "depth sensors"),
     example={"sensors": [{"type": "depth", "name": "d1", "position": [-0.5, 0.12, -0.3]},
                          {"type": "depth", "name": "d2", "position": [0.4, -0.2, 0.1]}]},  # fmt: skip
+    ros=RosInput("pose", (("", "z"),)),
 )

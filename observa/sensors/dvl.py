@@ -26,7 +26,7 @@ from __future__ import annotations
 from observa.model.symbols import AXES, Sym, group_states
 from observa.sensors.base import add, cross, make_template, matvec, transpose
 from observa.sensors.keys import AXES as AXES_KEY, POSITION, ROTATION, Key
-from observa.sensors.kind import SensorKind
+from observa.sensors.kind import RosInput, SensorKind
 
 
 def _check_beams(beams) -> str | None:
@@ -103,4 +103,5 @@ KIND = SensorKind(
         {"type": "dvl", "name": "pair", "position": [-0.1, 0.0, -0.4], "rotation": [0, 90, 0], "axes": ["x", "z"]},
         {"type": "dvl", "name": "janus", "position": [0.3, 0.05, 0.2], "rotation": [180, 0, 10],
          "beams": {"count": 4, "janus": 30}}]},  # fmt: skip
+    ros=RosInput("twist", (("x", "vx"), ("y", "vy"), ("z", "vz"))),
 )

@@ -23,7 +23,7 @@ from __future__ import annotations
 from observa.model.symbols import AXES, Sym, group_states
 from observa.sensors.base import add, make_template, matvec
 from observa.sensors.keys import AXES as AXES_KEY, POSITION, Key
-from observa.sensors.kind import SensorKind
+from observa.sensors.kind import RosInput, SensorKind
 
 
 
@@ -79,4 +79,5 @@ KIND = SensorKind(
     noun=("GNSS antenna", "GNSS antennas"),
     example={"sensors": [{"type": "gnss", "name": "bow", "position": [0.8, -0.3, 0.5]},
                          {"type": "gnss", "name": "stern", "position": [-0.5, 0.2, 0.1], "axes": ["z", "x"]}]},  # fmt: skip
+    ros=RosInput("odom", (("x", "x"), ("y", "y"), ("z", "z")), role="position"),
 )

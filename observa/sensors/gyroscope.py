@@ -10,7 +10,7 @@ from __future__ import annotations
 
 from observa.sensors.base import add, bias_states, make_template, matvec, transpose
 from observa.sensors.keys import AXES as AXES_KEY, BIAS, BIAS_RANDOM_WALK, BIAS_SIGMA, ROTATION
-from observa.sensors.kind import SensorKind
+from observa.sensors.kind import RosInput, SensorKind
 from observa.model.symbols import AXES, Sym, group_states
 
 
@@ -41,4 +41,5 @@ KIND = SensorKind(
     example={"sensors": [
         {"type": "gyroscope", "name": "gyro", "rotation": [30, -20, 135], "bias": True},
         {"type": "gyroscope", "name": "pair", "rotation": [-75, 40, 10], "axes": ["y", "z"]}]},  # fmt: skip
+    ros=RosInput("imu", (("x", "vroll"), ("y", "vpitch"), ("z", "vyaw")), role="rates"),
 )

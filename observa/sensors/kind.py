@@ -25,6 +25,30 @@ COMMON_KEYS = ("type", "name", "noise", "noise_density", "rate")
 
 
 @dataclass(frozen=True)
+class RosInput:
+    """How robot_localization takes a kind's readings (``observa ros``).
+
+    ``family``: the input its driver publishes (``imu``, ``odom``, ``pose``,
+    ``twist``); ``variables``: ``((reading row, variable), ...)``, the
+    robot_localization variable each row is, in the message's frame;
+    ``role``: what of a node's inputs the kind stands for when a parameter
+    file is read (``pose``, ``position``, ``attitude``, ``rates``,
+    ``twist``, ``acceleration``; one kind per role, "" for none);
+    ``options``: the layout keys it is then read with; ``relative``: its
+    ``bias`` is robot_localization's ``_relative`` (an unknown offset)."""
+
+    family: str
+    variables: tuple
+    role: str = ""
+    options: tuple = ()
+    relative: bool = False
+
+    def row_of(self) -> dict:
+        """``{variable: reading row}``."""
+        return {v: row for row, v in self.variables}
+
+
+@dataclass(frozen=True)
 class SensorKind:
     """One sensor type.
 
@@ -89,6 +113,10 @@ class SensorKind:
     estimate : bool
         Its reading is another estimator's output (an AHRS's attitude, a
         SLAM pose), not a part's: placement never proposes it.
+    ros : RosInput or None
+        The robot_localization input its driver publishes; ``ros_absent``,
+        when it has none, says why (robot_localization fuses states, not a
+        range to a beacon).
     expand : Callable[[Sensor], tuple of Sensor] or None
         A sensor of this kind that stands for several (a Janus DVL's beams,
         each a single-axis reading): the layout reader puts these in its place.
@@ -132,6 +160,8 @@ class SensorKind:
     geometry: Callable | None = None
     needs_rest: bool = False
     estimate: bool = False
+    ros: RosInput | None = None
+    ros_absent: str = ""
     count_note: Callable | None = None
     expand: Callable | None = None
     valid: Callable | None = None

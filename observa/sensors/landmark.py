@@ -88,4 +88,5 @@ KIND = SensorKind(
         {"type": "landmark", "name": "cam", "position": [0.2, 0.1, -0.1], "rotation": [3, 4, 5],
          "landmarks": [[8.0, 1.0, 0.0], [9.0, -2.0, 1.0], [7.0, 0.0, -2.0]]},
         {"type": "accelerometer", "position": [0.1, 0.0, 0.0]}]},  # fmt: skip
+    ros_absent="robot_localization fuses states, not bearings: a localiser must turn them into a pose",
 )

@@ -71,4 +71,5 @@ KIND = SensorKind(
         {"type": "magnetometer", "name": "mag", "field": [1.5e-5, 2.0e-5, -4.0e-5], "rotation": [30, -20, 135]},
         {"type": "magnetometer", "name": "hard_iron", "rotation": [20, -35, 110], "bias": True},
         {"type": "magnetometer", "name": "mast", "axes": ["y", "z"], "bias": True}]},  # fmt: skip
+    ros_absent="robot_localization takes no magnetic field: a heading reaches it as an AHRS's yaw (an orientation)",
 )

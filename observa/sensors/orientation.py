@@ -28,7 +28,7 @@ import numpy as np
 
 from observa.model.kinematics import rotation_zyx, rotation_zyx_array, rotation_zyx_rad
 from observa.sensors.keys import ROTATION, Key
-from observa.sensors.kind import SensorKind
+from observa.sensors.kind import RosInput, SensorKind
 
 ROWS = ("roll", "pitch", "yaw")
 AXES = Key("axes", "axes", "the angles read, a subset of roll pitch yaw (radians, Z-Y-X, sensor frame in the world)")
@@ -93,7 +93,7 @@ def angle_rates(S_angles, M, body_angles) -> np.ndarray:
     """``d(sensor angles)/d(body angles)``: the body's angular velocity is
     ``E(roll, pitch) (roll', pitch', yaw')``, the sensor frame's is ``M^T``
     of it, and its angles' rates are ``E(roll_s, pitch_s)^-1`` of that."""
-    from observa.model.physical import euler_to_body
+    from observa.model.kinematics import euler_to_body
 
     r, p = float(S_angles[0]), float(S_angles[1])
     cr, sr, cp, tp = math.cos(r), math.sin(r), math.cos(p), math.tan(p)
@@ -133,4 +133,5 @@ KIND = SensorKind(
     example={"sensors": [
         {"type": "orientation", "name": "ahrs", "rotation": [5, 10, -40]},
         {"type": "orientation", "name": "compass", "axes": ["yaw"], "relative": True, "offset_sigma": 0.2}]},  # fmt: skip
+    ros=RosInput("imu", (("roll", "roll"), ("pitch", "pitch"), ("yaw", "yaw")), role="attitude", relative=True),
 )

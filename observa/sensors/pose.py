@@ -22,7 +22,7 @@ from __future__ import annotations
 import numpy as np
 
 from observa.sensors.keys import POSITION, ROTATION, Key
-from observa.sensors.kind import SensorKind
+from observa.sensors.kind import RosInput, SensorKind
 from observa.sensors.orientation import OFFSET_SIGMA, RELATIVE, angles, attitude, mount
 
 ROWS = ("x", "y", "z", "roll", "pitch", "yaw")
@@ -51,7 +51,7 @@ def jacobian(sensor, layout, x):
     """``dh/dx`` in closed form: the point moves with ``p`` and, as the body
     turns by ``dtheta = E dangles`` (body frame), by ``R (dtheta x p_s) =
     -R [p_s]x E dangles``; the angles as :func:`observa.sensors.orientation.angle_rates`."""
-    from observa.model.physical import euler_to_body
+    from observa.model.kinematics import euler_to_body
     from observa.sensors.orientation import angle_rates
 
     x = np.asarray(x, float)
@@ -97,4 +97,5 @@ KIND = SensorKind(
     example={"sensors": [
         {"type": "pose", "name": "slam", "position": [0.2, 0.1, -0.3], "rotation": [0, 0, 90], "axes": ["x", "y", "yaw"]},
         {"type": "pose", "name": "vo", "position": [-0.1, 0.0, 0.2], "rotation": [20, -30, 0], "relative": True}]},  # fmt: skip
+    ros=RosInput("pose", tuple((a, a) for a in ROWS), role="pose", relative=True),
 )

@@ -51,4 +51,5 @@ KIND = SensorKind(
         {"type": "range", "name": "r0", "position": [0.3, -0.2, 0.1], "beacon": [10.0, 0.0, -2.0]},
         {"type": "range", "name": "r1", "position": [-0.4, 0.1, 0.2], "beacon": [1.0, -2.0, -30.0]},
         {"type": "accelerometer", "position": [0.1, 0.0, 0.0]}]},  # fmt: skip
+    ros_absent="robot_localization fuses states, not ranges to beacons: a localiser must turn them into a pose",
 )

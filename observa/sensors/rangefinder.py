@@ -78,4 +78,5 @@ KIND = SensorKind(
         {"type": "rangefinder", "name": "slant", "position": [-0.2, 0.1, 0.0], "rotation": [10, 90, 40],
          "floor": -6.0},
         {"type": "accelerometer", "position": [0.1, 0.0, 0.0]}]},  # fmt: skip
+    ros_absent="robot_localization fuses states, not a distance to the floor: publish it as a pose's z",
 )

@@ -20,7 +20,7 @@ from __future__ import annotations
 from observa.model.symbols import Sym, group_states
 from observa.sensors.base import add, cross, make_template, matvec, transpose
 from observa.sensors.keys import POSITION, ROTATION, Key
-from observa.sensors.kind import SensorKind
+from observa.sensors.kind import RosInput, SensorKind
 
 ROWS = ("vx", "vy", "vz", "wx", "wy", "wz")
 AXES = Key("axes", "axes", "the readings kept, a subset of vx vy vz (m/s) wx wy wz (rad/s), sensor frame")
@@ -55,15 +55,11 @@ def row_noise(sensor) -> list:
 
 
 def simulate(sensor, traj):
-    """The first difference of the point's simulated world position and the
-    simulated body rate, both into the sensor frame."""
+    """The simulated point's velocity (finite differences of its track) and
+    the simulated body rate, both into the sensor frame."""
     import numpy as np
 
-    from observa.filter.simulate import derivative
-
-    p = traj.body_point(sensor)
-    track = traj.positions + np.einsum("ktij,j->kti", traj.attitudes, p)  # (9, T, 3): t + k h, k = -4..4
-    velocity = derivative(lambda k: track[int(round(k))], 4.0, h=1.0) / traj.h
+    velocity = traj.point_velocity(traj.body_point(sensor))
     return np.hstack([traj.to_sensor(sensor, velocity), traj.rate @ traj.mount(sensor)])
 
 
@@ -81,4 +77,6 @@ KIND = SensorKind(
     example={"sensors": [
         {"type": "twist", "name": "odometry", "position": [0.3, -0.2, 0.1], "rotation": [10, -20, 30]},
         {"type": "twist", "name": "wheels", "position": [0.0, 0.25, -0.1], "axes": ["vx", "wz"]}]},  # fmt: skip
+    ros=RosInput("twist", (("vx", "vx"), ("vy", "vy"), ("vz", "vz"), ("wx", "vroll"), ("wy", "vpitch"), ("wz", "vyaw")),
+                 role="twist"),
 )

@@ -35,4 +35,5 @@ KIND = SensorKind(
     noise=1e-4,
     noun=("zero-rate assertion", "zero-rate assertions"),
     example={"sensors": [{"type": "zero_rate"}, {"type": "gyroscope", "bias": True}]},
+    ros_absent="robot_localization has no zero-rate assertion: the IMU's angular velocity at rest says it",
 )

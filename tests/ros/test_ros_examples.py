@@ -137,7 +137,7 @@ def test_the_command_runs_one_node_and_its_json_follows_the_schema():
     assert node["variables"]["yaw"]["verdict"] == "with_motion" and node["world_frame"] == "map"
     assert {i["name"]: i["fuses"] for i in node["inputs"]}["odom1"] == ["x", "y"]
     assert node["inputs"][1]["line"] == 70 and node["variables"]["z"]["growth"]["power"] > 0
-    # GPS odometry is a GNSS fix of σ 1.5 m (assumed: said), averaged over 60 fixes with the wheels. help
+    # GPS odometry is a GNSS fix of σ 1.5 m (assumed: said), averaged over 60 fixes with the wheels' help
     assert node["variables"]["x"]["sigma"] < 0.5 and "x" in node["sensors"][1]["assumed_noise"]
     text = run_cli("ros", path, "--node", "ekf_filter_node_map", "--duration", "2", env={"COLUMNS": "80"}).stdout
     assert "drifting: z" in text.splitlines() and all(len(line) <= 80 for line in text.splitlines())

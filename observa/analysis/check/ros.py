@@ -150,7 +150,7 @@ def judge_node(source: str, config, name: str, req: Requirements, stated_in: str
         outcomes.append(Outcome(f"max_sigma.{v}", "passed" if ok else "failed",
                                 f"σ({v}) = {shown:.3g} {unit} ≤ {bound:g}" if ok else text, where,
                                 () if ok else (Failure(text, where, _line(node, report, v)),), bound, shown, unit))
-    from observa.report.ros import UNITS
+    from observa.layout.ros.params import UNITS
 
     return LayoutCheck(
         source=source, name=node.name, view="ros", requirements=req, outcomes=tuple(outcomes),
@@ -183,7 +183,7 @@ def _line(node, report, v: str) -> int:
 
 
 def _unit(v: str) -> str:
-    from observa.report.ros import UNITS
+    from observa.layout.ros.params import UNITS
 
     unit = UNITS[v]
     return {"rad": "deg", "rad/s": "deg/s"}.get(unit, unit)

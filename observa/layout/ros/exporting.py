@@ -20,43 +20,23 @@ from __future__ import annotations
 
 from observa.layout.ros.params import FAMILIES, VARIABLES
 
-#: What each kind gives, as (input family, {reading axis: variable}).
-GIVES = {
-    "gyroscope": ("imu", {"x": "vroll", "y": "vpitch", "z": "vyaw"}),
-    "accelerometer": ("imu", {"x": "ax", "y": "ay", "z": "az"}),
-    "orientation": ("imu", {"roll": "roll", "pitch": "pitch", "yaw": "yaw"}),
-    "twist": ("twist", {"vx": "vx", "vy": "vy", "vz": "vz", "wx": "vroll", "wy": "vpitch", "wz": "vyaw"}),
-    "dvl": ("twist", {"x": "vx", "y": "vy", "z": "vz"}),
-    "pose": ("pose", {a: a for a in ("x", "y", "z", "roll", "pitch", "yaw")}),
-    "gnss": ("odom", {"x": "x", "y": "y", "z": "z"}),
-    "depth": ("pose", {"": "z"}),
-    "barometer": ("pose", {"": "z"}),
-}
-#: Why a kind has no robot_localization input.
-NOT_TAKEN = {
-    "magnetometer": "robot_localization takes no magnetic field: a heading reaches it as an AHRS's yaw (an "
-                    "orientation)",
-    "range": "robot_localization fuses states, not ranges to beacons: a localiser must turn them into a pose",
-    "rangefinder": "robot_localization fuses states, not a distance to the floor: publish it as a pose's z",
-    "landmark": "robot_localization fuses states, not bearings: a localiser must turn them into a pose",
-    "zero_rate": "robot_localization has no zero-rate assertion: the IMU's angular velocity at rest says it",
-}  # fmt: skip
-
-
 def export_text(layout, node: str = "ekf_filter_node") -> str:
     """robot_localization parameters for ``layout``, as YAML text."""
+    from observa.sensors import REGISTRY
+
     counts: dict = {}
-    inputs = []  # (family, index, sensor, flags {variable: axis}, extra lines)
+    inputs = []  # (family, index, sensor, flags {variable: axis}, its kind's RosInput)
     notes = []
     for s in layout.sensors:
-        if s.type not in GIVES:
-            notes.append(f"# {s.name} ({s.type}): {NOT_TAKEN.get(s.type, 'robot_localization has no input for it')}")
+        ros = REGISTRY[s.type].ros
+        if ros is None:
+            notes.append(f"# {s.name} ({s.type}): {REGISTRY[s.type].ros_absent or 'robot_localization has no input for it'}")
             continue
-        family, rows = GIVES[s.type]
-        index = counts.get(family, 0)
-        counts[family] = index + 1
+        index = counts.get(ros.family, 0)
+        counts[ros.family] = index + 1
+        rows = dict(ros.variables)
         flags = {rows[a]: a for a in s.axes if a in rows}
-        inputs.append((family, index, s, flags))
+        inputs.append((ros.family, index, s, flags, ros))
     env = layout.envelope
     out = [f"# robot_localization parameters for {layout.name or layout.source}, written by observa ros export:",
            "# each input fuses what its sensor reads, in the message's frame; rename the topics to your drivers'.",
@@ -67,7 +47,7 @@ def export_text(layout, node: str = "ekf_filter_node") -> str:
     if env.nonholonomic:
         out.append("    # [motion] nonholonomic has no parameter: fuse the wheel odometry's vy and vz (zero, with a "
                    "small covariance) to hold it")  # fmt: skip
-    for family, index, s, flags in inputs:
+    for family, index, s, flags, ros in inputs:
         name = f"{family}{index}"
         out += ["", f"    {name}: {s.name}/data  # {s.type} {s.name}: a {FAMILIES[family][0]}"]
         out += _config(name, family, s, flags)
@@ -75,7 +55,7 @@ def export_text(layout, node: str = "ekf_filter_node") -> str:
             remove = "false" if s.option("gravity_removed") else "true"
             why = "the driver removed it" if s.option("gravity_removed") else "the reading is specific force"
             out.append(f"    {name}_remove_gravitational_acceleration: {remove}  # {why}")
-        if s.bias and s.type in ("orientation", "pose", "barometer"):
+        if s.bias and ros.relative:
             out.append(f"    {name}_relative: true  # an unknown offset: its changes, from the first reading")
     if notes:
         out += ["", *notes]

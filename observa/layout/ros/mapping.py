@@ -35,14 +35,22 @@ from dataclasses import dataclass, field
 
 from observa.layout.ros.params import DIFFERENTIATED, ORIENTATION, POSE, TWIST, TWO_D_FIXED
 
-#: robot_localization's twist variables as a twist's readings.
-TWIST_ROWS = {"vx": "vx", "vy": "vy", "vz": "vz", "vroll": "wx", "vpitch": "wy", "vyaw": "wz"}
-GYRO_ROWS = {"vroll": "x", "vpitch": "y", "vyaw": "z", "roll": "x", "pitch": "y", "yaw": "z"}
-ACCEL_ROWS = {"ax": "x", "ay": "y", "az": "z"}
-ACCEL_POSITION = {"x": "x", "y": "y", "z": "z"}
-#: A noise file's families of variables.
-FAMILY_VARIABLES = {"position": ("x", "y", "z"), "orientation": ORIENTATION, "linear_velocity": ("vx", "vy", "vz"),
-                    "angular_velocity": ("vroll", "vpitch", "vyaw"), "linear_acceleration": ("ax", "ay", "az")}  # fmt: skip
+def kind_for(role: str):
+    """``(name, SensorKind)`` of the kind that stands for ``role`` of a node's
+    inputs (:class:`observa.sensors.kind.RosInput`)."""
+    from observa.sensors import REGISTRY
+
+    found = [(name, k) for name, k in REGISTRY.items() if k.ros is not None and k.ros.role == role]
+    if len(found) != 1:
+        raise LookupError(f"{len(found)} sensor kinds stand for a node's {role}: one should")
+    return found[0]
+
+
+#: A noise file's families of variables, by the ROS messages' field names (pairs: "orientation" is
+#: also the name of a kind, which no module outside it may key a table by).
+FAMILY_VARIABLES = dict((("position", ("x", "y", "z")), ("orientation", ORIENTATION),
+                         ("linear_velocity", ("vx", "vy", "vz")), ("angular_velocity", ("vroll", "vpitch", "vyaw")),
+                         ("linear_acceleration", ("ax", "ay", "az"))))  # fmt: skip
 
 
 @dataclass(frozen=True)
@@ -89,24 +97,22 @@ def plan(node, noise: dict | None = None, links: dict | None = None) -> Plan:
         accel = [v for v in kept if v not in POSE and v not in TWIST]
         sigma = noise.get(i.topic, {})
         where = links.get(i.topic)
-        if pose and i.differential:
-            rates_of_pose = [DIFFERENTIATED[v] for v in pose]
-            if i.family == "imu":
-                parts += _split(i, "gyroscope", "rates", rates_of_pose, GYRO_ROWS, sigma, where, pose)
-            else:
-                parts += _split(i, "twist", "delta", rates_of_pose, TWIST_ROWS, sigma, where, pose)
+
+        def part(role: str, suffix: str, variables: list, sources: list | None = None, relative: bool = False):
+            return _split(i, role, suffix, variables, sigma, where, sources, relative, node)
+
+        if pose and i.differential:  # the node differentiates the pose: rates
+            parts += part("rates" if i.family == "imu" else "twist", "delta", [DIFFERENTIATED[v] for v in pose], pose)
         elif pose and i.family == "imu":
-            parts += _split(i, "orientation", "attitude", pose, None, sigma, where, relative=i.relative, node=node)
+            parts += part("attitude", "attitude", pose, relative=i.relative)
         elif pose and set(pose) <= {"x", "y", "z"} and not i.relative:  # where a point is: a GNSS fix's reading
-            parts += _split(i, "gnss", "position", pose, ACCEL_POSITION, sigma, where)
+            parts += part("position", "position", pose)
         elif pose:
-            parts += _split(i, "pose", "pose", pose, None, sigma, where, relative=i.relative, node=node)
-        if rates and i.family == "imu":
-            parts += _split(i, "gyroscope", "gyro", rates, GYRO_ROWS, sigma, where)
-        elif rates:
-            parts += _split(i, "twist", "twist", rates, TWIST_ROWS, sigma, where)
+            parts += part("pose", "pose", pose, relative=i.relative)
+        if rates:
+            parts += part("rates" if i.family == "imu" else "twist", "rates" if i.family == "imu" else "twist", rates)
         if accel:
-            parts += _split(i, "accelerometer", "accel", accel, ACCEL_ROWS, sigma, where)
+            parts += part("acceleration", "accel", accel)
     table: dict = {"name": node.name}
     walk = acceleration_walk(node)
     if walk is not None:
@@ -120,30 +126,32 @@ def plan(node, noise: dict | None = None, links: dict | None = None) -> Plan:
     return Plan(node.name, table, tuple(parts), tuple(notes))
 
 
-def _split(i, kind: str, suffix: str, variables: list, rows: dict | None, sigma: dict, where,
-           sources: list | None = None, relative: bool = False, node=None) -> list:  # fmt: skip
-    """One sensor per distinct σ among ``variables`` (a layout gives one σ per
-    sensor, or one per family of rows)."""
+def _split(i, role: str, suffix: str, variables: list, sigma: dict, where, sources: list | None, relative: bool,
+           node) -> list:  # fmt: skip
+    """The kind that stands for ``role`` reading ``variables``: one sensor per
+    distinct σ among them (a layout gives one σ per sensor)."""
+    kind, k = kind_for(role)
+    rows = k.ros.row_of()
     sources = sources or variables  # the variables of the message they come from (a differential pose's)
     groups: dict = {}
     for v, source in zip(variables, sources):
         groups.setdefault(sigma.get(source), []).append((v, source))
     out = []
-    for k, (sd, members) in enumerate(groups.items()):
-        name = f"{i.name}_{suffix}" + (f"{k + 1}" if len(groups) > 1 else "")
+    for n, (sd, members) in enumerate(groups.items()):
+        name = f"{i.name}_{suffix}" + (f"{n + 1}" if len(groups) > 1 else "")
         table: dict = {"type": kind, "name": name}
-        if kind in ("pose", "twist", "accelerometer", "gnss"):  # the kinds whose point enters their reading
+        if k.position_required:  # its point enters its reading
             table["position"] = list(where[0]) if where else [0.0, 0.0, 0.0]
-        if where and any(where[1]) and kind != "gnss":  # a fix is in world axes: no mounting
+        if where and any(where[1]) and k.mounted:  # a fix is in world axes: no mounting
             table["rotation"] = list(where[1])
-        table["axes"] = [rows[v] if rows else v for v, _ in members]
+        table["axes"] = [rows[v] for v, _ in members]
         if sd is not None:
             table["noise"] = float(sd)
-        if kind == "accelerometer":
-            table["gravity_removed"] = True
-        if relative:
-            table["relative"] = True
-            table["offset_sigma"] = _start_sigma(node, [s for _, s in members])
+        table.update(dict(k.ros.options))
+        if relative and k.ros.relative:  # its offset: the key that stores the bias, and the one of its prior
+            keys = {key.target: key.name for key in k.keys}
+            table[keys["bias"]] = True
+            table[keys["bias_sigma"]] = _start_sigma(node, [s for _, s in members])
         assumed = () if sd is not None else tuple(s for _, s in members)
         out.append(Part(name, kind, i.name, i.topic, tuple(s for _, s in members), table,
                         i.config_line or i.line, assumed))  # fmt: skip

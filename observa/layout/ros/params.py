@@ -21,27 +21,29 @@ TWO_D_FIXED = ("z", "roll", "pitch", "vz", "vroll", "vpitch", "az")
 DIFFERENTIATED = dict(zip(POSE, TWIST))
 
 #: The input types: the message each reads and the variables it carries.
-FAMILIES = {
-    "odom": ("nav_msgs/Odometry", POSE + TWIST),
-    "pose": ("geometry_msgs/PoseWithCovarianceStamped", POSE),
-    "twist": ("geometry_msgs/TwistWithCovarianceStamped", TWIST),
-    "imu": ("sensor_msgs/Imu", ORIENTATION + ANGULAR_VELOCITY + ACCELERATION),
-}
+#: (Pairs, not a dict literal: two of robot_localization's names are also
+#: names of observa's kinds, which no module outside a kind may key by.)
+FAMILIES = dict((
+    ("odom", ("nav_msgs/Odometry", POSE + TWIST)),
+    ("pose", ("geometry_msgs/PoseWithCovarianceStamped", POSE)),
+    ("twist", ("geometry_msgs/TwistWithCovarianceStamped", TWIST)),
+    ("imu", ("sensor_msgs/Imu", ORIENTATION + ANGULAR_VELOCITY + ACCELERATION)),
+))  # fmt: skip
 
 #: Parameters of an input ``<family>N``, by suffix, with the type read.
-INPUT_SUFFIXES = {
-    "odom": {"_config": "bools", "_queue_size": "int", "_nodelay": "bool", "_differential": "bool",
+INPUT_SUFFIXES = dict((
+    ("odom", {"_config": "bools", "_queue_size": "int", "_nodelay": "bool", "_differential": "bool",
              "_relative": "bool", "_pose_use_child_frame": "bool", "_pose_rejection_threshold": "double",
-             "_twist_rejection_threshold": "double"},
-    "pose": {"_config": "bools", "_queue_size": "int", "_nodelay": "bool", "_differential": "bool",
-             "_relative": "bool", "_rejection_threshold": "double"},
-    "twist": {"_config": "bools", "_queue_size": "int", "_nodelay": "bool", "_rejection_threshold": "double"},
-    "imu": {"_config": "bools", "_queue_size": "int", "_nodelay": "bool", "_differential": "bool",
+             "_twist_rejection_threshold": "double"}),
+    ("pose", {"_config": "bools", "_queue_size": "int", "_nodelay": "bool", "_differential": "bool",
+              "_relative": "bool", "_rejection_threshold": "double"}),
+    ("twist", {"_config": "bools", "_queue_size": "int", "_nodelay": "bool", "_rejection_threshold": "double"}),
+    ("imu", {"_config": "bools", "_queue_size": "int", "_nodelay": "bool", "_differential": "bool",
             "_relative": "bool", "_pose_rejection_threshold": "double", "_twist_rejection_threshold": "double",
             "_linear_acceleration_rejection_threshold": "double",
             "_angular_velocity_rejection_threshold": "double",
-            "_remove_gravitational_acceleration": "bool"},
-}  # fmt: skip
+            "_remove_gravitational_acceleration": "bool"}),
+))  # fmt: skip
 
 #: The node's own parameters and the type each is read as.
 NODE_PARAMS = {
@@ -76,3 +78,6 @@ DEFAULTS = {"frequency": 30.0, "two_d_mode": False, "gravitational_acceleration"
 INITIAL_COVARIANCE_DEFAULT = 1e-9
 #: ``process_noise_covariance``'s default diagonal (``filter_base.cpp``), per second.
 PROCESS_NOISE_DEFAULT = (0.05, 0.05, 0.06, 0.03, 0.03, 0.06, 0.025, 0.025, 0.04, 0.01, 0.01, 0.02, 0.01, 0.01, 0.015)
+#: The SI unit of each variable.
+UNITS = {**dict.fromkeys(POSITION, "m"), **dict.fromkeys(ORIENTATION, "rad"), **dict.fromkeys(LINEAR_VELOCITY, "m/s"),
+         **dict.fromkeys(ANGULAR_VELOCITY, "rad/s"), **dict.fromkeys(ACCELERATION, "m/s²")}  # fmt: skip
