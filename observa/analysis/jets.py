@@ -154,7 +154,12 @@ def reading_jets(model: PhysicalModel, x: np.ndarray, inputs: np.ndarray, order:
         xs = _state_series(m)
         for s in model.nonlinear:
             z = np.asarray(REGISTRY[s.type].reading(s, model.layout, xs), dtype=object)
-            parts.append(coefficients(z[REGISTRY[s.type].columns(s)], order))
+            c = coefficients(z[REGISTRY[s.type].columns(s)], order)
+            if s.name in model.offsets:  # its constant offsets (a relative orientation's), states of their own
+                span = model.offsets[s.name]
+                c = np.broadcast_to(c, (c.shape[0], c.shape[1], m["columns"])).copy()
+                c[:, 0] += m["biases"][span.start - 18 : span.stop - 18]
+            parts.append(c)
     Y = np.concatenate(parts, axis=0) if parts else np.zeros((0, order + 1, m["columns"]), complex)
     return Y[:, :, 0].real, Y.imag / STEP
 

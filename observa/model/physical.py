@@ -76,6 +76,18 @@ class PhysicalModel:
         emitted = tuple(s for s in self.emission.states if s.startswith("b_"))
         return emitted + tuple(bias_state(s.name, a) for s in self.nonlinear if s.bias for a in s.axes)
 
+    @cached_property
+    def offsets(self) -> dict:
+        """``{sensor name: slice of the states}``: where each non-linear
+        kind's offsets (a ``relative`` orientation or pose) sit; its readings
+        are its ``h(x)`` plus them."""
+        out, start = {}, 18 + len(self.biases) - sum(len(s.axes) for s in self.nonlinear if s.bias)
+        for s in self.nonlinear:
+            if s.bias:
+                out[s.name] = slice(start, start + len(s.axes))
+                start += len(s.axes)
+        return out
+
     @property
     def states(self) -> tuple:
         return KINEMATIC + self.biases
@@ -132,17 +144,15 @@ class PhysicalModel:
         if not self.nonlinear:
             return h, H
         parts, jacobians = [h], [H]
-        offset = 18 + len(self.biases) - sum(len(s.axes) for s in self.nonlinear if s.bias)
         for s in self.nonlinear:
             z, J = reading_and_jacobian(s, self.layout, x[:18])
             rows = REGISTRY[s.type].columns(s)
             full = np.zeros((len(rows), len(self.states)))
             full[:, :18] = np.asarray(J, float)[rows]
             z = np.asarray(z, float)[rows]
-            if s.bias:  # reading + its constant offset
-                z = z + x[offset : offset + len(rows)]
-                full[:, offset : offset + len(rows)] = np.eye(len(rows))
-                offset += len(rows)
+            if s.name in self.offsets:  # reading + its constant offset
+                z = z + x[self.offsets[s.name]]
+                full[:, self.offsets[s.name]] = np.eye(len(rows))
             parts.append(z)
             jacobians.append(full)
         return np.concatenate(parts), np.vstack(jacobians)

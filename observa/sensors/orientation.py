@@ -46,12 +46,13 @@ OFFSET_SIGMA = Key("offset_sigma", "number", "σ of that offset at the start, th
 
 def atan2(y, x):
     """``arctan2`` that also takes complex numbers (complex steps): the
-    branch is chosen by the real parts, the value is analytic.
+    branch is chosen by the real parts, the value is analytic; a Taylor
+    series (the dynamic view's jets) is its own.
 
     >>> bool(abs(atan2(-1.0 + 0j, -1.0 + 0j).real - np.arctan2(-1.0, -1.0)) < 1e-15)
     True
     """
-    if not (np.iscomplexobj(y) or np.iscomplexobj(x)):
+    if not (isinstance(y, (complex, np.complexfloating)) or isinstance(x, (complex, np.complexfloating))):
         return np.arctan2(y, x)
     xr, yr = np.real(x), np.real(y)
     if xr > 0:
@@ -62,11 +63,14 @@ def atan2(y, x):
 
 
 def angles(S) -> np.ndarray:
-    """Z-Y-X angles of one rotation matrix ``S`` (complex-safe)."""
-    if not np.iscomplexobj(S):
+    """Z-Y-X angles of one rotation matrix ``S``: floats quickly, and written
+    with arc tangents and a root only, so that complex steps and Taylor
+    series go through (``pitch = atan2(-S31, sqrt(S32² + S33²))``)."""
+    if S.dtype.kind == "f":
         return np.array([math.atan2(S[2, 1], S[2, 2]), -math.asin(min(1.0, max(-1.0, S[2, 0]))),
                          math.atan2(S[1, 0], S[0, 0])])  # fmt: skip
-    return np.array([atan2(S[2, 1], S[2, 2]), -np.arcsin(S[2, 0]), atan2(S[1, 0], S[0, 0])])
+    pitch = atan2(-S[2, 0], np.sqrt(S[2, 1] * S[2, 1] + S[2, 2] * S[2, 2]))
+    return np.array([atan2(S[2, 1], S[2, 2]), pitch, atan2(S[1, 0], S[0, 0])], dtype=S.dtype)
 
 
 @lru_cache(maxsize=256)
@@ -78,10 +82,11 @@ def mount(rotation: tuple) -> np.ndarray:
 
 
 def attitude(x) -> np.ndarray:
-    """``R(roll, pitch, yaw)`` of the kinematic states: complex-safe, and quick for floats."""
-    if np.iscomplexobj(x):
-        return rotation_zyx_array(x[9], x[10], x[11])
-    return rotation_zyx_rad(float(x[9]), float(x[10]), float(x[11]))
+    """``R(roll, pitch, yaw)`` of the kinematic states: quick for floats, and
+    complex steps and Taylor series (object arrays) through numpy."""
+    if np.asarray(x).dtype.kind == "f":
+        return rotation_zyx_rad(float(x[9]), float(x[10]), float(x[11]))
+    return rotation_zyx_array(x[9], x[10], x[11])
 
 
 def reading(sensor, layout, x):

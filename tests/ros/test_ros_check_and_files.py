@@ -104,6 +104,7 @@ def test_export_fuses_what_each_sensor_gives_and_reads_back(tmp_path):
                     "z has 4 absolute sources (pose0, pose1, pose2, pose3), none differential"]  # fmt: skip
     inputs = {i.name: i.fuses for i in cfg.nodes[0].inputs}
     assert inputs["imu4"] == ("vroll", "vpitch", "vyaw") and inputs["pose0"] == ("z",)
-    # robot_localization subtracts gravity from the accelerometers: without an AHRS nothing holds roll
+    # robot_localization subtracts gravity from the accelerometers, so they no longer give tilt at rest; only
+    # while the body accelerates does the depth's vertical acceleration, against the body's, tell the tilt
     got = json.loads(run_cli("ros", str(path), "--duration", "2", "--json").stdout)["nodes"][0]["variables"]
-    assert got["roll"]["verdict"] == "drifting" and got["z"]["verdict"] == "bounded"
+    assert got["roll"]["verdict"] == "with_motion" and got["z"]["verdict"] == "bounded"
