@@ -6,7 +6,6 @@ from __future__ import annotations
 
 import math
 
-from observa.layout.ros.params import UNITS  # noqa: F401  (the unit of each variable, as the JSON gives σ)
 
 
 def _number(v):
@@ -14,6 +13,8 @@ def _number(v):
 
 
 def ros_json(r) -> dict:
+    from observa.layout.ros.params import UNITS  # inside: the command's spec imports this module for --help
+
     return {
         "file": r.source,
         "ros": r.ros,
