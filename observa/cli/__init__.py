@@ -20,6 +20,7 @@ from observa import __version__
 from observa.cli import deps, matrix, minimum, rank, resolve, schema, sensors, sigma, verify
 from observa.cli import check
 from observa.cli import suggest
+from observa.cli import report
 
 EXIT_BUG = 70  # EX_SOFTWARE: anything we did not mean to raise
 
@@ -44,6 +45,7 @@ for _command in (
     sigma.sigma,
     suggest.suggest,
     check.check,
+    report.report,
     minimum.minimum,
     matrix.matrix,
     resolve.resolve,

@@ -32,6 +32,7 @@ COMMANDS = (
     "resolve",
     "suggest",
     "check",
+    "report",
 )
 
 
@@ -376,6 +377,12 @@ def suggest_json(s) -> dict:
     }
 
 
+def _report(r, **context) -> dict:
+    from observa.report.review import review_json
+
+    return review_json(r, **context)
+
+
 _BUILDERS = {
     "rank": _rank,
     "sigma": sigma_json,
@@ -387,4 +394,5 @@ _BUILDERS = {
     "resolve": resolve_json,
     "suggest": suggest_json,
     "check": check_json,
+    "report": _report,
 }

@@ -1,0 +1,169 @@
+"""``observa report``: one self-contained HTML page for a design review."""
+
+from __future__ import annotations
+
+import click
+
+from observa.cli.options import MOTIONS, UsageError, json_option, layout_argument, load_checked
+
+
+def made_at() -> str:
+    """Now, in UTC, to the second; ``SOURCE_DATE_EPOCH`` when set (a
+    reproducible build: the same page byte for byte)."""
+    import os
+    from datetime import datetime, timezone
+
+    epoch = os.environ.get("SOURCE_DATE_EPOCH", "").strip()
+    when = datetime.fromtimestamp(int(epoch), timezone.utc) if epoch.isdigit() else datetime.now(timezone.utc)
+    return when.isoformat(timespec="seconds")
+
+
+def command_text(ctx: click.Context) -> str:
+    """The command that made the page: the arguments given, in the command's order."""
+    import shlex
+
+    words = []
+    for param in ctx.command.params:
+        value = ctx.params.get(param.name)
+        if ctx.get_parameter_source(param.name) is click.core.ParameterSource.DEFAULT or value is None:
+            continue
+        if isinstance(param, click.Argument):
+            words.append(str(value))
+        elif param.is_flag:
+            words += [param.opts[0]] if value else []
+        else:
+            words += [param.opts[0], str(value)]
+    return "observa report " + shlex.join(words)
+
+
+def writable(path: str, flag: str) -> None:
+    """Before any analysis: ``path`` is a file that can be made (its folder
+    exists, it is not a folder itself)."""
+    from pathlib import Path
+
+    target = Path(path)
+    if target.is_dir():
+        raise UsageError(f"{flag} {path}: is a folder; give a file name")
+    folder = target.resolve().parent
+    if not folder.is_dir():
+        raise UsageError(f"{flag} {path}: no folder {folder}")
+
+
+def write_atomically(path: str, flag: str, write) -> None:
+    """``write(temporary path)``, then the temporary file renamed onto
+    ``path``: a failure leaves no half-written file (and an older one as it
+    was)."""
+    import os
+    import tempfile
+    from pathlib import Path
+
+    from observa.errors import InputError
+
+    target = Path(path)
+    temporary = None
+    try:
+        fd, temporary = tempfile.mkstemp(prefix=".observa-", suffix=target.suffix, dir=target.resolve().parent)
+        os.close(fd)
+        write(temporary)
+        os.replace(temporary, target)
+    except (OSError, InputError) as exc:
+        if temporary is not None and os.path.exists(temporary):
+            os.unlink(temporary)
+        reason = exc.strerror if isinstance(exc, OSError) and exc.strerror else str(exc).removeprefix(f"{temporary}: ")
+        raise UsageError(f"{flag} {path}: cannot write it ({reason})") from None
+
+
+@click.command()
+@layout_argument
+@click.option("-o", "--output", default=None, metavar="FILE.html", help="Write the page to FILE.html.")
+@click.option("--png", "png", default=None, metavar="FILE.png",
+              help="Write the layout from three sides to FILE.png (matplotlib).")
+@click.option("--duration", type=click.FloatRange(min=0), default=60.0, show_default=True,
+              help="Seconds of simulated motion for σ over time and the filter run (0: neither).")
+@click.option("--motion", type=click.Choice(MOTIONS), default=None,
+              help="The simulated trajectory  [default: [requirements].motion, else still for a sensor that "
+                   "holds only at rest, else excite].")
+@click.option("--rate", type=click.FloatRange(min=0, min_open=True), default=None,
+              help="Samples per second  [default: the layout's [model] rate, 100 Hz unless set].")
+@click.option("--seed", type=int, default=0, show_default=True, help="Seed of the operating point and the motion.")
+@click.option("--suggest", "kind", default=None, metavar="TYPE",
+              help="Also where observa suggest --add TYPE would put sensors of TYPE (local view; needs [mounting]).")
+@click.option("--open", "open_page", is_flag=True, help="Open the page in the web browser once written.")
+@json_option
+def report(layout: str, output: str | None, png: str | None, duration: float, motion: str | None,
+           rate: float | None, seed: int, kind: str | None, open_page: bool, as_json: bool) -> int:  # fmt: skip
+    """One self-contained HTML page for a design review: the layout in 3-D,
+    the verdicts of every view, σ over time, a filter run, the requirements
+    and what each sensor brings.  It works offline, from a file.
+
+    \b
+    Examples:
+        observa report layouts/robosub.toml -o review.html
+        observa report layouts/depth3_box.toml -o review.html --suggest depth --duration 20
+        observa report layouts/robosub.toml --png layout.png
+    """
+    import math
+    import sys
+
+    from observa.errors import InputError
+
+    if not (output or png or as_json):
+        raise UsageError("give -o FILE.html (the page), --png FILE.png (the picture) or --json")
+    if open_page and not output:
+        raise UsageError("--open: opens the page of -o FILE.html; give -o too")
+    if not math.isfinite(duration):
+        raise UsageError(f"--duration {duration}: not a finite number")
+    if output:
+        from observa.render.html import require
+
+        try:
+            require()
+        except InputError as exc:
+            raise UsageError(f"observa report -o {exc}") from None
+        writable(output, "-o")
+    if png:
+        from observa.render.plot import pyplot
+
+        try:
+            pyplot()
+        except InputError as exc:
+            raise UsageError(f"--png {str(exc).removeprefix('--plot ')}") from None
+        writable(png, "--png")
+    lay = load_checked(layout)
+    from observa.analysis.review import ReviewInputError, default_motion, review
+
+    motion = motion or default_motion(lay)
+    rate = rate or lay.rate
+    try:
+        r = review(lay, duration=duration, motion=motion, rate=rate, seed=seed, suggest=kind,
+                   simulate=bool(output or as_json))  # fmt: skip
+    except ReviewInputError as exc:
+        flags = {"run": f"--duration {duration:g} at --rate {rate:g}, --motion {motion}", "suggest": f"--suggest {kind}"}
+        raise UsageError(f"{flags[exc.about]}: {exc}") from None
+    import hashlib
+    from pathlib import Path
+
+    from observa.report import to_json
+
+    data = to_json("report", r, invocation=command_text(click.get_current_context()), date=made_at(),
+                   sha256=hashlib.sha256(Path(layout).read_bytes()).hexdigest())  # fmt: skip
+    if output:
+        from observa.render.html import report_page
+
+        page = report_page(data)
+        write_atomically(output, "-o", lambda path: Path(path).write_text(page, encoding="utf-8"))
+        sys.stderr.write(f"observa: report written to {output} ({len(page.encode()) / 1e6:.1f} MB)\n")
+    if png:
+        from observa.render.picture import picture
+
+        write_atomically(png, "--png", lambda path: picture(data, path))
+        sys.stderr.write(f"observa: picture written to {png}\n")
+    if as_json:
+        from observa.render.terminal import print_json
+
+        print_json(data)
+    if open_page:
+        import webbrowser
+
+        webbrowser.open(Path(output).resolve().as_uri())
+    return 0

@@ -1,0 +1,68 @@
+"""``observa report --png``: the layout from three sides (matplotlib, the
+``plot`` extra), for READMEs and papers: the same drawing as the page's
+3-D view, from the same data (:mod:`observa.report.review`)."""
+
+from __future__ import annotations
+
+import numpy as np
+
+from observa.render.figures import ADDED_COLOUR, AXIS_COLOURS, FAILURE_COLOUR, FAR, SENSOR_COLOUR, WORLD_COLOUR, failing
+
+#: (title, horizontal axis, vertical axis) of each panel, in body axes.
+SIDES = (("from above", 0, 1), ("from the right side", 0, 2), ("from the front", 1, 2))
+
+
+def picture(data: dict, path: str) -> None:
+    """The layout of ``data`` (``observa report --json``) seen from above,
+    the side and the front, saved to ``path``."""
+    from observa.render.plot import pyplot, save
+
+    plt = pyplot()
+    g = data["geometry"]
+    scale, frd = g["extent"], g["frame"] == "FRD"
+    names = "xyz"
+    words = ({"x": "x forward", "y": "y right", "z": "z down"} if frd
+             else {"x": "x forward", "y": "y left", "z": "z up"})  # fmt: skip
+    down = failing(data)
+    near = [(s, w) for s in g["sensors"] + g["added"] for w in s["world"]
+            if np.linalg.norm(w["point"]) <= FAR * scale]  # fmt: skip
+    fig, axes = plt.subplots(1, 3, figsize=(12, 4.2))
+    for ax, (title, i, j) in zip(axes, SIDES):
+        for axis, colour in AXIS_COLOURS.items():  # the body frame
+            k = names.index(axis)
+            if k in (i, j):
+                end = np.zeros(3)
+                end[k] = 0.45 * scale
+                ax.annotate("", xy=(end[i], end[j]), xytext=(0, 0),
+                            arrowprops=dict(arrowstyle="-|>", color=colour, lw=2))  # fmt: skip
+                ax.text(end[i], end[j], f" {words[axis]}", color=colour, fontsize=8)
+        for group, colour, marker in ((g["sensors"], SENSOR_COLOUR, "o"), (g["added"], ADDED_COLOUR, "D")):
+            for s in group:
+                p = np.array(s["position"])
+                for a in s["axes"]:
+                    tip = p + 0.18 * scale * np.array(a["direction"])
+                    ax.plot([p[i], tip[i]], [p[j], tip[j]], color=AXIS_COLOURS[a["axis"]] if colour == SENSOR_COLOUR
+                            else colour, lw=1.2)  # fmt: skip
+                ax.plot(p[i], p[j], marker, color=colour, ms=6, zorder=3)
+                if s["name"] in down:
+                    ax.plot(p[i], p[j], "o", mfc="none", mec=FAILURE_COLOUR, ms=13, mew=2, zorder=4)
+        for s, w in near:
+            ax.plot(w["point"][i], w["point"][j], "s", color=WORLD_COLOUR, ms=5)
+            ax.plot([s["position"][i], w["point"][i]], [s["position"][j], w["point"][j]], "--", color=WORLD_COLOUR,
+                    lw=0.6)  # fmt: skip
+        if g["box"] is not None:
+            lo, hi = g["box"]["min"], g["box"]["max"]
+            ax.add_patch(plt.Rectangle((lo[i], lo[j]), hi[i] - lo[i], hi[j] - lo[j], fill=False, ec="0.55", lw=1))
+        for q in g["points"]:
+            ax.plot(q[i], q[j], "+", color="0.55", ms=5)
+        ax.set_aspect("equal", adjustable="datalim")
+        ax.set_title(title, fontsize=10)
+        ax.set_xlabel(f"{names[i]} (m)")
+        ax.set_ylabel(f"{names[j]} (m)")
+        ax.grid(True, lw=0.4, color="0.9")
+        if frd:  # drawn upright, as an FLU body: y (right) and z (down) run the other way
+            ax.invert_yaxis()
+            if i == 1:
+                ax.invert_xaxis()
+    fig.suptitle(f"{data['layout']} ({g['frame']})", fontsize=11)
+    save(fig, path)
