@@ -7,7 +7,7 @@ import click
 from observa.cli.options import VIEWS, UsageError
 from observa.vocabulary import CHECK_TOLERANCE
 
-FORMATS = ("text", "json", "junit", "github", "markdown", "sarif")
+FORMATS = ("text", "json", "junit", "github", "markdown", "sarif", "html")
 GLOB = set("*?[")
 
 
@@ -132,9 +132,10 @@ def load(paths: list, require: tuple | None, view: str | None):
                    "dynamic: over a window of time under the motion model.")
 @click.option("--format", "fmt", type=click.Choice(FORMATS), default="text", show_default=True,
               help="text; json (the contract keys); junit (a testcase per layout and requirement); github "
-                   "(workflow annotations at the TOML line); markdown (a pull-request comment); sarif.")
+                   "(workflow annotations at the TOML line); markdown (a pull-request comment); sarif; html (one "
+                   "page, a section per layout: a CI artefact).")
 @click.option("--json", "as_json", is_flag=True, help="The same as --format json.")
-@click.option("--output", "output", default=None, metavar="FILE", help="Write the report to FILE, not stdout.")
+@click.option("-o", "--output", "output", default=None, metavar="FILE", help="Write the report to FILE, not stdout.")
 @click.option("--baseline", default=None, metavar="FILE",
               help="Compare with a stored result; a regression fails (a state observable before and not now, "
                    "a σ worse by more than --tolerance).")
@@ -163,6 +164,7 @@ def check(layouts: tuple, require: str | None, view: str | None, fmt: str, as_js
         observa check layouts --require roll,pitch --format github
         observa check layouts --require p_z --baseline base.json --update-baseline
         observa check layouts --require p_z --format markdown --output comment.md
+        observa check examples/ci --format html -o report.html
     (--diff origin/main: only what a pull request changed; docs/ci.md)
     """
     from observa.errors import LayoutError
@@ -175,6 +177,14 @@ def check(layouts: tuple, require: str | None, view: str | None, fmt: str, as_js
         raise UsageError("--update-baseline: give --baseline FILE to write")
     if ref is not None and baseline:
         raise UsageError("--diff and --baseline: compare with one of them")
+    if fmt == "html":  # before any work: the page needs Jinja2
+        from observa.errors import InputError
+        from observa.render import html
+
+        try:
+            html.require(plotly=False)
+        except InputError as exc:
+            raise UsageError(f"--format html {exc}") from None
     paths, problems = gather(layouts)
     jobs_, texts, more = load(paths, parse_states(require) if require is not None else None, view)
     problems += more
@@ -305,13 +315,23 @@ def _emit(run, fmt: str, output: str | None, texts: dict, quiet: bool) -> None:
         from observa.render import ci
         from observa.render.check import render_markdown
 
-        renderer = {"junit": ci.junit, "github": ci.github, "sarif": ci.sarif, "markdown": render_markdown}[fmt]
+        renderer = {"junit": ci.junit, "github": ci.github, "sarif": ci.sarif, "markdown": render_markdown,
+                    "html": _html}[fmt]  # fmt: skip
         text = renderer(run, texts)
     if output is None:
         sys.stdout.write(text)
     else:
         _write(output, text)
         sys.stderr.write(f"observa: {fmt} report written to {output}\n")
+
+
+def _html(run, texts: dict) -> str:
+    from observa.cli.options import command_text, made_at
+    from observa.render.check import headline
+    from observa.render.html import check_page
+    from observa.report import to_json
+
+    return check_page(to_json("check", run), headline(run), command_text(click.get_current_context()), made_at())
 
 
 def _write(path: str, text: str) -> None:

@@ -146,3 +146,72 @@ def parse_at(text: str | None, states: tuple) -> dict:
         return check_point(out, states)
     except InputError as exc:
         raise UsageError("--at " + str(exc).removeprefix("operating point ")) from None
+
+
+def made_at() -> str:
+    """Now, in UTC, to the second; ``SOURCE_DATE_EPOCH`` when set (a
+    reproducible build: the same page byte for byte)."""
+    import os
+    from datetime import datetime, timezone
+
+    epoch = os.environ.get("SOURCE_DATE_EPOCH", "").strip()
+    when = datetime.fromtimestamp(int(epoch), timezone.utc) if epoch.isdigit() else datetime.now(timezone.utc)
+    return when.isoformat(timespec="seconds")
+
+
+def command_text(ctx: click.Context) -> str:
+    """The command that made a file, as it could be typed again: the
+    arguments given, in the command's own order (a page says what made it)."""
+    import shlex
+
+    words = []
+    for param in ctx.command.params:
+        value = ctx.params.get(param.name)
+        if ctx.get_parameter_source(param.name) is click.core.ParameterSource.DEFAULT or value is None:
+            continue
+        values = list(value) if isinstance(value, (tuple, list)) else [value]
+        if isinstance(param, click.Argument):
+            words += [str(v) for v in values]
+        elif getattr(param, "is_flag", False):
+            words += [param.opts[-1]] if value else []
+        else:
+            for v in values:
+                words += [param.opts[-1], str(v)]
+    return shlex.join([*ctx.command_path.split(), *words])
+
+
+def writable(path: str, flag: str) -> None:
+    """Before any analysis: ``path`` is a file that can be made (its folder
+    exists, it is not a folder itself)."""
+    from pathlib import Path
+
+    target = Path(path)
+    if target.is_dir():
+        raise UsageError(f"{flag} {path}: is a folder; give a file name")
+    folder = target.resolve().parent
+    if not folder.is_dir():
+        raise UsageError(f"{flag} {path}: no folder {folder}")
+
+
+def write_atomically(path: str, flag: str, write) -> None:
+    """``write(temporary path)``, then the temporary file renamed onto
+    ``path``: a failure leaves no half-written file (and an older one as it
+    was)."""
+    import os
+    import tempfile
+    from pathlib import Path
+
+    from observa.errors import InputError
+
+    target = Path(path)
+    temporary = None
+    try:
+        fd, temporary = tempfile.mkstemp(prefix=".observa-", suffix=target.suffix, dir=target.resolve().parent)
+        os.close(fd)
+        write(temporary)
+        os.replace(temporary, target)
+    except (OSError, InputError) as exc:
+        if temporary is not None and os.path.exists(temporary):
+            os.unlink(temporary)
+        reason = exc.strerror if isinstance(exc, OSError) and exc.strerror else str(exc).removeprefix(f"{temporary}: ")
+        raise UsageError(f"{flag} {path}: cannot write it ({reason})") from None

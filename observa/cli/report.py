@@ -4,73 +4,17 @@ from __future__ import annotations
 
 import click
 
-from observa.cli.options import MOTIONS, UsageError, json_option, layout_argument, load_checked
-
-
-def made_at() -> str:
-    """Now, in UTC, to the second; ``SOURCE_DATE_EPOCH`` when set (a
-    reproducible build: the same page byte for byte)."""
-    import os
-    from datetime import datetime, timezone
-
-    epoch = os.environ.get("SOURCE_DATE_EPOCH", "").strip()
-    when = datetime.fromtimestamp(int(epoch), timezone.utc) if epoch.isdigit() else datetime.now(timezone.utc)
-    return when.isoformat(timespec="seconds")
-
-
-def command_text(ctx: click.Context) -> str:
-    """The command that made the page: the arguments given, in the command's order."""
-    import shlex
-
-    words = []
-    for param in ctx.command.params:
-        value = ctx.params.get(param.name)
-        if ctx.get_parameter_source(param.name) is click.core.ParameterSource.DEFAULT or value is None:
-            continue
-        if isinstance(param, click.Argument):
-            words.append(str(value))
-        elif param.is_flag:
-            words += [param.opts[0]] if value else []
-        else:
-            words += [param.opts[0], str(value)]
-    return "observa report " + shlex.join(words)
-
-
-def writable(path: str, flag: str) -> None:
-    """Before any analysis: ``path`` is a file that can be made (its folder
-    exists, it is not a folder itself)."""
-    from pathlib import Path
-
-    target = Path(path)
-    if target.is_dir():
-        raise UsageError(f"{flag} {path}: is a folder; give a file name")
-    folder = target.resolve().parent
-    if not folder.is_dir():
-        raise UsageError(f"{flag} {path}: no folder {folder}")
-
-
-def write_atomically(path: str, flag: str, write) -> None:
-    """``write(temporary path)``, then the temporary file renamed onto
-    ``path``: a failure leaves no half-written file (and an older one as it
-    was)."""
-    import os
-    import tempfile
-    from pathlib import Path
-
-    from observa.errors import InputError
-
-    target = Path(path)
-    temporary = None
-    try:
-        fd, temporary = tempfile.mkstemp(prefix=".observa-", suffix=target.suffix, dir=target.resolve().parent)
-        os.close(fd)
-        write(temporary)
-        os.replace(temporary, target)
-    except (OSError, InputError) as exc:
-        if temporary is not None and os.path.exists(temporary):
-            os.unlink(temporary)
-        reason = exc.strerror if isinstance(exc, OSError) and exc.strerror else str(exc).removeprefix(f"{temporary}: ")
-        raise UsageError(f"{flag} {path}: cannot write it ({reason})") from None
+from observa.cli.options import (
+    MOTIONS,
+    UsageError,
+    command_text,
+    json_option,
+    layout_argument,
+    load_checked,
+    made_at,
+    writable,
+    write_atomically,
+)  # fmt: skip
 
 
 @click.command()

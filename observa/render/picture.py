@@ -6,7 +6,18 @@ from __future__ import annotations
 
 import numpy as np
 
-from observa.render.figures import ADDED_COLOUR, AXIS_COLOURS, FAILURE_COLOUR, FAR, SENSOR_COLOUR, WORLD_COLOUR, failing
+from observa.render.figures import (
+    ADDED_COLOUR,
+    AXIS_COLOURS,
+    BODY_AXIS,
+    FAILURE_COLOUR,
+    FAR,
+    SENSOR_AXIS,
+    SENSOR_COLOUR,
+    WORLD_COLOUR,
+    failing,
+    frame_words,
+)  # fmt: skip
 
 #: (title, horizontal axis, vertical axis) of each panel, in body axes.
 SIDES = (("from above", 0, 1), ("from the right side", 0, 2), ("from the front", 1, 2))
@@ -21,8 +32,7 @@ def picture(data: dict, path: str) -> None:
     g = data["geometry"]
     scale, frd = g["extent"], g["frame"] == "FRD"
     names = "xyz"
-    words = ({"x": "x forward", "y": "y right", "z": "z down"} if frd
-             else {"x": "x forward", "y": "y left", "z": "z up"})  # fmt: skip
+    words = frame_words(g["frame"])
     down = failing(data)
     near = [(s, w) for s in g["sensors"] + g["added"] for w in s["world"]
             if np.linalg.norm(w["point"]) <= FAR * scale]  # fmt: skip
@@ -32,7 +42,7 @@ def picture(data: dict, path: str) -> None:
             k = names.index(axis)
             if k in (i, j):
                 end = np.zeros(3)
-                end[k] = 0.45 * scale
+                end[k] = BODY_AXIS * scale
                 ax.annotate("", xy=(end[i], end[j]), xytext=(0, 0),
                             arrowprops=dict(arrowstyle="-|>", color=colour, lw=2))  # fmt: skip
                 ax.text(end[i], end[j], f" {words[axis]}", color=colour, fontsize=8)
@@ -40,7 +50,7 @@ def picture(data: dict, path: str) -> None:
             for s in group:
                 p = np.array(s["position"])
                 for a in s["axes"]:
-                    tip = p + 0.18 * scale * np.array(a["direction"])
+                    tip = p + SENSOR_AXIS * scale * np.array(a["direction"])
                     ax.plot([p[i], tip[i]], [p[j], tip[j]], color=AXIS_COLOURS[a["axis"]] if colour == SENSOR_COLOUR
                             else colour, lw=1.2)  # fmt: skip
                 ax.plot(p[i], p[j], marker, color=colour, ms=6, zorder=3)

@@ -34,6 +34,7 @@ CONTRACT = {
     "resolve": ("sensors",),
     "check": ("layouts", "passed"),
     "suggest": ("feasible", "helpful_types", "added", "removable", "before", "after", "criterion", "bound_gap"),
+    "report": ("layout", "views", "geometry"),  # SPEC names the page's parts, not JSON keys: the page's own
 }
 
 
@@ -172,6 +173,7 @@ CASES = {
     "resolve": ("resolve", "robosub"),
     "check": ("check", "robosub", "--require", "p_z,roll"),
     "suggest": ("suggest", "depth3_box", "--add", "depth", "--view", "emission"),
+    "report": ("report", "depth3", "--duration", "0"),
 }
 
 
