@@ -142,13 +142,16 @@ def review(layout: Layout, *, duration: float = 60.0, motion: str | None = None,
     out everything but the geometry, the check and the suggestion (a
     picture).  Refuses a run that cannot be made before any analysis.
 
+    A gyroscope reads the rates; one field direction fixes two of the three
+    angles, none on its own:
+
     >>> from observa.layout import layout_from_dict
     >>> lay = layout_from_dict({"sensors": [{"type": "gyroscope", "name": "g"}, {"type": "magnetometer", "name": "m"}]})
     >>> r = review(lay, duration=0)
     >>> r.views["local"].observable
-    ('roll', 'pitch', 'yaw', 'w_x', 'w_y', 'w_z')
+    ('w_x', 'w_y', 'w_z')
     >>> [(b.name, b.lost["local"]) for b in r.brought]
-    [('g', ('w_x', 'w_y', 'w_z')), ('m', ('roll', 'pitch', 'yaw'))]
+    [('g', ('w_x', 'w_y', 'w_z')), ('m', ())]
     """
     from observa.analysis.views import VIEWS
 

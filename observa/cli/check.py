@@ -164,7 +164,7 @@ def check(layouts: tuple, require: str | None, view: str | None, fmt: str, as_js
         observa check layouts --require roll,pitch --format github
         observa check layouts --require p_z --baseline base.json --update-baseline
         observa check layouts --require p_z --format markdown --output comment.md
-        observa check examples/ci --format html -o report.html
+        observa check layouts --require roll,pitch --format html -o report.html
     (--diff origin/main: only what a pull request changed; docs/ci.md)
     """
     from observa.errors import LayoutError

@@ -42,9 +42,8 @@ def report(layout: str, output: str | None, png: str | None, duration: float, mo
 
     \b
     Examples:
-        observa report layouts/robosub.toml -o review.html
-        observa report layouts/depth3_box.toml -o review.html --suggest depth --duration 20
-        observa report layouts/robosub.toml --png layout.png
+        observa report layouts/robosub.toml -o review.html --duration 10
+        observa report layouts/depth3_box.toml --png layout.png --suggest depth
     """
     import math
     import sys
