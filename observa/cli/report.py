@@ -4,6 +4,9 @@ from __future__ import annotations
 
 import click
 
+from observa.cli.commands import Command
+from observa.report.review import review_json
+
 from observa.cli.options import (
     MOTIONS,
     UsageError,
@@ -86,10 +89,8 @@ def report(layout: str, output: str | None, png: str | None, duration: float, mo
     import hashlib
     from pathlib import Path
 
-    from observa.report import to_json
-
-    data = to_json("report", r, invocation=command_text(click.get_current_context()), date=made_at(),
-                   sha256=hashlib.sha256(Path(layout).read_bytes()).hexdigest())  # fmt: skip
+    data = review_json(r, invocation=command_text(click.get_current_context()), date=made_at(),
+                       sha256=hashlib.sha256(Path(layout).read_bytes()).hexdigest())  # fmt: skip
     if output:
         from observa.render.html import report_page
 
@@ -110,3 +111,13 @@ def report(layout: str, output: str | None, png: str | None, duration: float, mo
 
         webbrowser.open(Path(output).resolve().as_uri())
     return 0
+
+
+SPEC = Command(
+    report,
+    review_json,
+    contract=("layout", "views", "geometry"),  # SPEC names the page's parts; the data's keys are these
+    examples=(("layouts/depth3_box.toml", "--duration", "0"), ("layouts/depth4.toml", "--duration", "1", "--rate", "20")),
+    values={"--output": "{tmp}/review.html", "--png": "{tmp}/layout.png", "--duration": "1", "--rate": "20",
+            "--seed": "1", "--suggest": "depth", "--motion": "still"},
+)

@@ -2,7 +2,7 @@
 only input.
 
 Each part is the ``--json`` of the command that owns it, built by that
-command's own builder (:func:`observa.report.to_json`): ``views.V`` is
+command's own builder (:mod:`observa.report`): ``views.V`` is
 ``observa rank --view V --sigma --json``, ``check`` one layout of
 ``observa check --json``, ``spare`` ``observa minimum LAYOUT --json``,
 ``deps`` ``observa deps --json``, ``suggestion`` ``observa suggest --add
@@ -15,8 +15,6 @@ filter's error and σ per state at at most :data:`VERIFY_SAMPLES` times.
 from __future__ import annotations
 
 import math
-
-import numpy as np
 
 #: Times of the bound over time kept for the page (log-spaced, the last among them).
 SIGMA_SAMPLES = 100
@@ -31,6 +29,8 @@ def log_spaced(count: int, limit: int) -> np.ndarray:
     >>> log_spaced(5, 10).tolist(), log_spaced(1000, 4).tolist()
     ([1, 2, 3, 4], [1, 10, 100, 999])
     """
+    import numpy as np
+
     if count <= 2:
         return np.arange(count)
     return np.unique(np.round(np.geomspace(1, count - 1, min(limit, count - 1))).astype(int))
@@ -43,6 +43,8 @@ def evenly_spaced(count: int, limit: int) -> np.ndarray:
     >>> evenly_spaced(1001, 5).tolist(), evenly_spaced(3, 5).tolist()
     ([0, 201, 402, 603, 804], [0, 1, 2])
     """
+    import numpy as np
+
     return np.arange(0, count, -(-count // limit))
 
 
@@ -79,10 +81,10 @@ def sampled_sigma(b) -> dict:
     """``observa sigma --json`` of the bound ``b`` at :func:`log_spaced` times."""
     from dataclasses import replace
 
-    from observa.report import to_json
+    from observa.report import sigma_json
 
     keep = log_spaced(len(b.times), SIGMA_SAMPLES)
-    return to_json("sigma", replace(b, times=b.times[keep], sigma=b.sigma[keep]))
+    return sigma_json(replace(b, times=b.times[keep], sigma=b.sigma[keep]))
 
 
 def verify_series(v) -> dict:
@@ -109,7 +111,7 @@ def review_json(r, invocation: str = "", date: str = "", sha256: str = "") -> di
     (of the layout file) say how the page was made."""
     from observa import __version__
     from observa.analysis.views import VIEWS
-    from observa.report import to_json
+    from observa.report import deps_json, minimum_or_spare_json, rank_or_view_json, suggest_json, verify_json
     from observa.report.check import layout_json
     from observa.report.units import state_units
 
@@ -121,7 +123,7 @@ def review_json(r, invocation: str = "", date: str = "", sha256: str = "") -> di
         "frame": lay.frame,
         "made": {"command": invocation, "date": date, "sha256": sha256, "version": __version__},
         # the units as rank --sigma gives them: its own states', biases in their sensor's unit
-        "views": {name: to_json("rank", report, units=state_units(report.states, lay))
+        "views": {name: rank_or_view_json(report, state_units(report.states, lay))
                   for name, report in r.views.items()},
         "about": {name: {"summary": _summary(VIEWS[name], report), "assumption": VIEWS[name].assumption}
                   for name, report in r.views.items()},
@@ -132,11 +134,11 @@ def review_json(r, invocation: str = "", date: str = "", sha256: str = "") -> di
         "check": None if r.check is None else layout_json(r.check),
         "brought": [{"name": b.name, "type": b.type, "sensors": list(b.sensors),
                      "lost": {v: list(s) for v, s in b.lost.items()}} for b in r.brought],  # fmt: skip
-        "spare": None if r.spare is None else to_json("minimum", r.spare),
-        "deps": None if r.deps is None else to_json("deps", r.deps),
+        "spare": None if r.spare is None else minimum_or_spare_json(r.spare),
+        "deps": None if r.deps is None else deps_json(r.deps),
         "motion": r.motion,
         "sigma": None if r.bound is None else sampled_sigma(r.bound),
-        "verify": None if r.verify is None else to_json("verify", r.verify, units=state_units([c.state for c in r.verify.checks], lay)),
+        "verify": None if r.verify is None else verify_json(r.verify, state_units([c.state for c in r.verify.checks], lay)),
         "verify_series": None if r.verify is None else verify_series(r.verify),
-        "suggestion": None if r.suggestion is None else to_json("suggest", r.suggestion),
+        "suggestion": None if r.suggestion is None else suggest_json(r.suggestion),
     }
