@@ -8,7 +8,7 @@ inputs:
     description: Layout files, directories (their .toml files, recursively) or globs, separated by spaces.
     required: true
   format:
-    description: text, json, junit, github (annotations on the pull request), markdown or sarif.
+    description: text, json, junit, github (annotations on the pull request), markdown, sarif or html (a page, an artefact).
     required: false
     default: github
   baseline:
@@ -35,7 +35,12 @@ runs:
         python-version: ${{ inputs.python-version }}
     - name: Install observa
       shell: bash
-      run: python -m pip install --quiet "${{ github.action_path }}"
+      env:
+        OBSERVA_FORMAT: ${{ inputs.format }}
+      # --format html needs the report extra (jinja2, plotly); the other formats the core alone
+      run: |
+        extra=""; [ "$OBSERVA_FORMAT" = "html" ] && extra="[report]"
+        python -m pip install --quiet "${{ github.action_path }}$extra"
     - name: observa check
       shell: bash
       env:

@@ -172,14 +172,15 @@ def command_text(ctx: click.Context) -> str:
         value = ctx.params.get(param.name)
         if ctx.get_parameter_source(param.name) is click.core.ParameterSource.DEFAULT or value is None:
             continue
-        values = list(value) if isinstance(value, (tuple, list)) else [value]
+        values = [f"{v:g}" if isinstance(v, float) else str(v)
+                  for v in (value if isinstance(value, (tuple, list)) else [value])]  # fmt: skip
         if isinstance(param, click.Argument):
-            words += [str(v) for v in values]
+            words += values
         elif getattr(param, "is_flag", False):
             words += [param.opts[-1]] if value else []
         else:
             for v in values:
-                words += [param.opts[-1], str(v)]
+                words += [param.opts[-1], v]
     return shlex.join([*ctx.command_path.split(), *words])
 
 

@@ -19,6 +19,9 @@ import numpy as np
 #: The body frame's axes, and each sensor's mounting axes, in these colours.
 AXIS_COLOURS = {"x": "#d62728", "y": "#2ca02c", "z": "#1f77b4"}
 SENSOR_COLOUR = "#444444"
+#: Each sensor type its own colour, in the order the layout first names them (the axes' red, green
+#: and blue, the world points' purple and the suggestion's orange left out).
+TYPE_COLOURS = ("#444444", "#8c564b", "#e377c2", "#17becf", "#bcbd22", "#7f7f7f", "#c49c94", "#aec7e8")
 ADDED_COLOUR = "#ff7f0e"
 FAILURE_COLOUR = "#d62728"
 WORLD_COLOUR = "#9467bd"
@@ -40,6 +43,11 @@ def failing(data: dict) -> set:
     (every sensor of a failing ``[[sensors]]`` table: a DVL's beams)."""
     tables = set((data.get("check") or {}).get("single_points_of_failure", ()))
     return {s["name"] for s in data["geometry"]["sensors"] if s["table"] in tables}
+
+
+def type_colour(k: int) -> str:
+    """The colour of the layout's k-th sensor type."""
+    return TYPE_COLOURS[k % len(TYPE_COLOURS)]
 
 
 def _figure(data: list, layout: dict):
@@ -112,8 +120,10 @@ def layout_figure(data: dict):
         pairs = _reads(sensors, SENSOR_AXIS * scale, axis)
         if pairs:
             traces.append(_lines(pairs, name=f"reads along {axis}", line={"color": colour, "width": 3}))
-    traces.append(_points(sensors, name="sensors", marker={"size": 6, "color": SENSOR_COLOUR},
-                          hovertext=[_hover(s, down) for s in sensors], hoverinfo="text"))  # fmt: skip
+    for k, kind in enumerate(dict.fromkeys(s["type"] for s in sensors)):
+        group = [s for s in sensors if s["type"] == kind]
+        traces.append(_points(group, name=escape(kind), marker={"size": 6, "color": type_colour(k)},
+                              hovertext=[_hover(s, down) for s in group], hoverinfo="text"))  # fmt: skip
     ringed = [s for s in sensors if s["name"] in down]
     if ringed:
         traces.append(_points(ringed, name="single point of failure", hoverinfo="text",

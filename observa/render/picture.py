@@ -13,10 +13,10 @@ from observa.render.figures import (
     FAILURE_COLOUR,
     FAR,
     SENSOR_AXIS,
-    SENSOR_COLOUR,
     WORLD_COLOUR,
     failing,
     frame_words,
+    type_colour,
 )  # fmt: skip
 
 #: (title, horizontal axis, vertical axis) of each panel, in body axes.
@@ -36,7 +36,8 @@ def picture(data: dict, path: str) -> None:
     down = failing(data)
     near = [(s, w) for s in g["sensors"] + g["added"] for w in s["world"]
             if np.linalg.norm(w["point"]) <= FAR * scale]  # fmt: skip
-    fig, axes = plt.subplots(1, 3, figsize=(12, 4.2))
+    kinds = list(dict.fromkeys(s["type"] for s in g["sensors"]))
+    fig, axes = plt.subplots(1, 3, figsize=(12, 4.6))
     for ax, (title, i, j) in zip(axes, SIDES):
         for axis, colour in AXIS_COLOURS.items():  # the body frame
             k = names.index(axis)
@@ -46,16 +47,16 @@ def picture(data: dict, path: str) -> None:
                 ax.annotate("", xy=(end[i], end[j]), xytext=(0, 0),
                             arrowprops=dict(arrowstyle="-|>", color=colour, lw=2))  # fmt: skip
                 ax.text(end[i], end[j], f" {words[axis]}", color=colour, fontsize=8)
-        for group, colour, marker in ((g["sensors"], SENSOR_COLOUR, "o"), (g["added"], ADDED_COLOUR, "D")):
-            for s in group:
-                p = np.array(s["position"])
-                for a in s["axes"]:
-                    tip = p + SENSOR_AXIS * scale * np.array(a["direction"])
-                    ax.plot([p[i], tip[i]], [p[j], tip[j]], color=AXIS_COLOURS[a["axis"]] if colour == SENSOR_COLOUR
-                            else colour, lw=1.2)  # fmt: skip
-                ax.plot(p[i], p[j], marker, color=colour, ms=6, zorder=3)
-                if s["name"] in down:
-                    ax.plot(p[i], p[j], "o", mfc="none", mec=FAILURE_COLOUR, ms=13, mew=2, zorder=4)
+        for s in g["sensors"] + g["added"]:
+            added = s in g["added"]
+            p = np.array(s["position"])
+            for a in s["axes"]:
+                tip = p + SENSOR_AXIS * scale * np.array(a["direction"])
+                ax.plot([p[i], tip[i]], [p[j], tip[j]], color=ADDED_COLOUR if added else AXIS_COLOURS[a["axis"]], lw=1.2)
+            colour = ADDED_COLOUR if added else type_colour(kinds.index(s["type"]))
+            ax.plot(p[i], p[j], "D" if added else "o", color=colour, ms=6, zorder=3)
+            if s["name"] in down:
+                ax.plot(p[i], p[j], "o", mfc="none", mec=FAILURE_COLOUR, ms=13, mew=2, zorder=4)
         for s, w in near:
             ax.plot(w["point"][i], w["point"][j], "s", color=WORLD_COLOUR, ms=5)
             ax.plot([s["position"][i], w["point"][i]], [s["position"][j], w["point"][j]], "--", color=WORLD_COLOUR,
@@ -74,5 +75,16 @@ def picture(data: dict, path: str) -> None:
             ax.invert_yaxis()
             if i == 1:
                 ax.invert_xaxis()
+    from matplotlib.lines import Line2D
+
+    keys = [Line2D([], [], ls="", marker="o", color=type_colour(k), label=kind) for k, kind in enumerate(kinds)]
+    if g["added"]:
+        keys.append(Line2D([], [], ls="", marker="D", color=ADDED_COLOUR, label="suggested"))
+    if down:
+        keys.append(Line2D([], [], ls="", marker="o", mfc="none", mec=FAILURE_COLOUR, mew=2,
+                           label="single point of failure"))  # fmt: skip
+    if near:
+        keys.append(Line2D([], [], ls="", marker="s", color=WORLD_COLOUR, label="world points"))
+    fig.legend(handles=keys, loc="lower center", ncol=min(len(keys), 6), fontsize=8, frameon=False)
     fig.suptitle(f"{data['layout']} ({g['frame']})", fontsize=11)
-    save(fig, path)
+    save(fig, path, rect=(0, 0.07, 1, 1))

@@ -21,12 +21,13 @@ def pyplot():
     return plt
 
 
-def save(fig, path: str) -> None:
+def save(fig, path: str, rect: tuple = (0, 0, 1, 1)) -> None:
     """Write ``fig`` to ``path`` and close it; an unwritable path or an
-    unknown image format is an input error naming the file."""
+    unknown image format is an input error naming the file.  ``rect``: the
+    part of the figure the panels fill (a legend below takes the rest)."""
     import matplotlib.pyplot as plt
 
-    fig.tight_layout()
+    fig.tight_layout(rect=rect)
     try:
         fig.savefig(path, dpi=90)
     except (OSError, ValueError) as exc:

@@ -15,10 +15,19 @@ ROOT = Path(__file__).parents[2]
 MARKUP = ROOT / "tests" / "report" / "markup_name.toml"
 #: A short filter run keeps the review within a second; the page's parts are all there.
 RUN = ("--duration", "2", "--rate", "20", "--suggest", "depth")
-#: Flags that let Debian's chromium run headless on a closed network: no sandbox (containers), no
-#: GPU (software WebGL), and nothing that phones home (QUIC, sync, component updates, first run).
-CHROMIUM_FLAGS = ("--headless", "--no-sandbox", "--disable-gpu", "--disable-quic", "--no-first-run",
-                  "--disable-background-networking", "--disable-component-update", "--disable-sync")  # fmt: skip
+
+
+def _tool():
+    """tools/report_screenshot.py, which drives the same browser the same way (its CHROMIUM_FLAGS)."""
+    import importlib.util
+
+    spec = importlib.util.spec_from_file_location("observa_report_screenshot", ROOT / "tools" / "report_screenshot.py")
+    module = importlib.util.module_from_spec(spec)
+    spec.loader.exec_module(module)
+    return module
+
+
+CHROMIUM_FLAGS = _tool().CHROMIUM_FLAGS
 
 
 @pytest.fixture(scope="session")

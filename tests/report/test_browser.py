@@ -18,6 +18,8 @@ import pytest
 
 from helpers import run_cli
 
+#: One worker runs the report's tests: one browser, one review for all of them.
+pytestmark = pytest.mark.xdist_group("report")
 ROOT = Path(__file__).parents[2]
 MARKUP = ROOT / "tests" / "report" / "markup_name.toml"
 LOCAL = ("file:", "data:", "blob:")

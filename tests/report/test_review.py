@@ -15,6 +15,8 @@ from jsonschema import Draft202012Validator
 from helpers import layout, run_cli
 from observa.report import schema
 
+#: With the browser tests on one worker: the review fixture is made once.
+pytestmark = pytest.mark.xdist_group("report")
 ROOT = Path(__file__).parents[2]
 MARKUP = ROOT / "tests" / "report" / "markup_name.toml"
 DEPTH3_BOX = str(ROOT / "layouts" / "depth3_box.toml")
