@@ -10,7 +10,7 @@ from observa.report import check_json
 from observa.cli.options import VIEWS, UsageError
 from observa.vocabulary import CHECK_TOLERANCE
 
-FORMATS = ("text", "json", "junit", "github", "markdown", "sarif")
+FORMATS = ("text", "json", "junit", "github", "markdown", "sarif", "html")
 GLOB = set("*?[")
 
 
@@ -20,7 +20,10 @@ def gather(arguments: tuple) -> tuple[list, list]:
     sorted, skipping hidden folders (``.git``, ``.venv``) and TOML files
     without a ``sensors`` array (named once on stderr); an argument with
     ``* ? [`` that is not a file is expanded as a glob (``**`` recursive),
-    for shells and CI runners that pass it on unexpanded."""
+    for shells and CI runners that pass it on unexpanded.  A ``.yaml`` or
+    ``.yml`` file is a robot_localization parameter file: named, or matched
+    by a glob when it names an input (a directory's YAML is left alone: a
+    ROS package holds many other parameter files)."""
     import glob
     import os
     from pathlib import Path
@@ -41,7 +44,8 @@ def gather(arguments: tuple) -> tuple[list, list]:
             matches = sorted(Path(m) for m in glob.glob(arg, recursive=True) if Path(m).is_file())
             if not matches:
                 problems.append(f"{arg}: no file matches")
-            paths += _layouts_only(matches, skipped)
+            paths += _layouts_only([m for m in matches if not is_parameter_file(m)], skipped)
+            paths += [m for m in matches if is_parameter_file(m) and _names_inputs(m)]  # a glob's other YAML: not ours
     seen, out = set(), []
     for p in paths:
         key = os.path.normpath(p).replace(os.sep, "/")
@@ -54,6 +58,23 @@ def gather(arguments: tuple) -> tuple[list, list]:
         names = sorted({os.path.normpath(p).replace(os.sep, "/") for p in skipped})
         sys.stderr.write(f"observa: note: not layouts (no sensors array), skipped: {', '.join(names)}\n")
     return out, problems
+
+
+def is_parameter_file(path) -> bool:
+    """A YAML file: read as robot_localization parameters."""
+    return str(path).endswith((".yaml", ".yml"))
+
+
+def _names_inputs(path) -> bool:
+    """Whether a YAML file found in a directory is robot_localization's: it
+    names an input (``odom0:``, ``imu1:``) at the start of a line."""
+    import re
+
+    try:
+        text = path.read_text(encoding="utf-8", errors="replace")
+    except OSError:
+        return False
+    return re.search(r"^\s*(odom|pose|twist|imu)[0-9]+\s*:", text, re.MULTILINE) is not None
 
 
 def _layouts_only(found: list, skipped: list) -> list:
@@ -93,6 +114,15 @@ def load(paths: list, require: tuple | None, view: str | None):
 
     jobs, texts, problems, own = [], {}, [], []
     for path in paths:
+        if is_parameter_file(path):
+            found, more = _ros_jobs(path, require)
+            jobs += found
+            problems += more
+            if found:
+                from pathlib import Path
+
+                texts[path] = Path(path).read_text(encoding="utf-8-sig")
+            continue
         try:
             table = read_table(path)
             lay = layout_from_dict(table, path)
@@ -125,6 +155,42 @@ def load(paths: list, require: tuple | None, view: str | None):
     return jobs, texts, problems
 
 
+def _ros_jobs(path: str, require: tuple | None) -> tuple[list, list]:
+    """A robot_localization file's nodes, each with the requirements it is judged by."""
+    from observa.analysis.check.ros import RosJob, read_requirements, sidecar_of, variable_problems
+    from observa.cli.options import warn
+    from observa.errors import LayoutError
+    from observa.layout import Requirements
+    from observa.layout.ros import describe_problem, read_ros
+
+    try:
+        config = read_ros(path)
+    except LayoutError as exc:
+        return [], exc.problems
+    warn(tuple(describe_problem(path, p) for p in config.warnings))
+    req, nodes, problems = read_requirements(path)
+    if problems:
+        return [], problems
+    stated = ""
+    if req is None:
+        if require is None:
+            return [], [f"{path}: no requirements: give --require VARIABLES (x,y,yaw) or a sidecar "
+                        f"{sidecar_of(path).name} with [requirements] (docs/ros.md)"]  # fmt: skip
+        problems = variable_problems(require, f"{path}: --require")
+        if problems:
+            return [], problems
+        req, stated = Requirements(view="ros", observable=require), "--require"
+    names = [n.name for n in config.nodes]
+    chosen = nodes or names
+    unknown = [n for n in chosen if n not in names]
+    if unknown:
+        from observa.vocabulary import did_you_mean
+
+        return [], [f"{sidecar_of(path)}: requirements.node: {n!r} is not a filter node of {path}"
+                    f"{did_you_mean(n, names)}" for n in unknown]  # fmt: skip
+    return [RosJob(path, config, n, req, stated) for n in chosen], []
+
+
 @click.command()
 @click.argument("layouts", nargs=-1, required=True, metavar="LAYOUT...")
 @click.option("--require", default=None, metavar="STATES",
@@ -135,9 +201,10 @@ def load(paths: list, require: tuple | None, view: str | None):
                    "dynamic: over a window of time under the motion model.")
 @click.option("--format", "fmt", type=click.Choice(FORMATS), default="text", show_default=True,
               help="text; json (the contract keys); junit (a testcase per layout and requirement); github "
-                   "(workflow annotations at the TOML line); markdown (a pull-request comment); sarif.")
+                   "(workflow annotations at the TOML line); markdown (a pull-request comment); sarif; html (one "
+                   "page, a section per layout: a CI artefact).")
 @click.option("--json", "as_json", is_flag=True, help="The same as --format json.")
-@click.option("--output", "output", default=None, metavar="FILE", help="Write the report to FILE, not stdout.")
+@click.option("-o", "--output", "output", default=None, metavar="FILE", help="Write the report to FILE, not stdout.")
 @click.option("--baseline", default=None, metavar="FILE",
               help="Compare with a stored result; a regression fails (a state observable before and not now, "
                    "a σ worse by more than --tolerance).")
@@ -158,7 +225,8 @@ def check(layouts: tuple, require: str | None, view: str | None, fmt: str, as_js
     when one fails, 2 on bad input.
 
     LAYOUT... are files, directories (their .toml files, recursively) and
-    globs.
+    globs; a .yaml file is a robot_localization parameter file, each filter
+    node judged on its variables (docs/ros.md).
 
     \b
     Examples:
@@ -166,6 +234,7 @@ def check(layouts: tuple, require: str | None, view: str | None, fmt: str, as_js
         observa check layouts --require roll,pitch --format github
         observa check layouts --require p_z --baseline base.json --update-baseline
         observa check layouts --require p_z --format markdown --output comment.md
+        observa check layouts --require roll,pitch --format html -o report.html
     (--diff origin/main: only what a pull request changed; docs/ci.md)
     """
     from observa.errors import LayoutError
@@ -178,9 +247,20 @@ def check(layouts: tuple, require: str | None, view: str | None, fmt: str, as_js
         raise UsageError("--update-baseline: give --baseline FILE to write")
     if ref is not None and baseline:
         raise UsageError("--diff and --baseline: compare with one of them")
+    if fmt == "html":  # before any work: the page needs Jinja2
+        from observa.errors import InputError
+        from observa.render import html
+
+        try:
+            html.require(plotly=False)
+        except InputError as exc:
+            raise UsageError(f"--format html {exc}") from None
     paths, problems = gather(layouts)
     jobs_, texts, more = load(paths, parse_states(require) if require is not None else None, view)
     problems += more
+    if (baseline or ref) and any(is_parameter_file(p) for p in paths):
+        raise UsageError(f"--{'baseline' if baseline else 'diff'}: compares layouts; a robot_localization file "
+                         "is judged on its own (give layouts only)")  # fmt: skip
     stored = _read_baseline(baseline, must_exist=not update_baseline) if baseline else None
     if problems:
         raise LayoutError(problems)
@@ -308,13 +388,22 @@ def _emit(run, fmt: str, output: str | None, texts: dict, quiet: bool) -> None:
         from observa.render import ci
         from observa.render.check import render_markdown
 
-        renderer = {"junit": ci.junit, "github": ci.github, "sarif": ci.sarif, "markdown": render_markdown}[fmt]
+        renderer = {"junit": ci.junit, "github": ci.github, "sarif": ci.sarif, "markdown": render_markdown,
+                    "html": _html}[fmt]  # fmt: skip
         text = renderer(run, texts)
     if output is None:
         sys.stdout.write(text)
     else:
         _write(output, text)
         sys.stderr.write(f"observa: {fmt} report written to {output}\n")
+
+
+def _html(run, texts: dict) -> str:
+    from observa.cli.options import command_text, made_at
+    from observa.render.check import headline
+    from observa.render.html import check_page
+
+    return check_page(check_json(run), headline(run), command_text(click.get_current_context()), made_at())
 
 
 def _write(path: str, text: str) -> None:

@@ -61,12 +61,17 @@ def schedule(layout, duration: float, rate: float) -> Schedule:
     readings each sample takes.  The steps are those the simulator always
     took (``arange(0, duration, 1/rate)``), each sensor's readings at
     ``k / its rate`` inside its windows."""
+    from observa.model.envelope import constraints
+    from observa.sensors import REGISTRY
+
     check_windows(layout, duration)
     base = np.arange(0.0, duration + 0.5 / rate, 1.0 / rate)
     order = measurement_order(layout)
+    held = len(constraints(layout.envelope))  # the [motion] envelope's rows: at every step
+    linear = sum(REGISTRY[s.type].linear for s in order)
     own = [_reading_times(s, layout, duration) for s in order]
     if all(t is None for t in own):  # every sensor at every step
-        rows = sum(len(s.axes) for s in order)
+        rows = sum(len(s.axes) for s in order) + held
         return Schedule(base, np.ones((len(base), rows), dtype=bool))
     keys = [np.round(base / TICK).astype(np.int64)]
     keys += [np.round(t / TICK).astype(np.int64) for t in own if t is not None]
@@ -75,13 +80,18 @@ def schedule(layout, duration: float, rate: float) -> Schedule:
     at = np.searchsorted(grid, keys[0])
     times[at] = base  # the steps keep their own values (the simulator's grid as it was)
     columns, j = [], 1
-    for s, t in zip(order, own):
+    every = np.isin(grid, keys[0])
+    for index, (s, t) in enumerate(zip(order, own)):
+        if index == linear:  # the envelope's rows follow the emission block's sensors, as in the model
+            columns += [every] * held
         if t is None:
-            taken = np.isin(grid, keys[0])
+            taken = every
         else:
             taken = np.isin(grid, keys[j])
             j += 1
         columns += [taken] * len(s.axes)
+    if linear == len(order):
+        columns += [every] * held
     return Schedule(times, np.stack(columns, axis=1))
 
 

@@ -13,6 +13,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from observa.errors import ResourceError
 from observa.model.kinematics import rotation_zyx, rotation_zyx_array, rotation_zyx_rad
 
 # Central-difference weights of order 8 (error O(h^8)) for the first and
@@ -223,6 +224,32 @@ class Trajectory:
         return np.einsum("tji,tj->ti", self.attitude, world) @ self.mount(sensor)
 
 
+#: What one run holds in memory: measured, a run keeps about 110 floats per
+#: sample plus 14 per state and sample (the recording, four filter runs and
+#: their sigmas), so these two bounds keep it under about 4 GB.
+MAX_SAMPLES = 1_000_000
+MAX_STATE_SAMPLES = 30_000_000
+
+
+def check_size(states: int, duration: float, rate: float, samples: float | None = None) -> None:
+    """Refuse a run of ``duration × rate`` samples (or ``samples``, a grid
+    with faster sensors' readings) of ``states`` states that would not fit
+    in memory, before it allocates.
+
+    >>> check_size(21, 1e6, 1e6)
+    Traceback (most recent call last):
+    ...
+    observa.errors.ResourceError: 1e+12 samples; a run holds at most 1,000,000 samples in memory
+    """
+    samples = duration * rate if samples is None else samples
+    if not samples <= MAX_SAMPLES:
+        raise ResourceError(f"{samples:g} samples; a run holds at most {MAX_SAMPLES:,} samples in memory")
+    if states * samples > MAX_STATE_SAMPLES:
+        raise ResourceError(f"{samples:g} samples of {states} states; a run holds at most "
+                            f"{MAX_STATE_SAMPLES:,} state-samples in memory ({MAX_STATE_SAMPLES // states:,} "
+                            f"samples of {states} states)")  # fmt: skip
+
+
 def record(layout, motion: Motion, duration: float, rate: float, seed: int = 0, h: float = 1e-2) -> Recording:
     """Simulate ``layout`` along ``motion``: every reading from its kind's
     ``simulate`` on the finite-difference :class:`Trajectory` (never from a
@@ -237,13 +264,26 @@ def record(layout, motion: Motion, duration: float, rate: float, seed: int = 0, 
     from observa.filter.schedule import schedule
     from observa.sensors import REGISTRY, measurement_order
 
+    from observa.filter.envelope import EnvelopedMotion
+    from observa.model.envelope import ENVELOPE_SIGMA, constraints
+
+    if layout.envelope:  # the body moves within [motion]
+        motion = EnvelopedMotion.of(motion, layout.envelope)
     rng = np.random.default_rng(seed)
     plan = schedule(layout, duration, rate)
     times = plan.times
     pos, R, vel, acc, w, alpha = _kinematics(motion, times, h)
     traj = Trajectory(pos, R, w, gravity_world(layout.frame, layout.gravity), h, layout.frame)
     readings, noise, biases, correlated = [], [], {}, []
-    for index, s in enumerate(measurement_order(layout)):
+    held = constraints(layout.envelope)
+    ordered = measurement_order(layout)
+    linear = sum(REGISTRY[s.type].linear for s in ordered)
+    for index, s in enumerate(ordered + (None,)):
+        if index == linear and held:  # the envelope's rows follow the emission block's sensors, as in the model
+            readings.append(_envelope(held, pos, vel, acc, R, w, alpha, rng))
+            noise += [ENVELOPE_SIGMA] * len(held)
+        if s is None:
+            break
         kind = REGISTRY[s.type]
         if kind.simulate is None:
             raise NotImplementedError(f"sensor kind {s.type!r} has no simulate()")
@@ -324,6 +364,15 @@ def _kinematics(motion: Motion, times: np.ndarray, h: float) -> tuple:
 
 def _angles(motion: Motion, times: np.ndarray) -> np.ndarray:
     return motion.coordinates_many(times)[:, 3:6]
+
+
+def _envelope(held, pos, vel, acc, R, w, alpha, rng) -> np.ndarray:
+    """The envelope's zero readings as the trajectory gives them, with their noise."""
+    from observa.filter.envelope import envelope_readings
+    from observa.model.envelope import ENVELOPE_SIGMA
+
+    true = envelope_readings(held, pos[4], vel, acc, R[4], w, alpha)
+    return true + rng.normal(0.0, ENVELOPE_SIGMA, true.shape)
 
 
 def _vee_many(S: np.ndarray) -> np.ndarray:

@@ -68,8 +68,14 @@ def correlated_errors(model) -> np.ndarray:
     ``correlation_time``), in the order of ``model.measurements``; the
     variance is the reading's σ².  Such a reading has no white noise of its
     own: the filters carry its error as a state."""
+    from observa.model.envelope import constraints
+
     rows, noise, k = [], model.noise, 0
-    for s in measurement_order(model.layout):  # the order of model.measurements
+    order = measurement_order(model.layout)  # the order of model.measurements
+    linear = sum(REGISTRY[s.type].linear for s in order)
+    for index, s in enumerate(order):
+        if index == linear:  # the [motion] envelope's rows follow the emission block's sensors
+            k += len(constraints(model.layout.envelope))
         tau = s.option("correlation_time")
         for _ in s.axes:
             if tau is not None:

@@ -41,21 +41,16 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from observa.filter.ekf import prior_only_covariance, ready, run_filter
-from observa.errors import InputError, ResourceError
+from observa.errors import InputError
 from observa.layout import Layout
 from observa.filter.stochastic import prior_sigma, process_model
 from observa.sensors import REGISTRY
 from observa.vocabulary import MOTIONS
 from observa.analysis.linalg import orthonormal
 from observa.model.physical import PhysicalModel
-from observa.filter.simulate import Motion, record
+from observa.filter.simulate import Motion, check_size, record
 from observa.analysis.views import VIEWS
 
-#: What one run holds in memory: measured, a run keeps about 110 floats per
-#: sample plus 14 per state and sample (the recording, four filter runs and
-#: their sigmas), so these two bounds keep it under about 4 GB.
-MAX_SAMPLES = 1_000_000
-MAX_STATE_SAMPLES = 30_000_000
 WIDEN = 10.0
 SHRINK = 0.3
 #: The standard EKF may sit above the bound (it wastes information) but not
@@ -163,27 +158,10 @@ class VerifyReport:
     def false_confidence(self) -> tuple:
         """States the standard EKF settles on although the bound says no
         estimator learns them in this run (a state the bound learns is
-        never one, whatever the view's verdict)."""
-        return tuple(c.state for c in self.checks if c.standard_converged and not c.expected)
-
-
-def check_size(states: int, duration: float, rate: float, samples: float | None = None) -> None:
-    """Refuse a run of ``duration × rate`` samples (or ``samples``, a grid
-    with faster sensors' readings) of ``states`` states that would not fit
-    in memory, before it allocates.
-
-    >>> check_size(21, 1e6, 1e6)
-    Traceback (most recent call last):
-    ...
-    observa.errors.ResourceError: 1e+12 samples; a run holds at most 1,000,000 samples in memory
-    """
-    samples = duration * rate if samples is None else samples
-    if not samples <= MAX_SAMPLES:
-        raise ResourceError(f"{samples:g} samples; a run holds at most {MAX_SAMPLES:,} samples in memory")
-    if states * samples > MAX_STATE_SAMPLES:
-        raise ResourceError(f"{samples:g} samples of {states} states; a run holds at most "
-                            f"{MAX_STATE_SAMPLES:,} state-samples in memory ({MAX_STATE_SAMPLES // states:,} "
-                            f"samples of {states} states)")  # fmt: skip
+        never one, whatever the view's verdict; nor one the ``[motion]``
+        envelope holds)."""
+        return tuple(c.state for c in self.checks
+                     if c.standard_converged and not c.expected and c.predicted != "fixed")  # fmt: skip
 
 
 def verify(layout: Layout, motion: str = "excite", duration: float = 60.0, rate: float = 100.0,
@@ -241,7 +219,7 @@ def verify(layout: Layout, motion: str = "excite", duration: float = 60.0, rate:
         e = np.eye(len(sigma0))[j]
         direction = None
         d = e
-        if verdict == "observable":
+        if verdict in ("observable", "fixed"):  # a state [motion] holds is known: judge it itself
             judged = along(e)
         else:  # the view's claim is a hidden direction through this state: test that direction
             d = sigma0 * (basis @ (basis.T @ (e / sigma0)))
@@ -255,13 +233,13 @@ def verify(layout: Layout, motion: str = "excite", duration: float = 60.0, rate:
         tier = predicted.tier.get(s, "")
         # The prediction is the bound's, by the number (whatever the tier); the evidence is
         # the standard EKF, linearised at its own estimates, learning it and staying consistent
-        # with the bound; a tier of never must not be contradicted by the bound.
+        # with the bound.  A never state the bound learns is learnt from the motion model (the
+        # random walks' intensities make the other motion's inputs unlikely), not from the readings.
         converged = std.learnt and std.sigma >= judged.sigma / BAND
         line = SHRINK * min(judged.prior, judged.uninformed)
         borderline = line / NEAR <= judged.sigma <= line * NEAR  # the bound sits at the line: either is fair
         attains = judged.sigma / BAND <= std.sigma <= judged.sigma * BAND  # the EKF sits in the bound's band
-        agrees = ((converged == judged.learnt or borderline or attains) and not (tier == "never" and judged.learnt)
-                  and not fatal)  # fmt: skip
+        agrees = (converged == judged.learnt or borderline or attains) and not fatal
         checks.append(StateCheck(s, verdict, em, converged, agrees,
                                  float(narrow.errors[0, j]), float(narrow.errors[-1, j]),
                                  float(narrow.sigmas[-1, j]), float(wide.sigmas[-1, j]), float(sigma0[j]),

@@ -59,6 +59,9 @@ class Sensor:
     noise: float | None = None
     bias: bool = False
     options: tuple = ()  # ((key, value), ...): the kind's own keys, sorted by key
+    #: The name of the ``[[sensors]]`` table this sensor is a part of, when
+    #: its kind made several of one (a Janus DVL's beams); "" for a table of its own.
+    instrument: str = ""
 
     def __post_init__(self):
         kind = REGISTRY.get(self.type)
@@ -70,6 +73,12 @@ class Sensor:
             raise ValueError(f"a {self.type} always reads axes {kind.row_labels(dict(self.options))}")
         if self.noise is not None and not self.noise >= 0:
             raise ValueError("noise must be a non-negative number")
+
+    @property
+    def unit(self) -> str:
+        """The instrument it belongs to, which fails, is bought and is removed
+        as a whole: its table's name (a DVL for each of its beams)."""
+        return self.instrument or self.name
 
     @property
     def noise_sd(self) -> float:
@@ -136,6 +145,23 @@ class Mounting:
 
 
 @dataclass(frozen=True)
+class Envelope:
+    """``[motion]``: what the vehicle's motion is held to (exact constraints).
+
+    ``planar``: it moves in the plane z = 0, level (robot_localization's
+    ``two_d_mode``): ``p_z v_z a_z roll pitch w_x w_y alpha_x alpha_y`` are
+    zero.  ``nonholonomic``: it moves along its own x axis only (a wheeled
+    robot that neither slips nor skids): no lateral or vertical body velocity.
+    """
+
+    planar: bool = False
+    nonholonomic: bool = False
+
+    def __bool__(self) -> bool:
+        return self.planar or self.nonholonomic
+
+
+@dataclass(frozen=True)
 class Layout:
     """A whole layout file, validated."""
 
@@ -153,6 +179,7 @@ class Layout:
     prior: tuple = ()
     requirements: Requirements | None = None
     mounting: Mounting | None = field(default=None)
+    envelope: Envelope = field(default_factory=Envelope)  # [motion]
     #: Likely unit slips the reader noticed (a field in microtesla, a rotation
     #: in radians), one line each with its location; the CLI prints them.
     warnings: tuple = field(default=(), compare=False)

@@ -55,7 +55,8 @@ def verdict_json(r) -> dict:
         "rank": r.rank,
         "rank_tolerance": r.rtol,
         "generic_rank": r.generic_rank,
-        "observable": list(r.observable),
+        "observable": list(r.learnt),
+        "fixed": list(r.fixed),
         "confounded": [list(g) for g in r.confounded],
         "unseen": list(r.unseen),
         "directions": [dict(d) for d in r.directions],
@@ -77,7 +78,7 @@ def sigma_keys(r, units: dict | None = None) -> dict:
     unit of each state (``units``: from the layout, which knows its biases)."""
     if r.sigma is None:
         return {}
-    from observa.report.units import state_units
+    from observa.model.units import state_units
 
     return {"sigma": dict(r.sigma), "combination_sigma": list(r.combination_sigma),
             "sigma_units": dict(units) if units else state_units(r.states)}
@@ -160,7 +161,7 @@ def deps_json(d) -> dict:
 def verify_json(v, units: dict | None = None) -> dict:
     """``units``: the SI unit of each state (angles in rad); without it a
     bias's unit is named as its sensor's reading unit."""
-    from observa.report.units import state_units
+    from observa.model.units import state_units
 
     return {
         "units": {**state_units([c.state for c in v.checks]), **(units or {})},

@@ -26,7 +26,7 @@ from __future__ import annotations
 from observa.model.symbols import AXES, Sym, group_states
 from observa.sensors.base import add, cross, make_template, matvec, transpose
 from observa.sensors.keys import AXES as AXES_KEY, POSITION, ROTATION, Key
-from observa.sensors.kind import SensorKind
+from observa.sensors.kind import RosInput, SensorKind
 
 
 def _check_beams(beams) -> str | None:
@@ -87,6 +87,7 @@ def simulate(sensor, traj):
 
 KIND = SensorKind(
     name="dvl",
+    motion="velocity",
     unit="m/s",
     measures="velocity over ground of its point, sensor frame: R^T v + w x p",
     keys=(POSITION, ROTATION, AXES_KEY, BEAMS),
@@ -96,10 +97,12 @@ KIND = SensorKind(
     noise=0.01,
     expand=expand,
     # three-axis at turned mountings, kept axes (an odometer's one), and a Janus instrument's beams
+    noun=("DVL", "DVLs"),
     example={"sensors": [
         {"type": "dvl", "name": "dvl", "position": [0.4, -0.25, -0.3], "rotation": [30, -20, 135]},
         {"type": "dvl", "name": "wheel", "position": [0.3, 0.25, -0.2], "axes": ["x"]},
         {"type": "dvl", "name": "pair", "position": [-0.1, 0.0, -0.4], "rotation": [0, 90, 0], "axes": ["x", "z"]},
         {"type": "dvl", "name": "janus", "position": [0.3, 0.05, 0.2], "rotation": [180, 0, 10],
          "beams": {"count": 4, "janus": 30}}]},  # fmt: skip
+    ros=RosInput("twist", (("x", "vx"), ("y", "vy"), ("z", "vz"))),
 )

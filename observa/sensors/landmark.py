@@ -72,8 +72,15 @@ def simulate(sensor, traj):
     return np.stack(out, axis=1)
 
 
+def anchors(sensor) -> list:
+    """Its landmarks: the points the turns that keep its bearings pivot on."""
+    return [(f"{sensor.name}'s landmark {i}", tuple(p)) for i, p in enumerate(sensor.option("landmarks"))]
+
+
 KIND = SensorKind(
     name="landmark",
+    motion="pose",
+    anchors=anchors,
     unit="1",
     measures="camera bearings to known world points (normalised image coordinates)",
     keys=(POSITION, ROTATION, LANDMARKS),
@@ -83,8 +90,10 @@ KIND = SensorKind(
     simulate=simulate,
     valid=valid,
     noise=2e-3,
+    noun=("landmark camera", "landmark cameras"),
     example={"sensors": [
         {"type": "landmark", "name": "cam", "position": [0.2, 0.1, -0.1], "rotation": [3, 4, 5],
          "landmarks": [[8.0, 1.0, 0.0], [9.0, -2.0, 1.0], [7.0, 0.0, -2.0]]},
         {"type": "accelerometer", "position": [0.1, 0.0, 0.0]}]},  # fmt: skip
+    ros_absent="robot_localization fuses states, not bearings: a localiser must turn them into a pose",
 )

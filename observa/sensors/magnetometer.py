@@ -56,6 +56,7 @@ def geometry(sensors) -> list:
 
 KIND = SensorKind(
     name="magnetometer",
+    motion="attitude",
     unit="T",
     measures="Earth field in the body frame, R^T m (+ hard-iron bias when bias = true)",
     keys=(FIELD, ROTATION, AXES_KEY, BIAS, BIAS_SIGMA, BIAS_RANDOM_WALK),
@@ -71,4 +72,5 @@ KIND = SensorKind(
         {"type": "magnetometer", "name": "mag", "field": [1.5e-5, 2.0e-5, -4.0e-5], "rotation": [30, -20, 135]},
         {"type": "magnetometer", "name": "hard_iron", "rotation": [20, -35, 110], "bias": True},
         {"type": "magnetometer", "name": "mast", "axes": ["y", "z"], "bias": True}]},  # fmt: skip
+    ros_absent="robot_localization takes no magnetic field: a heading reaches it as an AHRS's yaw (an orientation)",
 )

@@ -64,6 +64,7 @@ def simulate(sensor, traj):
 
 KIND = SensorKind(
     name="rangefinder",
+    motion="pose",
     unit="m",
     measures="distance along its x axis to a flat floor at a known height",
     keys=(POSITION, ROTATION, FLOOR),
@@ -78,4 +79,5 @@ KIND = SensorKind(
         {"type": "rangefinder", "name": "slant", "position": [-0.2, 0.1, 0.0], "rotation": [10, 90, 40],
          "floor": -6.0},
         {"type": "accelerometer", "position": [0.1, 0.0, 0.0]}]},  # fmt: skip
+    ros_absent="robot_localization fuses states, not a distance to the floor: publish it as a pose's z",
 )

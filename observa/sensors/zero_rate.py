@@ -26,6 +26,7 @@ def simulate(sensor, traj):
 
 KIND = SensorKind(
     name="zero_rate",
+    motion="rate",
     unit="rad/s",
     measures="calibration pseudo-sensor: asserts w = 0",
     needs_rest=True,
@@ -33,5 +34,7 @@ KIND = SensorKind(
     derive=derive,
     simulate=simulate,
     noise=1e-4,
+    noun=("zero-rate assertion", "zero-rate assertions"),
     example={"sensors": [{"type": "zero_rate"}, {"type": "gyroscope", "bias": True}]},
+    ros_absent="robot_localization has no zero-rate assertion: the IMU's angular velocity at rest says it",
 )
