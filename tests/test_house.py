@@ -16,9 +16,9 @@ import pytest
 ROOT = Path(__file__).resolve().parents[1]
 PACKAGE = ROOT / "observa"
 MAX_LINES = 500
-#: Over the limit when the rule came, in a room another change is rebuilding
-#: (issue 17's filter loop): held at its size until it is split.
-GRANDFATHERED = {"observa/filter/loop.py": 516}
+#: Over the limit when the rule came, in a room another change was rebuilding:
+#: held at its size until it was split (none left).
+GRANDFATHERED: dict = {}
 #: Package inits that stand on no floor: they may import nothing of observa.
 BARE = ("observa", "observa.__main__", "observa.model", "observa.filter")
 
