@@ -38,8 +38,12 @@ class Command:
     ``--json``, each output validated against the schema and the first
     one stripped of each contract key in turn; ``values``: an argument
     for each option that takes one, for the flag matrix (the suite runs
-    every option on every bundled layout); ``layout``: whether the first
-    argument is a layout file.
+    every option of every view, and every bundled layout; ``{tmp}`` is a
+    fresh folder); ``quick``: arguments the flag matrix adds to every run
+    to keep it short (``--duration 1 --rate 20``); ``layout``: whether the
+    first argument is a layout file; ``schema``: the schema itself, for a
+    command defined outside the package (a test); by default the shipped
+    file.
     """
 
     click: "click.Command"
@@ -47,6 +51,7 @@ class Command:
     contract: tuple = ()
     examples: tuple = ()
     values: dict | None = None
+    quick: tuple = ()
     layout: bool = True
     contract_in: str | None = None
     schema: dict | None = None

@@ -56,10 +56,18 @@ def rank(layout: str, view: str, centripetal: str | None, as_json: bool, quiet: 
     from observa.render.sigma import render_snapshot
     from observa.model.units import state_units
 
+    prior = None
+    if chosen.physical:  # what "in name only" is measured against: the filter's prior
+        from observa.filter.stochastic import prior_sigma
+        from observa.model.physical import PhysicalModel
+
+        model = PhysicalModel.of(lay)
+        prior = dict(zip(model.states, map(float, prior_sigma(model))))
+
     def with_bound(r, units, **args):
         render(r, **args)
         if not quiet:
-            render_snapshot(r, units)
+            render_snapshot(r, units, prior)
 
     units = state_units(report.states, lay)  # a bias is in its sensor's reading unit
     return emit(report, as_json, "rank", with_bound, context={"units": units}, quiet=quiet, verbose=verbose)

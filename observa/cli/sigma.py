@@ -82,4 +82,5 @@ SPEC = Command(
     contract=("states", "times", "sigma", "steady_state", "units"),
     examples=(("layouts/depth4.toml", "--duration", "2", "--rate", "20"),),
     values={"--duration": "1", "--rate": "20", "--seed": "1", "--target": "roll=5", "--plot": "{tmp}/sigma.png"},
+    quick=("--duration", "1", "--rate", "20"),
 )

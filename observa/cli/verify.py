@@ -103,4 +103,5 @@ SPEC = Command(
     contract=("view", "states", "agreement"),
     examples=(("layouts/depth4.toml", "--duration", "5", "--rate", "20"),),
     values={"--duration": "1", "--rate": "20", "--seed": "1", "--plot": "{tmp}/verify.png"},
+    quick=("--duration", "1", "--rate", "20"),
 )

@@ -48,31 +48,56 @@ def render_sigma(b) -> None:
     con.print("The bound assumes the filter's motion model (random-walk a and alpha) and this one trajectory.")
 
 
-def render_snapshot(r, units: dict) -> None:
-    """The snapshot bound of a rank report: σ of each observable state and combination."""
+#: A σ this many times its prior, or an angle's above NOMINAL_DEGREES, is a
+#: state observable in name only: the readings hardly pin it down.
+NOMINAL_RATIO = 1e4
+NOMINAL_DEGREES = 1000.0
+
+
+def nominal(r, prior: dict | None = None) -> list:
+    """The states of ``r.sigma`` observable in name only: σ above
+    :data:`NOMINAL_RATIO` times its prior (``prior``: ``{state: σ}``, SI),
+    or an angle's above :data:`NOMINAL_DEGREES`."""
+    out_ = []
+    for s in r.states:
+        v = r.sigma.get(s)
+        if v is None:
+            continue
+        if (s in ANGLES and shown_value(s, v) > NOMINAL_DEGREES) or (prior and s in prior and v > NOMINAL_RATIO * prior[s]):
+            out_.append(s)
+    return out_
+
+
+def render_snapshot(r, units: dict, prior: dict | None = None) -> None:
+    """The snapshot bound of a rank report: σ of each observable state and
+    combination, the number never cut (the state column wraps instead)."""
     from rich.table import Table
 
     from observa.render.text import linear_text
 
     con = out()
-    if r.window:
+    if getattr(r, "window", None):  # the emission view's report has no window
         con.print(f"predicted σ after the window ({r.window['steps']} samples {r.window['dt']:g} s apart), from the "
                   "filter's prior: the Cramér–Rao bound of its motion model (a and alpha random walks)")  # fmt: skip
     else:
         con.print("predicted σ from one set of readings (Cramér–Rao bound; the other states unknown too)")
+    rows = [(s, _number(shown_value(s, r.sigma[s])), shown_unit(s) if s in ANGLES else units.get(s, ""))
+            for s in r.states if r.sigma.get(s) is not None]  # fmt: skip
+    rows += [(linear_text(c), _number(value), "") for c, value in zip(r.combinations, r.combination_sigma)]
     table = Table()
-    table.add_column("state", no_wrap=True)
-    table.add_column("σ", justify="right", no_wrap=True)
-    table.add_column("unit", no_wrap=True)
-    for s in r.states:
-        if r.sigma.get(s) is not None:
-            unit = shown_unit(s) if s in ANGLES else units.get(s, "")
-            table.add_row(escape(s), _number(shown_value(s, r.sigma[s])), escape(unit))
-    for c, value in zip(r.combinations, r.combination_sigma):
-        table.add_row(escape(linear_text(c)), _number(value), "")
+    table.add_column("state", overflow="fold")
+    for name, column in (("σ", 1), ("unit", 2)):  # as wide as their widest entry: a number is never cut
+        table.add_column(name, justify="right" if column == 1 else "left", no_wrap=True,
+                         min_width=max([len(name)] + [len(row[column]) for row in rows]))  # fmt: skip
+    for state, value, unit in rows:
+        table.add_row(escape(state), value, escape(unit))
     if table.row_count:
         con.print(table)
-    if not r.window:
+    weak = nominal(r, prior)
+    if weak:
+        con.print(f"observable in name only (σ above {NOMINAL_RATIO:.0e} times its prior, or "
+                  f"{NOMINAL_DEGREES:g}°): {', '.join(weak)}; the readings hardly pin them down")  # fmt: skip
+    if not getattr(r, "window", None):
         con.print("Confounded and unseen states have no σ: no number of readings bounds them.")
 
 

@@ -100,19 +100,19 @@ def reach(layout, view, kind: str, targets: tuple, options: dict | None = None, 
     """The fewest generic sensors of ``kind`` that make ``targets`` observable
     in ``view`` (an object of :data:`observa.analysis.views.VIEWS`)."""
     per_target = {t: None for t in targets}
-    last_rank = view.analyze(layout, seed=seed, compare=False, condition_seconds=0)[0].rank
+    last_rank = view.rank_and_observable(layout, seed)[0]
     count = None
     n = 0
     for n in range(1, limit + 1):
         lay = with_sensors(layout, generic_sensors(layout, kind, n, options, seed))
-        report = view.analyze(lay, seed=seed, compare=False, condition_seconds=0)[0]
+        rank, observable = view.rank_and_observable(lay, seed)
         for t in targets:
-            if per_target[t] is None and t in report.observable:
+            if per_target[t] is None and t in observable:
                 per_target[t] = n
         if all(v is not None for v in per_target.values()):
             count = n
             break
-        if report.rank == last_rank:
+        if rank == last_rank:
             break
-        last_rank = report.rank
+        last_rank = rank
     return Reach(kind, count, per_target, n)

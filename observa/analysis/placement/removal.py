@@ -63,7 +63,7 @@ def rank_removals(layout, at: Setting, *, drop: int | None = None, progress=None
     cost, the cheapest first.  ``progress(fraction)``: called per sensor."""
     targets = at.targets
     full = criterion_of(layout, at)
-    seen = set(at.view.analyze(layout, seed=at.seed, compare=False, condition_seconds=0)[0].observable)
+    seen = set(at.view.rank_and_observable(layout, at.seed)[1])
     out = []
     total = len(layout.sensors) + (drop or 0)
     for i, s in enumerate(layout.sensors):
@@ -90,7 +90,7 @@ def rank_removals(layout, at: Setting, *, drop: int | None = None, progress=None
             if len(current.sensors) == 1:
                 break
             rest = without(current, {s.name})
-            got = at.view.analyze(rest, seed=at.seed, compare=False, condition_seconds=0)[0].observable
+            got = at.view.rank_and_observable(rest, at.seed)[1]
             if any(t in seen and t not in got for t in targets):
                 continue
             value = criterion_of(rest, at)

@@ -32,6 +32,9 @@ GAIN_TOL = 1e-10
 MAX_SWAP_PASSES = 20
 #: At most this many candidate sets for an exhaustive search.
 MAX_EXHAUSTIVE = 200_000
+#: Bytes of one exhaustive batch's informations (the Schur complements take a
+#: few times more): a window's 200 columns made 4,096 sets 1.3 GB.
+BATCH_BYTES = 16e6
 
 
 def greedy(problem: Problem, k: int, repeat: bool = False) -> list:
@@ -112,9 +115,12 @@ def choose(problem: Problem, k: int, repeat: bool = False) -> tuple:
 
 
 def exhaustive(problem: Problem, k: int, batch: int = 4096) -> tuple:
-    """``(best set, its value)`` over every k-set of distinct candidates."""
-    C = len(problem.info)
+    """``(best set, its value)`` over every k-set of distinct candidates,
+    a batch of sets at a time (at most :data:`BATCH_BYTES` of informations)."""
+    C, n = len(problem.info), problem.info.shape[-1]
     from math import comb
+
+    batch = max(1, min(batch, int(BATCH_BYTES / (8 * n * n))))
 
     if comb(C, k) > MAX_EXHAUSTIVE:
         raise ValueError(f"{comb(C, k)} sets: too many for an exhaustive search")
@@ -210,7 +216,8 @@ def value_gradient(problem: Problem, z: np.ndarray) -> tuple:
     """``(f, ∇f)`` of ``f(z) = log det S(F₀ + Σ z_i F_i)`` (scaled states, with
     the ridge; add ``2 Σ log scale`` for SI units) over every candidate:
     ``∂f/∂z_i = tr(G_i B G_iᵀ)`` with ``B = Q_{:t} P⁻¹ Q_{t:}``, ``Q = F⁻¹``,
-    ``P = Q_tt``; ``O(C r n²)``."""
+    ``P = Q_tt``; ``B = U Uᵀ`` has the targets' rank, so the gradient is
+    ``|G_i U|²``: ``O(C r n k)``."""
     t_idx = list(problem.targets)
     n = problem.base.shape[0]
     F = problem.base + np.einsum("c,cij->ij", z, problem.info) + RIDGE * np.eye(n)
@@ -218,9 +225,14 @@ def value_gradient(problem: Problem, z: np.ndarray) -> tuple:
     Q = (Q + Q.T) / 2
     P = Q[np.ix_(t_idx, t_idx)]
     f = -np.linalg.slogdet(P)[1]
-    B = Q[:, t_idx] @ np.linalg.inv(P) @ Q[t_idx, :]
-    G = problem.rows
-    return float(f), np.einsum("crn,nm,crm->c", G, B, G)
+    GU = problem.rows @ target_root(Q, P, t_idx)
+    return float(f), (GU * GU).sum(axis=(1, 2))
+
+
+def target_root(Q: np.ndarray, P: np.ndarray, t_idx: list) -> np.ndarray:
+    """``U`` with ``U Uᵀ = Q_{:t} P⁻¹ Q_{t:}`` (``n × k``, ``P = Q_tt``)."""
+    w, V = np.linalg.eigh(np.linalg.inv(P))
+    return Q[:, t_idx] @ (V * np.sqrt(np.clip(w, 0.0, None)))
 
 
 def linear_max(g: np.ndarray, k: float, upper: float) -> float:
@@ -284,6 +296,43 @@ def _grow(support: list, g: np.ndarray, m: int, k: float, upper: float) -> list:
     return sorted(support + order[:need])
 
 
+def hessian_by_rows(Gall: np.ndarray, info: np.ndarray, Q: np.ndarray, B: np.ndarray) -> np.ndarray:
+    """The barrier's Hessian of ``-log det P`` in the weights, from the rows:
+    ``X = G Q Gᵀ``, ``Y = G B Gᵀ`` and each candidate pair's block sums of
+    ``-2 X∘Y + Y∘Y``: ``(C r)²`` entries (a window of 30 samples of 90
+    candidates made 8,100 × 8,100 matrices).  The check of :func:`low_rank_parts`."""
+    C = len(info)
+    r = len(Gall) // C
+    X = Gall @ Q @ Gall.T
+    Y = Gall @ B @ Gall.T
+    return (-2 * X * Y + Y * Y).reshape(C, r, C, r).sum(axis=(1, 3))
+
+
+def low_rank_parts(info: np.ndarray, Q: np.ndarray, U: np.ndarray) -> tuple:
+    """``(gradient, Hessian)`` of ``-log det P`` in the weights, with
+    ``B = U Uᵀ`` (rank: the targets).  With ``A_c = G_cᵀ G_c``, over the rows
+    ``i`` of candidate ``c`` and ``j`` of ``d``: ``Σ X_ij Y_ij = tr((A_c U)ᵀ Q
+    (A_d U))`` and ``Σ Y_ij² = tr(S_c S_d)``, ``S_c = Uᵀ A_c U``; the gradient
+    is ``tr S_c``.  ``C n² k`` work instead of :func:`hessian_by_rows`'s
+    ``(C r)² n``.
+
+    >>> rng = np.random.default_rng(0)
+    >>> G = rng.normal(size=(4, 3, 5))
+    >>> A = np.einsum("cri,crj->cij", G, G)
+    >>> M = rng.normal(size=(5, 5)); Q = M @ M.T; U = Q[:, :2]
+    >>> g, H = low_rank_parts(A, Q, U)
+    >>> bool(np.allclose(H, hessian_by_rows(G.reshape(12, 5), A, Q, U @ U.T)))
+    True
+    """
+    C = len(info)
+    R = info @ U  # (C, n, k)
+    S = np.swapaxes(R, 1, 2) @ U  # (C, k, k): Uᵀ A_c U
+    T = Q @ R
+    Hxy = R.reshape(C, -1) @ T.reshape(C, -1).T
+    Hyy = S.reshape(C, -1) @ np.swapaxes(S, 1, 2).reshape(C, -1).T
+    return np.trace(S, axis1=1, axis2=2), -2 * Hxy + Hyy
+
+
 def barrier(problem: Problem, k: int, upper: float, idx: np.ndarray, gap_tol: float) -> tuple:
     """``(z, duality gap, Newton steps)``: the relaxation restricted to the
     candidates ``idx`` by Newton's method on ``t·f(z) + Σ log z_i + log(upper −
@@ -292,7 +341,6 @@ def barrier(problem: Problem, k: int, upper: float, idx: np.ndarray, gap_tol: fl
     G = problem.rows[idx]
     info = problem.info[idx]
     C, r, n = G.shape
-    Gall = G.reshape(C * r, n)
     t_idx = list(problem.targets)
     z = np.full(C, k / C)
 
@@ -305,15 +353,9 @@ def barrier(problem: Problem, k: int, upper: float, idx: np.ndarray, gap_tol: fl
         f = -logdetP
         if need_hessian is None:  # the line search needs the value alone
             return f, None, None
-        Pinv = np.linalg.inv(P)
-        B = Q[:, t_idx] @ Pinv @ Q[t_idx, :]
-        grad = ((Gall @ B) * Gall).sum(axis=1).reshape(C, r).sum(axis=1)
-        if not need_hessian:
-            return f, grad, None
-        X = Gall @ Q @ Gall.T
-        Y = Gall @ B @ Gall.T
-        Hf = (-2 * X * Y + Y * Y).reshape(C, r, C, r).sum(axis=(1, 3))
-        return f, grad, Hf
+        # B = Q_t P⁻¹ Q_tᵀ = U Uᵀ: rank of the targets, so the sums over rows shrink to k × k traces
+        grad, Hf = low_rank_parts(info, Q, target_root(Q, P, t_idx))
+        return f, grad, (Hf if need_hessian else None)
 
     def phi(z, t):
         f = parts(z, None)[0]

@@ -283,7 +283,7 @@ def _sharpened(layout, view, kind, n, options, seed, duration, motion, rate) -> 
     that their readings touch (bias states left out)."""
     added = generic_sensors(layout, kind, n, options, seed)
     lay = with_sensors(layout, added)
-    got = view.analyze(lay, seed=seed, compare=False, condition_seconds=0)[0].observable
+    got = view.rank_and_observable(lay, seed)[1]
     # what a reading touches at one point (over a window the motion spreads it to every state)
     points = operating_points(lay, view, seed)
     states, names, H, _ = matrix(lay, "points" if view.physical else "emission", points)
@@ -334,7 +334,7 @@ def _pairs(layout, view, targets, reaches, seed) -> tuple:
         tables = [{**table_of(s), "name": f"suggest_pair{j}"} for j, s in enumerate(
             generic_sensors(layout, a, na, None, seed) + generic_sensors(layout, b, nb, None, seed + 1))]
         both = with_sensors(layout, sensors_of(layout, tables))
-        got = view.analyze(both, seed=seed, compare=False, condition_seconds=0)[0].observable
+        got = view.rank_and_observable(both, seed)[1]
         return all(t in got for t in targets)
 
     for i, a in enumerate(kinds):

@@ -56,6 +56,13 @@ class View:
         """The rank this sensor mix reaches in general position."""
         raise NotImplementedError
 
+    def rank_and_observable(self, layout, seed: int = 0) -> tuple:
+        """``(rank, observable states)`` at the seeded operating point, as
+        :meth:`analyze` reads them, without the rest of its report: what a
+        search over many layouts asks (``suggest``'s feasibility)."""
+        report = self.analyze(layout, seed=seed, compare=False, condition_seconds=0)[0]
+        return report.rank, report.observable
+
     def deficiency(self, layout, centripetal: str | None = None) -> int:
         """States minus :meth:`generic_rank`: what stays undetermined."""
         return len(self.states(layout, centripetal)) - self.generic_rank(layout, centripetal)

@@ -380,6 +380,14 @@ class _PhysicalView(View):
             report = replace(report, sigma=b.sigma, combination_sigma=b.combination_sigma)
         return report, st
 
+    def rank_and_observable(self, layout, seed: int = 0) -> tuple:
+        """:meth:`View.rank_and_observable` from the one matrix the verdicts
+        are read from (no rank drops, tiers or symmetries: a dynamic report
+        builds eight windows)."""
+        model = PhysicalModel.of(layout)
+        st = structure(self.matrix_at(model, random_state(model, seed, check_point(None, model.states))))
+        return st.rank, tuple(verdicts(model.states, st)[0])
+
     def generic_rank(self, layout, centripetal=None) -> int:
         """The rank at the seeded generic operating point, at the layout's placement."""
         model = PhysicalModel.of(layout)
