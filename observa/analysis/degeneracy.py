@@ -97,17 +97,21 @@ def geometry_findings(layout: Layout) -> tuple:
         by_type.setdefault(s.type, []).append(s)
     for kind, sensors in by_type.items():
         names = ", ".join(s.name for s in sensors)
-        if REGISTRY[kind].position_required and len(sensors) >= 2:
-            r = _affine_rank(_positions(sensors))
+        # where instruments sit: one point each (a DVL's beams leave from the instrument's)
+        placed = list({s.unit: s for s in reversed(sensors)}.values())[::-1]
+        if REGISTRY[kind].position_required and len(placed) >= 2:
+            names = ", ".join(s.unit for s in placed)
+            r = _affine_rank(_positions(placed))
             if r == 0:
                 found.append(f"the {kind} sensors {names} sit at one point")
-            elif r == 1 and len(sensors) >= 3:
+            elif r == 1 and len(placed) >= 3:
                 found.append(f"the {kind} sensors {names} are collinear")
-            elif r == 2 and len(sensors) >= 4:
+            elif r == 2 and len(placed) >= 4:
                 found.append(f"the {kind} sensors {names} are coplanar")
         if REGISTRY[kind].geometry is not None:
             found.extend(REGISTRY[kind].geometry(sensors))
         if REGISTRY[kind].selectable_axes and REGISTRY[kind].mounted:
+            names = ", ".join(s.name for s in sensors)
             axes = [rotation_zyx(*s.rotation)[:, "xyz".index(a)] for s in sensors for a in s.axes]
             span = np.linalg.matrix_rank(np.array(axes), tol=1e-9)
             if span < min(3, len(axes)):

@@ -128,7 +128,8 @@ class SpareReport:
 def minimum_for_layout(layout: Layout, centripetal: str | None = None, view: View | str | None = None) -> SpareReport:
     """Which sensors of each type are spare for the layout's generic rank
     (in the physical views: the rank at the seeded generic operating point,
-    at the layout's placement)."""
+    at the layout's placement).  An instrument counts, and is spare, whole:
+    a DVL with all its beams (:attr:`observa.layout.Sensor.unit`)."""
     from dataclasses import replace
 
     view = as_view(view)
@@ -139,15 +140,16 @@ def minimum_for_layout(layout: Layout, centripetal: str | None = None, view: Vie
 
     target = deficiency(layout.sensors)
     kept = list(layout.sensors)
+    units = list(dict.fromkeys((s.type, s.unit) for s in layout.sensors))  # (kind, instrument), in order
     types = []
     for kind in dict.fromkeys(s.type for s in layout.sensors):
         spare = []
-        for s in reversed([s for s in kept if s.type == kind]):
-            trial = [t for t in kept if t is not s]
-            if trial and deficiency(trial) == target:
+        for _, unit in reversed([u for u in units if u[0] == kind]):
+            trial = [t for t in kept if t.unit != unit]
+            if trial and len(trial) < len(kept) and deficiency(trial) == target:
                 kept = trial
-                spare.append(s.name)
-        count = sum(1 for s in layout.sensors if s.type == kind)
+                spare.append(unit)
+        count = sum(1 for k, _ in units if k == kind)
         types.append({"sensor": kind, "count": count, "minimum": count - len(spare), "spare": spare[::-1]})
     generic = len(view.states(layout, centripetal)) - target
     return SpareReport(layout.name or layout.source, centripetal, generic, target, tuple(types), view.name)

@@ -7,7 +7,7 @@ import click
 from observa.cli.commands import Command
 from observa.report import check_json
 
-from observa.cli.options import VIEWS, UsageError
+from observa.cli.options import VIEWS, UsageError, flagged
 from observa.vocabulary import CHECK_TOLERANCE
 
 FORMATS = ("text", "json", "junit", "github", "markdown", "sarif")
@@ -199,9 +199,7 @@ def check(layouts: tuple, require: str | None, view: str | None, fmt: str, as_js
             jobs_, unchanged, olds, notes = changed_since(jobs_, texts, ref)
             deleted = deleted_layouts(layouts, ref)
         except InputError as exc:
-            if exc.about != "ref":
-                raise
-            raise UsageError(f"--diff {ref}: {exc}") from None
+            raise flagged(exc, ref) from None
     checks = check_all(jobs_, jobs)
     changes, against = {}, ""
     if baseline is not None:

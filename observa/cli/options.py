@@ -21,6 +21,35 @@ class UsageError(ObservaError, ValueError):
     """
 
 
+#: The option that carries each input an analysis names in an
+#: :class:`~observa.errors.InputError`'s ``about`` (the analyses never speak
+#: in flags; the command line alone knows which option it was).
+FLAG_OF = {"targets": "--target", "kind": "--add", "options": "--with", "step": "--step", "duration": "--duration",
+           "motion": "--motion", "remove": "--remove", "view": "--view", "ref": "--diff"}  # fmt: skip
+
+
+def flagged(exc, value: str | None = None):
+    """``exc`` in the command line's words: a :class:`UsageError` led by the
+    option its ``about`` names (and ``value``, as typed), or ``exc`` itself
+    when no option carried that input (a layout key, or nothing named).
+
+    >>> from observa.errors import InputError
+    >>> str(flagged(InputError("no such ref", about="ref"), "main"))
+    '--diff main: no such ref'
+    >>> str(flagged(InputError("target 'yw': not a state of this view", about="targets")))
+    "--target 'yw': not a state of this view"
+    """
+    flag = FLAG_OF.get(getattr(exc, "about", None))
+    if flag is None:
+        return exc
+    text = str(exc)
+    if value is not None:
+        return UsageError(f"{flag} {value}: {text}")
+    if text.startswith("target "):  # "target 'yw': ..." names its value already
+        return UsageError(f"{flag} {text.removeprefix('target ')}")
+    return UsageError(f"{flag}: {text}")
+
+
 view_option = click.option(
     "--view",
     type=click.Choice(VIEWS),

@@ -12,6 +12,7 @@ from observa.cli.options import (
     VIEWS,
     UsageError,
     emit,
+    flagged,
     json_option,
     layout_argument,
     load_checked,
@@ -40,11 +41,6 @@ def parse_add(text: str | None) -> tuple:
     return kind.strip(), count
 
 
-#: The option that carried each input :class:`PlacementInputError` names.
-OPTION_OF = {"targets": "--target", "kind": "--add", "options": "--with", "step": "--step", "duration": "--duration",
-             "motion": "--motion", "remove": "--remove", "view": "--view"}
-
-
 @click.command()
 @layout_argument
 @click.option("--add", "add", default=None, metavar="TYPE[=N]",
@@ -54,9 +50,10 @@ OPTION_OF = {"targets": "--target", "kind": "--add", "options": "--with", "step"
 @click.option("--target", "targets", multiple=True, metavar="STATES",
               help="States to make observable, comma-separated [default: [requirements].observable, else the "
                    "states not determined yet, biases left out].")
-@click.option("--view", type=click.Choice(VIEWS), default="local", show_default=True,
-              help="The view the targets are judged in. emission: the linear matrix in feature states; local: "
-                   "the Jacobian at one operating point; dynamic: over a window of time under the motion model.")
+@click.option("--view", type=click.Choice(VIEWS), default=None,
+              help="The view the targets are judged in  [default: the layout's [requirements].view, else local]. "
+                   "emission: the linear matrix in feature states; local: the Jacobian at one operating point; "
+                   "dynamic: over a window of time under the motion model.")
 @click.option("--criterion", type=click.Choice(("d", "a", "e")), default="d", show_default=True,
               help="d: log det of the targets' information; a: the sum of their variances; e: the worst one.")
 @click.option("--step", type=click.FloatRange(min=0, min_open=True), default=None, metavar="METRES",
@@ -101,7 +98,9 @@ def suggest(layout: str, add: str | None, with_: tuple, targets: tuple, view: st
     ctx = click.get_current_context()
     if duration is None and ctx.get_parameter_source("motion") is not click.core.ParameterSource.DEFAULT:
         raise UsageError("--motion: the trajectory of a bound over time; give --duration too")
-    lay = load_checked(layout, view, VIEWS)
+    lay = load_checked(layout, view or "local", VIEWS)
+    if view is None:  # [requirements] whole: its view, as observa check judges the layout
+        view = lay.requirements.view if lay.requirements is not None else "local"
     if plot_path:  # before the search: a missing matplotlib or format is said at once
         from observa.render.suggest import check_plot
 
@@ -122,11 +121,7 @@ def suggest(layout: str, add: str | None, with_: tuple, targets: tuple, view: st
                      options=parse_with(with_) or None, criterion=criterion, step=step, remove=remove,
                      duration=duration, motion=motion, seed=seed, progress=bar)  # fmt: skip
     except InputError as exc:
-        flag = OPTION_OF.get(getattr(exc, "about", None))
-        text = str(exc)
-        if flag:
-            text = f"{flag} {text.removeprefix('target ')}" if text.startswith("target ") else f"{flag}: {text}"
-        raise UsageError(text) from None
+        raise flagged(exc) from None
     finally:
         if bar is not None:
             bar.close()

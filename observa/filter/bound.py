@@ -161,9 +161,10 @@ def bound_over_time(layout: Layout, motion: str = "excite", duration: float = 60
     if not (np.isfinite(duration) and np.isfinite(rate)) or duration <= 0 or rate <= 0 or duration * rate < 10:
         raise InputError("duration and rate: finite, and their product at least 10 samples")
     model = PhysicalModel.of(layout)
-    from observa.filter.simulate import check_size
+    from observa.filter.simulate import check_noise, check_size
 
     check_size(len(model.states), duration, rate)
+    check_noise(layout)
     targets = dict(targets or {})
     for name, value in targets.items():
         if name not in model.states:

@@ -244,6 +244,28 @@ def check_size(states: int, duration: float, rate: float) -> None:
                             f"samples of {states} states)")  # fmt: skip
 
 
+def check_noise(layout) -> None:
+    """Refuse a filter run on a layout with a reading of ``noise = 0``: an
+    exact reading, which a filter cannot weigh against its model (its
+    innovation covariance loses rank with the prior; the views take it as
+    an exact constraint instead).
+
+    >>> from observa.layout import layout_from_dict
+    >>> check_noise(layout_from_dict({"sensors": [{"type": "gyroscope", "noise": 0}]}, "g.toml"))
+    Traceback (most recent call last):
+    ...
+    observa.errors.InputError: g.toml: gyroscope1: noise = 0 is an exact reading, which a filter cannot weigh against its model; give the sensor's σ (a small one, such as 1e-6, for a near-perfect sensor)
+    """
+    from observa.errors import InputError
+    from observa.sensors import REGISTRY
+
+    exact = [s.name for s in layout.sensors if min(REGISTRY[s.type].noise_of(s), default=1.0) <= 0.0]
+    if exact:
+        raise InputError(f"{layout.source}: {', '.join(exact)}: noise = 0 is an exact reading, which a filter cannot "
+                         "weigh against its model; give the sensor's σ (a small one, such as 1e-6, for a "
+                         "near-perfect sensor)", about="noise")  # fmt: skip
+
+
 def record(layout, motion: Motion, duration: float, rate: float, seed: int = 0, h: float = 1e-2) -> Recording:
     """Simulate ``layout`` along ``motion``: every reading from its kind's
     ``simulate`` on the finite-difference :class:`Trajectory` (never from a

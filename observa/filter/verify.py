@@ -48,7 +48,7 @@ from observa.sensors import REGISTRY
 from observa.vocabulary import MOTIONS
 from observa.analysis.linalg import orthonormal
 from observa.model.physical import PhysicalModel
-from observa.filter.simulate import Motion, check_size, record
+from observa.filter.simulate import Motion, check_noise, check_size, record
 from observa.analysis.views import VIEWS
 
 WIDEN = 10.0
@@ -169,6 +169,7 @@ def verify(layout: Layout, motion: str = "excite", duration: float = 60.0, rate:
         raise InputError("duration times rate must give at least 10 samples")
     model = PhysicalModel.of(layout)
     check_size(len(model.states), duration, rate)
+    check_noise(layout)
     ready(model)  # one notice on a cold cache: the filter's kernels hold the view's too
     rec = record(layout, Motion.named(motion, seed), duration, rate, seed)
     # the verdicts, and the hidden directions, at the state the filter is judged at

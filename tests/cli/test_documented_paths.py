@@ -50,3 +50,78 @@ def test_a_state_observable_in_name_only_is_said_to_be(tmp_path):
     assert "observable in name only" in said and "roll, pitch" in said
     plain = run_cli("rank", str(LAYOUTS / "depth4.toml"), "--view", "local", "--sigma")
     assert "in name only" not in plain.stdout  # 0.5 m apart: roll and pitch to about a degree
+
+
+@pytest.mark.parametrize("command", ["verify", "sigma"])
+def test_noise_zero_is_refused_by_the_filter_with_its_reason(command, tmp_path):
+    """A gyroscope of noise = 0 is an exact reading: the views take it as a
+    constraint, a filter cannot weigh it (verify called w_y not learnt, or
+    the filter 'diverged at 0.00 s')."""
+    path = tmp_path / "exact.toml"
+    path.write_text('[[sensors]]\ntype = "gyroscope"\nnoise = 0\n[[sensors]]\ntype = "magnetometer"\n', encoding="utf-8")
+    done = run_cli(command, str(path), "--duration", "2", "--rate", "20")
+    assert done.returncode == 2
+    assert done.stderr.startswith(f"observa: error: {path}: gyroscope1: noise = 0 is an exact reading")
+    assert run_cli("rank", str(path), "--view", "local", "--sigma").returncode == 0  # a constraint there
+
+
+JANUS = ('[[sensors]]\ntype = "dvl"\nname = "dvl"\nposition = [0.3, 0.0, -0.2]\nbeams = { count = 4, janus = 30 }\n'
+         '[[sensors]]\ntype = "gyroscope"\nname = "gyro"\n[[sensors]]\ntype = "depth"\nname = "depth"\nposition = [0, 0, 0]\n')
+
+
+def test_a_dvl_with_beams_is_one_instrument_everywhere(tmp_path):
+    """Four beams leave one instrument: no 'sitting at one point' (they
+    must), minimum and suggest --remove count, keep or drop it whole (they
+    named dvl_b4 spare and the beams one by one)."""
+    path = tmp_path / "janus.toml"
+    path.write_text(JANUS, encoding="utf-8")
+    rank = run_cli("rank", str(path), "--view", "local", "--condition-time", "0")
+    assert "sit at one point" not in rank.stdout
+    spare = run_cli("minimum", str(path), "--quiet")
+    assert "dvl_b" not in spare.stdout and spare.returncode == 0
+    removal = run_cli("suggest", str(path), "--remove", "--json")
+    names = [r["name"] for r in __import__("json").loads(removal.stdout)["removals"]]
+    assert names.count("dvl") == 1 and not any(n.startswith("dvl_b") for n in names)
+    two = tmp_path / "two.toml"
+    two.write_text(JANUS.split("[[sensors]]\ntype = \"gyroscope\"")[0] + '[[sensors]]\ntype = "dvl"\nname = "dvl2"\n'
+                   'position = [0.3, 0.0, -0.2]\n', encoding="utf-8")  # fmt: skip
+    both = run_cli("rank", str(two), "--condition-time", "0", env={"COLUMNS": "200"})
+    assert "the dvl sensors dvl, dvl2 sit at one point" in both.stdout  # two instruments at one point: said
+
+
+def test_requirement_mistakes_all_at_once_with_the_near_miss_that_fits(tmp_path):
+    """'depth' is a sensor type: the state it reads is p_z (the spelling's
+    near miss was 'pitch'); check and suggest say every mistake, at its key."""
+    path = tmp_path / "req.toml"
+    path.write_text('[[sensors]]\ntype = "depth"\nposition = [0, 0, 0]\n[[sensors]]\ntype = "gyroscope"\n'
+                    '[requirements]\nobservable = ["depth", "rol"]\nmax_sigma = { yaww = 1 }\n', encoding="utf-8")  # fmt: skip
+    expected = [f"{path}: requirements.observable: 'depth' is not a state of the local view; did you mean 'p_z'? "
+                "(a depth sensor reads it)",
+                f"{path}: requirements.observable: 'rol' is not a state of the local view; did you mean 'roll'?"]  # fmt: skip
+    check = run_cli("check", str(path))
+    assert check.returncode == 2 and check.stderr.splitlines()[1:] == [
+        *expected, f"{path}: requirements.max_sigma.yaww: not a state of the local view; did you mean 'yaw'?"]
+    suggest = run_cli("suggest", str(path))  # it said "--target 'depth'", naming an option nobody gave
+    assert suggest.returncode == 2 and suggest.stderr.splitlines()[1:] == expected
+    view = tmp_path / "view.toml"
+    view.write_text('[[sensors]]\ntype = "depth"\nposition = [0, 0, 0]\n[requirements]\nobservable = ["p_z"]\n'
+                    'view = "dynamc"\ntier = "smooth_motion"\n', encoding="utf-8")  # fmt: skip
+    refused = run_cli("check", str(view))
+    assert "did you mean 'dynamic'" in refused.stderr and 'give view = "dynamic" too' not in refused.stderr
+
+
+def test_suggest_judges_in_the_requirements_view(tmp_path):
+    """Dead reckoning on a DVL: v_x, v_y observable over time (the dynamic
+    view the requirements name), not at one instant.  suggest reads the
+    requirements whole: it judges in their view, as check does."""
+    path = tmp_path / "dvl.toml"
+    path.write_text('[[sensors]]\ntype = "dvl"\nposition = [0.3, 0.0, -0.2]\n[[sensors]]\ntype = "gyroscope"\n'
+                    '[[sensors]]\ntype = "magnetometer"\n[[sensors]]\ntype = "accelerometer"\nposition = [0, 0, 0]\n'
+                    '[requirements]\nview = "dynamic"\nobservable = ["v_x", "v_y"]\nredundancy = 1\n', encoding="utf-8")  # fmt: skip
+    import json
+
+    data = json.loads(run_cli("suggest", str(path), "--remove", "--json").stdout)
+    assert data["view"] == "dynamic" and data["targets"] == ["v_x", "v_y"]
+    check = json.loads(run_cli("check", str(path), "--json").stdout)["layouts"][0]
+    spofs = {f.split("losing ")[1].split()[0] for f in check["failures"] if "single point of failure" in f}
+    assert spofs and not spofs & set(data["removable"])  # nothing check calls a single point of failure

@@ -29,6 +29,61 @@ def view_vocabulary(view, layout: Layout) -> tuple:
     return own + tuple(s for s in _every_kind_states(view, layout.centripetal) if s not in own)
 
 
+#: The physical states each emission group stands for (R's entries are the attitude).
+PHYSICAL_OF = {"a": ("a_x", "a_y", "a_z"), "alpha": ("alpha_x", "alpha_y", "alpha_z"), "products": ("w_x", "w_y", "w_z"),
+               "R": ("roll", "pitch", "yaw"), "w": ("w_x", "w_y", "w_z"), "u": ("v_x", "v_y", "v_z"),
+               "p_xy": ("p_x", "p_y"), "p_z": ("p_z",)}  # fmt: skip
+
+
+@functools.lru_cache(maxsize=None)
+def _reads(kind: str) -> tuple:
+    """The emission states one sensor of ``kind`` at the body origin, turned
+    nowhere, reads (a lever arm's terms vanish there), then the physical
+    states they stand for; ``()`` for a kind without an emission block."""
+    from observa.errors import LayoutError
+    from observa.layout import layout_from_dict
+    from observa.model.emission import build_emission
+    from observa.model.symbols import GROUPS
+    from observa.sensors import REGISTRY
+
+    k = REGISTRY[kind]
+    if not k.linear:
+        return ()
+    try:  # the reader fills in the kind's defaults (a magnetometer's field)
+        one = layout_from_dict({"sensors": [{"type": kind, **({"position": [0, 0, 0]} if k.position_required else {})}]})
+    except LayoutError:  # a kind with another required key: no hint from it
+        return ()
+    model = build_emission(one, "full")
+    H = model.numeric()
+    seen = [s for j, s in enumerate(model.states) if (H[:, j] != 0).any() and not s.startswith("b_")]
+    group_of = {s: g for g, members in GROUPS.items() for s in members}
+    physical = [p for s in seen for p in PHYSICAL_OF.get(group_of.get(s), ())]
+    return tuple(dict.fromkeys(seen + physical))
+
+
+def near_state(word: str, states: tuple) -> str:
+    """The hint after a name that is not one of ``states``: for a sensor
+    type's name, the states its reading gives (``depth`` -> ``p_z``), else
+    the spelling's near miss (:func:`observa.vocabulary.did_you_mean`).
+
+    >>> near_state("depth", ("p_z", "roll", "pitch"))
+    "; did you mean 'p_z'? (a depth sensor reads it)"
+    >>> near_state("rol", ("p_z", "roll", "pitch"))
+    "; did you mean 'roll'?"
+    """
+    from observa.sensors import REGISTRY
+
+    if word in REGISTRY:
+        gives = [s for s in _reads(word) if s in states]
+        noun = REGISTRY[word].called(1)
+        article = "an" if noun[0] in "aeiou" else "a"
+        if len(gives) == 1:
+            return f"; did you mean {gives[0]!r}? ({article} {noun} reads it)"
+        if gives:
+            return f"; {article} {noun} reads {', '.join(gives)}"
+    return did_you_mean(word, states)
+
+
 def state_problems(layout: Layout, requirements: Requirements, stated_in: str = "") -> list:
     """Every requirement state that is not a state of its view, each with
     the file, the key (or ``stated_in``) and the near miss."""
@@ -41,7 +96,7 @@ def state_problems(layout: Layout, requirements: Requirements, stated_in: str = 
     for s in requirements.observable:
         if s not in states:
             problems.append(f"{layout.source}: {where}: {s!r} is not a state of the {view.name} view"
-                            f"{did_you_mean(s, states)}")  # fmt: skip
+                            f"{near_state(s, states)}")  # fmt: skip
     if requirements.duration is not None:  # the bound over time's own limits, found here with the file's name
         from observa.errors import ObservaError
         from observa.filter.simulate import check_size
@@ -66,7 +121,7 @@ def state_problems(layout: Layout, requirements: Requirements, stated_in: str = 
         for s, _ in requirements.max_sigma:
             if s not in sigma_states:
                 problems.append(f"{layout.source}: requirements.max_sigma.{s}: not a state of {what}"
-                                f"{did_you_mean(s, sigma_states)}")  # fmt: skip
+                                f"{near_state(s, sigma_states)}")  # fmt: skip
     return problems
 
 

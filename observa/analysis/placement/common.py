@@ -19,13 +19,10 @@ TRACK_POINTS = 10
 
 class PlacementInputError(InputError):
     """An input of :func:`observa.analysis.placement.suggest` that does not
-    make sense.  ``about`` names the input: ``"targets"``, ``"kind"``,
-    ``"options"``, ``"step"``, ``"duration"``, ``"motion"``, ``"remove"``
-    or ``"view"`` (the command line turns it into its option)."""
-
-    def __init__(self, message: str, about: str):
-        super().__init__(message)
-        self.about = about
+    make sense.  ``about`` (the second argument) names the input:
+    ``"targets"``, ``"kind"``, ``"options"``, ``"step"``, ``"duration"``,
+    ``"motion"``, ``"remove"`` or ``"view"`` (the command line turns it
+    into its option: ``observa.cli.options.FLAG_OF``)."""
 
 
 @dataclass(frozen=True)

@@ -1,6 +1,8 @@
 """Taking sensors off: what losing each one costs.
 
-Each sensor is removed in turn and the rest read by the view's verdicts
+Each instrument (a ``[[sensors]]`` table: a DVL with all its beams) is
+removed in turn and the rest read by the view's verdicts (in the dynamic
+view at the tier ``[requirements]`` asks)
 (targets lost: observable with the sensor and not without it), by the
 criterion on the targets' information (what the removal costs) and by the
 view's σ of the reduced layout (with a duration, the bound over time); a
@@ -37,6 +39,8 @@ class Setting:
     duration: float | None = None
     motion: str = "excite"
     rate: float | None = None
+    #: what a target must reach in the dynamic view (``[requirements].tier``)
+    tier: str = "any_motion"
 
     @property
     def how(self) -> str:
@@ -46,7 +50,24 @@ class Setting:
 
 
 def without(layout, names):
-    return replace(layout, sensors=tuple(s for s in layout.sensors if s.name not in names))
+    """``layout`` without the sensors or instruments (a DVL and its beams) ``names``."""
+    return replace(layout, sensors=tuple(s for s in layout.sensors if s.name not in names and s.unit not in names))
+
+
+def instruments(layout) -> list:
+    """``[(name, first sensor)]``: what is removed as a whole, in order."""
+    out = {}
+    for s in layout.sensors:
+        out.setdefault(s.unit, s)
+    return list(out.items())
+
+
+def held(layout, at: Setting) -> set:
+    """The states ``layout`` determines in the view, at the tier asked."""
+    if at.tier == "smooth_motion" and at.view.over_time:
+        report = at.view.analyze(layout, seed=at.seed, compare=False, condition_seconds=0)[0]
+        return {s for s, t in report.tier.items() if t in ("any_motion", "smooth_motion")}
+    return set(at.view.rank_and_observable(layout, at.seed)[1])
 
 
 def criterion_of(layout, at: Setting) -> float:
@@ -63,39 +84,42 @@ def rank_removals(layout, at: Setting, *, drop: int | None = None, progress=None
     cost, the cheapest first.  ``progress(fraction)``: called per sensor."""
     targets = at.targets
     full = criterion_of(layout, at)
-    seen = set(at.view.rank_and_observable(layout, at.seed)[1])
+    seen = held(layout, at)
+    units = instruments(layout)
     out = []
-    total = len(layout.sensors) + (drop or 0)
-    for i, s in enumerate(layout.sensors):
+    total = len(units) + (drop or 0)
+    for i, (name, first) in enumerate(units):
         if progress:
             progress(i / total)
-        if len(layout.sensors) == 1:
+        if len(units) == 1:
             break
-        rest = without(layout, {s.name})
+        rest = without(layout, {name})
         after = snapshot(rest, at.view, targets, at.seed, at.duration, at.motion, at.rate)
-        loses = tuple(t for t in targets if t in seen and t not in after.observable)
+        kept = held(rest, at)
+        loses = tuple(t for t in targets if t in seen and t not in kept)
         loss = float("inf") if loses else float(full - criterion_of(rest, at))
         sigma = {t: (None if t in loses else after.sigma[t]) for t in targets}
-        out.append(Removal(s.name, s.type, loses, loss, sigma))
-    order = [x.name for x in layout.sensors]
+        out.append(Removal(name, first.type, loses, loss, sigma))
+    order = [name for name, _ in units]
     out.sort(key=lambda r: (r.criterion_loss, order.index(r.name)))
     removable = tuple(r.name for r in out if not r.loses)
     dropped: list = []
     current = layout
     for j in range(drop or 0):
         if progress:
-            progress((len(layout.sensors) + j) / total)
+            progress((len(units) + j) / total)
         best = None
-        for s in current.sensors:
-            if len(current.sensors) == 1:
+        left = instruments(current)
+        for name, _ in left:
+            if len(left) == 1:
                 break
-            rest = without(current, {s.name})
-            got = at.view.rank_and_observable(rest, at.seed)[1]
+            rest = without(current, {name})
+            got = held(rest, at)
             if any(t in seen and t not in got for t in targets):
                 continue
             value = criterion_of(rest, at)
             if best is None or value > best[0]:
-                best = (value, s.name)
+                best = (value, name)
         if best is None:
             break
         dropped.append(best[1])

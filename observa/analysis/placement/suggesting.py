@@ -99,6 +99,20 @@ def check_targets(targets, states: tuple) -> tuple:
     return tuple(out)
 
 
+def required_targets(layout, view, states: tuple) -> tuple:
+    """``[requirements].observable`` as targets; every state that is not one
+    of the view's, all at once, with the file and key (as ``observa check``
+    says them)."""
+    from observa.analysis.check.names import near_state
+
+    wanted = layout.requirements.observable
+    bad = [t for t in wanted if t not in states]
+    if bad:
+        raise InputError("\n".join(f"{layout.source}: requirements.observable: {t!r} is not a state of the {view.name} "
+                                   f"view{near_state(t, states)}" for t in bad))  # fmt: skip
+    return tuple(dict.fromkeys(wanted))
+
+
 def _check_inputs(layout, view, add, count, options, criterion, duration) -> None:
     if criterion not in CRITERIA:
         raise InputError(f"criterion {criterion!r}: one of {', '.join(CRITERIA)}")
@@ -160,7 +174,7 @@ def suggest(layout, view, *, targets=None, add: str | None = None, count: int | 
     if targets:
         targets = check_targets(targets, states)
     elif layout.requirements is not None and layout.requirements.observable:
-        targets, rule = check_targets(layout.requirements.observable, states), "requirements"
+        targets, rule = required_targets(layout, view, states), "requirements"
     elif add is None and remove is not None:
         targets, rule = tuple(s for s in report.observable if not s.startswith("b_")), "determined"
         if not targets:
@@ -203,7 +217,9 @@ def suggest(layout, view, *, targets=None, add: str | None = None, count: int | 
     if not targets:
         raise PlacementInputError("no targets: the layout determines every state of this view; name some states "
                                   "to sharpen", "targets")  # fmt: skip
-    setting = Setting(view, targets, criterion, seed, duration, motion, rate)
+    # [requirements] whole: a dynamic tier is what a removal must keep, as observa check judges it
+    tier = layout.requirements.tier if layout.requirements is not None and view.over_time else "any_motion"
+    setting = Setting(view, targets, criterion, seed, duration, motion, rate, tier)
     if add and (layout.mounting is not None or not REGISTRY[add].position_required):
         candidates_of(layout, setting, add, count or 1, options, step)  # a grid too fine is said before the search
     removals, removable, drop = (), (), ()

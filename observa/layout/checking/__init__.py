@@ -164,8 +164,10 @@ class Checker(SensorChecks, ValueChecks):
                 kwargs["observable"] = tuple(obs)
         if "tier" in table:
             kwargs["tier"] = self.choice(table["tier"], REQUIRED_TIERS, "requirements.tier")
-            if kwargs.get("view", "local") != "dynamic":
+            if "view" not in table:
                 self.fail("requirements.tier", 'tiers are the dynamic view\'s: give view = "dynamic" too')
+            elif kwargs.get("view") not in (None, "dynamic"):  # None: the view's own problem is said once
+                self.fail("requirements.tier", f"tiers are the dynamic view's, and view is {kwargs['view']!r}")
         if "redundancy" in table:
             red = table["redundancy"]
             if isinstance(red, bool) or not isinstance(red, int) or red < 0:
