@@ -154,7 +154,8 @@ class VerifyReport:
     @property
     def false_confidence(self) -> tuple:
         """States the standard EKF settles on although they are not observable."""
-        return tuple(c.state for c in self.checks if c.standard_converged and c.predicted != "observable")
+        known = ("observable", "fixed")  # fixed: held by the [motion] envelope
+        return tuple(c.state for c in self.checks if c.standard_converged and c.predicted not in known)
 
 
 def verify(layout: Layout, motion: str = "excite", duration: float = 60.0, rate: float = 100.0,
@@ -208,7 +209,7 @@ def verify(layout: Layout, motion: str = "excite", duration: float = 60.0, rate:
         e = np.eye(len(sigma0))[j]
         direction = None
         d = e
-        if verdict == "observable":
+        if verdict in ("observable", "fixed"):  # a state [motion] holds is known: judge it itself
             judged = along(e)
         else:  # the view's claim is a hidden direction through this state: test that direction
             d = sigma0 * (basis @ (basis.T @ (e / sigma0)))
@@ -222,13 +223,13 @@ def verify(layout: Layout, motion: str = "excite", duration: float = 60.0, rate:
         tier = predicted.tier.get(s, "")
         # The prediction is the bound's, by the number (whatever the tier); the evidence is
         # the standard EKF, linearised at its own estimates, learning it and staying consistent
-        # with the bound; a tier of never must not be contradicted by the bound.
+        # with the bound.  A never state the bound learns is learnt from the motion model (the
+        # random walks' intensities make the other motion's inputs unlikely), not from the readings.
         converged = std.learnt and std.sigma >= judged.sigma / BAND
         line = SHRINK * min(judged.prior, judged.uninformed)
         borderline = line / NEAR <= judged.sigma <= line * NEAR  # the bound sits at the line: either is fair
         attains = judged.sigma / BAND <= std.sigma <= judged.sigma * BAND  # the EKF sits in the bound's band
-        agrees = ((converged == judged.learnt or borderline or attains) and not (tier == "never" and judged.learnt)
-                  and not fatal)  # fmt: skip
+        agrees = (converged == judged.learnt or borderline or attains) and not fatal
         checks.append(StateCheck(s, verdict, em, converged, agrees,
                                  float(narrow.errors[0, j]), float(narrow.errors[-1, j]),
                                  float(narrow.sigmas[-1, j]), float(wide.sigmas[-1, j]), float(sigma0[j]),

@@ -20,8 +20,34 @@ from observa.sensors.keys import AXES, POSITION, ROTATION, Key
 #: 10⁻⁸ of drift and as much of numerical floor), kept for the kinds whose
 #: units it suits (rad/s, m/s², m).
 BIAS_DRIFT = 2e-8**0.5
+#: What of the motion a reading may depend on (:attr:`SensorKind.motion`).
+MOTIONS = ("point", "pose", "velocity", "acceleration", "rate", "attitude")
 #: Layout keys every kind accepts.
 COMMON_KEYS = ("type", "name", "noise", "noise_density", "rate")
+
+
+@dataclass(frozen=True)
+class RosInput:
+    """How robot_localization takes a kind's readings (``observa ros``).
+
+    ``family``: the input its driver publishes (``imu``, ``odom``, ``pose``,
+    ``twist``); ``variables``: ``((reading row, variable), ...)``, the
+    robot_localization variable each row is, in the message's frame;
+    ``role``: what of a node's inputs the kind stands for when a parameter
+    file is read (``pose``, ``position``, ``attitude``, ``rates``,
+    ``twist``, ``acceleration``; one kind per role, "" for none);
+    ``options``: the layout keys it is then read with; ``relative``: its
+    ``bias`` is robot_localization's ``_relative`` (an unknown offset)."""
+
+    family: str
+    variables: tuple
+    role: str = ""
+    options: tuple = ()
+    relative: bool = False
+
+    def row_of(self) -> dict:
+        """``{variable: reading row}``."""
+        return {v: row for row, v in self.variables}
 
 
 @dataclass(frozen=True)
@@ -86,12 +112,31 @@ class SensorKind:
         shared point, line, plane and parallel-axes checks), as sentences.
     needs_rest : bool
         Its reading is only true at rest (a calibration pseudo-sensor).
+    estimate : bool
+        Its reading is another estimator's output (an AHRS's attitude, a
+        SLAM pose), not a part's: placement never proposes it.
+    ros : RosInput or None
+        The robot_localization input its driver publishes; ``ros_absent``,
+        when it has none, says why (robot_localization fuses states, not a
+        range to a beacon).
     expand : Callable[[Sensor], tuple of Sensor] or None
         A sensor of this kind that stands for several (a Janus DVL's beams,
         each a single-axis reading): the layout reader puts these in its place.
     count_note : Callable[[int], str | None] or None
         What ``count`` sensors of this kind leave that a rank does not count
         (a global ambiguity), said where a minimum count is shown.
+    motion : str
+        What of the motion its reading depends on, for the symmetries that
+        hide what no motion reveals (:mod:`observa.analysis.symmetries`):
+        ``"point"`` where its point is, ``"pose"`` where its point is and
+        which way it looks, ``"velocity"`` its point's velocity in its
+        frame, ``"acceleration"`` its point's specific force, ``"rate"``
+        the body rate, ``"attitude"`` the attitude through a world
+        direction (a field).
+    anchors : Callable[[Sensor], list] or None
+        The world points its reading is tied to, ``[(words, (x, y, z))]``
+        (a range's beacon, a camera's landmarks): the pivots of the turns
+        that keep its readings.
     valid : Callable[[Sensor, Layout, ndarray], bool] or None
         Whether a reading exists at the kinematic states (a rangefinder's
         ray meets the floor, a camera's landmarks are in front of it), for
@@ -128,17 +173,25 @@ class SensorKind:
     bias_drift: float = BIAS_DRIFT
     geometry: Callable | None = None
     needs_rest: bool = False
+    estimate: bool = False
+    ros: RosInput | None = None
+    ros_absent: str = ""
     count_note: Callable | None = None
     expand: Callable | None = None
     valid: Callable | None = None
     noun: tuple = ()
     example: dict | None = field(default=None, compare=False, hash=False)
+    motion: str = "point"
+    anchors: Callable | None = None
 
     def __post_init__(self):
         if (self.derive is None) == (self.reading is None):
             raise ValueError(f"sensor kind {self.name!r}: give exactly one of derive (linear) and reading")
         if self.reading is not None and any(k.name == "bias" for k in self.keys):
-            raise ValueError(f"sensor kind {self.name!r}: biases enter through an emission block (derive)")
+            raise ValueError(f"sensor kind {self.name!r}: biases enter through an emission block (derive); a kind "
+                             "with h(x) takes an offset per reading as a key stored as the bias")
+        if self.motion not in MOTIONS:
+            raise ValueError(f"sensor kind {self.name!r}: motion is one of {', '.join(MOTIONS)}")
         if not all(isinstance(k, Key) for k in self.keys):
             raise ValueError(f"sensor kind {self.name!r}: keys must be Key objects")
 
@@ -158,7 +211,8 @@ class SensorKind:
 
     @property
     def selectable_axes(self) -> bool:
-        return AXES in self.keys
+        """A layout may keep a subset of its rows (``axes``: x, y, z, or the kind's own labels)."""
+        return any(k.name == AXES.name and k.form == AXES.form for k in self.keys)
 
     @property
     def mounted(self) -> bool:

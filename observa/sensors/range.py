@@ -37,8 +37,14 @@ def simulate(sensor, traj):
     return np.linalg.norm(d, axis=1)[:, None]
 
 
+def anchors(sensor) -> list:
+    """Its beacon: the point the turns that keep its range pivot on."""
+    return [(f"{sensor.name}'s beacon", tuple(sensor.option("beacon")))]
+
+
 KIND = SensorKind(
     name="range",
+    anchors=anchors,
     unit="m",
     measures="distance from its point to a beacon at a known world position",
     keys=(POSITION, BEACON),
@@ -51,4 +57,5 @@ KIND = SensorKind(
         {"type": "range", "name": "r0", "position": [0.3, -0.2, 0.1], "beacon": [10.0, 0.0, -2.0]},
         {"type": "range", "name": "r1", "position": [-0.4, 0.1, 0.2], "beacon": [1.0, -2.0, -30.0]},
         {"type": "accelerometer", "position": [0.1, 0.0, 0.0]}]},  # fmt: skip
+    ros_absent="robot_localization fuses states, not ranges to beacons: a localiser must turn them into a pose",
 )
