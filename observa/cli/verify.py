@@ -151,6 +151,7 @@ SPEC = Command(
     examples=(("layouts/depth4.toml", "--duration", "5", "--rate", "20"),
               ("layouts/gyroscope_magnetometer.toml", "--runs", "4", "--duration", "2", "--rate", "20")),
     values={"--duration": "1", "--rate": "20", "--seed": "1", "--plot": "{tmp}/verify.png", "--runs": "2",
+            "--scheduler": "tcp://127.0.0.1:9",  # without --runs: refused at once
             "--workers": "1"},
     quick=("--duration", "1", "--rate", "20"),
 )
