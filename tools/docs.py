@@ -144,11 +144,9 @@ def _at_root():
     before = os.getcwd()
     env = {k: v for k, v in os.environ.items() if k not in UNSET}
     env.update(ENV)
-    # what a doc shows is what the program does given the time, never what a
-    # busy machine's clock decided: rank's exact condition is not cut short,
-    # a small sweep is not sent to worker processes
-    with mock.patch.dict(os.environ, env, clear=True), mock.patch("observa.vocabulary.CONDITION_SECONDS", 600.0), \
-            mock.patch("observa.analysis.sweep.IN_PROCESS_SECONDS", float("inf")):
+    # what a doc shows is what the program finds given the time, never what
+    # a busy machine's time budget cut short (rank's exact condition)
+    with mock.patch.dict(os.environ, env, clear=True), mock.patch("observa.vocabulary.CONDITION_SECONDS", 600.0):
         os.chdir(ROOT)
         try:
             _clear_consoles()
