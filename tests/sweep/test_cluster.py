@@ -17,7 +17,7 @@ from pathlib import Path
 
 import psutil
 import pytest
-from conftest import SPEC, write_spec
+from sweep_specs import SPEC, write_spec
 from helpers import run_cli
 
 from observa.analysis.sweep import open_store, read_spec, run_sweep

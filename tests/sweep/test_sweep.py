@@ -11,12 +11,17 @@ import os
 import stat
 
 import pytest
-from conftest import SPEC, write_spec
+from sweep_specs import SPEC, write_spec
 from helpers import run_cli
 
 from observa.analysis.sweep import SpecError, StoreError, open_store, read_spec, run_sweep
 from observa.analysis.sweep.designs import rows
 from observa.cluster import Where
+
+
+@pytest.fixture
+def spec_path(tmp_path) -> Path:
+    return write_spec(tmp_path)
 
 
 def sweep_to(spec_path, out, **where):

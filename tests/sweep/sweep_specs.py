@@ -9,8 +9,6 @@ from __future__ import annotations
 import textwrap
 from pathlib import Path
 
-import pytest
-
 ROOT = Path(__file__).resolve().parents[2]
 
 BASE = """\
@@ -60,8 +58,3 @@ def write_spec(folder: Path, spec: str = SPEC, base: str = BASE) -> Path:
     path = folder / "trade.toml"
     path.write_text(textwrap.dedent(spec), encoding="utf-8")
     return path
-
-
-@pytest.fixture
-def spec_path(tmp_path) -> Path:
-    return write_spec(tmp_path)
