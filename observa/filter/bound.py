@@ -189,10 +189,11 @@ def bound_over_time(layout: Layout, motion: str = "excite", duration: float = 60
     layout = layout.at_rate(rate) if rate != layout.rate else layout
     model = PhysicalModel.of(layout)
     from observa.filter.schedule import check_windows, samples, sensor_rate
-    from observa.filter.simulate import check_size
+    from observa.filter.simulate import check_noise, check_size
 
     check_windows(layout, duration)
     check_size(len(model.states), duration, rate, samples(layout, duration, rate))
+    check_noise(layout)
     targets = dict(targets or {})
     for name, value in targets.items():
         if name not in model.states:
