@@ -28,7 +28,10 @@ WORLD_COLOUR = "#9467bd"
 #: Far world points (beacons, landmarks) start hidden (click them in the legend): past this many body sizes.
 FAR = 5.0
 FONT = {"family": "system-ui, sans-serif", "size": 12}
-TEMPLATE = "none"  # Plotly's default template adds 10 kB to every figure
+#: Plotly's default template adds 10 kB to every figure; this one says once what every line trace
+#: shares (its hover text names the trace; the panel's title gives the unit).
+TEMPLATE = {"data": {"scatter": [{"mode": "lines", "hovertemplate": "%{fullData.name}: %{y:.3g} at %{x:.3g} s"
+                                                                   "<extra></extra>"}]}}
 #: Lengths in body sizes: the body frame's axes, and the axes each sensor reads along.
 BODY_AXIS, SENSOR_AXIS = 0.45, 0.18
 
@@ -220,9 +223,8 @@ def sigma_figure(data: dict):
         for s in states:
             values, _ = _shown(s, b["sigma"][s], b["units"])
             traces.append({"type": "scatter", "x": times[keep].astype(np.float32), "y": values[keep].astype(np.float32),
-                           "xaxis": xa, "yaxis": ya, "mode": "lines", "name": escape(s), "legendgroup": unit,
-                           "legendgrouptitle": {"text": escape(unit)} if s == states[0] else None,
-                           "hovertemplate": f"{escape(s)}: %{{y:.3g}} {escape(unit)} at %{{x:.3g}} s<extra></extra>"})  # fmt: skip
+                           "xaxis": xa, "yaxis": ya, "name": escape(s), "legendgroup": unit,
+                           "legendgrouptitle": {"text": escape(unit)} if s == states[0] else None})  # fmt: skip
             if s in bounds:  # as the file writes it: SI, angles in degrees, the unit drawn
                 shapes.append({"type": "line", "xref": f"{xa} domain", "yref": ya, "x0": 0, "x1": 1, "y0": bounds[s],
                                "y1": bounds[s], "line": {"dash": "dash", "color": FAILURE_COLOUR, "width": 1}})  # fmt: skip
@@ -269,9 +271,8 @@ def verify_figure(data: dict):
             error, sigma = _f32(series["error"][s]), _f32(series["sigma"][s])
             with np.errstate(divide="ignore", invalid="ignore"):
                 ratio = np.where(sigma > 0, error / sigma, np.nan).astype(np.float32)
-            traces.append({"type": "scatter", "y": ratio, **step, "xaxis": xa, "yaxis": ya, "mode": "lines",
-                           "name": escape(s), "line": {"width": 1, "color": colours[j % len(colours)]},
-                           "hovertemplate": f"{escape(s)}: %{{y:.2f}} σ at %{{x:.3g}} s<extra></extra>"})  # fmt: skip
+            traces.append({"type": "scatter", "y": ratio, **step, "xaxis": xa, "yaxis": ya, "name": escape(s),
+                           "line": {"width": 1, "color": colours[j % len(colours)]}})  # fmt: skip
         shapes.append({"type": "rect", "xref": f"{xa} domain", "yref": ya, "x0": 0, "x1": 1, "y0": -3, "y1": 3,
                        "fillcolor": "rgba(31,119,180,0.12)", "line": {"width": 0}, "layer": "below"})  # fmt: skip
         layout[f"yaxis{ya[1:]}"].update(autorangeoptions={"include": [-4, 4]}, zeroline=False)

@@ -16,10 +16,22 @@ from __future__ import annotations
 
 import math
 
-#: Times of the bound over time kept for the page (log-spaced, the last among them).
+#: Times of the bound over time kept for the page (log-spaced, the last among them), at most.
 SIGMA_SAMPLES = 100
-#: Times of the filter run kept per state (every k-th sample: evenly spaced).
+#: Times of the filter run kept per state (every k-th sample: evenly spaced), at most.
 VERIFY_SAMPLES = 120
+#: Numbers the two series may hold together, over all states: past about 40 states each keeps
+#: fewer times (at least 20), so that a large layout's page stays near the size of a small one's.
+SERIES_BUDGET = 9000
+
+
+def samples(limit: int, states: int) -> int:
+    """Times per state for ``states`` states: ``limit``, fewer past the budget.
+
+    >>> samples(100, 21), samples(100, 300)
+    (100, 20)
+    """
+    return max(20, min(limit, SERIES_BUDGET // (2 * max(states, 1))))
 
 
 def log_spaced(count: int, limit: int) -> np.ndarray:
@@ -83,14 +95,14 @@ def sampled_sigma(b) -> dict:
 
     from observa.report import sigma_json
 
-    keep = log_spaced(len(b.times), SIGMA_SAMPLES)
+    keep = log_spaced(len(b.times), samples(SIGMA_SAMPLES, len(b.states)))
     return sigma_json(replace(b, times=b.times[keep], sigma=b.sigma[keep]))
 
 
 def verify_series(v) -> dict:
     """The filter's error and σ per state at :func:`evenly_spaced` times (SI;
     the filter's samples are evenly spaced, so are these)."""
-    keep = evenly_spaced(len(v.times), VERIFY_SAMPLES)
+    keep = evenly_spaced(len(v.times), samples(VERIFY_SAMPLES, len(v.checks)))
     states = [c.state for c in v.checks]
     return {
         "times": [float(t) for t in v.times[keep]],

@@ -111,6 +111,9 @@ def test_the_report_page_works_offline_draws_3d_and_agrees_with_rank(browser, re
     # the requirements' single point of failure is named (losing mag leaves nothing that knows yaw)
     assert page.locator("#check").inner_text().count("Single points of failure: mag") == 1
     assert page.locator("#sigma-plot .main-svg").count() and page.locator("#verify-plot .main-svg").count()
+    # the layout's two max_sigma bounds drawn on σ over time (p_z in m, yaw in degrees)
+    assert page.locator("#sigma-plot .shapelayer path").count() == 2
+    assert page.locator("#sigma-plot .annotation-text", has_text="max_sigma.").count() == 2
     page.close()
 
 
