@@ -66,7 +66,18 @@ def picture(data: dict, path: str) -> None:
             ax.add_patch(plt.Rectangle((lo[i], lo[j]), hi[i] - lo[i], hi[j] - lo[j], fill=False, ec="0.55", lw=1))
         for q in g["points"]:
             ax.plot(q[i], q[j], "+", color="0.55", ms=5)
-        ax.set_aspect("equal", adjustable="datalim")
+        # the panel holds the body frame's arrows (annotations, which autoscaling ignores) and all drawn
+        drawn = [np.eye(3)[k] * BODY_AXIS * scale for k in range(3)] + [np.zeros(3)]
+        drawn += [np.array(s["position"]) + SENSOR_AXIS * scale * np.array(a["direction"]) * t
+                  for s in g["sensors"] + g["added"] for a in s["axes"] or [{"direction": (0, 0, 0)}] for t in (0, 1)]
+        drawn += [np.array(w["point"]) for _, w in near]
+        drawn += [np.array(c) for c in (g["box"]["min"], g["box"]["max"])] if g["box"] is not None else []
+        drawn += [np.array(q) for q in g["points"]]
+        lo, hi = np.min(drawn, axis=0), np.max(drawn, axis=0)
+        pad = 0.12 * max(hi[i] - lo[i], hi[j] - lo[j], scale)
+        ax.set_xlim(lo[i] - pad, hi[i] + pad)
+        ax.set_ylim(lo[j] - pad, hi[j] + pad)
+        ax.set_aspect("equal", adjustable="box")
         ax.set_title(title, fontsize=10)
         ax.set_xlabel(f"{names[i]} (m)")
         ax.set_ylabel(f"{names[j]} (m)")
@@ -85,6 +96,7 @@ def picture(data: dict, path: str) -> None:
                            label="single point of failure"))  # fmt: skip
     if near:
         keys.append(Line2D([], [], ls="", marker="s", color=WORLD_COLOUR, label="world points"))
-    fig.legend(handles=keys, loc="lower center", ncol=min(len(keys), 6), fontsize=8, frameon=False)
+    fig.legend(handles=keys, loc="lower center", ncol=min(len(keys), 6), fontsize=8, frameon=False,
+               bbox_to_anchor=(0.5, 0.0))  # fmt: skip
     fig.suptitle(f"{data['layout']} ({g['frame']})", fontsize=11)
-    save(fig, path, rect=(0, 0.07, 1, 1))
+    save(fig, path, rect=(0, 0.1, 1, 1))

@@ -130,7 +130,10 @@ def test_the_check_page_of_every_bundled_layout_and_example(browser, tmp_path):
     assert_clean(seen)
     links = page.eval_on_selector_all("#summary a[href^='#layout-']", "as => as.map(a => a.getAttribute('href'))")
     sections = page.eval_on_selector_all("section.layout", "ss => ss.map(s => '#' + s.id)")
-    assert links == sections and len(links) == 21  # 17 in layouts/, 3 examples, the markup name
+    from observa.cli.check import gather
+
+    given = gather((str(ROOT / "layouts"), str(ROOT / "examples" / "ci"), str(MARKUP)))[0]
+    assert links == sections and len(links) == len(given) >= 21  # 17 in layouts/, 3 examples, the markup name
     found = tables(page)
     assert [t["layout"] for t in found] == page.eval_on_selector_all("section.layout", "ss => ss.map(s => s.dataset.layout)")
     for t in found:
