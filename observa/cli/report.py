@@ -59,6 +59,14 @@ def report(layout: str, output: str | None, png: str | None, duration: float, mo
         raise UsageError("--open: opens the page of -o FILE.html; give -o too")
     if not math.isfinite(duration):
         raise UsageError(f"--duration {duration}: not a finite number")
+    ctx = click.get_current_context()
+    given = [f for f, name in (("--duration", "duration"), ("--motion", "motion"), ("--rate", "rate"))
+             if ctx.get_parameter_source(name) is not click.core.ParameterSource.DEFAULT]  # fmt: skip
+    if given and not (output or as_json):  # an option that would change nothing is refused, not ignored
+        raise UsageError(f"{given[0]}: the page's simulation; --png alone draws the layout, simulating nothing")
+    if duration == 0 and any(f != "--duration" for f in given):
+        raise UsageError(f"{next(f for f in given if f != '--duration')}: the trajectory of a simulation, and "
+                         "--duration 0 runs none")  # fmt: skip
     if output:
         from observa.render.html import require
 
@@ -89,7 +97,7 @@ def report(layout: str, output: str | None, png: str | None, duration: float, mo
     import hashlib
     from pathlib import Path
 
-    data = review_json(r, invocation=command_text(click.get_current_context()), date=made_at(),
+    data = review_json(r, invocation=command_text(ctx), date=made_at(),
                        sha256=hashlib.sha256(Path(layout).read_bytes()).hexdigest())  # fmt: skip
     if output:
         from observa.render.html import report_page

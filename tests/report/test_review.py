@@ -106,6 +106,10 @@ def test_bad_input_exits_2_naming_it_and_writes_nothing(tmp_path):
          "/robosub.toml: [mounting]: placing a depth needs a box"),
         (("report", str(MARKUP)), "give -o FILE.html"),
         (("report", str(MARKUP), "--png", str(tmp_path / "no" / "p.png")), "--png "),
+        (("report", str(MARKUP), "--png", str(tmp_path / "p.png"), "--duration", "5"),
+         "--duration: the page's simulation; --png alone draws the layout"),
+        (("report", str(MARKUP), "-o", str(out), "--duration", "0", "--motion", "tumble"),
+         "--motion: the trajectory of a simulation, and --duration 0 runs none"),
     ]
     for args, words in cases:
         result = run_cli(*args)
