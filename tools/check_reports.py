@@ -39,6 +39,7 @@ def _load(name: str, path: Path):
 
 
 def main(argv: list) -> int:
+    from playwright.sync_api import Error as PlaywrightError
     from playwright.sync_api import sync_playwright
 
     from helpers import run_cli
@@ -53,6 +54,7 @@ def main(argv: list) -> int:
         browser = p.chromium.launch_persistent_context(str(Path(tmp) / "profile"), executable_path="/usr/bin/chromium",
                                                        headless=True, args=list(flags),
                                                        viewport={"width": 1200, "height": 900})  # fmt: skip
+        browser.set_default_timeout(180_000)  # wall time on a shared machine, not a timed check
         for k, path in enumerate(layouts):
             name = path.relative_to(ROOT) if path.is_absolute() else path
             page_path = Path(tmp) / f"review{k}.html"
@@ -73,7 +75,7 @@ def main(argv: list) -> int:
                 seen.page.close()
                 size = page_path.stat().st_size
                 print(f"pass  {name}  ({time.perf_counter() - start:.1f} s, {size:,} B)")
-            except AssertionError as exc:
+            except (AssertionError, PlaywrightError) as exc:
                 failed += 1
                 print(f"FAIL  {name}: {str(exc).splitlines()[0] if str(exc) else 'assertion'}")
         browser.close()

@@ -106,7 +106,10 @@ def _plotly_js():
     from markupsafe import Markup
     from plotly.offline import get_plotlyjs
 
-    return Markup(get_plotlyjs())
+    js = get_plotlyjs()
+    if "</script" in js.lower():  # it would end the page's <script> early: a plotly.js this page cannot embed
+        raise RuntimeError("plotly.js holds '</script>': it cannot be embedded in the page as it is")
+    return Markup(js)
 
 
 def report_page(data: dict) -> str:
@@ -114,8 +117,7 @@ def report_page(data: dict) -> str:
     require()
     views = {name: verdict_rows(v) for name, v in data["views"].items()}
     return environment().get_template("report.html.j2").render(
-        d=data, views=views, figures=_figures(data), plotly_js=_plotly_js(),
-        check_rows=check_rows(data["check"]) if data["check"] else None, shown=shown)  # fmt: skip
+        d=data, views=views, figures=_figures(data), plotly_js=_plotly_js(), shown=shown)  # fmt: skip
 
 
 def check_page(data: dict, headline: str, command: str = "", date: str = "") -> str:

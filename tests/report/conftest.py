@@ -60,6 +60,9 @@ def browser(tmp_path_factory):
         context = p.chromium.launch_persistent_context(str(tmp_path_factory.mktemp("chromium-profile")),
                                                        executable_path=path, headless=True, args=list(CHROMIUM_FLAGS),
                                                        viewport={"width": 1200, "height": 900})  # fmt: skip
+        # a page with Plotly's 3-D takes about a second of browser time; on a machine shared with other
+        # work it can take a minute of wall time: not a timed test
+        context.set_default_timeout(180_000)
         try:
             yield context
         finally:
