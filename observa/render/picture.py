@@ -98,5 +98,9 @@ def picture(data: dict, path: str) -> None:
         keys.append(Line2D([], [], ls="", marker="s", color=WORLD_COLOUR, label="world points"))
     fig.legend(handles=keys, loc="lower center", ncol=min(len(keys), 6), fontsize=8, frameon=False,
                bbox_to_anchor=(0.5, 0.0))  # fmt: skip
+    far = sum(len(s["world"]) for s in g["sensors"] + g["added"]) - len(near)
+    if far:
+        fig.text(0.99, 0.01, f"{far} world point{'s' if far > 1 else ''} farther than {FAR:g} body sizes not drawn",
+                 ha="right", fontsize=7, color="0.4")  # fmt: skip
     fig.suptitle(f"{data['layout']} ({g['frame']})", fontsize=11)
     save(fig, path, rect=(0, 0.1, 1, 1))
