@@ -32,6 +32,8 @@ class Job:
 
 
 def _cost(job: Job) -> float:
+    if hasattr(job, "judge"):  # a robot_localization node (analysis.check.ros.RosJob)
+        return job.cost()
     req = job.requirements
     n = len(instruments(job.layout, job.tables))
     judged = 1 + sum(math.comb(n, j) for j in range(1, min(req.redundancy, n) + 1))
@@ -42,6 +44,8 @@ def _cost(job: Job) -> float:
 
 
 def _run(job: Job) -> LayoutCheck:
+    if hasattr(job, "judge"):
+        return job.judge()
     return check_layout(job.layout, job.requirements, job.tables, job.stated_in, job.with_sigma)
 
 
@@ -57,5 +61,16 @@ def check_all(jobs: list, processes: int | None = None) -> list:
     fork = "fork" in multiprocessing.get_all_start_methods()
     if workers < 2 or not fork or sum(_cost(j) for j in jobs) < PARALLEL_SECONDS:
         return [_run(j) for j in jobs]
-    with multiprocessing.get_context("fork").Pool(workers) as pool:
-        return pool.map(_run, jobs, chunksize=max(1, len(jobs) // (4 * workers)))
+    from observa.cluster import PoolRunner
+
+    size = max(1, len(jobs) // (4 * workers))
+    done = {}
+    with PoolRunner(workers) as pool:  # the pool observa sweep and verify --runs fall back to without dask
+        for (first, _), results in pool.map_unordered(_run_chunk, jobs, [(a, min(a + size, len(jobs)))
+                                                                         for a in range(0, len(jobs), size)]):
+            done.update(enumerate(results, first))
+    return [done[k] for k in range(len(jobs))]
+
+
+def _run_chunk(jobs: list, chunk: tuple) -> list:
+    return [_run(jobs[k]) for k in range(*chunk)]
