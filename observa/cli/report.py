@@ -128,4 +128,5 @@ SPEC = Command(
     examples=(("layouts/depth3_box.toml", "--duration", "0"), ("layouts/depth4.toml", "--duration", "1", "--rate", "20")),
     values={"--output": "{tmp}/review.html", "--png": "{tmp}/layout.png", "--duration": "1", "--rate": "20",
             "--seed": "1", "--suggest": "depth", "--motion": "still"},
+    quick=("--duration", "1", "--rate", "20"),
 )
