@@ -73,7 +73,18 @@ def load_checked(path: str, view: str = "emission", allowed=("emission",)):
         raise UsageError(f"--view {view}: this command takes {' or '.join(allowed)}")
     layout = load_layout(path)
     warn(layout.warnings)
+    note(layout.notes)
     return layout
+
+
+def note(lines) -> None:
+    """How the reader read what it converted (units, a Kalibr file), on stderr."""
+    import sys
+
+    from observa.render.terminal import wrapped
+
+    for line in lines:
+        sys.stderr.write(wrapped(f"observa: note: {line}") + "\n")
 
 
 def warn(lines) -> None:

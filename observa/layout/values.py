@@ -180,6 +180,8 @@ class Layout:
     #: Likely unit slips the reader noticed (a field in microtesla, a rotation
     #: in radians), one line each with its location; the CLI prints them.
     warnings: tuple = field(default=(), compare=False)
+    #: How the reader read what it converted (a noise key with units, a Kalibr file), one line each.
+    notes: tuple = field(default=(), compare=False)
 
     def __post_init__(self):
         if not self.sensors:

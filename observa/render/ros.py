@@ -41,9 +41,8 @@ def render_ros(r) -> None:
     for s in r.skipped:
         for line in wrap_items(f"skipped {s.name} (line {s.line}):", s.why.split(), con.width):
             con.print(escape(line))
-    con.print("σ: the Cramér–Rao bound (the best any filter does with these inputs at the assumed noise, each "
-              "read at the node's frequency, from its initial_estimate_covariance), not robot_localization's "
-              "own covariance, which adds its process noise to every variable")  # fmt: skip
+    con.print("σ: the Cramér–Rao bound, the best any filter does with these inputs (each read at the node's "
+              "frequency) from its initial_estimate_covariance; not robot_localization's own covariance")  # fmt: skip
 
 
 def _node(con, n, source: str, describe) -> None:
@@ -81,8 +80,8 @@ def _node(con, n, source: str, describe) -> None:
         con.print(escape(line))
     assumed = sorted({p.input for p in n.plan.assumed})
     if assumed:
-        for line in wrap_items("noise assumed (a message's covariance exists only at run time; --noise FILE "
-                               "gives it):", assumed, con.width):  # fmt: skip
+        for line in wrap_items("noise assumed for", assumed + ["(a message carries its covariance at run time;",
+                                                                "--noise FILE gives it)"], con.width):  # fmt: skip
             con.print(escape(line))
     if n.warnings:
         con.print(f"[yellow]{len(n.warnings)} warning{'s' if len(n.warnings) != 1 else ''}[/yellow] "

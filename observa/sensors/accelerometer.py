@@ -91,4 +91,5 @@ KIND = SensorKind(
          "axes": ["x", "z"], "bias": True}]},  # fmt: skip
     ros=RosInput("imu", (("x", "ax"), ("y", "ay"), ("z", "az")), role="acceleration",
                  options=(("gravity_removed", True),)),
+    kalibr="accelerometer",
 )

@@ -32,9 +32,9 @@ def _non_negative(value) -> str | None:
 
 
 NOISE_HORIZONTAL = Key("noise_horizontal", "number", "σ of the x and y readings, metres (default: noise, else 1.5)",
-                       check=_non_negative)  # fmt: skip
+                       check=_non_negative, unit="m")  # fmt: skip
 NOISE_VERTICAL = Key("noise_vertical", "number", "σ of the z reading, metres (default: noise, else 3)",
-                     check=_non_negative)  # fmt: skip
+                     check=_non_negative, unit="m")  # fmt: skip
 #: A standalone receiver's σ (metres): horizontal, vertical.
 DEFAULT_NOISE = (1.5, 3.0)
 

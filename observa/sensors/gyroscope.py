@@ -43,4 +43,5 @@ KIND = SensorKind(
         {"type": "gyroscope", "name": "gyro", "rotation": [30, -20, 135], "bias": True},
         {"type": "gyroscope", "name": "pair", "rotation": [-75, 40, 10], "axes": ["y", "z"]}]},  # fmt: skip
     ros=RosInput("imu", (("x", "vroll"), ("y", "vpitch"), ("z", "vyaw")), role="rates"),
+    kalibr="gyroscope",
 )

@@ -44,6 +44,11 @@ class Key:
         Where the value is kept when not under its own name: a field of
         :class:`observa.layout.Sensor` or an option (an orientation's
         ``relative`` is its ``bias``: one offset state per reading).
+    unit : str, optional
+        For a ``number``: its SI unit (``"m"``, ``"rad/s"``; ``"reading"``:
+        the kind's), so that a layout may write it with units
+        (``"0.1 deg"``, :mod:`observa.layout.quantities`); ``meaning``:
+        ``reading`` (a σ), ``density`` (per √Hz) or ``walk`` (per √s).
     """
 
     name: str
@@ -55,6 +60,8 @@ class Key:
     check: Callable | None = None
     fields: tuple = ()
     stores: str = ""
+    unit: str = ""
+    meaning: str = "reading"
 
     def __post_init__(self):
         if self.form not in FORMS:
@@ -85,10 +92,10 @@ def _non_negative(value) -> str | None:
 
 
 BIAS_SIGMA = Key("bias_sigma", "number", "turn-on uncertainty of the bias (σ, the reading's unit; with bias = true)",
-                 check=_non_negative)  # fmt: skip
+                 check=_non_negative, unit="reading")  # fmt: skip
 BIAS_RANDOM_WALK = Key("bias_random_walk", "number",
                        "drift of the bias, the reading's unit per √s (Kalibr's *_random_walk; with bias = true)",
-                       check=_non_negative)  # fmt: skip
+                       check=_non_negative, unit="reading", meaning="walk")  # fmt: skip
 
 #: Sensor attributes with a field of their own on :class:`observa.layout.Sensor`;
 #: any other key a kind declares is kept in ``Sensor.options``.

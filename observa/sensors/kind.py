@@ -115,6 +115,10 @@ class SensorKind:
     estimate : bool
         Its reading is another estimator's output (an AHRS's attitude, a
         SLAM pose), not a part's: placement never proposes it.
+    kalibr : str
+        The prefix of a Kalibr ``imu.yaml``'s keys for this kind
+        (``accelerometer``: ``accelerometer_noise_density``, ...): a
+        layout's ``noise_from`` fills its sensors' noise from them.
     ros : RosInput or None
         The robot_localization input its driver publishes; ``ros_absent``,
         when it has none, says why (robot_localization fuses states, not a
@@ -176,6 +180,7 @@ class SensorKind:
     estimate: bool = False
     ros: RosInput | None = None
     ros_absent: str = ""
+    kalibr: str = ""
     count_note: Callable | None = None
     expand: Callable | None = None
     valid: Callable | None = None

@@ -41,7 +41,7 @@ def _non_negative(value) -> str | None:
 RELATIVE = Key("relative", "boolean", "an unknown constant offset on each reading (one state each): changes only",
                stores="bias")  # fmt: skip
 OFFSET_SIGMA = Key("offset_sigma", "number", "σ of that offset at the start, the reading's unit (with relative)",
-                   check=_non_negative, stores="bias_sigma")  # fmt: skip
+                   check=_non_negative, stores="bias_sigma", unit="reading")  # fmt: skip
 
 
 def atan2(y, x):

@@ -33,9 +33,10 @@ def _non_negative(value) -> str | None:
     return f"must be at least 0, got {value:g}" if value < 0 else None
 
 
-NOISE_POSITION = Key("noise_position", "number", "σ of x y z, metres (default: noise, else 0.1)", check=_non_negative)
+NOISE_POSITION = Key("noise_position", "number", "σ of x y z, metres (default: noise, else 0.1)", check=_non_negative,
+                     unit="m")  # fmt: skip
 NOISE_ATTITUDE = Key("noise_attitude", "number", "σ of roll pitch yaw, radians (default: noise, else 0.02)",
-                     check=_non_negative)  # fmt: skip
+                     check=_non_negative, unit="rad")  # fmt: skip
 #: A SLAM pose's σ: position (m), attitude (rad).
 DEFAULT_NOISE = (0.1, 0.02)
 

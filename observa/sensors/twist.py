@@ -30,9 +30,10 @@ def _non_negative(value) -> str | None:
     return f"must be at least 0, got {value:g}" if value < 0 else None
 
 
-NOISE_LINEAR = Key("noise_linear", "number", "σ of vx vy vz, m/s (default: noise, else 0.05)", check=_non_negative)
+NOISE_LINEAR = Key("noise_linear", "number", "σ of vx vy vz, m/s (default: noise, else 0.05)", check=_non_negative,
+                   unit="m/s")  # fmt: skip
 NOISE_ANGULAR = Key("noise_angular", "number", "σ of wx wy wz, rad/s (default: noise, else 0.02)",
-                    check=_non_negative)  # fmt: skip
+                    check=_non_negative, unit="rad/s")  # fmt: skip
 #: A wheel odometry's σ: linear (m/s), angular (rad/s).
 DEFAULT_NOISE = (0.05, 0.02)
 

@@ -17,7 +17,7 @@ from observa.layout.values import DEFAULT_MODEL, REQUIRED_TIERS, Envelope, Layou
 from observa.vocabulary import FRAMES, VIEWS
 
 TOP_KEYS = ("name", "frame", "gravity", "units_checked", "urdf", "base_link", "model", "sensors", "requirements",
-            "mounting", "motion")  # fmt: skip
+            "mounting", "motion", "noise_from")  # fmt: skip
 MOTION_KEYS = ("planar", "nonholonomic")
 MODEL_KEYS = ("centripetal", "rate", "a_random_walk", "alpha_random_walk")
 REQUIREMENT_KEYS = ("view", "observable", "tier", "redundancy", "max_sigma", "duration", "motion")
@@ -44,6 +44,8 @@ class Checker(SensorChecks, ValueChecks):
         self.robot = NO_URDF  # the URDF poses come from; None once it failed
         self.base_link = ""
         self.linked_sensors = 0
+        self.notes: list[str] = []
+        self.kalibr: dict = {}  # noise_from's keys
 
     def layout(self, data: dict) -> Layout | None:
         self.unknown_keys(data, TOP_KEYS, "")
@@ -77,6 +79,8 @@ class Checker(SensorChecks, ValueChecks):
                                                   minimum=0.0, limit=(1e6, "Hz" if key == "rate" else "per √s"))
         self.model_rate = kwargs.get("rate") or DEFAULT_MODEL["rate"]
         self.robot = self.urdf(data)
+        if "noise_from" in data:
+            self.kalibr = self.noise_from(data["noise_from"])
         sensors = self.sensors(data.get("sensors"), frame or "FLU")
         if self.robot not in (None, NO_URDF) and not self.linked_sensors and sensors:
             self.fail("urdf", 'no sensor names a link; give a sensor link = "..." or remove urdf and base_link')
@@ -93,6 +97,7 @@ class Checker(SensorChecks, ValueChecks):
             requirements=requirements,
             mounting=mounting,
             warnings=() if units_checked else self.unit_warnings(data.get("sensors"), sensors),
+            notes=tuple(self.notes),
             **kwargs,
         )
 
@@ -200,6 +205,23 @@ class Checker(SensorChecks, ValueChecks):
         if len(self.problems) > before:
             return None
         return Requirements(**kwargs)
+
+    def noise_from(self, name) -> dict:
+        """``noise_from``: a Kalibr ``imu.yaml`` (path from this file): the keys
+        its accelerometers' and gyroscopes' noise come from."""
+        from observa.layout.quantities import read_kalibr
+
+        if not isinstance(name, str) or not name:
+            self.fail("noise_from", f"expected the path of a Kalibr imu.yaml, got {describe(name)}")
+            return {}
+        path = Path(self.source).parent / name
+        try:
+            return read_kalibr(path)
+        except ValueError as exc:
+            self.fail("noise_from", f"{name}: {exc}")
+        except Exception as exc:  # noqa: BLE001 (the file's own reading errors: LayoutError, OSError)
+            self.fail("noise_from", f"{name}: {getattr(exc, 'problems', [str(exc)])[0]}")
+        return {}
 
     def envelope(self, table) -> Envelope | None:
         """``[motion]``: ``planar`` and ``nonholonomic``, each true or false."""

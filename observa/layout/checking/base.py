@@ -30,6 +30,21 @@ class ValueChecks:
                 self.fail(join(where, key), f"unknown {what}{extra}")
 
     # -- scalars -------------------------------------------------------------
+    def quantity(self, value, where: str, unit: str, meaning: str = "reading", **checks):
+        """A number, or a string with units (``"0.15 deg/sqrt(h)"``) read into
+        ``unit`` (SI; ``meaning``: a σ, a density per √Hz, a walk per √s),
+        the conversion kept in :attr:`notes`."""
+        from observa.layout.quantities import SI, si_value
+
+        if isinstance(value, str) and unit in SI and value.strip()[:1] in "0123456789.+-":  # a number and a unit
+            try:
+                value, shown = si_value(value, unit, meaning)
+            except ValueError as exc:
+                self.fail(where, str(exc))
+                return None
+            self.notes.append(f"{self.source}: {where}: {shown}")
+        return self.number(value, where, **checks)
+
     def number(self, value, where: str, *, minimum: float | None = None, positive=False, limit=None):
         if isinstance(value, bool) or not isinstance(value, (int, float)):
             self.fail(where, f"expected a number, got {describe(value)}")

@@ -127,6 +127,8 @@ class SensorChecks:
             self.fail(join(where, "type"), f"unknown sensor type {kind_name!r}{extra}")
             return None
         kind = REGISTRY[kind_name]
+        if self.kalibr and kind.kalibr:
+            table = self.kalibr_noise(table, where, kind)
         if "link" in table:
             table = self.linked(table, where, kind, table.get("name", f"{kind_name}{counts.get(kind_name, 0) + 1}"))
         for key in table:
@@ -171,6 +173,25 @@ class SensorChecks:
             return None
         return Sensor(**kwargs)
 
+    def kalibr_noise(self, table: dict, where: str, kind) -> dict:
+        """The table with what the layout's Kalibr file gives its kind and the
+        table does not: its noise density at the file's rate, its bias's walk."""
+        k = self.kalibr
+        density, walk = k.get(f"{kind.kalibr}_noise_density"), k.get(f"{kind.kalibr}_random_walk")
+        out, said = dict(table), []
+        if density is not None and "noise" not in table and "noise_density" not in table:
+            out["noise_density"] = density
+            said.append(f"noise_density {density:g} {kind.unit}/√Hz")
+            if "update_rate" in k and "rate" not in table:
+                out["rate"] = k["update_rate"]
+                said.append(f"at {k['update_rate']:g} Hz (σ {density * k['update_rate'] ** 0.5:.4g} {kind.unit} a reading)")
+        if walk is not None and table.get("bias") is True and "bias_random_walk" not in table:
+            out["bias_random_walk"] = walk
+            said.append(f"bias_random_walk {walk:g} {kind.unit}/√s")
+        if said:
+            self.notes.append(f"{self.source}: {where}: from noise_from: {', '.join(said)}")
+        return out
+
     def sensor_noise(self, table, where, kwargs, options) -> None:
         """``noise`` (σ per sample) or ``noise_density`` (per √Hz) at ``rate``
         (Hz, default the layout's ``[model] rate``): σ = density·√rate."""
@@ -180,10 +201,12 @@ class SensorChecks:
         if "rate" in table and "noise_density" not in table:
             self.fail(join(where, "rate"), "rate is the sample rate of noise_density; give noise_density too")
             return
+        unit = REGISTRY[kwargs["type"]].unit
         if "noise" in table:
-            kwargs["noise"] = self.number(table["noise"], join(where, "noise"), minimum=0.0)
+            kwargs["noise"] = self.quantity(table["noise"], join(where, "noise"), unit, minimum=0.0)
         elif "noise_density" in table:
-            density = self.number(table["noise_density"], join(where, "noise_density"), minimum=0.0)
+            density = self.quantity(table["noise_density"], join(where, "noise_density"), unit, "density",
+                                    minimum=0.0)  # fmt: skip
             rate = self.model_rate
             if "rate" in table:
                 rate = self.number(table["rate"], join(where, "rate"), positive=True, limit=(1e6, "Hz"))
@@ -215,7 +238,8 @@ class SensorChecks:
         elif key.form == "triple":
             parsed = self.triple(value, at, limit=key.limit)
         elif key.form == "number":
-            parsed = self.number(value, at, limit=key.limit)
+            unit = REGISTRY[kind_name].unit if key.unit == "reading" else key.unit
+            parsed = self.quantity(value, at, unit, key.meaning, limit=key.limit)
         elif key.form == "boolean":
             parsed = self.boolean(value, at)
         elif key.form == "axes":

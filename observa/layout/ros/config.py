@@ -158,9 +158,9 @@ def ros_from_text(text: str, source: str = "<yaml>") -> RosConfig:
         raise LayoutError([f"{source}:{exc.line}: {exc.message}"]) from None
     reader = _Reader(source, problems)
     config = reader.read(root, Path(source).stem)
-    errors = [p for p in reader.problems if p.severity == "error"]
+    errors = sorted((p for p in reader.problems if p.severity == "error"), key=lambda p: p.line)
     if errors:
-        ordered = errors + [p for p in reader.problems if p.severity != "error"]
+        ordered = errors + sorted((p for p in reader.problems if p.severity != "error"), key=lambda p: p.line)
         raise LayoutError([describe_problem(source, p) for p in ordered])
     return config
 

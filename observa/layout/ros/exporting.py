@@ -57,6 +57,9 @@ def export_text(layout, node: str = "ekf_filter_node") -> str:
             out.append(f"    {name}_remove_gravitational_acceleration: {remove}  # {why}")
         if s.bias and ros.relative:
             out.append(f"    {name}_relative: true  # an unknown offset: its changes, from the first reading")
+        elif s.bias:
+            out.append(f"    # {s.name}'s bias (bias = true): robot_localization estimates none; its driver must "
+                       "remove it")  # fmt: skip
     if notes:
         out += ["", *notes]
     return "\n".join(out) + "\n"

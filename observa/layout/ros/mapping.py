@@ -110,7 +110,7 @@ def plan(node, noise: dict | None = None, links: dict | None = None) -> Plan:
         elif pose:
             parts += part("pose", "pose", pose, relative=i.relative)
         if rates:
-            parts += part("rates" if i.family == "imu" else "twist", "rates" if i.family == "imu" else "twist", rates)
+            parts += part("rates" if i.family == "imu" else "twist", "gyro" if i.family == "imu" else "twist", rates)
         if accel:
             parts += part("acceleration", "accel", accel)
     table: dict = {"name": node.name}

@@ -17,7 +17,8 @@ topic as the parameter file names it)::
 Keys: a variable (``x`` ... ``az``), a family (``position``,
 ``orientation``, ``linear_velocity``, ``angular_velocity``,
 ``linear_acceleration``), ``sigma`` (every variable), ``link``.  σ are SI
-(m, rad, m/s, rad/s, m/s²), above zero.
+(m, rad, m/s, rad/s, m/s²), above zero, or a number and its unit
+(``"0.5 deg"``, through Pint: :mod:`observa.layout.quantities`).
 """
 
 from __future__ import annotations
@@ -26,7 +27,7 @@ import math
 
 from observa.errors import LayoutError
 from observa.layout.ros.mapping import FAMILY_VARIABLES
-from observa.layout.ros.params import VARIABLES
+from observa.layout.ros.params import UNITS, VARIABLES
 
 KEYS = ("sigma", *FAMILY_VARIABLES, *VARIABLES, "link")
 
@@ -67,11 +68,19 @@ def noise_from_table(table: dict, source: str = "<noise>") -> dict:
                 else:
                     problems.append(f"{where}.link: expected the name of a URDF link")
                 continue
+            names = VARIABLES if key == "sigma" else FAMILY_VARIABLES.get(key, (key,))
+            if isinstance(value, str) and len({UNITS[v] for v in names}) == 1:  # "0.5 deg": with its unit
+                from observa.layout.quantities import si_value
+
+                try:
+                    value = si_value(value, UNITS[names[0]])[0]
+                except ValueError as exc:
+                    problems.append(f"{where}.{key}: {exc}")
+                    continue
             if isinstance(value, bool) or not isinstance(value, (int, float)) or not math.isfinite(value) \
                     or value <= 0:
                 problems.append(f"{where}.{key}: expected a σ above zero (SI units), got {value!r}")
                 continue
-            names = VARIABLES if key == "sigma" else FAMILY_VARIABLES.get(key, (key,))
             sigma.update({v: float(value) for v in names})
         out[topic] = {"sigma": sigma, "link": link}
     if problems:
