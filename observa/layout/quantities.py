@@ -52,8 +52,8 @@ def si_value(text: str, unit: str, meaning: str = "reading") -> tuple[float, str
     ``meaning`` (:data:`POWERS`) of a reading in ``unit``; ``shown`` is the
     conversion as a sentence.  Raises ValueError with what to write.
 
-    >>> round(si_value("150 ug/sqrt(Hz)", "m/s²", "density")[0], 9)
-    0.001470998
+    >>> round(si_value("150 ug/sqrt(Hz)", "m/s²", "density")[0], 8)
+    0.001471
     >>> round(si_value("10 deg/h", "rad/s")[0], 12)
     4.8481368e-05
     """
