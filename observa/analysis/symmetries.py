@@ -160,16 +160,14 @@ def turning(model, x, k, level: str, r, order: int) -> np.ndarray:
     return g
 
 
-def bias_trade(model, x, dx: np.ndarray) -> np.ndarray:
+def bias_trade(J: np.ndarray, dx: np.ndarray) -> np.ndarray:
     """The motion change ``dx`` (kinematic states) with the biases taking up
     what it changes in their readings at the start (least squares over the
-    bias columns of the readings' Jacobian: exact where a bias reads what
-    changed)."""
-    g = np.zeros(len(model.states))
+    bias columns of the readings' Jacobian ``J``: exact where a bias reads
+    what changed)."""
+    g = np.zeros(J.shape[1])
     g[:18] = dx
-    J = model.jacobian(x)
-    if J.shape[1] > 18:
-        g[18:] = -np.linalg.lstsq(J[:, 18:], J[:, :18] @ dx, rcond=None)[0]
+    g[18:] = -np.linalg.lstsq(J[:, 18:], J[:, :18] @ dx, rcond=None)[0]
     return g
 
 
@@ -278,12 +276,13 @@ def library(model: PhysicalModel, x: np.ndarray) -> list:
                                 np.array([turning(model, x, k, level, r, j) for j in range(3)])))  # fmt: skip
     # bias trades
     if n > 18:
+        J = model.jacobian(x)
         trades = (("a constant body rate", [np.concatenate([np.zeros(12), e, np.zeros(3)]) for e in E3]),
                   ("a constant acceleration in the body frame",
                    [np.concatenate([np.zeros(6), -R @ e, np.zeros(9)]) for e in E3]),
                   ("moving the whole path vertically", [np.concatenate([E3[2], np.zeros(15)])]))  # fmt: skip
         for words, moves in trades:
-            out.append(Symmetry(f"{words}, the biases taking it up", np.array([bias_trade(model, x, d) for d in moves])))
+            out.append(Symmetry(f"{words}, the biases taking it up", np.array([bias_trade(J, d) for d in moves])))
     # what a partial sensor does not read
     for s in lay.sensors:
         kind = REGISTRY[s.type]

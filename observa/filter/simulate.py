@@ -10,6 +10,7 @@ checked against.
 from __future__ import annotations
 
 from dataclasses import dataclass
+from typing import Callable
 
 import numpy as np
 
@@ -244,11 +245,28 @@ def check_size(states: int, duration: float, rate: float) -> None:
                             f"samples of {states} states)")  # fmt: skip
 
 
-def record(layout, motion: Motion, duration: float, rate: float, seed: int = 0, h: float = 1e-2) -> Recording:
-    """Simulate ``layout`` along ``motion``: every reading from its kind's
-    ``simulate`` on the finite-difference :class:`Trajectory` (never from a
-    model), plus the layout's noise (or the kind's default) and a constant
-    bias per biased axis.
+@dataclass(frozen=True)
+class Path:
+    """A motion given by a function: ``coordinates(t)`` maps an array of
+    times to ``(len(t), 6)``, the origin's position (m) and the Z-Y-X angles
+    (rad).  :func:`record` differentiates it as it does a :class:`Motion`'s
+    sinusoids (``observa witness`` hands it the motion it built)."""
+
+    coordinates: Callable
+
+    def coordinates_many(self, t: np.ndarray) -> np.ndarray:
+        return np.asarray(self.coordinates(np.asarray(t, float)), float).reshape(-1, 6)
+
+
+def record(layout, motion: Motion, duration: float, rate: float, seed: int = 0, h: float = 1e-2,
+           turn_on: dict | None = None, noisy: bool = True) -> Recording:  # fmt: skip
+    """Simulate ``layout`` along ``motion`` (a :class:`Motion` or a
+    :class:`Path`): every reading from its kind's ``simulate`` on the
+    finite-difference :class:`Trajectory` (never from a model), plus the
+    layout's noise (or the kind's default) and a constant bias per biased
+    axis.  ``turn_on`` (``{state: value}``) sets the turn-on biases instead
+    of drawing them (a state not given is 0); ``noisy=False`` leaves the
+    readings noise-free.
     """
     from observa.sensors import REGISTRY, measurement_order
 
@@ -276,6 +294,8 @@ def record(layout, motion: Motion, duration: float, rate: float, seed: int = 0, 
         if s.bias:
             spread = s.option("bias_sigma", kind.bias_spread)  # the turn-on bias, drawn once
             b = rng.normal(0.0, spread, len(cols))
+            if turn_on is not None:
+                b = np.array([turn_on.get(f"b_{s.name}_{a}" if a else f"b_{s.name}", 0.0) for a in s.axes])
             walk = s.option("bias_random_walk", 0.0)  # then its drift: a Wiener process, per √s
             drift = np.cumsum(rng.normal(0.0, walk * np.sqrt(np.diff(times, prepend=times[0]))[:, None],
                                          (len(times), len(cols))), axis=0) if walk else 0.0  # fmt: skip
@@ -283,7 +303,7 @@ def record(layout, motion: Motion, duration: float, rate: float, seed: int = 0, 
             biases.update({f"b_{s.name}_{a}": np.broadcast_to(track, (len(times), len(cols)))[:, k]
                            for k, a in enumerate(s.axes)})  # fmt: skip
             body = body + track
-        readings.append(body + rng.normal(0.0, sd, body.shape))
+        readings.append(body + rng.normal(0.0, sd, body.shape) if noisy else body)
         noise += list(sd)
     bias_track = np.stack(list(biases.values()), axis=1) if biases else np.zeros((len(times), 0))
     truth = np.hstack([pos[4], vel, acc, coords[4][:, 3:6], w, alpha, bias_track])

@@ -122,7 +122,8 @@ def view_json(r, units: dict | None = None) -> dict:
         **(
             {"only_over_time": list(r.only_over_time), "never": list(r.never), "window": dict(r.window),
              "tier": dict(r.tier), "symmetries": [{"name": d["name"], "states": list(d["states"])}
-                                                  for d in r.symmetries]}
+                                                  for d in r.symmetries],
+             "smooth_rank": r.smooth_rank, "jets": dict(r.jets), "unexplained": list(r.unexplained)}
             if r.window
             else {}
         ),

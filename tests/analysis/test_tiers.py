@@ -55,14 +55,40 @@ def test_a_magnetometer_leaves_the_turn_about_its_field():
     assert "turning about the vertical" not in symmetries
 
 
-@pytest.mark.parametrize("path", sorted(LAYOUTS.glob("*.toml")), ids=lambda p: p.stem)
-def test_every_never_state_is_hidden_by_a_named_symmetry(path):
-    """The named symmetries' hidden parts span the whole hidden subspace of
-    the smooth-motion test: no direction is left without a name."""
-    r = analyze(load_layout(path), "dynamic")
+ROOT = LAYOUTS.parent
+BUNDLED = sorted(LAYOUTS.glob("*.toml")) + [LAYOUTS / "urdf/imu_dvl.toml"] + sorted((ROOT / "examples/ci").glob("*.toml"))
+
+
+def table_rows(doc: Path) -> dict:
+    """``{file: (rank, smooth rank, states, smooth-only, never)}`` of a doc's table over time."""
+    rows = {}
+    for line in doc.read_text(encoding="utf-8").splitlines():
+        cells = [c.strip() for c in line.strip().strip("|").split("|")]
+        if len(cells) == 6 and cells[0].startswith("`") and cells[1].isdigit():
+            words = lambda c: frozenset(() if c == "—" else c.split())  # noqa: E731
+            rows[cells[0].strip("`")] = (int(cells[1]), int(cells[2]), int(cells[3]), words(cells[4]), words(cells[5]))
+    return rows
+
+
+VIEWS_TABLE = table_rows(ROOT / "docs/views.md")
+LAYOUTS_TABLE = table_rows(LAYOUTS / "README.md")
+
+
+@pytest.mark.parametrize("path", BUNDLED, ids=lambda p: p.stem)
+def test_every_bundled_layout_is_as_its_tables_say_and_every_never_is_named(path):
+    """The tables of docs/views.md and layouts/README.md are the program's
+    answer; and the named symmetries' hidden parts span the whole hidden
+    subspace of the smooth-motion test: no direction is left without a name."""
+    r = analyze(load_layout(path), "dynamic", compare=False)
+    name = str(path.relative_to(LAYOUTS if path.is_relative_to(LAYOUTS) else ROOT))
+    want = (r.rank, r.smooth_rank, len(r.states), frozenset(s for s, t in r.tier.items() if t == "smooth_motion"),
+            frozenset(r.never))  # fmt: skip
+    assert VIEWS_TABLE[name] == want
+    if path.is_relative_to(LAYOUTS):
+        assert LAYOUTS_TABLE[name] == want
     named = {s for d in r.symmetries for s in d["states"]}
     assert r.unexplained == ()
-    assert {s for s, t in r.tier.items() if t == "never"} <= named
+    assert set(r.never) <= named
 
 
 def test_symmetries_hold_at_a_heading_of_180_degrees():

@@ -150,6 +150,13 @@ def tiers(states: tuple, observable: tuple, smooth: np.ndarray) -> dict:
     return {s: "any_motion" if s in observable else "smooth_motion" if s in smooth else "never" for s in states}
 
 
+def tiers_at(model: PhysicalModel, x: np.ndarray, seed: int = 0) -> dict:
+    """The tiers of every state at ``x`` (as :func:`view_structure` reads
+    them, without the rest of the report)."""
+    any_motion, smooth = dynamic_matrices(model, x, seed)
+    return tiers(model.states, verdicts(model.states, structure(any_motion))[0], smooth)
+
+
 def view_structure(view, layout: Layout, at: dict | None = None, seed: int = 0,
                    x: np.ndarray | None = None, ambiguities: bool = False, compare: bool = False):  # fmt: skip
     """``(report, structure)`` of a physical ``view``: the report and the

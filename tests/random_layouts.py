@@ -1,0 +1,50 @@
+"""Seeded random layouts of every kind, for the tests that sweep layouts
+nobody designed: sensors drawn from each kind's own example tables
+(``SensorKind.example``), moved to a random point, with a random subset of
+their axes and a random bias where the kind takes them, and a random
+subset of a camera's landmarks.  No kind is named here: a new kind with an
+example joins the sweep."""
+
+from __future__ import annotations
+
+import numpy as np
+
+from observa.layout import layout_from_dict
+from observa.sensors import REGISTRY
+
+
+def _tables() -> list:
+    """Every example table of a kind of its own type (a kind that needs rest is left out)."""
+    out = []
+    for name, kind in REGISTRY.items():
+        if kind.needs_rest or not kind.example:
+            continue
+        out += [dict(t) for t in kind.example["sensors"] if t["type"] == name]
+    return out
+
+
+TABLES = _tables()
+
+
+def random_layout(rng: np.random.Generator, most: int = 3):
+    """One to ``most`` sensors, each a kind's example table, varied."""
+    sensors = []
+    for i in range(int(rng.integers(1, most + 1))):
+        table = dict(TABLES[int(rng.integers(len(TABLES)))])
+        kind = REGISTRY[table["type"]]
+        table["name"] = f"s{i}"
+        if "position" in table:
+            table["position"] = [round(float(v), 3) for v in rng.uniform(-0.5, 0.5, 3)]
+        if kind.selectable_axes and "beams" not in table:
+            table["axes"] = sorted(str(a) for a in rng.choice(["x", "y", "z"], int(rng.integers(1, 4)), replace=False))
+        if any(k.name == "bias" for k in kind.keys):
+            table["bias"] = bool(rng.random() < 0.4)
+            if not table["bias"]:  # what describes a bias goes with it
+                table = {k: v for k, v in table.items() if not k.startswith("bias_")}
+        if "landmarks" in table:
+            keep = rng.choice(len(table["landmarks"]), int(rng.integers(1, len(table["landmarks"]) + 1)), replace=False)
+            table["landmarks"] = [table["landmarks"][k] for k in sorted(keep)]
+        sensors.append(table)
+    name = "+".join(t["type"] + ("/b" if t.get("bias") else "") + ("/" + "".join(t["axes"]) if "axes" in t else "")
+                    for t in sensors)  # fmt: skip
+    return layout_from_dict({"name": name, "sensors": sensors}, source=name)
