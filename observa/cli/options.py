@@ -21,6 +21,35 @@ class UsageError(ObservaError, ValueError):
     """
 
 
+#: The option that carries each input an analysis names in an
+#: :class:`~observa.errors.InputError`'s ``about`` (the analyses never speak
+#: in flags; the command line alone knows which option it was).
+FLAG_OF = {"targets": "--target", "kind": "--add", "options": "--with", "step": "--step", "duration": "--duration",
+           "motion": "--motion", "remove": "--remove", "view": "--view", "ref": "--diff"}  # fmt: skip
+
+
+def flagged(exc, value: str | None = None):
+    """``exc`` in the command line's words: a :class:`UsageError` led by the
+    option its ``about`` names (and ``value``, as typed), or ``exc`` itself
+    when no option carried that input (a layout key, or nothing named).
+
+    >>> from observa.errors import InputError
+    >>> str(flagged(InputError("no such ref", about="ref"), "main"))
+    '--diff main: no such ref'
+    >>> str(flagged(InputError("target 'yw': not a state of this view", about="targets")))
+    "--target 'yw': not a state of this view"
+    """
+    flag = FLAG_OF.get(getattr(exc, "about", None))
+    if flag is None:
+        return exc
+    text = str(exc)
+    if value is not None:
+        return UsageError(f"{flag} {value}: {text}")
+    if text.startswith("target "):  # "target 'yw': ..." names its value already
+        return UsageError(f"{flag} {text.removeprefix('target ')}")
+    return UsageError(f"{flag}: {text}")
+
+
 view_option = click.option(
     "--view",
     type=click.Choice(VIEWS),
@@ -149,3 +178,107 @@ def parse_at(text: str | None, states: tuple) -> dict:
         return check_point(out, states)
     except InputError as exc:
         raise UsageError("--at " + str(exc).removeprefix("operating point ")) from None
+
+
+def where_option(command):
+    """``--workers``, ``--scheduler`` and ``--dashboard``: where the work runs
+    (``sweep`` and ``verify --runs``)."""
+    for option in (
+        click.option("--dashboard", is_flag=True,
+                     help="With --workers: serve dask's dashboard on 127.0.0.1 (off by default; needs bokeh)."),
+        click.option("--scheduler", default=None, metavar="ADDRESS",
+                     help="Join the dask cluster at ADDRESS (tcp://host:8786; default: $DASK_SCHEDULER_ADDRESS). "
+                          "Tasks travel pickled: join only a cluster you trust."),
+        click.option("--workers", type=click.IntRange(min=1, max=4096), default=None, metavar="N",
+                     help="N single-threaded worker processes on this machine (a dask LocalCluster on "
+                          "127.0.0.1, or a process pool without dask)  [default: the cores; a job below a second "
+                          "runs in this process]"),
+    ):
+        command = option(command)
+    return command
+
+
+def where_from(workers: int | None, scheduler: str | None, dashboard: bool):
+    """The :class:`observa.cluster.Where` the options ask for; the scheduler
+    address from the environment only when neither option is given."""
+    import os
+
+    from observa.cluster import Where
+
+    if workers is not None and scheduler:
+        raise UsageError("--workers and --scheduler: one or the other (a joined cluster has its own workers)")
+    if scheduler is None and workers is None:
+        scheduler = os.environ.get("DASK_SCHEDULER_ADDRESS") or None
+    if dashboard and scheduler:
+        raise UsageError("--dashboard: the cluster at --scheduler serves its own dashboard, if any")
+    return Where(workers=workers, scheduler=scheduler, dashboard=dashboard)
+
+
+def made_at() -> str:
+    """Now, in UTC, to the second; ``SOURCE_DATE_EPOCH`` when set (a
+    reproducible build: the same page byte for byte)."""
+    import os
+    from datetime import datetime, timezone
+
+    epoch = os.environ.get("SOURCE_DATE_EPOCH", "").strip()
+    when = datetime.fromtimestamp(int(epoch), timezone.utc) if epoch.isdigit() else datetime.now(timezone.utc)
+    return when.isoformat(timespec="seconds")
+
+
+def command_text(ctx: click.Context) -> str:
+    """The command that made a file, as it could be typed again: the
+    arguments given, in the command's own order (a page says what made it)."""
+    import shlex
+
+    words = []
+    for param in ctx.command.params:
+        value = ctx.params.get(param.name)
+        if ctx.get_parameter_source(param.name) is click.core.ParameterSource.DEFAULT or value is None:
+            continue
+        values = [f"{v:g}" if isinstance(v, float) else str(v)
+                  for v in (value if isinstance(value, (tuple, list)) else [value])]  # fmt: skip
+        if isinstance(param, click.Argument):
+            words += values
+        elif getattr(param, "is_flag", False):
+            words += [param.opts[-1]] if value else []
+        else:
+            for v in values:
+                words += [param.opts[-1], v]
+    return shlex.join([*ctx.command_path.split(), *words])
+
+
+def writable(path: str, flag: str) -> None:
+    """Before any analysis: ``path`` is a file that can be made (its folder
+    exists, it is not a folder itself)."""
+    from pathlib import Path
+
+    target = Path(path)
+    if target.is_dir():
+        raise UsageError(f"{flag} {path}: is a folder; give a file name")
+    folder = target.resolve().parent
+    if not folder.is_dir():
+        raise UsageError(f"{flag} {path}: no folder {folder}")
+
+
+def write_atomically(path: str, flag: str, write) -> None:
+    """``write(temporary path)``, then the temporary file renamed onto
+    ``path``: a failure leaves no half-written file (and an older one as it
+    was)."""
+    import os
+    import tempfile
+    from pathlib import Path
+
+    from observa.errors import InputError
+
+    target = Path(path)
+    temporary = None
+    try:
+        fd, temporary = tempfile.mkstemp(prefix=".observa-", suffix=target.suffix, dir=target.resolve().parent)
+        os.close(fd)
+        write(temporary)
+        os.replace(temporary, target)
+    except (OSError, InputError) as exc:
+        if temporary is not None and os.path.exists(temporary):
+            os.unlink(temporary)
+        reason = exc.strerror if isinstance(exc, OSError) and exc.strerror else str(exc).removeprefix(f"{temporary}: ")
+        raise UsageError(f"{flag} {path}: cannot write it ({reason})") from None

@@ -245,6 +245,28 @@ def check_size(states: int, duration: float, rate: float) -> None:
                             f"samples of {states} states)")  # fmt: skip
 
 
+def check_noise(layout) -> None:
+    """Refuse a filter run on a layout with a reading of ``noise = 0``: an
+    exact reading, which a filter cannot weigh against its model (its
+    innovation covariance loses rank with the prior; the views take it as
+    an exact constraint instead).
+
+    >>> from observa.layout import layout_from_dict
+    >>> check_noise(layout_from_dict({"sensors": [{"type": "gyroscope", "noise": 0}]}, "g.toml"))
+    Traceback (most recent call last):
+    ...
+    observa.errors.InputError: g.toml: gyroscope1: noise = 0 is an exact reading, which a filter cannot weigh against its model; give the sensor's σ (a small one, such as 1e-6, for a near-perfect sensor)
+    """
+    from observa.errors import InputError
+    from observa.sensors import REGISTRY
+
+    exact = [s.name for s in layout.sensors if min(REGISTRY[s.type].noise_of(s), default=1.0) <= 0.0]
+    if exact:
+        raise InputError(f"{layout.source}: {', '.join(exact)}: noise = 0 is an exact reading, which a filter cannot "
+                         "weigh against its model; give the sensor's σ (a small one, such as 1e-6, for a "
+                         "near-perfect sensor)", about="noise")  # fmt: skip
+
+
 @dataclass(frozen=True)
 class Path:
     """A motion given by a function: ``coordinates(t)`` maps an array of
@@ -270,6 +292,11 @@ def record(layout, motion: Motion, duration: float, rate: float, seed: int = 0, 
     """
     from observa.sensors import REGISTRY, measurement_order
 
+    from observa.filter.envelope import EnvelopedMotion
+    from observa.model.envelope import ENVELOPE_SIGMA, constraints
+
+    if layout.envelope:  # the body moves within [motion]
+        motion = EnvelopedMotion.of(motion, layout.envelope)
     rng = np.random.default_rng(seed)
     times = np.arange(0.0, duration + 0.5 / rate, 1.0 / rate)
     grid = times[None, :] + (_OFFSETS * h)[:, None]  # (9, T)
@@ -284,7 +311,15 @@ def record(layout, motion: Motion, duration: float, rate: float, seed: int = 0, 
     acc = np.tensordot(_D2, pos, axes=1) / h**2
     traj = Trajectory(pos, R, w, gravity_world(layout.frame, layout.gravity), h, layout.frame)
     readings, noise, biases = [], [], {}
-    for s in measurement_order(layout):
+    held = constraints(layout.envelope)
+    ordered = measurement_order(layout)
+    linear = sum(REGISTRY[s.type].linear for s in ordered)
+    for k, s in enumerate(ordered + (None,)):
+        if k == linear and held:  # the envelope's rows follow the emission block's sensors, as in the model
+            readings.append(_envelope(held, pos, vel, acc, R, w, alpha, rng))
+            noise += [ENVELOPE_SIGMA] * len(held)
+        if s is None:
+            break
         kind = REGISTRY[s.type]
         if kind.simulate is None:
             raise NotImplementedError(f"sensor kind {s.type!r} has no simulate()")
@@ -309,6 +344,15 @@ def record(layout, motion: Motion, duration: float, rate: float, seed: int = 0, 
     truth = np.hstack([pos[4], vel, acc, coords[4][:, 3:6], w, alpha, bias_track])
     biases = {name: float(track[0]) for name, track in biases.items()}  # the turn-on values
     return Recording(times, truth, np.hstack(readings), np.array(noise), biases)
+
+
+def _envelope(held, pos, vel, acc, R, w, alpha, rng) -> np.ndarray:
+    """The envelope's zero readings as the trajectory gives them, with their noise."""
+    from observa.filter.envelope import envelope_readings
+    from observa.model.envelope import ENVELOPE_SIGMA
+
+    true = envelope_readings(held, pos[4], vel, acc, R[4], w, alpha)
+    return true + rng.normal(0.0, ENVELOPE_SIGMA, true.shape)
 
 
 def _vee_many(S: np.ndarray) -> np.ndarray:

@@ -48,7 +48,7 @@ from observa.sensors import REGISTRY
 from observa.vocabulary import MOTIONS
 from observa.analysis.linalg import orthonormal
 from observa.model.physical import PhysicalModel
-from observa.filter.simulate import Motion, check_size, record
+from observa.filter.simulate import Motion, check_noise, check_size, record
 from observa.analysis.views import VIEWS
 
 WIDEN = 10.0
@@ -154,7 +154,8 @@ class VerifyReport:
     @property
     def false_confidence(self) -> tuple:
         """States the standard EKF settles on although they are not observable."""
-        return tuple(c.state for c in self.checks if c.standard_converged and c.predicted != "observable")
+        known = ("observable", "fixed")  # fixed: held by the [motion] envelope
+        return tuple(c.state for c in self.checks if c.standard_converged and c.predicted not in known)
 
 
 def verify(layout: Layout, motion: str = "excite", duration: float = 60.0, rate: float = 100.0,
@@ -169,6 +170,7 @@ def verify(layout: Layout, motion: str = "excite", duration: float = 60.0, rate:
         raise InputError("duration times rate must give at least 10 samples")
     model = PhysicalModel.of(layout)
     check_size(len(model.states), duration, rate)
+    check_noise(layout)
     ready(model)  # one notice on a cold cache: the filter's kernels hold the view's too
     rec = record(layout, Motion.named(motion, seed), duration, rate, seed)
     # the verdicts, and the hidden directions, at the state the filter is judged at
@@ -207,7 +209,7 @@ def verify(layout: Layout, motion: str = "excite", duration: float = 60.0, rate:
         e = np.eye(len(sigma0))[j]
         direction = None
         d = e
-        if verdict == "observable":
+        if verdict in ("observable", "fixed"):  # a state [motion] holds is known: judge it itself
             judged = along(e)
         else:  # the view's claim is a hidden direction through this state: test that direction
             d = sigma0 * (basis @ (basis.T @ (e / sigma0)))

@@ -27,6 +27,30 @@ COMMON_KEYS = ("type", "name", "noise", "noise_density", "rate")
 
 
 @dataclass(frozen=True)
+class RosInput:
+    """How robot_localization takes a kind's readings (``observa ros``).
+
+    ``family``: the input its driver publishes (``imu``, ``odom``, ``pose``,
+    ``twist``); ``variables``: ``((reading row, variable), ...)``, the
+    robot_localization variable each row is, in the message's frame;
+    ``role``: what of a node's inputs the kind stands for when a parameter
+    file is read (``pose``, ``position``, ``attitude``, ``rates``,
+    ``twist``, ``acceleration``; one kind per role, "" for none);
+    ``options``: the layout keys it is then read with; ``relative``: its
+    ``bias`` is robot_localization's ``_relative`` (an unknown offset)."""
+
+    family: str
+    variables: tuple
+    role: str = ""
+    options: tuple = ()
+    relative: bool = False
+
+    def row_of(self) -> dict:
+        """``{variable: reading row}``."""
+        return {v: row for row, v in self.variables}
+
+
+@dataclass(frozen=True)
 class SensorKind:
     """One sensor type.
 
@@ -88,6 +112,13 @@ class SensorKind:
         shared point, line, plane and parallel-axes checks), as sentences.
     needs_rest : bool
         Its reading is only true at rest (a calibration pseudo-sensor).
+    estimate : bool
+        Its reading is another estimator's output (an AHRS's attitude, a
+        SLAM pose), not a part's: placement never proposes it.
+    ros : RosInput or None
+        The robot_localization input its driver publishes; ``ros_absent``,
+        when it has none, says why (robot_localization fuses states, not a
+        range to a beacon).
     expand : Callable[[Sensor], tuple of Sensor] or None
         A sensor of this kind that stands for several (a Janus DVL's beams,
         each a single-axis reading): the layout reader puts these in its place.
@@ -142,6 +173,9 @@ class SensorKind:
     bias_drift: float = BIAS_DRIFT
     geometry: Callable | None = None
     needs_rest: bool = False
+    estimate: bool = False
+    ros: RosInput | None = None
+    ros_absent: str = ""
     count_note: Callable | None = None
     expand: Callable | None = None
     valid: Callable | None = None
@@ -154,7 +188,8 @@ class SensorKind:
         if (self.derive is None) == (self.reading is None):
             raise ValueError(f"sensor kind {self.name!r}: give exactly one of derive (linear) and reading")
         if self.reading is not None and any(k.name == "bias" for k in self.keys):
-            raise ValueError(f"sensor kind {self.name!r}: biases enter through an emission block (derive)")
+            raise ValueError(f"sensor kind {self.name!r}: biases enter through an emission block (derive); a kind "
+                             "with h(x) takes an offset per reading as a key stored as the bias")
         if self.motion not in MOTIONS:
             raise ValueError(f"sensor kind {self.name!r}: motion is one of {', '.join(MOTIONS)}")
         if not all(isinstance(k, Key) for k in self.keys):
@@ -176,7 +211,8 @@ class SensorKind:
 
     @property
     def selectable_axes(self) -> bool:
-        return AXES in self.keys
+        """A layout may keep a subset of its rows (``axes``: x, y, z, or the kind's own labels)."""
+        return any(k.name == AXES.name and k.form == AXES.form for k in self.keys)
 
     @property
     def mounted(self) -> bool:

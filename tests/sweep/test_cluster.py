@@ -17,11 +17,12 @@ from pathlib import Path
 
 import psutil
 import pytest
-from conftest import SPEC, write_spec
+from sweep_specs import SPEC, write_spec
 from helpers import run_cli
 
 from observa.analysis.sweep import open_store, read_spec, run_sweep
 from observa.cluster import Where, runner
+from observa.model import kernels
 
 pytest.importorskip("distributed")
 pytestmark = pytest.mark.xdist_group("cluster")  # one xdist worker runs the module: its clusters start once
@@ -41,7 +42,7 @@ cost = [0, 10]
 @pytest.fixture(scope="module")
 def local():
     """A LocalCluster of two single-threaded worker processes."""
-    with runner(Where(workers=2), ("model",)) as run:
+    with runner(Where(workers=2), (kernels.ready,)) as run:
         yield run
 
 
@@ -161,7 +162,7 @@ def test_without_dask_the_workers_are_a_process_pool(tmp_path, monkeypatch):
     monkeypatch.setattr(observa.cluster, "have_dask", lambda: False)
     spec_path = write_spec(tmp_path, WIDE)
     pooled = sweep(spec_path, tmp_path / "pool.csv", Where(workers=2))
-    assert pooled.where.startswith("2 worker processes (a pool")
+    assert pooled.where.startswith("on 2 worker processes (a pool")
     sweep(spec_path, tmp_path / "serial.csv", Where(workers=0))
     assert (tmp_path / "pool.csv").read_bytes() == (tmp_path / "serial.csv").read_bytes()
     r = run_cli("sweep", str(spec_path), "--scheduler", "tcp://127.0.0.1:8786")
