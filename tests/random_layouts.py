@@ -36,7 +36,8 @@ def random_layout(rng: np.random.Generator, most: int = 3):
         if "position" in table:
             table["position"] = [round(float(v), 3) for v in rng.uniform(-0.5, 0.5, 3)]
         if kind.selectable_axes and "beams" not in table:
-            table["axes"] = sorted(str(a) for a in rng.choice(["x", "y", "z"], int(rng.integers(1, 4)), replace=False))
+            keep = rng.choice(len(kind.rows), int(rng.integers(1, len(kind.rows) + 1)), replace=False)
+            table["axes"] = [kind.rows[k] for k in sorted(keep)]
         if any(k.name == "bias" for k in kind.keys):
             table["bias"] = bool(rng.random() < 0.4)
             if not table["bias"]:  # what describes a bias goes with it
