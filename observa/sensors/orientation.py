@@ -82,11 +82,19 @@ def mount(rotation: tuple) -> np.ndarray:
 
 
 def attitude(x) -> np.ndarray:
-    """``R(roll, pitch, yaw)`` of the kinematic states: quick for floats, and
-    complex steps and Taylor series (object arrays) through numpy."""
+    """``R(roll, pitch, yaw)`` of the kinematic states: quick for floats (and
+    once for the readings and Jacobians of one state), complex steps and
+    Taylor series (object arrays) through numpy."""
     if np.asarray(x).dtype.kind == "f":
-        return rotation_zyx_rad(float(x[9]), float(x[10]), float(x[11]))
+        return _attitude(float(x[9]), float(x[10]), float(x[11]))
     return rotation_zyx_array(x[9], x[10], x[11])
+
+
+@lru_cache(maxsize=16)
+def _attitude(roll: float, pitch: float, yaw: float) -> np.ndarray:
+    R = rotation_zyx_rad(roll, pitch, yaw)
+    R.setflags(write=False)
+    return R
 
 
 def reading(sensor, layout, x):
