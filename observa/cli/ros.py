@@ -22,9 +22,9 @@ class _FileOrCommand(click.Group):
         return DEFAULT, self.commands[DEFAULT], args
 
     def format_usage(self, ctx, formatter):
-        formatter.write_usage("observa ros", "FILE [--node NAME] [--urdf F] [--noise F] [--duration S] [--json]\n"
-                                             "       observa ros import FILE --node NAME [-o LAYOUT.toml]\n"
-                                             "       observa ros export LAYOUT [-o FILE.yaml]")  # fmt: skip
+        formatter.write("Usage: observa ros FILE [--node NAME] [--urdf F] [--noise F] [--duration S]\n"
+                        "       observa ros import FILE [--node NAME] [-o LAYOUT.toml]\n"
+                        "       observa ros export LAYOUT [-o FILE.yaml]\n")  # fmt: skip
 
     def list_commands(self, ctx):
         return [c for c in super().list_commands(ctx) if c != DEFAULT]
@@ -39,9 +39,9 @@ def ros() -> None:
 
     \b
     Examples:
-        observa ros layouts/ros/dual_ekf_navsat_example.yaml --duration 10
-        observa ros layouts/ros/dual_ekf_navsat_example.yaml --node ekf_filter_node_map --json
-        observa ros import layouts/ros/dual_ekf_navsat_example.yaml --node ekf_filter_node_map -o map.toml
+        observa ros layouts/ros/dual_ekf.yaml --duration 10
+        observa ros layouts/ros/dual_ekf.yaml --node ekf_filter_node_map --json
+        observa ros import layouts/ros/husky.yaml -o husky.toml
         observa ros export layouts/robosub.toml
     """
 
@@ -87,7 +87,7 @@ def import_(file: str, node: str | None, urdf: str | None, noise_path: str | Non
 
     \b
     Example:
-        observa ros import layouts/ros/dual_ekf_navsat_example.yaml --node ekf_filter_node_map -o map.toml
+        observa ros import layouts/ros/dual_ekf.yaml --node ekf_filter_node_map
     """
     from observa.layout import layout_from_dict
     from observa.layout.ros.importing import layout_text
@@ -172,7 +172,7 @@ SPEC = Command(
     ros,
     ros_json,
     contract=("nodes", "skipped"),
-    examples=(("layouts/ros/dual_ekf_navsat_example.yaml", "--duration", "2"),),
+    examples=(("layouts/ros/dual_ekf.yaml", "--duration", "2"),),
     values={"--node": "ekf_filter_node_map", "--duration": "2", "--seed": "1", "--urdf": "{tmp}/robot.urdf",
             "--noise": "{tmp}/noise.toml"},
     layout=False,
