@@ -30,6 +30,13 @@ class _FileOrCommand(click.Group):
         return [c for c in super().list_commands(ctx) if c != DEFAULT]
 
 
+class _Analysis(click.Command):
+    """The default command: its usage is the group's (``observa ros FILE``)."""
+
+    def format_usage(self, ctx, formatter):
+        formatter.write("Usage: observa ros FILE [OPTIONS]\n")
+
+
 @click.group(cls=_FileOrCommand, context_settings={"ignore_unknown_options": True, "allow_interspersed_args": False})
 def ros() -> None:
     """What each robot_localization filter node of a parameter file can and
@@ -46,7 +53,7 @@ def ros() -> None:
     """
 
 
-@ros.command(DEFAULT, hidden=True)
+@ros.command(DEFAULT, cls=_Analysis, hidden=True)
 @click.argument("file", type=click.Path(dir_okay=True, path_type=str))
 @click.option("--node", default=None, help="The one filter node to analyse (by default every one in FILE).")
 @click.option("--urdf", "urdf", default=None, metavar="F", help="The robot's URDF or xacro: each topic's frame from "
