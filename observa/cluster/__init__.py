@@ -164,7 +164,8 @@ class PoolRunner(Runner):
             raise InputError("a process pool needs fork (not on this system): install dask.distributed, "
                              + CLUSTER_HINT)  # fmt: skip
         self.workers = workers
-        self.where = f"on {workers} worker processes (a pool: dask.distributed is not installed)"
+        plural = "es" if workers != 1 else ""
+        self.where = f"on {workers} worker process{plural} (a pool: dask.distributed is not installed)"
         self.pool = None
 
     def map_unordered(self, fn, shared, tasks):

@@ -68,7 +68,8 @@ class DaskRunner(Runner):
                                             scheduler_kwargs={"dashboard": where.dashboard},
                                             worker_dashboard_address=None, silence_logs=logging.ERROR)  # fmt: skip
                 self.client = Client(self.cluster, set_as_default=False)
-                self.where = f"on {where.workers} dask worker processes of this machine"
+                plural = "es" if where.workers != 1 else ""
+                self.where = f"on {where.workers} dask worker process{plural} of this machine"
                 if where.dashboard and show is not None:
                     show(f"dask dashboard at {self.cluster.dashboard_link}")
             self.client.register_plugin(Prepare(self.ready), name="observa-prepare")

@@ -271,3 +271,24 @@ def test_a_rank_spec_takes_no_motion(tmp_path):
     with pytest.raises(SpecError) as caught:
         read_spec(str(bad))
     assert sum('is for analysis = "sigma"' in p for p in caught.value.problems) == 2
+
+
+def test_the_front_is_drawn(spec_path, tmp_path):
+    pytest.importorskip("matplotlib")
+    r = run_cli("sweep", str(spec_path), "-o", str(tmp_path / "r.json"), "--plot", str(tmp_path / "front.png"))
+    assert r.returncode == 0, r.stderr
+    assert (tmp_path / "front.png").read_bytes()[:8] == b"\x89PNG\r\n\x1a\n" and "plot written" in r.stderr
+    r = run_cli("sweep", str(spec_path), "--plot", str(tmp_path / "front.xyz"))
+    assert r.returncode == 2 and "an image format matplotlib writes" in r.stderr
+
+
+def test_the_json_summary_follows_its_schema(spec_path):
+    from jsonschema import Draft202012Validator
+
+    from observa.report import schema
+
+    r = run_cli("sweep", str(spec_path), "--json")
+    data = json.loads(r.stdout)
+    Draft202012Validator(schema("sweep")).validate(data)
+    assert data["output"] is None and data["designs"] == 6 and [f["design"] for f in data["front"]] == [1, 3, 5]
+    assert data["meeting"] is None  # no requirement
