@@ -111,6 +111,9 @@ def test_the_report_page_works_offline_draws_3d_and_agrees_with_rank(browser, re
     # the requirements' single point of failure is named (losing mag leaves nothing that knows yaw)
     assert page.locator("#check").inner_text().count("Single points of failure: mag") == 1
     assert page.locator("#sigma-plot .main-svg").count() and page.locator("#verify-plot .main-svg").count()
+    # the layout's two max_sigma bounds drawn on σ over time (p_z in m, yaw in degrees)
+    assert page.locator("#sigma-plot .shapelayer path").count() == 2
+    assert page.locator("#sigma-plot .annotation-text", has_text="max_sigma.").count() == 2
     page.close()
 
 
@@ -127,7 +130,10 @@ def test_the_check_page_of_every_bundled_layout_and_example(browser, tmp_path):
     assert_clean(seen)
     links = page.eval_on_selector_all("#summary a[href^='#layout-']", "as => as.map(a => a.getAttribute('href'))")
     sections = page.eval_on_selector_all("section.layout", "ss => ss.map(s => '#' + s.id)")
-    assert links == sections and len(links) == 21  # 17 in layouts/, 3 examples, the markup name
+    from observa.cli.check import gather
+
+    given = gather((str(ROOT / "layouts"), str(ROOT / "examples" / "ci"), str(MARKUP)))[0]
+    assert links == sections and len(links) == len(given) >= 21  # 17 in layouts/, 3 examples, the markup name
     found = tables(page)
     assert [t["layout"] for t in found] == page.eval_on_selector_all("section.layout", "ss => ss.map(s => s.dataset.layout)")
     for t in found:
