@@ -7,7 +7,7 @@ import click
 from observa.cli.commands import Command
 from observa.report import check_json
 
-from observa.cli.options import VIEWS, UsageError, flagged
+from observa.cli.options import VIEWS, UsageError, bundled_or_file, flagged
 from observa.vocabulary import CHECK_TOLERANCE
 
 FORMATS = ("text", "json", "junit", "github", "markdown", "sarif", "html")
@@ -39,7 +39,7 @@ def gather(arguments: tuple) -> tuple[list, list]:
                 problems.append(f"{arg}: a directory without .toml layout files (TOML with a sensors array)")
             paths += layouts
         elif p.exists() or not GLOB & set(arg):
-            paths.append(p)
+            paths.append(Path(bundled_or_file(arg)))
         else:
             matches = sorted(Path(m) for m in glob.glob(arg, recursive=True) if Path(m).is_file())
             if not matches:

@@ -7,7 +7,7 @@ import click
 from observa.cli.commands import Command
 from observa.report import minimum_or_spare_json
 
-from observa.cli.options import (VIEWS, UsageError, emit, full_physics, load_checked, parse_with, view_named,
+from observa.cli.options import (VIEWS, UsageError, bundled_or_file, emit, full_physics, load_checked, parse_with, view_named,
                                  centripetal_option, json_option, quiet_option, view_option)  # fmt: skip
 
 
@@ -50,6 +50,7 @@ def minimum(target: str, view: str, centripetal: str | None, with_: tuple, max_c
             raise UsageError("--with type=... and --with name=...: minimum TYPE sets each sensor's type and name")
         report = minimum_for_type(target, options, centripetal or "full", max_count, chosen)
         return emit(report, as_json, "minimum", render_minimum, quiet=quiet, verbose=verbose)
+    target = bundled_or_file(target)
     if not Path(target).exists():
         extra = did_you_mean(target, REGISTRY, 0.5, f" (types: {', '.join(REGISTRY)})")
         raise UsageError(f"{target!r} is neither a sensor type nor a layout file{extra}")

@@ -68,7 +68,26 @@ centripetal_option = click.option(
 )
 json_option = click.option("--json", "as_json", is_flag=True, help="Machine output on stdout, nothing else.")
 quiet_option = click.option("--quiet", is_flag=True, help="One summary line.")
-layout_argument = click.argument("layout", type=click.Path(dir_okay=True, path_type=str))
+def bundled_or_file(path: str) -> str:
+    """``path``, or for a bare name that is not a file the bundled layout of
+    that name (``robosub``), said on stderr with the file it read."""
+    from pathlib import Path
+
+    if Path(path).exists() or "/" in path or "\\" in path:
+        return path
+    from observa.layout.bundled import find
+
+    found = find(path)
+    if found is None:
+        return path
+    import sys
+
+    sys.stderr.write(f"observa: note: {path} is the bundled layout {found}\n")
+    return str(found)
+
+
+layout_argument = click.argument("layout", type=click.Path(dir_okay=True, path_type=str),
+                                 callback=lambda ctx, param, value: bundled_or_file(value))
 
 
 def layout_options(command):

@@ -356,3 +356,8 @@ def suggest_json(s) -> dict:
         "units": {t: s.units.get(t, "") for t in s.targets},
     }
 
+
+
+def examples_json(found) -> dict:
+    """``observa examples``: each bundled layout's name (what to type), title, sensor count, first comment line."""
+    return {"examples": [{"name": e.name, "title": e.title, "sensors": e.sensors, "about": e.about} for e in found]}

@@ -125,3 +125,36 @@ def test_suggest_judges_in_the_requirements_view(tmp_path):
     check = json.loads(run_cli("check", str(path), "--json").stdout)["layouts"][0]
     spofs = {f.split("losing ")[1].split()[0] for f in check["failures"] if "single point of failure" in f}
     assert spofs and not spofs & set(data["removable"])  # nothing check calls a single point of failure
+
+
+def test_bundled_layouts_by_bare_name_from_any_folder(tmp_path, monkeypatch):
+    """observa examples lists what ships; observa rank robosub reads the
+    bundled file from a folder that has none, and says which file."""
+    import json
+
+    monkeypatch.chdir(tmp_path)
+    listed = json.loads(run_cli("examples", "--json").stdout)["examples"]
+    assert {"robosub", "auv", "urdf/imu_dvl"} <= {e["name"] for e in listed}
+    assert all("sweeps" not in e["name"] for e in listed)  # a sweep spec is not a layout
+    done = run_cli("rank", "robosub", "--quiet")
+    assert done.returncode == 0 and done.stdout.startswith("Palouse RoboSub: rank 22 of 28")
+    assert done.stderr == f"observa: note: robosub is the bundled layout {LAYOUTS / 'robosub.toml'}\n"
+    assert run_cli("minimum", "depth4", "--quiet").returncode == 0
+    assert run_cli("check", "robosub", "--require", "p_z").returncode == 0
+    assert run_cli("rank", "robosubb").stderr == "observa: error: robosubb: no such file\n"
+    (tmp_path / "robosub").write_text('[[sensors]]\ntype = "gyroscope"\n', encoding="utf-8")
+    mine = run_cli("rank", "robosub", "--quiet")  # a file of that name is the user's: read, no note
+    assert mine.stderr == "" and "rank 3 of 3" in mine.stdout  # its gyroscope, not the submarine
+
+
+def test_the_package_ships_its_layouts(tmp_path):
+    """setup.py's build puts layouts/ into the package as observa/layouts,
+    where an installed observa finds them."""
+    import subprocess
+    import sys
+
+    subprocess.run([sys.executable, "setup.py", "-q", "build_py", "-d", str(tmp_path), "egg_info", "-e", str(tmp_path)],
+                   cwd=ROOT, check=True, capture_output=True)  # fmt: skip
+    shipped = tmp_path / "observa" / "layouts"
+    assert (shipped / "robosub.toml").read_bytes() == (LAYOUTS / "robosub.toml").read_bytes()
+    assert (shipped / "urdf" / "robot.urdf").is_file() and (tmp_path / "observa" / "report" / "schemas").is_dir()
