@@ -15,6 +15,7 @@ import functools
 
 from observa.errors import InputError
 from observa.report.units import ANGLES
+from observa.numbers import shown as shown_number
 
 #: What to install when jinja2 or plotly is missing.
 EXTRA_HINT = ("needs jinja2 and plotly, the report extra: pip install 'observa-sensors[report]' "
@@ -48,9 +49,7 @@ def number(value, digits: int = 3) -> str:
     >>> number(0.0012345), number(None), number(float("inf")), number(12345.0)
     ('0.00123', '—', '—', '1.23e+04')
     """
-    if value is None or value != value or value in (float("inf"), float("-inf")):
-        return "—"
-    return f"{value:.{digits}g}"
+    return shown_number(value, digits)
 
 
 def shown(state: str, value, unit: str) -> tuple:

@@ -5,10 +5,10 @@ from __future__ import annotations
 
 from observa.render.terminal import out
 from observa.render.text import escape
+from observa.numbers import shown
 
 
-def _number(v) -> str:
-    return "—" if v is None or v != v else f"{v:.3g}"
+_number = shown
 
 
 def render_runs(r, quiet: bool = False) -> None:

@@ -6,10 +6,10 @@ from observa.filter.bound import learnt
 from observa.render.terminal import out
 from observa.render.text import escape
 from observa.model.units import ANGLES, shown_unit, shown_value
+from observa.numbers import shown
 
 
-def _number(value) -> str:
-    return "—" if value is None or value != value or value == float("inf") else f"{value:.3g}"
+_number = shown
 
 
 def render_sigma(b) -> None:

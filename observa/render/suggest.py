@@ -10,6 +10,7 @@ from observa.render.terminal import out
 from observa.render.text import escape
 from observa.model.units import ANGLES, shown_unit, shown_value
 from observa.sensors import REGISTRY
+from observa.numbers import shown
 
 #: A search shows its progress bar once it has run this long (seconds).
 AFTER = 1.0
@@ -25,8 +26,7 @@ def counted(kind: str, n: int) -> str:
     return f"{WORDS[n] if n < len(WORDS) else n} {noun(kind, n)}"
 
 
-def _number(v) -> str:
-    return "—" if v is None or v != v or v == float("inf") else f"{v:.3g}"
+_number = shown
 
 
 def sentences(s) -> list:

@@ -10,13 +10,12 @@ from __future__ import annotations
 
 from observa.render.terminal import out
 from observa.render.text import escape
+from observa.numbers import shown
 
 
 def number(x) -> str:
     """At most 8 characters, never cut: ``-0.00064``, ``-1.4e-05``, ``nan``."""
-    if x is None:
-        return "—"
-    return f"{x:.2g}"
+    return shown(x, 2, nonfinite=None)
 
 
 def print_lines_plain(con, head: str, items) -> None:

@@ -20,6 +20,7 @@ import json
 from observa.report.check import check_json  # noqa: F401  (observa check's builder, with the others)
 from observa.report.text import linear_text
 from observa.vocabulary import CENTRIPETAL_MODELS
+from observa.numbers import finite
 
 
 def schema(command: str) -> dict:
@@ -266,10 +267,7 @@ def sensors_json(kinds) -> dict:
 
 def sigma_json(b) -> dict:
     """``observa sigma``: SI units (angles in radians), times in seconds."""
-    import math
-
-    def num(v):
-        return float(v) if v is not None and math.isfinite(v) else None
+    num = finite
 
     return {
         "layout": b.layout,
@@ -310,12 +308,9 @@ def resolve_json(r) -> dict:
 def suggest_json(s) -> dict:
     """``observa suggest``: positions in metres (body frame), rotations in
     degrees, σ in SI units (angles in radians)."""
-    import math
-
     from observa.sensors import REGISTRY
 
-    def num(v):
-        return float(v) if v is not None and math.isfinite(v) else None
+    num = finite
 
     def snap(b):
         return None if b is None else {"rank": b.rank, "sigma": {t: num(v) for t, v in b.sigma.items()}}

@@ -4,7 +4,7 @@
 
 from __future__ import annotations
 
-import math
+from observa.numbers import finite
 
 
 def key_text(path: tuple) -> str | None:
@@ -20,8 +20,7 @@ def key_text(path: tuple) -> str | None:
     return out or None
 
 
-def _number(v):
-    return float(v) if v is not None and math.isfinite(v) else None
+_number = finite
 
 
 def _outcome(o) -> dict:

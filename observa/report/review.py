@@ -14,7 +14,7 @@ filter's error and σ per state at at most :data:`VERIFY_SAMPLES` times.
 
 from __future__ import annotations
 
-import math
+from observa.numbers import finite
 
 #: Times of the bound over time kept for the page (log-spaced, the last among them).
 SIGMA_SAMPLES = 100
@@ -48,8 +48,7 @@ def evenly_spaced(count: int, limit: int) -> np.ndarray:
     return np.arange(0, count, -(-count // limit))
 
 
-def _number(v):
-    return float(v) if v is not None and math.isfinite(v) else None
+_number = finite
 
 
 def _part(p) -> dict:

@@ -4,12 +4,11 @@ the inputs as read, and the node's own rules as warnings at their line."""
 
 from __future__ import annotations
 
-import math
+from observa.numbers import finite
 
 
 
-def _number(v):
-    return float(v) if v is not None and math.isfinite(v) else None
+_number = finite
 
 
 def ros_json(r) -> dict:
