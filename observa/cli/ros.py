@@ -22,12 +22,19 @@ class _FileOrCommand(click.Group):
         return DEFAULT, self.commands[DEFAULT], args
 
     def format_usage(self, ctx, formatter):
-        formatter.write_usage("observa ros", "FILE [--node NAME] [--urdf F] [--noise F] [--duration S] [--json]\n"
-                                             "       observa ros import FILE --node NAME [-o LAYOUT.toml]\n"
-                                             "       observa ros export LAYOUT [-o FILE.yaml]")  # fmt: skip
+        formatter.write("Usage: observa ros FILE [--node NAME] [--urdf F] [--noise F] [--duration S]\n"
+                        "       observa ros import FILE [--node NAME] [-o LAYOUT.toml]\n"
+                        "       observa ros export LAYOUT [-o FILE.yaml]\n")  # fmt: skip
 
     def list_commands(self, ctx):
         return [c for c in super().list_commands(ctx) if c != DEFAULT]
+
+
+class _Analysis(click.Command):
+    """The default command: its usage is the group's (``observa ros FILE``)."""
+
+    def format_usage(self, ctx, formatter):
+        formatter.write("Usage: observa ros FILE [OPTIONS]\n")
 
 
 @click.group(cls=_FileOrCommand, context_settings={"ignore_unknown_options": True, "allow_interspersed_args": False})
@@ -39,14 +46,14 @@ def ros() -> None:
 
     \b
     Examples:
-        observa ros layouts/ros/dual_ekf_navsat_example.yaml --duration 10
-        observa ros layouts/ros/dual_ekf_navsat_example.yaml --node ekf_filter_node_map --json
-        observa ros import layouts/ros/dual_ekf_navsat_example.yaml --node ekf_filter_node_map -o map.toml
+        observa ros layouts/ros/dual_ekf.yaml --duration 10
+        observa ros layouts/ros/dual_ekf.yaml --node ekf_filter_node_map --json
+        observa ros import layouts/ros/husky.yaml -o husky.toml
         observa ros export layouts/robosub.toml
     """
 
 
-@ros.command(DEFAULT, hidden=True)
+@ros.command(DEFAULT, cls=_Analysis, hidden=True)
 @click.argument("file", type=click.Path(dir_okay=True, path_type=str))
 @click.option("--node", default=None, help="The one filter node to analyse (by default every one in FILE).")
 @click.option("--urdf", "urdf", default=None, metavar="F", help="The robot's URDF or xacro: each topic's frame from "
@@ -87,7 +94,7 @@ def import_(file: str, node: str | None, urdf: str | None, noise_path: str | Non
 
     \b
     Example:
-        observa ros import layouts/ros/dual_ekf_navsat_example.yaml --node ekf_filter_node_map -o map.toml
+        observa ros import layouts/ros/dual_ekf.yaml --node ekf_filter_node_map
     """
     from observa.layout import layout_from_dict
     from observa.layout.ros.importing import layout_text
@@ -172,7 +179,7 @@ SPEC = Command(
     ros,
     ros_json,
     contract=("nodes", "skipped"),
-    examples=(("layouts/ros/dual_ekf_navsat_example.yaml", "--duration", "2"),),
+    examples=(("layouts/ros/dual_ekf.yaml", "--duration", "2"),),
     values={"--node": "ekf_filter_node_map", "--duration": "2", "--seed": "1", "--urdf": "{tmp}/robot.urdf",
             "--noise": "{tmp}/noise.toml"},
     layout=False,
