@@ -6,19 +6,10 @@ from observa.filter.bound import learnt
 from observa.render.terminal import out
 from observa.render.text import escape
 from observa.model.units import ANGLES, shown_unit, shown_value
+from observa.numbers import compact
 
 
-def _number(value) -> str:
-    """Three significant digits in at most 8 characters: ``0.0123``, ``9.75e-4``, ``2.23e-8``."""
-    if value is None or value != value or value == float("inf"):
-        return "—"
-    text = f"{value:.3g}"
-    if len(text) > 7 and "e" not in text:  # 0.000975
-        text = f"{value:.2e}"
-    if "e" in text:
-        mantissa, exponent = text.split("e")
-        text = f"{mantissa}e{int(exponent)}"
-    return text
+_number = compact  # a σ column in 8 characters: six fit 80 columns beside the state's
 
 
 def render_sigma(b) -> None:
