@@ -2,6 +2,8 @@
 
 from __future__ import annotations
 
+import textwrap
+
 from observa.render.terminal import out
 from observa.render.text import escape, wrap_items
 
@@ -30,3 +32,28 @@ def render_sensors(kinds) -> None:
                 con.print(escape(line))
     con.print("states: those of the emission view; under centripetal = \"diagonal\" only w_xx w_yy w_zz of the "
               "products; a bias is b_<name>_<axis> (b_<name> for a scalar reading).")  # fmt: skip
+
+
+def render_explained(kinds, explained) -> None:
+    """``--explain LAYOUT``: what each sensor's noise keys are, in SI units."""
+    from observa.report import explain_json
+
+    con = out()
+    data = explain_json(explained)
+    con.print(f"{escape(data['path'])}: the noise every command reads (SI units)")
+    for s in data["sensors"]:
+        items = []
+        if s["noise"] is not None:
+            default = f" ({s['type']}'s default)" if s["noise"]["default"] else ""
+            items.append(f"noise {s['noise']['value']:.4g} {s['noise']['unit']}{default}")
+        items += [f"{k} {v['value']:.4g} {v['unit']}" for k, v in s["keys"].items()]
+        for line in wrap_items(f"  {s['name']} ({s['type']}):", items or ["no noise key"], con.width, sep="; ",
+                               indent=4):  # fmt: skip
+            con.print(escape(line))
+    if data["conversions"]:
+        con.print("conversions")
+        for line in data["conversions"]:
+            kept = line.replace("σ ", "σ\xa0")  # a σ and its number on one line
+            for part in textwrap.wrap(kept, con.width, initial_indent="  ", subsequent_indent="    ",
+                                      break_long_words=False, break_on_hyphens=False):  # fmt: skip
+                con.print(escape(part.replace("\xa0", " ")))

@@ -246,10 +246,14 @@ def matrix_json(model) -> dict:
     }
 
 
-def sensors_json(kinds) -> dict:
+def sensors_json(kinds, explained=None) -> dict:
+    """The kinds; with ``explained`` (a layout, ``--explain``) also its
+    sensors' noise keys as every command reads them, in SI units, and the
+    conversions of values given with units or taken from ``noise_from``."""
     from observa.model.symbols import group_states
 
-    return {
+    out = {} if explained is None else {"layout": explain_json(explained)}
+    return out | {
         "sensors": [
             {
                 "type": k.name,
@@ -262,6 +266,30 @@ def sensors_json(kinds) -> dict:
             for k in kinds
         ]
     }
+
+
+def explain_json(layout) -> dict:
+    from observa.sensors import REGISTRY
+
+    rows = []
+    for s in layout.sensors:
+        kind = REGISTRY[s.type]
+        keys = {}
+        for key in kind.keys:
+            value = s.option(key.target) if key.form == "number" and key.unit else None
+            if isinstance(value, (int, float)) and not isinstance(value, bool):
+                unit = kind.unit if key.unit == "reading" else key.unit
+                keys[key.name] = {"value": float(value), "unit": unit + {"density": "/√Hz", "walk": "/√s"}.get(
+                    key.meaning, "")}  # fmt: skip
+        if s.option("noise_density") is not None:
+            keys["noise_density"] = {"value": float(s.option("noise_density")), "unit": f"{kind.unit}/√Hz"}
+            keys["rate"] = {"value": float(s.option("rate")), "unit": "Hz"}
+        noise = None if kind.row_noise is not None else {"value": float(s.noise_sd), "unit": kind.unit,
+                                                         "default": s.noise is None}  # fmt: skip
+        rows.append({"name": s.name, "type": s.type, "noise": noise, "keys": keys})
+    prefix = f"{layout.source}: "
+    return {"path": str(layout.source), "sensors": rows,
+            "conversions": [n[len(prefix):] if n.startswith(prefix) else n for n in layout.notes]}  # fmt: skip
 
 
 def sigma_json(b) -> dict:

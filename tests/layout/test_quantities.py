@@ -4,6 +4,7 @@
 from __future__ import annotations
 
 import math
+from pathlib import Path
 
 import pytest
 
@@ -65,3 +66,30 @@ def test_noise_from_a_kalibr_file(tmp_path):
     with pytest.raises(LayoutError, match="noise_from: imu.yaml: gyroscope_noise_densty: not a Kalibr imu.yaml "
                                           "key; did you mean 'gyroscope_noise_density'?"):  # fmt: skip
         load_layout(tmp_path / "imu.toml")
+
+
+def test_sensors_explain_shows_what_each_key_became():
+    import json
+
+    from observa.report import schema
+    from jsonschema import Draft202012Validator
+
+    from helpers import run_cli
+
+    ROOT = Path(__file__).resolve().parents[2]
+
+    r = run_cli("sensors", "--explain", str(ROOT / "examples/units/imu.toml"), "--json")
+    assert r.returncode == 0
+    data = json.loads(r.stdout)
+    Draft202012Validator(schema("sensors")).validate(data)
+    acc, gyro, mag, depth = data["layout"]["sensors"]
+    # Kalibr's density 1.86e-3 m/s²/√Hz at its 200 Hz: σ = 1.86e-3 · √200 a reading
+    assert acc["noise"]["value"] == pytest.approx(1.86e-3 * math.sqrt(200)) and not acc["noise"]["default"]
+    assert acc["keys"]["bias_random_walk"] == {"value": 4.33e-4, "unit": "m/s²/√s"}
+    assert gyro["keys"]["bias_sigma"]["value"] == pytest.approx(math.radians(10) / 3600)  # 10 deg/h in rad/s
+    assert mag["noise"]["value"] == pytest.approx(5e-7) and depth["noise"] == {"value": 0.02, "unit": "m",
+                                                                             "default": False}  # fmt: skip
+    assert "sensors[3].noise: '2 cm' read as 0.02 m" in data["layout"]["conversions"]
+    assert "layout" not in json.loads(run_cli("sensors", "--json").stdout)
+    bad = run_cli("sensors", "--explain", "no_such.toml")
+    assert bad.returncode == 2 and "no_such.toml" in bad.stderr
