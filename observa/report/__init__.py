@@ -20,6 +20,7 @@ import json
 from observa.report.check import check_json  # noqa: F401  (observa check's builder, with the others)
 from observa.report.text import linear_text
 from observa.vocabulary import CENTRIPETAL_MODELS
+from observa.numbers import finite
 
 
 def schema(command: str) -> dict:
@@ -123,7 +124,8 @@ def view_json(r, units: dict | None = None) -> dict:
         **(
             {"only_over_time": list(r.only_over_time), "never": list(r.never), "window": dict(r.window),
              "tier": dict(r.tier), "symmetries": [{"name": d["name"], "states": list(d["states"])}
-                                                  for d in r.symmetries]}
+                                                  for d in r.symmetries],
+             "smooth_rank": r.smooth_rank, "jets": dict(r.jets), "unexplained": list(r.unexplained)}
             if r.window
             else {}
         ),
@@ -294,10 +296,7 @@ def explain_json(layout) -> dict:
 
 def sigma_json(b) -> dict:
     """``observa sigma``: SI units (angles in radians), times in seconds."""
-    import math
-
-    def num(v):
-        return float(v) if v is not None and math.isfinite(v) else None
+    num = finite
 
     return {
         "layout": b.layout,
@@ -338,12 +337,9 @@ def resolve_json(r) -> dict:
 def suggest_json(s) -> dict:
     """``observa suggest``: positions in metres (body frame), rotations in
     degrees, σ in SI units (angles in radians)."""
-    import math
-
     from observa.sensors import REGISTRY
 
-    def num(v):
-        return float(v) if v is not None and math.isfinite(v) else None
+    num = finite
 
     def snap(b):
         return None if b is None else {"rank": b.rank, "sigma": {t: num(v) for t, v in b.sigma.items()}}
@@ -384,3 +380,8 @@ def suggest_json(s) -> dict:
         "units": {t: s.units.get(t, "") for t in s.targets},
     }
 
+
+
+def examples_json(found) -> dict:
+    """``observa examples``: each bundled layout's name (what to type), title, sensor count, first comment line."""
+    return {"examples": [{"name": e.name, "title": e.title, "sensors": e.sensors, "about": e.about} for e in found]}
