@@ -22,14 +22,17 @@ A ``_relative`` input's offset is anchored by the node's start, as
 robot_localization anchors it (its first measurement is the state's
 start): the verdicts hold it known, the bound gives it the start's σ.
 
-σ is the posterior Cramér–Rao bound (the best any filter can do with these
-inputs at the assumed noise) after ``duration`` seconds of the simulator's
-generic motion (held to ``two_d_mode``'s plane), every input read at the
-node's ``frequency``, from the node's ``initial_estimate_covariance``, with
-its acceleration process noise as observa's acceleration random walk.  It
-is not robot_localization's own covariance, which adds its
+σ is ``observa sigma``'s posterior Cramér–Rao bound of that layout (the
+best any filter can do with these inputs at the assumed noise) after
+``duration`` seconds of the simulator's generic motion (held to
+``two_d_mode``'s plane): each input at its rate (the node's ``frequency``
+where the noise file gives none), from ``[prior]`` (the node's
+``initial_estimate_covariance``), with its acceleration process noise as
+observa's acceleration random walk (:mod:`observa.layout.ros.mapping`).
+It is not robot_localization's own covariance, which adds its
 ``process_noise_covariance`` to every variable.  A drifting variable's
-growth is the power law ``σ ≈ rate · t^power`` fitted over the second half.
+growth is ``observa sigma``'s drift, the power law ``σ ≈ rate · t^power``
+fitted over the second half of the run.
 """
 
 from __future__ import annotations
@@ -42,8 +45,6 @@ from observa.errors import InputError
 from observa.layout.ros.params import TWO_D_FIXED, VARIABLES
 
 VERDICTS = ("bounded", "with_motion", "drifting", "fixed")
-#: The bound's checkpoints over a run (σ of every variable at each).
-CHECKPOINTS = 12
 #: Longest run (s) ``duration`` may ask for.
 MAX_DURATION = 3600.0
 
@@ -109,19 +110,19 @@ def analyze_node(node, duration: float | None = 60.0, noise: dict | None = None,
     if not p.parts:
         variables = {v: Variable(v, "fixed" if node.two_d_mode and v in TWO_D_FIXED else "drifting", None)
                      for v in VARIABLES}  # fmt: skip
-        return NodeReport(node, variables, p, duration, node.frequency, node.findings)
+        return NodeReport(node, variables, p, duration, node.frequency, node.findings + p.findings)
     layout = layout_from_dict(p.table, node.name)
     verdicts = _verdicts(node, layout, seed)
     if duration is None:
         variables = {v: Variable(v, verdicts[v], None, None, _sources(p, v)) for v in VARIABLES}
-        return NodeReport(node, variables, p, 0.0, node.frequency, node.findings)
-    sigmas, times = _bound(node, layout, duration, seed)
+        return NodeReport(node, variables, p, 0.0, node.frequency, node.findings + p.findings)
+    bound = _bound(node, layout, duration, seed)
     variables = {}
     for v in VARIABLES:
-        growth = _growth(times, sigmas[v]) if verdicts[v] == "drifting" else None
-        end = float(sigmas[v][-1]) if np.isfinite(sigmas[v][-1]) else None
-        variables[v] = Variable(v, verdicts[v], end, growth, _sources(p, v))
-    return NodeReport(node, variables, p, duration, node.frequency, node.findings)
+        sigma, growth = bound[v]
+        end = sigma if np.isfinite(sigma) else None
+        variables[v] = Variable(v, verdicts[v], end, growth if verdicts[v] == "drifting" else None, _sources(p, v))
+    return NodeReport(node, variables, p, duration, node.frequency, node.findings + p.findings)
 
 
 def _sources(p, variable: str) -> tuple:
@@ -220,74 +221,48 @@ def _anchored(layout) -> set:
 # -- the bound ---------------------------------------------------------------------------------------
 
 
-def start_covariance(node, model, x0: np.ndarray) -> np.ndarray:
-    """The node's ``initial_estimate_covariance`` as the covariance of observa's
-    states at ``x0``: position, angles and rates as they are; the body-frame
-    velocity and acceleration turned into the world frame by the start
-    attitude; the angular acceleration (not a state of the node's) and the
-    offsets of relative inputs (their start's σ) from the layout."""
-    from observa.filter.stochastic import prior_sigma
-    from observa.layout.ros.params import INITIAL_COVARIANCE_DEFAULT
-    from observa.model.kinematics import rotation_zyx_rad
+def _bound(node, layout, duration: float, seed: int) -> dict:
+    """``{variable: (σ at the end, growth or None)}``: ``observa sigma``'s bound
+    of the node's layout (:func:`observa.filter.bound.bound_over_time`, the
+    ``excite`` motion at the layout's rate, the node's ``frequency``).
 
-    C = np.array(node.initial_covariance, float) if node.initial_covariance else np.eye(15) * INITIAL_COVARIANCE_DEFAULT
-    n = len(model.states)
-    G = np.zeros((n, 15))  # observa's state = G · robot_localization's, to first order at x0
-    R = rotation_zyx_rad(*x0[9:12])
-    G[0:3, 0:3] = np.eye(3)
-    G[9:12, 3:6] = np.eye(3)
-    G[3:6, 6:9] = R
-    G[12:15, 9:12] = np.eye(3)
-    G[6:9, 12:15] = R
-    P = G @ C @ G.T
-    sigma = prior_sigma(model)
-    for j in list(range(15, 18)) + list(range(18, n)):  # alpha, offsets, biases
-        P[j, j] = sigma[j] ** 2
-    return P
+    A variable that is a state of observa's (``x y z``, the angles, the body
+    rates) has its σ and its drift; the body-frame velocity and acceleration
+    are functions of the world's and of the attitude: σ ``√(gᵀ P g)`` from the
+    covariance at the end, and the drift of the world-frame triple they are
+    turned from (the fastest of the three)."""
+    from observa.filter.bound import bound_over_time
+    from observa.layout.ros.mapping import STATES, TURNED
 
+    if duration * layout.rate < 10:
+        raise InputError(f"{duration:g} s at the node's {layout.rate:g} Hz is fewer than 10 samples: give a longer "
+                         "one", about="duration")  # fmt: skip
+    b = bound_over_time(layout, "excite", duration, layout.rate, seed)
+    end = b.sigma[-1]
+    out = {}
+    for v in VARIABLES:
+        if v in STATES:
+            j = b.states.index(STATES[v])
+            out[v] = (float(end[j]), _growth(b.drift.get(STATES[v])))
+    world = {v: w for body, states in TURNED.items() for v, w in zip(body, states)}
+    finite = b.end_covariance is not None and bool(np.all(np.isfinite(b.end_covariance)))
+    if finite:
+        from observa.model.physical import PhysicalModel
 
-def _bound(node, layout, duration: float, seed: int):
-    """σ of every variable at :data:`CHECKPOINTS` times: the bound's recursion
-    run in segments, each from the covariance the one before ended with."""
-    from observa.filter.ekf import run_filter
-    from observa.filter.simulate import Motion, record
-    from observa.filter.stochastic import process_model
-    from observa.filter.verify import check_size
-    from observa.model.physical import PhysicalModel
-
-    model = PhysicalModel.of(layout)
-    rate = node.frequency
-    check_size(len(model.states), duration, rate)
-    if duration * rate < 10:
-        raise InputError(f"{duration:g} s at the node's {rate:g} Hz is fewer than 10 samples: give a longer one",
-                         about="duration")  # fmt: skip
-    rec = record(layout, Motion.named("excite", seed), duration, rate, seed)
-    absent = np.where(np.isnan(rec.readings), np.nan, 0.0)
-    P = start_covariance(node, model, rec.truth[0])
-    process = process_model(layout)
-    segments = min(CHECKPOINTS, (len(rec.times) - 1) // 4)
-    edges = np.unique(np.linspace(0, len(rec.times) - 1, segments + 1).round().astype(int))
-    times, track = [], {v: [] for v in VARIABLES}
-    for a, b in zip(edges[:-1], edges[1:]):
-        readings = absent[a : b + 1].copy()
-        if a:
-            readings[0] = np.nan  # read at the end of the segment before
-        run = run_filter(model, rec.times[a : b + 1], readings, rec.noise, rec.truth[a : b + 1], rec.truth[a], P,
-                         process, ideal=True)  # fmt: skip
-        P = run.covariance
-        grads = gradients(model, rec.truth[b])
-        times.append(float(rec.times[b]))
-        for v in VARIABLES:
-            g = grads[v]
-            track[v].append(float(np.sqrt(max(g @ P @ g, 0.0))) if np.all(np.isfinite(P)) else np.inf)
-    return {v: np.array(s) for v, s in track.items()}, np.array(times)
+        grads = gradients(PhysicalModel.of(layout), b.end_state)
+    for body, states in TURNED.items():
+        drifts = [b.drift[s] for s in states if s in b.drift]
+        fastest = max(drifts, key=lambda d: d.rate * duration**d.power) if drifts else None
+        for v in body:
+            g = grads[v] if finite else None
+            sigma = float(np.sqrt(max(g @ b.end_covariance @ g, 0.0))) if finite else float("inf")
+            out[v] = (sigma, _growth(fastest))
+    return out
 
 
-def _growth(times: np.ndarray, sigma: np.ndarray) -> dict | None:
-    """``{"rate", "power"}`` of ``σ ≈ rate · t^power`` over the run's second half."""
-    half = times >= times[-1] / 2
-    t, s = times[half], sigma[half]
-    if len(t) < 3 or not np.all(np.isfinite(s)) or np.any(s <= 0):
+def _growth(drift) -> dict | None:
+    """The bound's :class:`~observa.filter.bound.Drift` as ``{"rate", "power",
+    "percent_of_distance"}`` (σ ≈ rate · t^power over the run's second half)."""
+    if drift is None:
         return None
-    power, log_rate = np.polyfit(np.log(t), np.log(s), 1)
-    return {"rate": float(np.exp(log_rate)), "power": float(power)}
+    return {"rate": drift.rate, "power": drift.power, "percent_of_distance": drift.percent_of_distance}

@@ -153,13 +153,13 @@ def _write(text: str, output: str | None) -> None:
 
 
 def load(file: str, urdf: str | None, noise_path: str | None):
-    """``(config, {topic: {variable: σ}}, {topic: (position, rotation)})``."""
+    """``(config, {topic: {"sigma": {variable: σ}, "rate", "correlation_time", "link"}},
+    {topic: (position, rotation)})``."""
     from observa.layout.ros import read_ros
     from observa.layout.ros.noise import read_noise
 
     config = read_ros(file)
     noise = read_noise(noise_path) if noise_path else {}
-    sigma = {topic: entry["sigma"] for topic, entry in noise.items()}
     links = {}
     if urdf:
         from observa.layout.ros.robot import read_robot, topic_frames
@@ -172,7 +172,7 @@ def load(file: str, urdf: str | None, noise_path: str | None):
             links.update({t: (f.position, f.rotation) for t, f in frames.items()})
     elif any(entry["link"] for entry in noise.values()):
         raise UsageError(f"--noise {noise_path}: it names links; give the robot's --urdf too")
-    return config, sigma, links
+    return config, noise, links
 
 
 SPEC = Command(

@@ -118,6 +118,10 @@ class BoundOverTime:
     ended: tuple | None = None
     #: ``{sensor: (readings per second, windows)}``: when each reads.
     sensors: dict = field(default_factory=dict)
+    #: The true state and the bound's covariance ``(n, n)`` (SI, angles) at the
+    #: end: for the σ of a function of the states (``observa ros``: the body's velocity).
+    end_state: np.ndarray | None = None
+    end_covariance: np.ndarray | None = None
 
     def shown_times(self) -> list:
         """Indices of the times the table shows (1 s, 10 s, 60 s, the end)."""
@@ -226,7 +230,7 @@ def bound_over_time(layout: Layout, motion: str = "excite", duration: float = 60
     when = {sn.name: (sensor_rate(sn, layout), tuple(sn.option("available") or ())) for sn in layout.sensors}
     return BoundOverTime(layout.name or layout.source, motion, duration, rate, seed, model.states, rec.times,
                          sig, sigma0, steady, reached, targets, state_units(model.states, layout), drift,
-                         ended, when)  # fmt: skip
+                         ended, when, rec.truth[-1, : len(model.states)].copy(), run.covariance)  # fmt: skip
 
 
 def _travelled(truth: np.ndarray, duration: float) -> tuple:

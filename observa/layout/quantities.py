@@ -32,7 +32,7 @@ KALIBR_KEYS = ("accelerometer_noise_density", "accelerometer_random_walk", "gyro
                "gyroscope_random_walk", "update_rate", "rostopic", "model", "time_offset")  # fmt: skip
 #: The SI unit texts observa's kinds read in, as Pint writes them.
 SI = {"m": "meter", "m/s": "meter/second", "m/s²": "meter/second**2", "rad": "radian", "rad/s": "radian/second",
-      "T": "tesla", "1": "dimensionless"}  # fmt: skip
+      "T": "tesla", "1": "dimensionless", "Hz": "hertz", "s": "second"}  # fmt: skip
 
 
 @lru_cache(maxsize=1)

@@ -58,7 +58,7 @@ def test_noise_and_links_reach_the_sensors(tmp_path):
 
     _, noise, links = load(str(DUAL), str(tmp_path / "bot.xacro"), str(tmp_path / "noise.toml"))
     assert links["imu/data"] == ((0.2, 0.0, 0.1), (0.0, 0.0, 90.0)) and links["odometry/gps"][0] == (-0.3, 0.0, 0.1)
-    assert noise["imu/data"]["ax"] == 0.05 and noise["odometry/gps"]["y"] == 2.5
+    assert noise["imu/data"]["sigma"]["ax"] == 0.05 and noise["odometry/gps"]["sigma"]["y"] == 2.5
 
 
 def test_a_bad_noise_file_is_named_whole(tmp_path):
