@@ -86,7 +86,8 @@ def render_verify(v, quiet: bool = False, verbose: bool = False, units: dict | N
             f"{escape(' '.join(v.false_confidence))}, which the layout cannot observe[/yellow]"
         )
     con.print("The bound assumes the filter's motion model (random-walk a and alpha) along this trajectory; "
-              "the tiers: a and alpha may change in any way (any motion) or change smoothly.")
+              "the tiers: revealed even by constant a and alpha (any), by a generic smooth motion (smooth), "
+              "by none (never).")
     if not verbose:
         return
     short = {"observable": "observable", "confounded": "confounded", "unseen": "unseen", None: "—"}

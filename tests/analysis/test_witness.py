@@ -71,6 +71,8 @@ def test_the_cli_answers_and_refuses():
     assert data["symmetry"] == "turning the body about the vertical at any rate, about the body origin"
     assert abs(data["state_difference"]["w_x"]) > 0.01
     assert data["b"]["initial"]["w_x"] - data["a"]["initial"]["w_x"] == pytest.approx(data["state_difference"]["w_x"])
+    shown = run_cli("witness", str(ROOT / "layouts/depth4.toml"), "--state", "w_x", env={"COLUMNS": "80"}).stdout
+    assert "w_x is never observable" in shown and max(map(len, shown.splitlines())) <= 80 and "…" not in shown
     observable = run_cli("witness", str(ROOT / "layouts/robosub.toml"), "--state", "yaw")
     assert observable.returncode == 1 and "observable whatever the motion (any_motion)" in observable.stdout
     bad = run_cli("witness", str(ROOT / "layouts/robosub.toml"), "--state", "yawn")
