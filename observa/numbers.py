@@ -26,6 +26,25 @@ def shown(value, digits: int = 3, nonfinite: str | None = MISSING) -> str:
     return f"{value:.{digits}g}"
 
 
+def compact(value) -> str:
+    """Three significant digits in at most 8 characters (a table of many
+    columns): ``0.0123``, ``9.75e-4``, ``2.23e-8``; :data:`MISSING` where
+    there is no finite number.
+
+    >>> compact(0.000975), compact(2.23e-8), compact(0.0123), compact(float("nan"))
+    ('9.75e-4', '2.23e-8', '0.0123', '—')
+    """
+    if value is None or not math.isfinite(value):
+        return MISSING
+    text = f"{value:.3g}"
+    if len(text) > 7 and "e" not in text:  # 0.000975
+        text = f"{value:.2e}"
+    if "e" in text:
+        mantissa, exponent = text.split("e")
+        text = f"{mantissa}e{int(exponent)}"
+    return text
+
+
 def finite(value) -> float | None:
     """``value`` as a float for JSON, or None (strict JSON has no NaN or infinity)."""
     return float(value) if value is not None and math.isfinite(value) else None

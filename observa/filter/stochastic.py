@@ -27,8 +27,11 @@ def prior_sigma(model) -> np.ndarray:
     ``bias_sigma`` or its kind's prior, else :data:`PRIOR`."""
     out = []
     sensors = {s.name: s for s in model.layout.sensors}
+    given = dict(model.layout.prior)
     for s in model.states:
-        if s.startswith("b_"):
+        if s in given:
+            out.append(np.radians(given[s]) if s in ("roll", "pitch", "yaw") else float(given[s]))
+        elif s.startswith("b_"):
             sensor = bias_owner(s, sensors)
             out.append(sensor.option("bias_sigma", REGISTRY[sensor.type].bias_prior) if sensor else PRIOR["bias"])
         elif s in ("roll", "pitch", "yaw"):
@@ -65,8 +68,14 @@ def correlated_errors(model) -> np.ndarray:
     ``correlation_time``), in the order of ``model.measurements``; the
     variance is the reading's σ².  Such a reading has no white noise of its
     own: the filters carry its error as a state."""
+    from observa.model.envelope import constraints
+
     rows, noise, k = [], model.noise, 0
-    for s in measurement_order(model.layout):  # the order of model.measurements
+    order = measurement_order(model.layout)  # the order of model.measurements
+    linear = sum(REGISTRY[s.type].linear for s in order)
+    for index, s in enumerate(order):
+        if index == linear:  # the [motion] envelope's rows follow the emission block's sensors
+            k += len(constraints(model.layout.envelope))
         tau = s.option("correlation_time")
         for _ in s.axes:
             if tau is not None:

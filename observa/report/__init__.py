@@ -183,13 +183,15 @@ def verify_json(v, units: dict | None = None) -> dict:
                         "prior": c.judged.prior, "sigma_uninformed": c.judged.uninformed},
              "tier": c.tier or None, "expected": c.expected, "slow": c.slow, "consistent": c.consistent,
              "attains_bound": c.attains,
-             "standard_sigma": c.standard.sigma if c.standard is not None else None}
+             "standard_sigma": c.standard.sigma if c.standard is not None else None,
+             "standard_final_error": c.standard_error, "standard_final_sigma": c.standard_sigma}
             for c in v.checks
         ],  # fmt: skip
         "agreement": v.agreement,
         "passed": v.passed,
         "false_confidence": list(v.false_confidence),
         "diverged": dict(v.diverged),
+        "diverged_reasons": dict(v.reasons),
     }
 
 
@@ -248,10 +250,14 @@ def matrix_json(model) -> dict:
     }
 
 
-def sensors_json(kinds) -> dict:
+def sensors_json(kinds, explained=None) -> dict:
+    """The kinds; with ``explained`` (a layout, ``--explain``) also its
+    sensors' noise keys as every command reads them, in SI units, and the
+    conversions of values given with units or taken from ``noise_from``."""
     from observa.model.symbols import group_states
 
-    return {
+    out = {} if explained is None else {"layout": explain_json(explained)}
+    return out | {
         "sensors": [
             {
                 "type": k.name,
@@ -264,6 +270,30 @@ def sensors_json(kinds) -> dict:
             for k in kinds
         ]
     }
+
+
+def explain_json(layout) -> dict:
+    from observa.sensors import REGISTRY
+
+    rows = []
+    for s in layout.sensors:
+        kind = REGISTRY[s.type]
+        keys = {}
+        for key in kind.keys:
+            value = s.option(key.target) if key.form == "number" and key.unit else None
+            if isinstance(value, (int, float)) and not isinstance(value, bool):
+                unit = kind.unit if key.unit == "reading" else key.unit
+                keys[key.name] = {"value": float(value), "unit": unit + {"density": "/√Hz", "walk": "/√s"}.get(
+                    key.meaning, "")}  # fmt: skip
+        if s.option("noise_density") is not None:
+            keys["noise_density"] = {"value": float(s.option("noise_density")), "unit": f"{kind.unit}/√Hz"}
+            keys["rate"] = {"value": float(s.option("rate")), "unit": "Hz"}
+        noise = None if kind.row_noise is not None else {"value": float(s.noise_sd), "unit": kind.unit,
+                                                         "default": s.noise is None}  # fmt: skip
+        rows.append({"name": s.name, "type": s.type, "noise": noise, "keys": keys})
+    prefix = f"{layout.source}: "
+    return {"path": str(layout.source), "sensors": rows,
+            "conversions": [n[len(prefix):] if n.startswith(prefix) else n for n in layout.notes]}  # fmt: skip
 
 
 def sigma_json(b) -> dict:
@@ -283,6 +313,11 @@ def sigma_json(b) -> dict:
         "steady_state": {s: num(v) for s, v in b.steady_state.items()},
         "targets": [{"state": s, "sigma": b.targets[s], "reached_at": t} for s, t in b.reached.items()],
         "units": dict(b.units),
+        "drift": {s: {"rate": d.rate, "power": d.power, "percent_of_distance": d.percent_of_distance}
+                  for s, d in b.drift.items()},  # fmt: skip
+        "sensors": {name: {"rate": r, "available": [list(w) for w in windows] or None}
+                    for name, (r, windows) in b.sensors.items()},  # fmt: skip
+        "ended": None if b.ended is None else {"time": b.ended[0], "reason": b.ended[1]},
     }
 
 

@@ -23,7 +23,7 @@ BIAS_DRIFT = 2e-8**0.5
 #: What of the motion a reading may depend on (:attr:`SensorKind.motion`).
 MOTIONS = ("point", "pose", "velocity", "acceleration", "rate", "attitude")
 #: Layout keys every kind accepts.
-COMMON_KEYS = ("type", "name", "noise", "noise_density", "rate")
+COMMON_KEYS = ("type", "name", "noise", "noise_density", "rate", "available", "correlation_time")
 
 
 @dataclass(frozen=True)
