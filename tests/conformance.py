@@ -3,8 +3,8 @@
 
 - its model against the independent finite-difference simulator
   (:mod:`observa.filter.simulate`) along a tumbling motion (at rest for a
-  kind true only at rest), to 1e-6 relative, and ``valid`` false where the
-  simulator has no reading;
+  kind true only at rest), to 1e-6 relative, and ``valid`` false exactly
+  where the simulator has no reading (both ways);
 - the Jacobian of the model against central finite differences;
 - for a kind with an emission block: the emission view's rows, times its
   feature states computed from the simulated truth by their definitions
@@ -83,6 +83,7 @@ def check_simulator(kind: str, frame: str) -> None:
             said = np.array([bool(valid(s, lay, x[:18])) for x in rec.truth])
             missing = ~read[:, rows : rows + len(s.axes)].all(axis=1)
             assert not (said & missing).any(), f"{s.name}: valid() where the simulator has no reading"
+            assert not (~said & ~missing).any(), f"{s.name}: the simulator reads where valid() says there is none"
 
 
 def check_jacobian(kind: str, frame: str, step: float = 1e-6) -> None:

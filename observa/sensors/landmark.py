@@ -18,7 +18,8 @@ A landmark behind the camera (``c_x < 0``) or beside it (``c_x = 0``) is
 not seen by a real camera; the layout may still place one there at the
 default state (the operating point moves the body anyway), and the model
 then reads the point reflected through the camera centre, ``-c``, which
-has the same ratios.  Use layouts and motions that keep the landmarks in
+has the same ratios, while ``valid`` says there is no reading and the
+simulator gives none (NaN).  Use layouts and motions that keep the landmarks in
 front.  Not polynomial in the emission view's feature states (quotients):
 the kind gives ``h`` itself and the emission view leaves it out.
 
@@ -63,12 +64,15 @@ def valid(sensor, layout, x) -> bool:
 
 def simulate(sensor, traj):
     """Each landmark's offset from the simulated camera point, into the
-    camera frame, divided by its depth along the camera's axis."""
+    camera frame, divided by its depth along the camera's axis; NaN (no
+    reading, which the filter skips) for a landmark behind the camera or
+    beside it, as a real camera sees none there."""
     camera = traj.point_position(traj.body_point(sensor))
     out = []
     for landmark in sensor.option("landmarks"):
         c = traj.to_sensor(sensor, np.asarray(landmark, float) - camera)
-        out += [c[:, 1] / c[:, 0], c[:, 2] / c[:, 0]]
+        depth = np.where(c[:, 0] > 0, c[:, 0], np.nan)
+        out += [c[:, 1] / depth, c[:, 2] / depth]
     return np.stack(out, axis=1)
 
 

@@ -52,3 +52,35 @@ def test_a_wrong_model_fails_the_suite(monkeypatch):
     with pytest.raises(AssertionError, match="model and simulator differ"):
         conformance.check_simulator("depth", "FLU")
     conformance._run.cache_clear()
+
+
+def test_a_reading_where_valid_says_none_fails_the_suite(monkeypatch):
+    """Both directions of ``valid``: a landmark camera whose simulator still
+    reads a landmark behind it (the point reflected through the camera
+    centre, as the formula does) fails where ``valid`` says there is no
+    reading; the kind's own simulator, which gives NaN there, passes."""
+    import dataclasses
+
+    import numpy as np
+
+    def reflected(sensor, traj):
+        camera = traj.point_position(traj.body_point(sensor))
+        out = []
+        for landmark in sensor.option("landmarks"):
+            c = traj.to_sensor(sensor, np.asarray(landmark, float) - camera)
+            out += [c[:, 1] / c[:, 0], c[:, 2] / c[:, 0]]
+        return np.stack(out, axis=1)
+
+    kind = REGISTRY["landmark"]
+    behind = {"sensors": [{"type": "landmark", "name": "cam", "position": [0.2, 0.1, -0.1],
+                           "landmarks": [[8.0, 1.0, 0.0], [9.0, -2.0, 1.0], [-7.0, 0.5, -2.0]]}]}  # fmt: skip
+    monkeypatch.setitem(REGISTRY, "landmark", dataclasses.replace(kind, example=behind, simulate=reflected))
+    conformance._run.cache_clear()
+    try:
+        with pytest.raises(AssertionError, match="the simulator reads where valid"):
+            conformance.check_simulator("landmark", "FLU")
+        monkeypatch.setitem(REGISTRY, "landmark", dataclasses.replace(kind, example=behind))
+        conformance._run.cache_clear()
+        conformance.check_simulator("landmark", "FLU")
+    finally:
+        conformance._run.cache_clear()

@@ -62,6 +62,20 @@ def test_a_landmark_behind_the_camera_is_allowed_and_read_as_its_reflection():
     assert REGISTRY["landmark"].valid(lay.sensors[0], lay, state(yaw=180))
 
 
+def test_the_simulator_reads_no_landmark_behind_the_camera():
+    """At rest the camera looks along +x: the landmark 2 m behind it gives
+    no reading (NaN, which the filter skips), where ``valid`` says none;
+    the one 4 m ahead reads (0.5 / 4, -0.4 / 4)."""
+    from observa.filter.simulate import Path, record
+
+    lay = layout({"type": "landmark", "name": "cam", "position": [0, 0, 0],
+                  "landmarks": [[4, 0.5, -0.4], [-2, 0.5, -0.4]]})  # fmt: skip
+    rec = record(lay, Path(lambda t: np.zeros((len(t), 6))), 1.0, 20.0, seed=1, noisy=False)
+    assert np.isnan(rec.readings[:, 2:4]).all()
+    assert rec.readings[:, 0:2] == pytest.approx(np.tile([0.125, -0.1], (len(rec.readings), 1)), abs=1e-9)
+    assert not REGISTRY["landmark"].valid(lay.sensors[0], lay, rec.truth[0][:18])
+
+
 def camera(*points):
     return layout({"type": "landmark", "name": "cam", "position": [0.1, 0.0, 0.05], "landmarks": list(points)})
 
