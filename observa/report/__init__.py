@@ -23,15 +23,36 @@ from observa.vocabulary import CENTRIPETAL_MODELS
 from observa.numbers import finite
 
 
+#: The ``$id`` of the definitions every schema shares (``schemas/defs.json``:
+#: a state, a unit, a verdict, a tier, a view, defined once).
+DEFS = "urn:observa:schema:defs"
+
+
 def schema(command: str) -> dict:
     """The JSON Schema of ``command``'s ``--json`` output (a KeyError for a
-    command without one)."""
+    command without one), standing alone: the shared definitions it refers
+    to (``urn:observa:schema:defs#/$defs/...``) bundled under
+    ``$defs.observa``, as JSON Schema 2020-12 bundles a resource (it keeps
+    its ``$id``, so the references resolve without fetching anything).
+
+    >>> s = schema("deps")
+    >>> s["$defs"]["observa"]["$id"], s["$defs"]["observa"]["$defs"]["state"]["type"]
+    ('urn:observa:schema:defs', 'string')
+    """
+    text = _schema_text(command)
+    data = json.loads(text)
+    if DEFS in text:
+        data.setdefault("$defs", {})["observa"] = json.loads(_schema_text("defs"))
+    return data
+
+
+def _schema_text(name: str) -> str:
     from importlib.resources import files
 
-    path = files(__name__).joinpath("schemas", f"{command}.json")
-    if not command.isidentifier() or not path.is_file():
-        raise KeyError(command)
-    return json.loads(path.read_text(encoding="utf-8"))
+    path = files(__name__).joinpath("schemas", f"{name}.json")
+    if not name.isidentifier() or not path.is_file():
+        raise KeyError(name)
+    return path.read_text(encoding="utf-8")
 
 
 # --------------------------------------------------------------------------

@@ -131,7 +131,7 @@ def test_a_biased_sensor_a_snapshot_calls_removable_is_flagged():
 
 
 def test_invented_options_are_shown_and_a_useless_sigma_is_flagged():
-    from observa.report import suggest_json
+    from observa.report import schema, suggest_json
 
     s = suggest(lay(IMU, BOX), VIEWS["local"], add="barometer", step=0.5)
     assert any(w.startswith("roll: σ after above 10°") for w in s.warnings)
@@ -152,16 +152,14 @@ def test_fewer_candidates_than_sensors_asked_is_said_with_the_real_count():
 
 def test_a_part_without_a_position_has_none_in_json_and_the_answer_meets_the_schema():
     import json
-    from pathlib import Path
 
     from jsonschema import Draft202012Validator
 
-    from observa.report import suggest_json
+    from observa.report import schema, suggest_json
 
     data = suggest_json(suggest(lay(IMU, BOX), VIEWS["local"], add="gyroscope"))
     assert [a["position"] for a in data["added"]] == [None] and data["reason"] is None
-    schema = json.loads((Path(__file__).parents[2] / "observa/report/schemas/suggest.json").read_text())
-    Draft202012Validator(schema).validate(json.loads(json.dumps(data)))
+    Draft202012Validator(schema("suggest")).validate(json.loads(json.dumps(data)))
 
 
 def test_the_candidate_limit_counts_points_times_directions():

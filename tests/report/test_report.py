@@ -73,8 +73,9 @@ def test_schemas_are_valid_draft_2020_12(command):
 
 
 def test_every_schema_file_belongs_to_a_command():
+    """One schema a command, and ``defs.json``: what they share."""
     shipped = sorted(p.stem for p in (ROOT / "observa" / "report" / "schemas").glob("*.json"))
-    assert shipped == sorted(COMMANDS)
+    assert shipped == sorted([*COMMANDS, "defs"])
 
 
 @pytest.mark.parametrize("name", LAYOUTS)
