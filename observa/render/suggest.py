@@ -308,6 +308,7 @@ def plot_suggest(s, path: str) -> None:
         ax.set_ylabel(f"{'xyz'[j]} (m)")
         ax.set_title(title)
         ax.set_aspect("equal", adjustable="datalim")
-    axes[0].legend(fontsize=7)
+    if axes[0].get_legend_handles_labels()[1]:  # nothing to name when there were no candidates
+        axes[0].legend(fontsize=7)
     fig.suptitle(f"{s.layout}: suggested {s.added[0].type if s.added else 'sensors'}")
     save(fig, path)
