@@ -1,6 +1,6 @@
 """verify on every bundled layout over several motions and seeds, with margins.
 
-Run from the repository root:  python bench/verify_sweep.py [motion:seed ... | random:seed:count]
+Run from the repository root:  python bench/verify_sweep.py [motion:seed ... | random:seed:count ...]
 
 Not a timing: it shows how far each judgement sits from its line.  For a
 state the dynamic view calls observable, the "learnt" ratio (final sigma over
@@ -24,30 +24,43 @@ from observa.layout import load_layout  # noqa: E402
 from observa.filter.verify import SHRINK, WIDEN, verify  # noqa: E402
 
 DEFAULT = ("excite:0", "excite:1", "tumble:3", "cruise:0")
-KINDS = ("accelerometer", "gyroscope", "magnetometer", "depth")
 
 
-def random_layouts(seed: int, count: int):
-    """``count`` seeded random layouts (1-5 sensors of random kinds, positions,
-    mountings, axis subsets and biases), each with a random motion and seed:
-    layouts nobody designed, to see where the judgement and the view part."""
+def random_layouts(seed: int, count: int, most: int = 5):
+    """``count`` seeded random layouts of 1 to ``most`` sensors drawn from
+    every kind (each kind's own example tables, ``SensorKind.example``;
+    no kind is named here, so a new kind with an example joins): moved to a
+    random point and mounting, a random subset of their axes, a random bias
+    where the kind takes one, a random subset of a camera's landmarks; each
+    under a random motion and seed.  Layouts nobody designed, to see where
+    the judgement, the bound and the view part."""
     from observa.layout import layout_from_dict
+    from observa.sensors import REGISTRY
 
+    tables = [dict(t) for name, kind in REGISTRY.items() if not kind.needs_rest and kind.example
+              for t in kind.example["sensors"] if t["type"] == name]  # fmt: skip
     rng = np.random.default_rng(seed)
     for trial in range(count):
         sensors = []
-        for _ in range(rng.integers(1, 6)):
-            kind = str(rng.choice(KINDS))
-            table: dict = {"type": kind}
-            if kind in ("accelerometer", "depth"):
+        for i in range(int(rng.integers(1, most + 1))):
+            table = dict(tables[int(rng.integers(len(tables)))])
+            kind = REGISTRY[table["type"]]
+            table["name"] = f"s{i}"
+            if "position" in table:
                 table["position"] = [float(v) for v in rng.uniform(-0.5, 0.5, 3)]
-            if kind != "depth":
-                if rng.random() < 0.3:
-                    table["axes"] = [str(a) for a in rng.choice(["x", "y", "z"], rng.integers(1, 3), replace=False)]
-                if rng.random() < 0.4:
-                    table["rotation"] = [float(v) for v in rng.uniform(-90, 90, 3)]
-                if kind in ("accelerometer", "gyroscope") and rng.random() < 0.4:
-                    table["bias"] = True
+            if "rotation" in [k.name for k in kind.keys] and "link" not in table and rng.random() < 0.4:
+                table["rotation"] = [float(v) for v in rng.uniform(-90, 90, 3)]
+            if kind.selectable_axes and "beams" not in table and rng.random() < 0.3:
+                keep = rng.choice(len(kind.rows), int(rng.integers(1, len(kind.rows) + 1)), replace=False)
+                table["axes"] = [kind.rows[k] for k in sorted(keep)]
+            if any(k.name == "bias" for k in kind.keys):
+                table["bias"] = bool(rng.random() < 0.4)
+                if not table["bias"]:  # what describes a bias goes with it
+                    table = {k: v for k, v in table.items() if not k.startswith("bias_")}
+            if "landmarks" in table:
+                keep = rng.choice(len(table["landmarks"]), int(rng.integers(1, len(table["landmarks"]) + 1)),
+                                  replace=False)  # fmt: skip
+                table["landmarks"] = [table["landmarks"][k] for k in sorted(keep)]
             sensors.append(table)
         name = f"random {seed}:{trial} " + "+".join(t["type"][:4] + ("/b" if t.get("bias") else "") for t in sensors)
         yield layout_from_dict({"name": name, "sensors": sensors}, name), str(rng.choice(MOTIONS)), int(rng.integers(100))
