@@ -54,7 +54,7 @@ class Variable:
     name: str
     verdict: str
     sigma: float | None  # SI (radians for angles), at the end of the run
-    growth: dict | None = None  # drifting: {"rate": σ at 1 s, "power": k}
+    growth: dict | None = None  # drifting: {"rate": σ at 1 s, "power": k, "percent_of_distance": % or None}
     sources: tuple = ()  # the inputs that read it or its rate
 
 
@@ -244,7 +244,6 @@ def _bound(node, layout, duration: float, seed: int) -> dict:
         if v in STATES:
             j = b.states.index(STATES[v])
             out[v] = (float(end[j]), _growth(b.drift.get(STATES[v])))
-    world = {v: w for body, states in TURNED.items() for v, w in zip(body, states)}
     finite = b.end_covariance is not None and bool(np.all(np.isfinite(b.end_covariance)))
     if finite:
         from observa.model.physical import PhysicalModel

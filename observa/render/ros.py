@@ -41,8 +41,10 @@ def render_ros(r) -> None:
     for s in r.skipped:
         for line in wrap_items(f"skipped {s.name} (line {s.line}):", s.why.split(), con.width):
             con.print(escape(line))
-    con.print("σ: the Cramér–Rao bound, the best any filter does with these inputs (each read at the node's "
-              "frequency) from its initial_estimate_covariance; not robot_localization's own covariance")  # fmt: skip
+    given = any(not p.rate_assumed for n in r.nodes for p in n.plan.parts)
+    when = "at its --noise rate, else the node's frequency" if given else "at the node's frequency"
+    con.print(f"σ: the Cramér–Rao bound, the best any filter does with these inputs (each read {when}) from its "
+              "initial_estimate_covariance; not robot_localization's own covariance")  # fmt: skip
 
 
 def _node(con, n, source: str, describe) -> None:

@@ -40,5 +40,6 @@ def node_json(n) -> dict:
                                "sources": list(v.sources)} for v in n.variables.values()},
         "warnings": [{"key": p.key, "line": p.line, "message": p.message} for p in n.warnings],
         "sensors": [{"name": p.name, "type": p.type, "input": p.input, "topic": p.topic,
-                     "variables": list(p.variables), "assumed_noise": list(p.assumed)} for p in n.plan.parts],
+                     "variables": list(p.variables), "assumed_noise": list(p.assumed), "rate": p.rate,
+                     "assumed_rate": p.rate_assumed} for p in n.plan.parts],
     }  # fmt: skip

@@ -8,6 +8,8 @@ import json
 import shutil
 from pathlib import Path
 
+import pytest
+
 from observa.layout import load_layout
 from observa.layout.ros import read_ros
 
@@ -108,3 +110,65 @@ def test_export_fuses_what_each_sensor_gives_and_reads_back(tmp_path):
     # while the body accelerates does the depth's vertical acceleration, against the body's, tell the tilt
     got = json.loads(run_cli("ros", str(path), "--duration", "2", "--json").stdout)["nodes"][0]["variables"]
     assert got["roll"]["verdict"] == "with_motion" and got["z"]["verdict"] == "bounded"
+
+
+#: A node at 25 Hz with a start known to σ 0.2 m in x, 0.3 m in y, 5° in yaw (variances: 0.04 m², 0.09 m²,
+#: (5π/180)² rad²), and process noise 0.01, 0.04, 0.09 on ax ay az (m²/s⁴ per s).
+NODE = """ekf_node:
+  ros__parameters:
+    frequency: 25.0
+    odom0: wheel/odom
+    odom0_config: [false, false, false,  false, false, false,  true, true, true,  false, false, true,
+                   false, false, false]
+    imu0: imu/data
+    imu0_config: [false, false, false,  true, true, true,  false, false, false,  true, true, true,
+                  true, true, true]
+    imu0_remove_gravitational_acceleration: true
+    initial_estimate_covariance: [0.04, 0.09, 0.01, 0.0001, 0.0001, 0.007615435494667926,
+                                  0.25, 0.25, 0.25, 0.01, 0.01, 0.01, 0.5, 0.5, 0.5]
+    process_noise_covariance: [0.05, 0.05, 0.06, 0.03, 0.03, 0.06, 0.025, 0.025, 0.04,
+                               0.01, 0.01, 0.02, 0.01, 0.04, 0.09]
+"""
+
+
+def test_import_takes_the_node_s_frequency_start_and_process_noise(tmp_path):
+    import math
+    import tomllib
+
+    from observa.filter.bound import bound_over_time
+
+    (tmp_path / "bot.yaml").write_text(NODE)
+    (tmp_path / "noise.toml").write_text('["wheel/odom"]\nlinear_velocity = 0.05\nangular_velocity = 0.01\n'
+                                         'rate = "5 Hz"\n')  # fmt: skip
+    out = tmp_path / "bot.toml"
+    r = run_cli("ros", "import", str(tmp_path / "bot.yaml"), "--noise", str(tmp_path / "noise.toml"), "-o", str(out))
+    assert r.returncode == 0, r.stderr
+    table = tomllib.loads(out.read_text())
+    # frequency is the filter's step; process noise of ax ay az (m²/s⁴ per s) is the acceleration's random
+    # walk, the largest of the three, √0.09 = 0.3 m/s² per √s
+    assert table["model"] == {"rate": 25.0, "a_random_walk": pytest.approx(0.3)}
+    # [prior] is σ = √ of the diagonal, angles in degrees: √0.04 m, √0.09 m, √((5π/180)²) rad = 5°
+    prior = table["prior"]
+    assert (prior["p_x"], prior["p_y"], prior["yaw"], prior["v_x"]) == pytest.approx((0.2, 0.3, 5.0, 0.5))
+    # the wheels publish at 5 Hz (--noise), the IMU at the node's 25 Hz (no rate of its own: assumed, said)
+    rates = {s["name"]: s.get("rate") for s in table["sensors"]}
+    assert rates == {"odom0_twist1": 5.0, "odom0_twist2": 5.0, "imu0_attitude": None, "imu0_gyro": None,
+                     "imu0_accel": None}  # fmt: skip
+    assert "# rate assumed: the node's 25 Hz" in out.read_text()
+    lay = load_layout(out)
+    b = bound_over_time(lay, "excite", 1.0, lay.rate, 0)
+    at = {s: j for j, s in enumerate(b.states)}
+    # nothing reads x or y at t = 0 (the wheels give velocity): their σ then is the node's start, 0.2 m, 0.3 m;
+    # the start of yaw is 5° (the orientation reading takes it lower at once)
+    assert (b.sigma[0, at["p_x"]], b.sigma[0, at["p_y"]]) == pytest.approx((0.2, 0.3))
+    assert b.prior[at["yaw"]] == pytest.approx(math.radians(5.0)) and b.sigma[0, at["yaw"]] < b.prior[at["yaw"]]
+    assert b.sensors["odom0_twist1"][0] == 5.0 and b.sensors["imu0_gyro"][0] == 25.0
+    # observa ros says the same of the node: the wheels at 5 Hz from --noise, the IMU at the node's 25 Hz
+    got = json.loads(run_cli("ros", str(tmp_path / "bot.yaml"), "--noise", str(tmp_path / "noise.toml"),
+                             "--duration", "1", "--json").stdout)["nodes"][0]  # fmt: skip
+    assert {s["name"]: (s["rate"], s["assumed_rate"]) for s in got["sensors"]} == {
+        "odom0_twist1": (5.0, False), "odom0_twist2": (5.0, False), "imu0_attitude": (25.0, True),
+        "imu0_gyro": (25.0, True), "imu0_accel": (25.0, True)}  # fmt: skip
+    # nothing reads position, so the start's 0.2 m is never taken away: x's σ only grows from it
+    assert got["frequency"] == 25.0 and got["variables"]["x"]["verdict"] == "drifting"
+    assert got["variables"]["x"]["sigma"] >= 0.2 and got["variables"]["y"]["sigma"] >= 0.3

@@ -71,3 +71,22 @@ def test_a_bad_noise_file_is_named_whole(tmp_path):
     links.write_text('["imu/data"]\nlink = "imu_link"\n')
     r = run_cli("ros", str(DUAL), "--noise", str(links))
     assert r.returncode == 2 and "it names links; give the robot's --urdf too" in r.stderr
+
+
+def test_a_topic_s_rate_and_correlation_time_become_its_sensors_keys():
+    from observa.layout.ros import read_ros
+    from observa.layout.ros.mapping import plan
+    from observa.layout.ros.noise import noise_from_table
+
+    noise = noise_from_table({"odometry/gps": {"position": 1.5, "rate": "1 Hz", "correlation_time": "1 min"}})
+    assert (noise["odometry/gps"]["rate"], noise["odometry/gps"]["correlation_time"]) == (1.0, 60.0)
+    node = read_ros(DUAL).node("ekf_filter_node_map")
+    sensors = {s["name"]: s for s in plan(node, noise).table["sensors"]}
+    # the GPS fix reads once a second with an error correlated over a minute; the others, without a rate of their
+    # own, read at the layout's rate (the node's 30 Hz frequency) with white errors
+    assert (sensors["odom1_position"]["rate"], sensors["odom1_position"]["correlation_time"]) == (1.0, 60.0)
+    assert "rate" not in sensors["odom0_twist"] and plan(node, noise).table["model"]["rate"] == 30.0
+    with pytest.raises(LayoutError) as bad:
+        noise_from_table({"gps": {"rate": 0, "correlation_time": "5 m"}}, "n.toml")
+    assert bad.value.problems == ["n.toml: gps.rate: expected a rate in Hz above 0 and at most 10000, got 0",
+                                  "n.toml: gps.correlation_time: '5 m' is not a time, as \"60 s\""]  # fmt: skip

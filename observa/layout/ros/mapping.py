@@ -351,7 +351,8 @@ def process_model(node) -> tuple:
     if max(accel) > 0:
         model["a_random_walk"] = float(max(accel) ** 0.5)
     dropped = [v for k, v in enumerate(VARIABLES) if v not in ACCELERATION and v not in held and q[k] > 0]
-    where = "process_noise_covariance" if node.process_noise is not None else "robot_localization's default process noise"
+    given = node.process_noise is not None
+    where = "process_noise_covariance" if given else "robot_localization's default process noise"
     notes = [f"{where}: ax ay az as the acceleration's random walk; its terms on {' '.join(dropped)} have no "
              "counterpart in observa's motion model (exact kinematics, white jerk) and are dropped"]  # fmt: skip
     if max(accel) <= 0:

@@ -112,7 +112,8 @@ def _timing(value, key: str, where: str, problems: list) -> float | None:
         try:
             value = si_value(value, unit)[0]
         except ValueError as exc:
-            wrong = f"{value!r} is not {'a rate' if key == 'rate' else 'a time'}, as \"{'5 Hz' if key == 'rate' else '60 s'}\""
+            what, example = ("a rate", "5 Hz") if key == "rate" else ("a time", "60 s")
+            wrong = f"{value!r} is not {what}, as \"{example}\""
             problems.append(f"{where}: {wrong if ' is not a σ in ' in str(exc) else exc}")
             return None
     if isinstance(value, bool) or not isinstance(value, (int, float)) or not 0 < value <= top:
