@@ -59,6 +59,18 @@ BAND = 3.0
 #: A bound within this factor of the learnt line is borderline: the filter
 #: may fall on either side of the line without disagreeing.
 NEAR = 1.5
+#: A standard EKF whose final error in a state the bound learns is beyond this
+#: many of its own σ, while it claims more than the bound allows, has lost lock.
+LOST = 10.0
+#: ... and is run again from a start this many times nearer the truth.
+RESTART = 10.0
+
+
+def lost_lock(c) -> bool:
+    """The standard EKF, far more confident than the bound in a state the bound
+    learns, and far off it: it left the start's basin (not an observability fact)."""
+    return bool(c.expected and not c.consistent and abs(c.standard_error) > LOST * c.standard_sigma)
+
 @dataclass(frozen=True)
 class Judged:
     """Sigmas along one direction: the filter's, with a 10x prior, the
@@ -145,6 +157,9 @@ class VerifyReport:
     #: wide-prior run did, nothing was checked and no state agrees.
     diverged: dict = field(default_factory=dict)
     reasons: dict = field(default_factory=dict)  # {run: why it ended, in words}
+    #: The standard EKF lost lock from the drawn start (:func:`lost_lock`) and
+    #: its runs are those from a start ten times nearer the truth.
+    restarted: bool = False
 
     @property
     def agreement(self) -> float:
@@ -198,14 +213,7 @@ def verify(layout: Layout, motion: str = "excite", duration: float = 60.0, rate:
                           ideal=ideal)
 
     narrow, wide = run(1.0, True), run(WIDEN, True)
-    standard, standard_wide = run(1.0, False), run(WIDEN, False)
     free = prior_only_covariance(model, rec.times, rec.truth, P0, process)
-    runs = {"bound": narrow, "bound, wide prior": wide, "standard EKF": standard, "standard EKF, wide prior": standard_wide}
-    diverged = {name: r.diverged_at for name, r in runs.items() if r.diverged_at is not None}
-    reasons = {name: r.reason for name, r in runs.items() if r.diverged_at is not None}
-    # a wide prior may throw the standard EKF off its linear regime (its judgement then
-    # reads no learning); any other run that diverged leaves nothing to check
-    fatal = any(name != "standard EKF, wide prior" for name in diverged)
     basis = orthonormal((hidden.directions / sigma0).T) if len(hidden.directions) else np.zeros((len(sigma0), 0))
 
     def along(d, runs=(narrow, wide)) -> Judged:
@@ -214,37 +222,64 @@ def verify(layout: Layout, motion: str = "excite", duration: float = 60.0, rate:
             values = (float(np.sqrt(d @ C @ d)) for C in (runs[0].covariance, runs[1].covariance, P0, free))
             return Judged(*(v if np.isfinite(v) else np.inf for v in values))
 
-    checks = []
-    for j, s in enumerate(model.states):
-        verdict = predicted.verdict(s)
-        e = np.eye(len(sigma0))[j]
-        direction = None
-        d = e
-        if verdict in ("observable", "fixed"):  # a state [motion] holds is known: judge it itself
-            judged = along(e)
-        else:  # the view's claim is a hidden direction through this state: test that direction
-            d = sigma0 * (basis @ (basis.T @ (e / sigma0)))
-            if abs(d[j]) <= 1e-9 * np.abs(d).max(initial=0.0):
-                d = e  # the verdict's tolerance and the basis disagree: judge the state itself
-            d = d / d[j]
-            direction = {model.states[i]: float(c) for i, c in enumerate(d) if abs(c) > 1e-9}
-            judged = along(d)
-        em = predicted.emission.get(s)
-        std = along(d, (standard, standard_wide))  # the same judgement of the standard EKF
-        tier = predicted.tier.get(s, "")
-        # The prediction is the bound's, by the number (whatever the tier); the evidence is
-        # the standard EKF, linearised at its own estimates, learning it and staying consistent
-        # with the bound.  A never state the bound learns is learnt from the motion model (the
-        # random walks' intensities make the other motion's inputs unlikely), not from the readings.
-        converged = std.learnt and std.sigma >= judged.sigma / BAND
-        line = SHRINK * min(judged.prior, judged.uninformed)
-        borderline = line / NEAR <= judged.sigma <= line * NEAR  # the bound sits at the line: either is fair
-        attains = judged.sigma / BAND <= std.sigma <= judged.sigma * BAND  # the EKF sits in the bound's band
-        agrees = (converged == judged.learnt or borderline or attains) and not fatal
-        checks.append(StateCheck(s, verdict, em, converged, agrees,
-                                 float(narrow.errors[0, j]), float(narrow.errors[-1, j]),
-                                 float(narrow.sigmas[-1, j]), float(wide.sigmas[-1, j]), float(sigma0[j]),
-                                 float(np.sqrt(free[j, j])), std.learnt, judged, direction, tier, std,
-                                 float(standard.errors[-1, j]), float(standard.sigmas[-1, j])))  # fmt: skip
+    def judge(standard, standard_wide):
+        """The checks, with the standard EKF's pair of runs as the evidence."""
+        runs = {"bound": narrow, "bound, wide prior": wide, "standard EKF": standard,
+                "standard EKF, wide prior": standard_wide}  # fmt: skip
+        diverged = {name: r.diverged_at for name, r in runs.items() if r.diverged_at is not None}
+        reasons = {name: r.reason for name, r in runs.items() if r.diverged_at is not None}
+        # a wide prior may throw the standard EKF off its linear regime (its judgement then
+        # reads no learning); any other run that diverged leaves nothing to check
+        fatal = any(name != "standard EKF, wide prior" for name in diverged)
+        checks = []
+        for j, s in enumerate(model.states):
+            verdict = predicted.verdict(s)
+            e = np.eye(len(sigma0))[j]
+            direction = None
+            d = e
+            if verdict in ("observable", "fixed"):  # a state [motion] holds is known: judge it itself
+                judged = along(e)
+            else:  # the view's claim is a hidden direction through this state: test that direction
+                d = sigma0 * (basis @ (basis.T @ (e / sigma0)))
+                if abs(d[j]) <= 1e-9 * np.abs(d).max(initial=0.0):
+                    d = e  # the verdict's tolerance and the basis disagree: judge the state itself
+                d = d / d[j]
+                direction = {model.states[i]: float(c) for i, c in enumerate(d) if abs(c) > 1e-9}
+                judged = along(d)
+            em = predicted.emission.get(s)
+            std = along(d, (standard, standard_wide))  # the same judgement of the standard EKF
+            tier = predicted.tier.get(s, "")
+            # The prediction is the bound's, by the number (whatever the tier); the evidence is
+            # the standard EKF, linearised at its own estimates, learning it and staying consistent
+            # with the bound.  A never state the bound learns is learnt from the motion model (the
+            # random walks' intensities make the other motion's inputs unlikely), not from the readings.
+            converged = std.learnt and std.sigma >= judged.sigma / BAND
+            line = SHRINK * min(judged.prior, judged.uninformed)
+            borderline = line / NEAR <= judged.sigma <= line * NEAR  # the bound sits at the line: either is fair
+            attains = judged.sigma / BAND <= std.sigma <= judged.sigma * BAND  # the EKF sits in the bound's band
+            agrees = (converged == judged.learnt or borderline or attains) and not fatal
+            checks.append(StateCheck(s, verdict, em, converged, agrees,
+                                     float(narrow.errors[0, j]), float(narrow.errors[-1, j]),
+                                     float(narrow.sigmas[-1, j]), float(wide.sigmas[-1, j]), float(sigma0[j]),
+                                     float(np.sqrt(free[j, j])), std.learnt, judged, direction, tier, std,
+                                     float(standard.errors[-1, j]), float(standard.sigmas[-1, j])))  # fmt: skip
+        return checks, diverged, reasons
+
+    checks, diverged, reasons = judge(run(1.0, False), run(WIDEN, False))
+    restarted = False
+    if any(lost_lock(c) for c in checks):
+        # An EKF linearised at its estimates can leave the basin it started in (a nonlinear
+        # reading, a 20° attitude error) and then sits far from the truth, sure of itself: that
+        # is the filter's start, not the layout's observability.  Practice starts it closer;
+        # the same prior, a start drawn ten times nearer the truth.
+        near = rec.truth[0] + unit * sigma0 / RESTART
+
+        def run_near(scale: float):
+            return run_filter(model, rec.times, rec.readings, rec.noise, rec.truth, near, P0 * scale**2, process,
+                              ideal=False)  # fmt: skip
+
+        checks, diverged, reasons = judge(run_near(1.0), run_near(WIDEN))
+        restarted = True
     return VerifyReport(layout.name or layout.source, motion, duration, rate, seed, tuple(checks),
-                        narrow.times, narrow.errors, narrow.sigmas, diverged=diverged, reasons=reasons)  # fmt: skip
+                        narrow.times, narrow.errors, narrow.sigmas, diverged=diverged, reasons=reasons,
+                        restarted=restarted)  # fmt: skip

@@ -50,6 +50,9 @@ def render_verify(v, quiet: bool = False, verbose: bool = False, units: dict | N
         runs = ", ".join(f"{name} at {t:.2f} s ({v.reasons.get(name, 'not finite')})" for name, t in v.diverged.items())
         fatal = any(name != "standard EKF, wide prior" for name in v.diverged)
         con.print(f"{'nothing checked: ' if fatal else ''}a filter run could not go on: {escape(runs)}")
+    if v.restarted:
+        con.print("the standard EKF lost lock from the drawn start (far off, sure of itself, in a state the bound "
+                  "learns): its runs are from a start ten times nearer the truth, with the same prior")  # fmt: skip
     table = Table(box=box.SIMPLE_HEAD, padding=(0, 1), pad_edge=False)
     tiers = {"any_motion": "any", "smooth_motion": "smooth", "never": "never", "": "—"}
     table.add_column("state", no_wrap=True)

@@ -213,6 +213,7 @@ def verify_json(v, units: dict | None = None) -> dict:
         "false_confidence": list(v.false_confidence),
         "diverged": dict(v.diverged),
         "diverged_reasons": dict(v.reasons),
+        "restarted": v.restarted,
     }
 
 

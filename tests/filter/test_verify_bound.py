@@ -40,3 +40,26 @@ def test_the_standard_ekfs_false_confidence_is_not_learning():
     assert report.passed
     for s in ("roll", "pitch", "yaw"):  # the EKF may grow confident; the bound says it cannot know
         assert not checks[s].expected and not checks[s].converged
+
+
+def _check(**kw):
+    from observa.filter.verify import Judged, StateCheck
+
+    base = dict(state="p_z", predicted="observable", emission=None, converged=False, agrees=False,
+                initial_error=0.1, final_error=0.0, sigma=0.02, sigma_wide=0.02, prior=1.0, sigma_uninformed=1e3,
+                standard_converged=True, judged=Judged(0.02, 0.02, 1.0, 1e3), tier="any_motion",
+                standard=Judged(0.002, 0.002, 1.0, 1e3), standard_error=0.9, standard_sigma=0.002)  # fmt: skip
+    base.update(kw)
+    return StateCheck(**base)
+
+
+def test_a_standard_ekf_far_off_and_sure_of_a_learnt_state_has_lost_lock():
+    from observa.filter.verify import Judged, lost_lock
+
+    assert lost_lock(_check())  # 450 of its σ off, its σ 10x below the bound's
+    # far off but within the bound's band: an unlucky run, not a lost lock
+    assert not lost_lock(_check(standard=Judged(0.02, 0.02, 1.0, 1e3), standard_sigma=0.02, standard_error=0.3))
+    # sure of itself but near the truth: inconsistent, not lost
+    assert not lost_lock(_check(standard_error=0.01))
+    # a state the bound does not learn is false confidence, never a restart
+    assert not lost_lock(_check(judged=Judged(0.9, 2.8, 1.0, 1e3), sigma=0.9))
