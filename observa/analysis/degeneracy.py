@@ -170,10 +170,21 @@ def exact_condition(layout: Layout, centripetal: str | None = None, seconds: flo
     import sympy  # noqa: F401
     import sympy.polys.matrices  # noqa: F401
 
-    found = _within(seconds, _search, layout, centripetal)
+    # the search is deterministic (seeded) in what enters the model: a process that asks again
+    # (a test suite, a sweep, the report's pages) gets the same answer without a second search
+    key = (repr(replace(layout, name="", source="", requirements=None, prior=())), centripetal)
+    found = _FOUND.get(key) if seconds > 0 else None  # no time is no answer, as before
     if found is None:
-        return Condition("gave up", seconds=seconds, note=f"no exact condition within {seconds:g} s")
+        found = _within(seconds, _search, layout, centripetal)
+        if found is None:
+            return Condition("gave up", seconds=seconds, note=f"no exact condition within {seconds:g} s")
+        _FOUND[key] = found
     return replace(found, seconds=time.perf_counter() - start)
+
+
+#: Conditions found in this process, by what enters the search (not timed-out ones: a
+#: longer limit may find them).
+_FOUND: dict = {}
 
 
 def _prepare(layout: Layout, centripetal: str | None):
