@@ -14,6 +14,7 @@ import dataclasses
 import functools
 import importlib.util
 import json
+import os
 import subprocess
 import sys
 from pathlib import Path
@@ -48,8 +49,10 @@ def fresh_templates():
 
 
 def test_generate_check_passes_on_the_committed_files():
+    # this tree's observa, not an installed copy of another version (tools/ is the script's sys.path[0])
+    env = {**os.environ, "PYTHONPATH": os.pathsep.join(filter(None, (str(ROOT), os.environ.get("PYTHONPATH"))))}
     done = subprocess.run([sys.executable, "tools/generate.py", "--check"], cwd=ROOT,
-                          capture_output=True, text=True)  # fmt: skip
+                          capture_output=True, text=True, env=env)  # fmt: skip
     assert done.returncode == 0, done.stderr
     assert "observa/model/_templates.py" in done.stdout and "observa/model/_features.py" in done.stdout
 
