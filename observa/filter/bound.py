@@ -29,7 +29,7 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from observa.errors import InputError
-from observa.filter.ekf import run_filter
+from observa.filter.ekf import ready, run_filter
 from observa.filter.simulate import Motion, record
 from observa.layout import Layout
 from observa.model.physical import PhysicalModel
@@ -156,6 +156,7 @@ def bound_over_window(model: PhysicalModel, x: np.ndarray, combinations: tuple =
     from observa.filter.stochastic import prior_sigma, process_model
     from observa.model.physical import motion_step
 
+    ready(model, "motion")  # one notice on a cold cache: the track's steps and the filter
     track = [np.asarray(x, float)]
     for _ in range(steps - 1):
         track.append(motion_step(track[-1], dt)[0])

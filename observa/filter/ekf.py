@@ -319,16 +319,17 @@ def _run(model, times, readings, noise, truth, x0, P0, process, ideal, read):
     return loop.run_filter(*arrays, He, Hb, q, q_bias, gm, ideal, ideal, read)
 
 
-def ready(model: PhysicalModel) -> None:
+def ready(model: PhysicalModel, *also: str) -> None:
     """Compile, or load from numba's cache, what a filter run of ``model``
-    needs (the motion model and the measurement function too), saying so on
-    stderr when the cache lacks it (:func:`observa.filter.loop.ready`).
-    A run calls it; a command that calls it before anything else compiled
-    gets one such line instead of one for the physical model, then one for
-    the filter."""
+    needs, and the physical model's kernels ``also`` names (``"measure"``,
+    ``"motion"``: what the command calls from Python besides), saying so on
+    stderr when the cache lacks any (:func:`observa.filter.loop.ready`).
+    A run calls it; a command that calls it with all it needs before
+    anything else compiled gets one such line instead of one for the
+    physical model, then one for the filter."""
     from observa.filter import loop
 
-    loop.ready("filter" if model.compiled else "stepped")
+    loop.ready("filter" if model.compiled else "stepped", *also)
 
 
 def _run_stepped(model, times, readings, r, truth, x0, P0, q, q_bias, gm, ideal, read):

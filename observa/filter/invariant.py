@@ -114,11 +114,11 @@ def run_invariant(model: PhysicalModel, times, readings, noise, truth, x0, P0, p
     square-root filter of :mod:`observa.filter.loop` (its prediction and
     update of ``P = S S^T``), stepped from Python."""
     from observa.filter import loop
-    from observa.filter.ekf import augmented, ready
+    from observa.filter.ekf import augmented
     from observa.filter.stochastic import bias_intensities
     from observa.model import kernels
 
-    ready(model)
+    loop.ready("invariant")
     times = np.asarray(times, float)
     readings = np.asarray(readings, float)
     r, truth_all, x, P0, gm = augmented(model, noise, truth, np.asarray(x0, float), np.asarray(P0, float))

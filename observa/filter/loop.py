@@ -208,25 +208,39 @@ def run_filter(times, readings, r, truth, x0, P0, He, Hb, q, q_bias, gm, frame, 
 
 # -- compiling up front --------------------------------------------------------------
 
-#: What each command needs compiled (the argument types as the Python callers
-#: pass them), and about how many seconds each takes to compile on an idle
-#: 2-core machine; the physical model's kernels come first, in the same notice.
+#: What each filter needs compiled (the argument types as the Python callers
+#: pass them), and about how many seconds each takes to compile on this
+#: 2-core machine after the entries before it (callees compile with their
+#: first caller): the compiled loop, and the steps of a filter stepped from
+#: Python (a kind that gives h(x) itself; the invariant EKF).
+_ROOTS = ((predict_root, (A2, A2, "float64", A1, A1, A2, A1), 2.0), (update_root, (A1, A2, A1, A1, A2), 0.6),
+          (turn_root, (A2, A1), 0.5), (upper_root, (A2,), 0.5),
+          (kernels.error_motion_step, (A1, A1, "float64"), 1.0))  # fmt: skip
 _GROUPS = {
-    "filter": ((run_filter, (A1, A2, A1, A2, A1, A2, A2, A2, A1, A1, A2, "boolean", "boolean", "boolean"), 3.2),),
-    "stepped": ((predict_root, (A2, A2, "float64", A1, A1, A2, A1), 0.6), (update_root, (A1, A2, A1, A1, A2), 0.5),
-                (turn_root, (A2, A1), 0.2), (upper_root, (A2,), 0.2)) + kernels.STEPS,
+    "filter": ((run_filter, (A1, A2, A1, A2, A1, A2, A2, A2, A1, A1, A2, "boolean", "boolean", "boolean"), 11.0),),
+    "stepped": _ROOTS + ((kernels.error_ideal_transition, (A1, A1, "float64"), 0.6),),
+    "invariant": _ROOTS,
 }  # fmt: skip
+#: The physical model's groups (:data:`observa.model.kernels.GROUPS`) a filter calls from Python too.
+_ALSO = {"filter": (), "stepped": ("measure",), "invariant": ("measure",)}
 _ready: set = set()
 
 
-def ready(need: str) -> None:
-    """Compile (or load from the cache) the physical model's kernels and what
-    ``need`` adds (``"filter"``: the compiled loop; ``"stepped"``: the steps
-    a loop stepped from Python calls), with one notice on stderr when the
-    cache lacks any (:func:`observa.model.compiling.compile_ahead`)."""
-    if need not in _ready:
-        compile_ahead(kernels.MODEL + _GROUPS[need], "the filter", lock_at=kernels.h_and_jacobian)
-        _ready.add(need)
+def ready(*needs: str) -> None:
+    """Compile (or load from the cache) what the filters ``needs`` names
+    (``"filter"``: the compiled loop; ``"stepped"``, ``"invariant"``: the
+    steps those loops stepped from Python call) and the physical model's
+    groups it names (``"measure"``, ``"motion"``: what else the command
+    calls from Python), with one notice on stderr when the cache lacks any
+    (:func:`observa.model.compiling.compile_ahead`)."""
+    key = frozenset(needs)
+    if key not in _ready:
+        groups = dict.fromkeys(g for need in needs for g in (*_ALSO.get(need, ()), need))
+        # the physical model's first: the figures are what each adds to those before it
+        todo = dict.fromkeys(e for g in sorted(groups, key=lambda g: g in _GROUPS)
+                             for e in _GROUPS.get(g) or kernels.GROUPS[g])  # fmt: skip
+        compile_ahead(tuple(todo), "the filter", lock_at=kernels.h_and_jacobian)
+        _ready.add(key)
 
 
 forget_stale(run_filter, "loop", (__file__, root.__file__, *kernels.source_files()))

@@ -186,7 +186,7 @@ def monte_carlo(layout: Layout, motion: str = "excite", duration: float = 20.0, 
     where = where or cluster.Where(workers=0)
     results: dict = {}
     need = "filter" if model.compiled else "stepped"
-    with cluster.runner(where, (partial(loop.ready, need),)) as run:
+    with cluster.runner(where, (partial(loop.ready, need, "invariant", "measure"),)) as run:
         size = max(1, math.ceil(runs / (4 * max(1, run.workers)))) if run.workers > 1 else 1
         tasks = [(a, min(a + size, runs)) for a in range(0, runs, size)]
         for _, chunk in run.map_unordered(_task, plan, tasks):

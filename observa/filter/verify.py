@@ -196,7 +196,7 @@ def verify(layout: Layout, motion: str = "excite", duration: float = 60.0, rate:
     check_windows(layout, duration)
     check_size(len(model.states), duration, rate, samples(layout, duration, rate))
     check_noise(layout)
-    ready(model)  # one notice on a cold cache: the filter's kernels hold the view's too
+    ready(model, "measure")  # one notice on a cold cache: the filter's and the dynamic view's kernels
     rec = record(layout, Motion.named(motion, seed), duration, rate, seed)
     # the verdicts, and the hidden directions, at the state the filter is judged at
     predicted, hidden = VIEWS["dynamic"].analyze(layout, x=rec.truth[-1], compare=True)

@@ -365,24 +365,30 @@ def error_h_and_jacobian(x, R9, He, Hb):
 
 # -- compiling up front --------------------------------------------------------------
 
-#: What :func:`ready` compiles (the argument types as the Python callers pass
-#: them), and about how many seconds each takes to compile on an idle 2-core
-#: machine (a function's callees compile with the first caller).
-MODEL = ((h_and_jacobian, (A1, A2, A2), 1.4), (motion_step, (A1, "float64", "boolean"), 0.9))
-#: The error-state steps a filter stepped from Python calls (a kind that gives h(x) itself).
-STEPS = ((error_motion_step, (A1, A1, "float64"), 0.4),
-         (error_ideal_transition, (A1, A1, "float64"), 0.3), (error_h_and_jacobian, (A1, A1, A2, A2), 0.6))
+#: What :func:`ready` compiles, by what a command calls from Python (the
+#: argument types as the callers pass them), and about how many seconds each
+#: takes to compile on this 2-core machine (a function's callees compile with
+#: the first caller): the measurement function (the local and dynamic views,
+#: the readings of a filter stepped from Python) and the motion model (the
+#: window's track).  Each only where it is called: the views never step the
+#: motion, the filter's compiled loop calls neither (its steps in
+#: :mod:`observa.filter.loop`).
+GROUPS = {
+    "measure": ((h_and_jacobian, (A1, A2, A2), 2.7),),
+    "motion": ((motion_step, (A1, "float64", "boolean"), 2.0),),
+}
 _ready: set = set()
 
 
-def ready(need: str = "model") -> None:
-    """Compile (or load from the cache) the physical model's kernels, saying
-    on stderr when the cache lacks them (:func:`observa.model.compiling.compile_ahead`).
-    Cheap after the first call; the functions called with other argument
-    types would still compile on first use, silently."""
-    if "model" not in _ready:
-        compile_ahead(MODEL, "the physical model", lock_at=h_and_jacobian)
-        _ready.add("model")
+def ready(need: str = "measure") -> None:
+    """Compile (or load from the cache) the physical model's kernels ``need``
+    names (a key of :data:`GROUPS`), saying on stderr when the cache lacks
+    them (:func:`observa.model.compiling.compile_ahead`).  Cheap after the
+    first call; the functions called with other argument types would still
+    compile on first use, silently."""
+    if need not in _ready:
+        compile_ahead(GROUPS[need], "the physical model", lock_at=h_and_jacobian)
+        _ready.add(need)
 
 
 def source_files() -> tuple:

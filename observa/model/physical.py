@@ -136,7 +136,7 @@ class PhysicalModel:
         x = np.ascontiguousarray(x, float)
         if x.shape != (len(self.states),):  # the compiled code does not check bounds
             raise ValueError(f"state of shape {x.shape}: this layout has {len(self.states)} states")
-        kernels.ready("model")
+        kernels.ready("measure")
         h, H = kernels.h_and_jacobian(x, *self.linear_rows)
         if not self.nonlinear:
             return h, H
@@ -211,7 +211,7 @@ def motion_step(x: np.ndarray, dt: float, scheme: str = "midpoint") -> tuple[np.
     x = np.ascontiguousarray(x, float)
     if x.ndim != 1 or len(x) < 18:  # the compiled code does not check bounds
         raise ValueError(f"state of shape {x.shape}: the 18 kinematic states, then biases")
-    kernels.ready("model")
+    kernels.ready("motion")
     return kernels.motion_step(x, float(dt), scheme == "euler")
 
 

@@ -257,6 +257,10 @@ class _PhysicalView(View):
         from observa.analysis.bounds import snapshot_bound
 
         self.centripetal(layout, centripetal)
+        if sigma and self.over_time:  # one notice on a cold cache: the view's kernels, the window's and the filter's
+            from observa.filter.ekf import ready
+
+            ready(PhysicalModel.of(layout), "measure", "motion")
         report, st = view_structure(self, layout, at, seed, x, ambiguities, compare)
         if sigma:
             model = PhysicalModel.of(layout)
