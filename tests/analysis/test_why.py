@@ -78,8 +78,12 @@ def test_depth_three_every_pair_is_codependent():
 
 def test_generic_rank_matches_sympy_on_a_small_symbolic_layout():
     lay = layout(*[{"type": "depth", "name": f"d{i}", "position": "generic"} for i in range(4)])
-    model = build_emission(lay)
-    assert analyze_rank(lay).generic_rank == model.symbolic().rank() == 4
+    from sympy.polys.matrices import DomainMatrix
+
+    # sympy's exact rank over the field of rational functions of the positions
+    # (Matrix.rank's simplifying elimination gives the same 4, 25x slower)
+    exact = DomainMatrix.from_Matrix(build_emission(lay).symbolic()).to_field().rank()
+    assert analyze_rank(lay).generic_rank == exact == 4
 
 
 def test_generic_rank_reports_its_bound():
