@@ -2,7 +2,8 @@
 a LocalCluster and on a cluster joined by address, a killed worker's
 designs computed elsewhere exactly once, and the safe defaults (loopback
 only, no dashboard, nothing left running).  One LocalCluster and one
-`dask scheduler` + `dask worker` pair for the whole module."""
+`dask scheduler` with two `dask worker` processes for the whole module,
+started side by side."""
 
 from __future__ import annotations
 
@@ -40,45 +41,53 @@ cost = [0, 10]
 
 
 @pytest.fixture(scope="module")
-def local():
-    """A LocalCluster of two single-threaded worker processes."""
+def booting(tmp_path_factory):
+    """Real `dask scheduler` and two `dask worker` processes on 127.0.0.1,
+    started (not yet waited for), and killed after.  Workers without a
+    nanny: each is one process (a nanny is one more, and one that starts a
+    new worker when the kill test kills one: 3 s of CPU for nothing)."""
+    folder = tmp_path_factory.mktemp("cluster")
+    file = folder / "scheduler.json"
+    dask = [sys.executable, "-m", "distributed.cli.dask_scheduler"]
+    quiet = {"stdout": subprocess.DEVNULL, "stderr": subprocess.DEVNULL}
+    # --no-dashboard still serves HTTP (health, metrics) on every interface: keep it on loopback too
+    procs = [subprocess.Popen([*dask, "--host", "127.0.0.1", "--port", "0", "--no-dashboard", "--dashboard-address",
+                               "127.0.0.1:0", "--scheduler-file", str(file)], **quiet)]  # fmt: skip
+    procs += [subprocess.Popen([sys.executable, "-m", "distributed.cli.dask_worker", "--scheduler-file", str(file),
+                                "--no-nanny", "--nthreads", "1", "--host", "127.0.0.1", "--no-dashboard",
+                                "--dashboard-address", "127.0.0.1:0"], **quiet)  # fmt: skip
+              for _ in range(2)]
+    try:
+        yield file, procs
+    finally:
+        for p in procs:  # nothing of theirs is worth a graceful close: stop them now
+            p.kill()
+        for p in procs:
+            p.wait(timeout=10)
+        assert all(p.returncode is not None for p in procs)
+
+
+@pytest.fixture(scope="module")
+def local(booting):
+    """A LocalCluster of two single-threaded worker processes (the joined
+    cluster's processes boot meanwhile, on the other core)."""
     with runner(Where(workers=2), (kernels.ready,)) as run:
         yield run
 
 
 @pytest.fixture(scope="module")
-def joined(tmp_path_factory):
-    """Real `dask scheduler` and `dask worker` processes on 127.0.0.1, stopped after."""
-    folder = tmp_path_factory.mktemp("cluster")
-    file = folder / "scheduler.json"
-    dask = [sys.executable, "-m", "distributed.cli.dask_scheduler"]
-    # --no-dashboard still serves HTTP (health, metrics) on every interface: keep it on loopback too
-    procs = [subprocess.Popen([*dask, "--host", "127.0.0.1", "--port", "0", "--no-dashboard", "--dashboard-address",
-                               "127.0.0.1:0", "--scheduler-file", str(file)],
-                              stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)]  # fmt: skip
-    procs.append(subprocess.Popen([sys.executable, "-m", "distributed.cli.dask_worker", "--scheduler-file", str(file),
-                                   "--nworkers", "2", "--nthreads", "1", "--host", "127.0.0.1", "--no-dashboard",
-                                   "--dashboard-address", "127.0.0.1:0"],
-                                  stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL))  # fmt: skip
-    try:
-        from distributed import Client
+def joined(booting):
+    """``(address, processes)`` of the running `dask scheduler` and its two workers."""
+    from distributed import Client
 
-        deadline = time.monotonic() + 60
-        while not file.exists() and time.monotonic() < deadline:
-            time.sleep(0.05)
-        with Client(scheduler_file=str(file), timeout=30, set_as_default=False) as client:
-            client.wait_for_workers(2, timeout=60)
-            address = client.scheduler.address
-        yield address, procs
-    finally:
-        family = [psutil.Process(p.pid) for p in procs]
-        family += [c for p in family for c in p.children(recursive=True)]
-        for p in family:  # nothing of theirs is worth a graceful close: stop them now
-            p.kill()
-        psutil.wait_procs(family, timeout=10)
-        for p in procs:
-            p.wait(timeout=10)
-        assert not [p for p in family if p.is_running() and p.status() != psutil.STATUS_ZOMBIE]
+    file, procs = booting
+    deadline = time.monotonic() + 60
+    while not file.exists() and time.monotonic() < deadline:
+        time.sleep(0.05)
+    with Client(scheduler_file=str(file), timeout=30, set_as_default=False) as client:
+        client.wait_for_workers(2, timeout=60)
+        address = client.scheduler.address
+    return address, procs
 
 
 def sweep(spec_path, out, where, progress=None):
