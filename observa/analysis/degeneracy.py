@@ -171,8 +171,10 @@ def exact_condition(layout: Layout, centripetal: str | None = None, seconds: flo
     import sympy.polys.matrices  # noqa: F401
 
     # the search is deterministic (seeded) in what enters the model: a process that asks again
-    # (a test suite, a sweep, the report's pages) gets the same answer without a second search
-    key = (repr(replace(layout, name="", source="", requirements=None, prior=())), centripetal)
+    # (a test suite, a sweep, the report's pages) gets the same answer without a second search.
+    # The centripetal model enters only through the rate products' columns (an accelerometer's
+    # reading): the same columns, the same model, so a layout without them searches once for both
+    key = (repr(replace(layout, name="", source="", requirements=None, prior=())), problem[1].states)
     found = _FOUND.get(key) if seconds > 0 else None  # no time is no answer, as before
     if found is None:
         found = _within(seconds, _search, layout, centripetal)

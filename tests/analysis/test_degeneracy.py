@@ -80,3 +80,26 @@ def test_an_error_in_the_search_reaches_the_caller():
 
 def test_no_time_is_no_search():
     assert exact_condition(load_layout(LAYOUTS / "depth4.toml"), seconds=0).status == "gave up"
+
+
+def test_a_condition_found_is_not_searched_again_unless_the_model_differs(monkeypatch):
+    """The centripetal model changes only an accelerometer's columns (the
+    rate products w_x w_y... or their diagonal): depth sensors alone read
+    the same matrix either way, so the second ask reuses the first search;
+    an accelerometer layout's two models are two searches (which may
+    disagree: accelerometers3_diagonal has no condition under the full
+    model, 21 columns, and one under the diagonal, 18)."""
+    import observa.analysis.degeneracy as degeneracy
+
+    monkeypatch.setattr(degeneracy, "_FOUND", {})
+    searched = []
+    real = degeneracy._within
+    monkeypatch.setattr(degeneracy, "_within", lambda *a: searched.append(a[2:]) or real(*a))
+    depth = load_layout(LAYOUTS / "depth4_coplanar.toml")
+    full, diagonal = exact_condition(depth, "full", seconds=30), exact_condition(depth, "diagonal", seconds=30)
+    assert len(searched) == 1 and full.status == "found"
+    assert (full.factors, full.vanishing) == (diagonal.factors, diagonal.vanishing)
+    quadrotor = load_layout(LAYOUTS / "quadrotor.toml")  # accelerometers; its searches end in a fifth of a second
+    for centripetal in ("full", "diagonal"):
+        assert exact_condition(quadrotor, centripetal, seconds=30).status == "none"
+    assert [c for _, c in searched[1:]] == ["full", "diagonal"]

@@ -15,8 +15,9 @@ from jsonschema import Draft202012Validator
 from helpers import layout, run_cli
 from observa.report import schema
 
-#: With the browser tests on one worker: the review fixture is made once.
-pytestmark = pytest.mark.xdist_group("report")
+#: The tests of the review fixture run with the browser tests on one worker: it is made once.
+#: The others run on any worker (a group is one worker's serial floor of the suite's time).
+with_the_browser = pytest.mark.xdist_group("report")
 ROOT = Path(__file__).parents[2]
 MARKUP = ROOT / "tests" / "report" / "markup_name.toml"
 DEPTH3_BOX = str(ROOT / "layouts" / "depth3_box.toml")
@@ -33,6 +34,7 @@ def rank_json(*args: str) -> dict:
     return json.loads(result.stdout)
 
 
+@with_the_browser
 def test_the_report_json_is_each_commands_json(review):
     """By construction: the views are ``rank --sigma --json``, key for key;
     every part follows its own command's schema."""
@@ -55,6 +57,7 @@ def test_the_report_json_is_each_commands_json(review):
     assert data["suggestion"]["asked"] == "depth" and [s["type"] for s in data["geometry"]["added"]] == ["depth"]
 
 
+@with_the_browser
 def test_the_geometry_is_where_the_sensors_read(review):
     """A DVL looking down (rolled 180°) with four Janus beams at 30°: each
     beam points 30° off straight down, the four at azimuths 90° apart, so
