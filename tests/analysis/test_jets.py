@@ -145,3 +145,14 @@ def test_a_camera_on_two_landmarks_leaves_the_turn_about_their_line():
     assert r.rank == 17 and len(r.never) == 12
     assert [d["name"] for d in r.symmetries] == ["turning about the line through landmark1's landmark 0 and "
                                                  "landmark1's landmark 1"]  # fmt: skip
+
+
+def test_gnss_and_an_imu_pass_verify_where_they_learn_the_attitude():
+    """The smooth_motion attitude is learnt by the bound and by a standard EKF
+    along a motion whose acceleration turns (excite): verify agrees on every
+    state and names no false confidence (it used to blame the filter)."""
+    from observa.filter.verify import verify
+
+    v = verify(layout(*GNSS_IMU), motion="excite", duration=20.0, rate=50.0, seed=0)
+    assert v.passed and v.false_confidence == ()
+    assert all(c.expected for c in v.checks if c.state in ("roll", "pitch", "yaw"))
