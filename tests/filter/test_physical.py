@@ -421,8 +421,8 @@ def test_physical_views_say_where_they_differ_from_the_page_model():
 def test_a_cold_cache_says_once_that_it_compiles(tmp_path):
     """A first dynamic view (an empty numba cache) says on stderr that it
     compiles; the next run says nothing; --json stdout stays JSON either way.
-    (The physical model's kernels: the filter's take three times longer to
-    compile and go through the same kernels.ready.)"""
+    (The view's one kernel, the measurement function: the filter's take four
+    times longer to compile and go through the same compile_ahead.)"""
     import os
     import subprocess
     import sys
