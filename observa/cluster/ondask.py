@@ -3,6 +3,9 @@ when dask is asked for (it takes a third of a second to import)."""
 
 from __future__ import annotations
 
+import json
+from functools import partial
+
 from distributed.diagnostics.plugin import WorkerPlugin
 
 from observa.cluster import DASHBOARD, ClusterError, Runner, Where, prepare
@@ -40,7 +43,7 @@ class DaskRunner(Runner):
         self._config = dask.config.set(config)
         self._config.__enter__()
         if local and config.get("distributed.worker.multiprocessing-method") == "forkserver":
-            _preload()
+            _preload(self.ready)
         try:
             if where.scheduler:
                 import observa.cluster
@@ -67,6 +70,7 @@ class DaskRunner(Runner):
                                             dashboard_address=DASHBOARD if where.dashboard else "127.0.0.1:0",
                                             scheduler_kwargs={"dashboard": where.dashboard},
                                             worker_dashboard_address=None, silence_logs=logging.ERROR)  # fmt: skip
+                _preloaded()
                 self.client = Client(self.cluster, set_as_default=False)
                 plural = "es" if where.workers != 1 else ""
                 self.where = f"on {where.workers} dask worker process{plural} of this machine"
@@ -74,6 +78,7 @@ class DaskRunner(Runner):
                     show(f"dask dashboard at {self.cluster.dashboard_link}")
             self.client.register_plugin(Prepare(self.ready), name="observa-prepare")
         except BaseException:
+            _preloaded()
             self.close()
             raise
 
@@ -118,16 +123,44 @@ class DaskRunner(Runner):
 
 #: What the forkserver imports once, before it forks each worker of a
 #: LocalCluster: a worker then starts in a tenth of a second instead of
-#: importing dask, numpy and numba itself (spawn's 2 s of CPU each).
-PRELOAD = ("distributed", "numpy", "numba", "observa.cluster", "observa.model.kernels", "observa.filter.loop")
+#: importing dask, numpy and numba itself (spawn's 2 s of CPU each), with
+#: the kernels its tasks use loaded (:mod:`observa.cluster.warm`).
+PRELOAD = ("distributed", "numpy", "numba", "observa.cluster", "observa.model.kernels", "observa.filter.loop",
+           "observa.cluster.warm")
 
 
-def _preload() -> None:
+def _preload(ready: tuple) -> None:
     """Set the forkserver's preload (after dask's own first call, which
-    would otherwise set its shorter list when the first worker starts)."""
+    would otherwise set its shorter list when the first worker starts), and
+    name ``ready`` for it to call.  The forkserver starts with this
+    process's first forked worker and lives as long: a later cluster whose
+    tasks need other kernels has its workers load them (the plugin)."""
+    import os
+
     from distributed.utils import get_mp_context
 
+    from observa.cluster import warm
+
+    os.environ[warm.VARIABLE] = json.dumps([_named(f) for f in ready])
     get_mp_context().set_forkserver_preload(list(PRELOAD))
+
+
+def _preloaded() -> None:
+    """The forkserver has read its list (it starts with the cluster's first worker): this process's
+    environment is the caller's again."""
+    import os
+
+    from observa.cluster import warm
+
+    os.environ.pop(warm.VARIABLE, None)
+
+
+def _named(f) -> list:
+    """``[module, function, args]`` of a module function or a partial of one."""
+    args = ()
+    if isinstance(f, partial) and not f.keywords:
+        f, args = f.func, f.args
+    return [f.__module__, f.__qualname__, list(args)]
 
 
 class Prepare(WorkerPlugin):

@@ -150,6 +150,24 @@ def test_the_local_cluster_listens_on_loopback_only_and_serves_no_dashboard(loca
             assert caught.value.code == 404
 
 
+def test_the_local_clusters_workers_fork_with_the_kernels_loaded(local):
+    """The forkserver they fork from (started by this process's first
+    LocalCluster: the suite starts no other) called ``kernels.ready`` once,
+    so no worker spends its own 0.9 s loading them from numba's cache; the
+    caller's environment does not keep the list."""
+    from observa.cluster import warm
+
+    loaded = local.client.run(lambda: (warm.loaded, warm.by != os.getpid()))  # loaded before the fork
+    assert len(loaded) == 2 and all(v == ([["observa.model.kernels", "ready", []]], True) for v in loaded.values()), loaded
+    assert warm.VARIABLE not in os.environ
+    from functools import partial
+
+    from observa.cluster.ondask import _named
+    from observa.filter import loop
+
+    assert _named(partial(loop.ready, "filter")) == ["observa.filter.loop", "ready", ["filter"]]  # sigma sweeps, --runs
+
+
 def test_an_unreachable_scheduler_is_refused_before_any_work(tmp_path, monkeypatch):
     import socket
 
