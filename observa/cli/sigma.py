@@ -7,7 +7,7 @@ import click
 from observa.cli.commands import Command
 from observa.report import sigma_json
 
-from observa.cli.options import MOTIONS, UsageError, emit, json_option, layout_argument, load_checked
+from observa.cli.options import MOTIONS, UsageError, emit, flagged, json_option, layout_argument, load_checked
 
 
 def parse_targets(pairs: tuple) -> dict:
@@ -62,7 +62,8 @@ def sigma(layout: str, motion: str, duration: float, rate: float, seed: int, tar
     try:
         report = bound_over_time(lay, motion, duration, rate, seed, parse_targets(targets))
     except InputError as exc:
-        raise UsageError(f"--duration {duration:g}, --rate {rate:g}: {exc}" if "sample" in str(exc) else str(exc)) from None
+        # the run's size is the product of two options: name both, with their values
+        raise (UsageError(f"--duration {duration:g}, --rate {rate:g}: {exc}") if exc.about == "run" else flagged(exc)) from None
     if plot_path:
         from observa.render.sigma import plot_sigma
 

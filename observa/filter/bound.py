@@ -190,7 +190,7 @@ def bound_over_time(layout: Layout, motion: str = "excite", duration: float = 60
     if motion not in MOTIONS:
         raise InputError(f"motion {motion!r}: one of {', '.join(MOTIONS)}")
     if not (np.isfinite(duration) and np.isfinite(rate)) or duration <= 0 or rate <= 0 or duration * rate < 10:
-        raise InputError("duration and rate: finite, and their product at least 10 samples")
+        raise InputError("duration and rate: finite, and their product at least 10 samples", about="run")
     layout = layout.at_rate(rate) if rate != layout.rate else layout
     model = PhysicalModel.of(layout)
     from observa.filter.schedule import check_windows, samples, sensor_rate

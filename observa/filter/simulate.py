@@ -244,11 +244,11 @@ def check_size(states: int, duration: float, rate: float, samples: float | None 
     """
     samples = duration * rate if samples is None else samples
     if not samples <= MAX_SAMPLES:
-        raise ResourceError(f"{samples:g} samples; a run holds at most {MAX_SAMPLES:,} samples in memory")
+        raise ResourceError(f"{samples:g} samples; a run holds at most {MAX_SAMPLES:,} samples in memory", about="run")
     if states * samples > MAX_STATE_SAMPLES:
         raise ResourceError(f"{samples:g} samples of {states} states; a run holds at most "
                             f"{MAX_STATE_SAMPLES:,} state-samples in memory ({MAX_STATE_SAMPLES // states:,} "
-                            f"samples of {states} states)")  # fmt: skip
+                            f"samples of {states} states)", about="run")  # fmt: skip
 
 
 def check_noise(layout) -> None:

@@ -174,3 +174,14 @@ def test_a_window_past_the_run_is_exit_2(tmp_path):
     path.write_text('[[sensors]]\ntype = "depth"\nposition = [0, 0, 0]\navailable = [[0, 5], [20, 30]]\n')
     result = run_cli("sigma", str(path), "--duration", "10", "--rate", "20")
     assert result.returncode == 2 and "available[1] = [20, 30] ends after the run's 10 s" in result.stderr
+
+
+def test_a_run_too_small_or_too_large_names_both_options():
+    """The run's size is --duration × --rate: both named with their values, exit 2,
+    whichever of the two limits it meets (an error's ``about``, not its wording)."""
+    from helpers import run_cli
+
+    small = run_cli("sigma", str(LAYOUTS / "depth4.toml"), "--duration", "0.01")
+    large = run_cli("sigma", str(LAYOUTS / "depth4.toml"), "--duration", "1e9")
+    assert small.returncode == 2 and "--duration 0.01, --rate 100: " in small.stderr
+    assert large.returncode == 2 and "--duration 1e+09, --rate 100: 1e+11 samples" in large.stderr
