@@ -75,8 +75,11 @@ def analyze(file: str, node: str | None, urdf: str | None, noise_path: str | Non
     try:
         report = analyze_ros(config, node, duration, noise, links, seed)
     except InputError as exc:
-        raise UsageError(f"--{exc.about} {node if exc.about == 'node' else duration}: {exc}"
-                         if exc.about else str(exc)) from None  # fmt: skip
+        # only --node and --duration carry an input here; a run too large (about="run") is
+        # the node's frequency times --duration: named by the option the user can change
+        flag = {"node": f"--node {node}", "duration": f"--duration {duration:g}",
+                "run": f"--duration {duration:g} at the node's frequency"}.get(exc.about)  # fmt: skip
+        raise UsageError(f"{flag}: {exc}" if flag else str(exc)) from None
     return emit(report, as_json, "ros", render_ros)
 
 

@@ -185,3 +185,12 @@ def test_a_run_too_small_or_too_large_names_both_options():
     large = run_cli("sigma", str(LAYOUTS / "depth4.toml"), "--duration", "1e9")
     assert small.returncode == 2 and "--duration 0.01, --rate 100: " in small.stderr
     assert large.returncode == 2 and "--duration 1e+09, --rate 100: 1e+11 samples" in large.stderr
+
+
+def test_a_target_error_is_not_taken_for_the_runs_size():
+    """An error whose wording holds 'sample' but is about a target keeps --target, not
+    --duration/--rate (the old test of the message's wording failed this)."""
+    from helpers import run_cli
+
+    r = run_cli("sigma", str(LAYOUTS / "depth4.toml"), "--duration", "1", "--target", "samples=1")
+    assert r.returncode == 2 and "--duration" not in r.stderr and "samples" in r.stderr

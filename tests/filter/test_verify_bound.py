@@ -63,3 +63,23 @@ def test_a_standard_ekf_far_off_and_sure_of_a_learnt_state_has_lost_lock():
     assert not lost_lock(_check(standard_error=0.01))
     # a state the bound does not learn is false confidence, never a restart
     assert not lost_lock(_check(judged=Judged(0.9, 2.8, 1.0, 1e3), sigma=0.9))
+
+
+def test_a_lost_lock_is_run_again_nearer_the_truth_and_says_so(monkeypatch):
+    """random:23 trial 3 (twist, DVLs, biased accelerometer, GNSS under flip): the standard
+    EKF loses lock on v_y from the drawn start; verify restarts it and agrees.  Without the
+    restart (lost_lock never true) the same run disagrees: the rule is wired, not just defined."""
+    import sys
+    from pathlib import Path
+
+    import observa.filter.verify as V
+
+    sys.path.insert(0, str(Path(__file__).parents[2] / "bench"))
+    from verify_sweep import random_layouts
+
+    lay, motion, seed = list(random_layouts(23, 4))[3]
+    restarted = V.verify(lay, motion, seed=seed)
+    assert restarted.restarted and restarted.passed
+    monkeypatch.setattr(V, "lost_lock", lambda c: False)
+    plain = V.verify(lay, motion, seed=seed)
+    assert not plain.restarted and [c.state for c in plain.checks if not c.agrees] == ["v_y"]
