@@ -180,13 +180,18 @@ def exact_condition(layout: Layout, centripetal: str | None = None, seconds: flo
         found = _within(seconds, _search, layout, centripetal)
         if found is None:
             return Condition("gave up", seconds=seconds, note=f"no exact condition within {seconds:g} s")
+        if len(_FOUND) >= FOUND_KEPT:  # a long-lived process (a sweep's worker) keeps the newest
+            del _FOUND[next(iter(_FOUND))]
         _FOUND[key] = found
+    # a condition found before is returned whatever ``seconds`` now (it needs no search);
+    # ``seconds`` is then this call's own time
     return replace(found, seconds=time.perf_counter() - start)
 
 
 #: Conditions found in this process, by what enters the search (not timed-out ones: a
-#: longer limit may find them).
+#: longer limit may find them), at most FOUND_KEPT, oldest dropped first.
 _FOUND: dict = {}
+FOUND_KEPT = 256
 
 
 def _prepare(layout: Layout, centripetal: str | None):

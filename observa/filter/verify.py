@@ -15,14 +15,15 @@ The filter has *learnt* along a direction when both hold:
   an observable direction, and "10x", for one whose only information is
   its prior).
 
-The prediction is the ``dynamic`` view at the state the filter is judged
-at (the end of the run).  A state it calls observable must be learnt
-itself ("converged").  For a state it calls confounded or unseen, the claim
-is a hidden direction through the state (its projection onto the view's
-hidden subspace, in prior-scaled units), and that direction must not be
-learnt: a state's own sigma can look learnt merely because the hidden
-direction barely moves it.  They agree when "observable" matches
-"converged".
+The ``dynamic`` view at the state the filter is judged at (the end of the
+run) says what is judged: a state it calls observable is judged itself; for
+a state it calls confounded or unseen, the claim is a hidden direction
+through the state (its projection onto the view's hidden subspace, in
+prior-scaled units), judged along that direction (a state's own sigma can
+look learnt merely because the hidden direction barely moves it).  The
+prediction is the bound's, by the number: learnt or not along what is
+judged; the evidence is a standard EKF learning the same and staying
+consistent with it.
 
 No threshold is tuned to a layout: both criteria compare the filter with
 itself.  The judged runs are the *ideal* EKF (Jacobians at the true state,
@@ -157,9 +158,19 @@ class VerifyReport:
     #: wide-prior run did, nothing was checked and no state agrees.
     diverged: dict = field(default_factory=dict)
     reasons: dict = field(default_factory=dict)  # {run: why it ended, in words}
-    #: The standard EKF lost lock from the drawn start (:func:`lost_lock`) and
-    #: its runs are those from a start ten times nearer the truth.
-    restarted: bool = False
+    #: The states in which the standard EKF lost lock from the drawn start
+    #: (:func:`lost_lock`); when any did, its runs are those from a start ten
+    #: times nearer the truth (``restarted``), and ``lost_lock_again`` names
+    #: those in which it lost lock from there too.
+    lost_lock: tuple = ()
+    lost_lock_again: tuple = ()
+    #: The false confidence of the runs from the drawn start, kept when they were
+    #: run again: a nearer start must not hide what the first one showed.
+    drawn_false_confidence: tuple = ()
+
+    @property
+    def restarted(self) -> bool:
+        return bool(self.lost_lock)
 
     @property
     def agreement(self) -> float:
@@ -175,8 +186,8 @@ class VerifyReport:
         estimator learns them in this run (a state the bound learns is
         never one, whatever the view's verdict; nor one the ``[motion]``
         envelope holds)."""
-        return tuple(c.state for c in self.checks
-                     if c.standard_converged and not c.expected and c.predicted != "fixed")  # fmt: skip
+        mine = {c.state for c in self.checks if c.standard_converged and not c.expected and c.predicted != "fixed"}
+        return tuple(c.state for c in self.checks if c.state in mine or c.state in self.drawn_false_confidence)
 
 
 def verify(layout: Layout, motion: str = "excite", duration: float = 60.0, rate: float = 100.0,
@@ -266,12 +277,15 @@ def verify(layout: Layout, motion: str = "excite", duration: float = 60.0, rate:
         return checks, diverged, reasons
 
     checks, diverged, reasons = judge(run(1.0, False), run(WIDEN, False))
-    restarted = False
-    if any(lost_lock(c) for c in checks):
+    lost = tuple(c.state for c in checks if lost_lock(c))
+    again, drawn = (), ()
+    if lost:
         # An EKF linearised at its estimates can leave the basin it started in (a nonlinear
-        # reading, a 20° attitude error) and then sits far from the truth, sure of itself: that
-        # is the filter's start, not the layout's observability.  Practice starts it closer;
-        # the same prior, a start drawn ten times nearer the truth.
+        # reading, a 20° attitude error) and end far off, sure of itself.  verify treats that
+        # as the start's doing and runs it again from a start drawn ten times nearer the truth,
+        # same prior: a harness's restart (it knows the truth), not what a deployed filter can
+        # do.  The first runs' false confidence is kept, and a lock lost again is a disagreement.
+        drawn = tuple(c.state for c in checks if c.standard_converged and not c.expected and c.predicted != "fixed")
         near = rec.truth[0] + unit * sigma0 / RESTART
 
         def run_near(scale: float):
@@ -279,7 +293,7 @@ def verify(layout: Layout, motion: str = "excite", duration: float = 60.0, rate:
                               ideal=False)  # fmt: skip
 
         checks, diverged, reasons = judge(run_near(1.0), run_near(WIDEN))
-        restarted = True
+        again = tuple(c.state for c in checks if lost_lock(c))
     return VerifyReport(layout.name or layout.source, motion, duration, rate, seed, tuple(checks),
                         narrow.times, narrow.errors, narrow.sigmas, diverged=diverged, reasons=reasons,
-                        restarted=restarted)  # fmt: skip
+                        lost_lock=lost, lost_lock_again=again, drawn_false_confidence=drawn)  # fmt: skip

@@ -51,8 +51,10 @@ def render_verify(v, quiet: bool = False, verbose: bool = False, units: dict | N
         fatal = any(name != "standard EKF, wide prior" for name in v.diverged)
         con.print(f"{'nothing checked: ' if fatal else ''}a filter run could not go on: {escape(runs)}")
     if v.restarted:
-        con.print("the standard EKF lost lock from the drawn start (far off, sure of itself, in a state the bound "
-                  "learns): its runs are from a start ten times nearer the truth, with the same prior")  # fmt: skip
+        again = f"; from there too in {', '.join(v.lost_lock_again)}" if v.lost_lock_again else ""
+        con.print(escape(f"the standard EKF lost lock from the drawn start in {', '.join(v.lost_lock)} (far off, sure "
+                         "of itself, where the bound learns): its runs are from a start ten times nearer the truth, "
+                         f"same prior{again}"))  # fmt: skip
     table = Table(box=box.SIMPLE_HEAD, padding=(0, 1), pad_edge=False)
     tiers = {"any_motion": "any", "smooth_motion": "smooth", "never": "never", "": "—"}
     table.add_column("state", no_wrap=True)

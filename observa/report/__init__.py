@@ -214,6 +214,8 @@ def verify_json(v, units: dict | None = None) -> dict:
         "diverged": dict(v.diverged),
         "diverged_reasons": dict(v.reasons),
         "restarted": v.restarted,
+        "lost_lock": list(v.lost_lock),
+        "lost_lock_again": list(v.lost_lock_again),
     }
 
 

@@ -155,4 +155,5 @@ def test_gnss_and_an_imu_pass_verify_where_they_learn_the_attitude():
 
     v = verify(layout(*GNSS_IMU), motion="excite", duration=20.0, rate=50.0, seed=0)
     assert v.passed and v.false_confidence == ()
-    assert all(c.expected for c in v.checks if c.state in ("roll", "pitch", "yaw"))
+    attitude = [c for c in v.checks if c.state in ("roll", "pitch", "yaw")]
+    assert all(c.expected and c.converged and c.tier == "smooth_motion" for c in attitude)

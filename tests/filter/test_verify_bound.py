@@ -83,3 +83,20 @@ def test_a_lost_lock_is_run_again_nearer_the_truth_and_says_so(monkeypatch):
     monkeypatch.setattr(V, "lost_lock", lambda c: False)
     plain = V.verify(lay, motion, seed=seed)
     assert not plain.restarted and [c.state for c in plain.checks if not c.agrees] == ["v_y"]
+
+
+def test_a_restart_keeps_what_the_drawn_start_showed():
+    """After a restart the drawn start's false confidence stays reported beside the
+    nearer start's, in state order; a lock lost again is said and is no agreement."""
+    import numpy as np
+
+    from observa.filter.verify import Judged, VerifyReport
+
+    sure = dict(standard_converged=True, judged=Judged(0.9, 2.8, 1.0, 1e3), sigma=0.9, agrees=True)
+    checks = (_check(state="yaw", **sure), _check(state="v_x", standard_converged=False, agrees=True),
+              _check(state="pitch"))  # fmt: skip
+    r = VerifyReport("l", "flip", 1.0, 10.0, 0, checks, np.zeros(1), np.zeros((1, 3)), np.zeros((1, 3)),
+                     lost_lock=("pitch",), lost_lock_again=("pitch",), drawn_false_confidence=("v_x",))  # fmt: skip
+    assert r.restarted and r.false_confidence == ("yaw", "v_x") and not r.passed
+    assert VerifyReport("l", "flip", 1.0, 10.0, 0, checks[:2], np.zeros(1), np.zeros((1, 2)),
+                        np.zeros((1, 2))).restarted is False  # fmt: skip
