@@ -65,6 +65,10 @@ NEAR = 1.5
 LOST = 10.0
 #: ... and is run again from a start this many times nearer the truth.
 RESTART = 10.0
+#: A standard EKF whose final error in any state is this many times the σ of a filter
+#: that reads nothing (prior and process noise alone, which bounds any sane error) has
+#: run away: diverged, though its numbers stay finite.
+RUNAWAY = 100.0
 
 
 def lost_lock(c) -> bool:
@@ -239,6 +243,12 @@ def verify(layout: Layout, motion: str = "excite", duration: float = 60.0, rate:
                 "standard EKF, wide prior": standard_wide}  # fmt: skip
         diverged = {name: r.diverged_at for name, r in runs.items() if r.diverged_at is not None}
         reasons = {name: r.reason for name, r in runs.items() if r.diverged_at is not None}
+        for name in ("standard EKF", "standard EKF, wide prior"):  # finite, but nowhere near the truth
+            off = np.abs(runs[name].errors[-1]) / np.sqrt(np.diag(free))
+            if name not in diverged and off.max(initial=0.0) > RUNAWAY:
+                diverged[name] = float(runs[name].times[-1])
+                reasons[name] = (f"its estimate ran away: {model.states[int(off.argmax())]} {off.max():.2g}x the σ "
+                                 "of a filter that reads nothing")  # fmt: skip
         # a wide prior may throw the standard EKF off its linear regime (its judgement then
         # reads no learning); any other run that diverged leaves nothing to check
         fatal = any(name != "standard EKF, wide prior" for name in diverged)

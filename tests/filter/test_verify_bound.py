@@ -100,3 +100,22 @@ def test_a_restart_keeps_what_the_drawn_start_showed():
     assert r.restarted and r.false_confidence == ("yaw", "v_x") and not r.passed
     assert VerifyReport("l", "flip", 1.0, 10.0, 0, checks[:2], np.zeros(1), np.zeros((1, 2)),
                         np.zeros((1, 2))).restarted is False  # fmt: skip
+
+
+def test_a_standard_ekf_that_runs_away_while_finite_is_diverged():
+    """random:59 trial 7 (a pose source and a landmark camera under excite): the standard
+    EKF's estimate runs to 10^4 of what a filter reading nothing could be off by, its numbers
+    finite; verify calls that diverged, says why, and checks nothing (exit 1), instead of
+    judging states on it."""
+    import sys
+    from pathlib import Path
+
+    from observa.filter.verify import verify
+
+    sys.path.insert(0, str(Path(__file__).parents[2] / "bench"))
+    from verify_sweep import random_layouts
+
+    lay, motion, seed = list(random_layouts(59, 8))[7]
+    r = verify(lay, motion, duration=2.0, rate=50.0, seed=seed)
+    assert "standard EKF" in r.diverged and "ran away" in r.reasons["standard EKF"]
+    assert not r.passed and r.agreement == 0
