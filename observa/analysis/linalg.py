@@ -132,7 +132,9 @@ def structure(H: np.ndarray, rtol: float = RTOL) -> Structure:
     cond = sigma[0] / sigma[rank - 1] if rank else 1.0
     zero_tol = max(ZERO, 1e3 * np.finfo(float).eps * cond * max(m, n))
     directions, pivots = rref(vt[rank:], zero_tol)  # rows of vt[rank:] span the null space
-    directions[np.abs(directions) <= zero_tol * np.abs(directions).max(axis=1, keepdims=True)] = 0.0
+    negligible = np.abs(directions) <= zero_tol * np.abs(directions).max(axis=1, keepdims=True)
+    negligible[np.arange(len(pivots)), list(pivots)] = False  # a pivot (1) is never negligible: it is divided by
+    directions[negligible] = 0.0
     # Back to the caller's coordinates: x = x' / scale, pivot coefficient 1.
     directions = directions / scale
     for k, p in enumerate(pivots):

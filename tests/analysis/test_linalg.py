@@ -52,3 +52,18 @@ def test_rref_and_components_by_hand():
     R, piv = rref(np.array([[0.0, 2.0, 4.0], [0.0, 1.0, 3.0]]), 1e-12)
     assert R.tolist() == [[0.0, 1.0, 0.0], [0.0, 0.0, 1.0]] and piv == (1, 2)
     assert components(6, [{0, 2}, {2, 5}, {3, 4}]) == [[0, 2, 5], [1], [3, 4]]
+
+
+def test_a_pivot_is_never_dropped_as_negligible():
+    """An ill-conditioned null space (pivot_case.npy: an 18x18 matrix of suggest's
+    dynamic rows for a landmark camera on depth3_box) has rref rows whose other entries
+    dwarf the pivot's 1: zeroing entries below the row's tolerance must not zero the
+    pivot, which every direction is divided by (it gave inf and NaN directions, and NaN
+    σ along them)."""
+    from pathlib import Path
+
+    H = np.load(Path(__file__).parent / "pivot_case.npy")
+    s = structure(H)
+    assert np.isfinite(s.directions).all() and len(s.directions) == H.shape[1] - s.rank
+    for k, p in enumerate(s.pivots):
+        assert s.directions[k, p] == 1.0
