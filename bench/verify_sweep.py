@@ -19,6 +19,7 @@ import numpy as np
 
 ROOT = Path(__file__).resolve().parent.parent
 sys.path.insert(0, str(ROOT))
+sys.path.insert(0, str(ROOT / "tests"))  # random_layouts.py
 
 from observa.layout import load_layout  # noqa: E402
 from observa.filter.verify import SHRINK, WIDEN, verify  # noqa: E402
@@ -35,33 +36,12 @@ def random_layouts(seed: int, count: int, most: int = 5):
     under a random motion and seed.  Layouts nobody designed, to see where
     the judgement, the bound and the view part."""
     from observa.layout import layout_from_dict
-    from observa.sensors import REGISTRY
+    from random_layouts import random_table  # tests/random_layouts.py: the suite's draws of every kind
 
-    tables = [dict(t) for name, kind in REGISTRY.items() if not kind.needs_rest and kind.example
-              for t in kind.example["sensors"] if t["type"] == name]  # fmt: skip
     rng = np.random.default_rng(seed)
     for trial in range(count):
-        sensors = []
-        for i in range(int(rng.integers(1, most + 1))):
-            table = dict(tables[int(rng.integers(len(tables)))])
-            kind = REGISTRY[table["type"]]
-            table["name"] = f"s{i}"
-            if "position" in table:
-                table["position"] = [float(v) for v in rng.uniform(-0.5, 0.5, 3)]
-            if "rotation" in [k.name for k in kind.keys] and "link" not in table and rng.random() < 0.4:
-                table["rotation"] = [float(v) for v in rng.uniform(-90, 90, 3)]
-            if kind.selectable_axes and "beams" not in table and rng.random() < 0.3:
-                keep = rng.choice(len(kind.rows), int(rng.integers(1, len(kind.rows) + 1)), replace=False)
-                table["axes"] = [kind.rows[k] for k in sorted(keep)]
-            if any(k.name == "bias" for k in kind.keys):
-                table["bias"] = bool(rng.random() < 0.4)
-                if not table["bias"]:  # what describes a bias goes with it
-                    table = {k: v for k, v in table.items() if not k.startswith("bias_")}
-            if "landmarks" in table:
-                keep = rng.choice(len(table["landmarks"]), int(rng.integers(1, len(table["landmarks"]) + 1)),
-                                  replace=False)  # fmt: skip
-                table["landmarks"] = [table["landmarks"][k] for k in sorted(keep)]
-            sensors.append(table)
+        sensors = [random_table(rng, i, digits=None, mount=True, axes_chance=0.3)
+                   for i in range(int(rng.integers(1, most + 1)))]  # fmt: skip
         name = f"random {seed}:{trial} " + "+".join(t["type"][:4] + ("/b" if t.get("bias") else "") for t in sensors)
         yield layout_from_dict({"name": name, "sensors": sensors}, name), str(rng.choice(MOTIONS)), int(rng.integers(100))
 
