@@ -15,18 +15,15 @@ from __future__ import annotations
 
 import os
 import re
-import resource
 import statistics
-import subprocess
 import sys
 import tempfile
-import time
 from pathlib import Path
 
 ROOT = Path(__file__).resolve().parent.parent
 sys.path.insert(0, str(ROOT / "bench"))
 
-from common import observa_cmd  # noqa: E402
+from common import observa_cmd, wall_and_cpu  # noqa: E402
 
 
 def with_rates(text: str) -> str:
@@ -46,12 +43,7 @@ available = [[0, 60], [540, 600]]
 
 
 def run(cmd, env) -> tuple[float, float]:
-    before = resource.getrusage(resource.RUSAGE_CHILDREN)
-    start = time.perf_counter()
-    subprocess.run(cmd, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL, check=True, env=env, cwd=ROOT)
-    wall = time.perf_counter() - start
-    after = resource.getrusage(resource.RUSAGE_CHILDREN)
-    return wall, (after.ru_utime - before.ru_utime) + (after.ru_stime - before.ru_stime)
+    return wall_and_cpu(cmd, ROOT, env)
 
 
 def main() -> None:

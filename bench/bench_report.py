@@ -17,16 +17,13 @@ from __future__ import annotations
 import argparse
 import os
 import re
-import resource
 import statistics
-import subprocess
 import sys
 import tempfile
-import time
 from pathlib import Path
 
 sys.path.insert(0, str(Path(__file__).parent))
-from common import observa_cmd  # noqa: E402
+from common import observa_cmd, wall_and_cpu  # noqa: E402
 
 ROOT = Path(__file__).parents[1]
 LIMIT_SECONDS, LIMIT_BYTES = 10.0, 5_000_000
@@ -34,12 +31,7 @@ LIMIT_SECONDS, LIMIT_BYTES = 10.0, 5_000_000
 
 def run(cmd: list, env: dict) -> tuple[float, float]:
     """(wall seconds, CPU seconds of the child)."""
-    before = resource.getrusage(resource.RUSAGE_CHILDREN)
-    start = time.perf_counter()
-    subprocess.run(cmd, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL, check=False, cwd=ROOT, env=env)
-    wall = time.perf_counter() - start
-    after = resource.getrusage(resource.RUSAGE_CHILDREN)
-    return wall, (after.ru_utime - before.ru_utime) + (after.ru_stime - before.ru_stime)
+    return wall_and_cpu(cmd, ROOT, env, ok=None)
 
 
 def parts(page: str) -> dict:

@@ -18,32 +18,22 @@ from __future__ import annotations
 
 import argparse
 import os
-import resource
 import shutil
 import statistics
-import subprocess
 import sys
 import tempfile
-import time
 from pathlib import Path
 
 sys.path.insert(0, str(Path(__file__).parent))
-from common import observa_cmd  # noqa: E402
+from common import observa_cmd, wall_and_cpu  # noqa: E402
 
 ROOT = Path(__file__).parents[1]
 CONFIGS = ROOT / "tests" / "ros" / "configs"
 
 
 def run(cmd: list, cwd, env) -> tuple[float, float]:
-    """``(wall, cpu)`` seconds of one whole process."""
-    before = resource.getrusage(resource.RUSAGE_CHILDREN)
-    start = time.perf_counter()
-    done = subprocess.run(cmd, stdout=subprocess.DEVNULL, stderr=subprocess.PIPE, text=True, cwd=cwd, env=env)
-    wall = time.perf_counter() - start
-    after = resource.getrusage(resource.RUSAGE_CHILDREN)
-    if done.returncode not in (0, 1):
-        raise SystemExit(f"{' '.join(cmd)}: exit {done.returncode}\n{done.stderr}")
-    return wall, (after.ru_utime - before.ru_utime) + (after.ru_stime - before.ru_stime)
+    """``(wall, cpu)`` seconds of one whole process (exit 0 or 1)."""
+    return wall_and_cpu(cmd, cwd, env, ok=(0, 1))
 
 
 def main() -> None:

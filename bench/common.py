@@ -3,6 +3,7 @@ run, interleaved medians, and the symbolic layout they time."""
 
 from __future__ import annotations
 
+import resource
 import statistics
 import subprocess
 import sys
@@ -36,6 +37,20 @@ def observa_cmd() -> list[str]:
     would add a bash start-up that the baseline does not pay)."""
     exe = Path(sys.executable).parent / "observa"
     return [str(exe)] if exe.exists() else [sys.executable, "-m", "observa"]
+
+
+def wall_and_cpu(cmd: list, cwd, env, ok: tuple | None = (0,)) -> tuple[float, float]:
+    """``(wall, CPU)`` seconds of one child process (user + system, from the
+    children's resource usage); an exit code outside ``ok`` (None: any) stops
+    the benchmark with the child's stderr."""
+    before = resource.getrusage(resource.RUSAGE_CHILDREN)
+    start = time.perf_counter()
+    done = subprocess.run(cmd, stdout=subprocess.DEVNULL, stderr=subprocess.PIPE, text=True, cwd=cwd, env=env)
+    wall = time.perf_counter() - start
+    after = resource.getrusage(resource.RUSAGE_CHILDREN)
+    if ok is not None and done.returncode not in ok:
+        raise SystemExit(f"{' '.join(map(str, cmd))}: exit {done.returncode}\n{done.stderr}")
+    return wall, (after.ru_utime - before.ru_utime) + (after.ru_stime - before.ru_stime)
 
 
 def timed(cmd: list[str], cwd, env) -> float:
