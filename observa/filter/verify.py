@@ -136,6 +136,12 @@ class StateCheck:
         return self.standard is not None and self.judged.sigma / BAND <= self.standard.sigma <= self.judged.sigma * BAND
 
     @property
+    def falsely_confident(self) -> bool:
+        """The standard EKF settles on it although the bound says no estimator
+        learns it in this run (never a state ``[motion]`` holds)."""
+        return self.standard_converged and not self.expected and self.predicted != "fixed"
+
+    @property
     def slow(self) -> bool:
         """Observable whatever the motion, but not learnt within this run."""
         return self.tier == "any_motion" and not self.expected
@@ -190,7 +196,7 @@ class VerifyReport:
         estimator learns them in this run (a state the bound learns is
         never one, whatever the view's verdict; nor one the ``[motion]``
         envelope holds)."""
-        mine = {c.state for c in self.checks if c.standard_converged and not c.expected and c.predicted != "fixed"}
+        mine = {c.state for c in self.checks if c.falsely_confident}
         return tuple(c.state for c in self.checks if c.state in mine or c.state in self.drawn_false_confidence)
 
 
@@ -295,7 +301,7 @@ def verify(layout: Layout, motion: str = "excite", duration: float = 60.0, rate:
         # as the start's doing and runs it again from a start drawn ten times nearer the truth,
         # same prior: a harness's restart (it knows the truth), not what a deployed filter can
         # do.  The first runs' false confidence is kept, and a lock lost again is a disagreement.
-        drawn = tuple(c.state for c in checks if c.standard_converged and not c.expected and c.predicted != "fixed")
+        drawn = tuple(c.state for c in checks if c.falsely_confident)
         near = rec.truth[0] + unit * sigma0 / RESTART
 
         def run_near(scale: float):
