@@ -132,21 +132,16 @@ def check_emission(kind: str, frame: str) -> None:
 
 def check_cli(kind: str, folder) -> None:
     """``observa rank`` on the example: JSON that its schema takes, text within 80 columns."""
-    from jsonschema import Draft202012Validator
-
-    from observa.cli.commands import schema
-
-    from helpers import run_cli
+    from helpers import run_cli, validator
 
     path = folder / f"{kind}.toml"
     path.write_text(toml_text(example(kind)), encoding="utf-8")
-    validator = Draft202012Validator(schema("rank"))
     views = ("emission", "local") if REGISTRY[kind].linear else ("local",)
     for view in views:
         args = ("rank", str(path), "--view", view, "--condition-time", "0")
         done = run_cli(*args, "--json")
         assert done.returncode == 0, done.stderr
-        errors = [e.message[:120] for e in validator.iter_errors(json.loads(done.stdout))]
+        errors = [e.message[:120] for e in validator("rank").iter_errors(json.loads(done.stdout))]
         assert errors == [], errors
         text = run_cli(*args, env={"COLUMNS": str(WIDTH)})
         assert text.returncode == 0, text.stderr

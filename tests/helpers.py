@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import contextlib
+import functools
 import io
 import os
 import subprocess
@@ -16,6 +17,22 @@ from observa.layout import layout_from_dict
 def layout(*sensors, **top):
     """A layout from sensor tables, e.g. ``layout({"type": "depth", "position": [1, 0, 0]})``."""
     return layout_from_dict({**top, "sensors": list(sensors)}, source="test.toml")
+
+
+@functools.lru_cache(maxsize=None)
+def validator(command: str):
+    """A JSON Schema validator of ``command``'s ``--json`` output, with its
+    references crawled once: a validator left to crawl the bundled
+    definitions itself does so again at every ``$ref`` (8x slower; it was a
+    sixth of the suite's time)."""
+    from jsonschema import Draft202012Validator
+    from referencing import Registry, Resource
+
+    from observa.report import schema
+
+    s = schema(command)
+    registry = Registry().with_resource(s["$id"], Resource.from_contents(s)).crawl()
+    return Draft202012Validator(s, registry=registry)
 
 
 @dataclass

@@ -69,20 +69,17 @@ def test_a_second_sensor_of_the_same_noise_shrinks_sigma_by_root_two():
 def test_rank_sigma_in_the_cli_follows_the_schema():
     import json
 
-    from jsonschema import Draft202012Validator
-
-    from helpers import run_cli
-    from observa.report import schema
+    from helpers import run_cli, validator
 
     result = run_cli("rank", str(LAYOUTS / "robosub.toml"), "--view", "local", "--sigma", "--json")
     assert result.returncode == 0, result.stderr
     data = json.loads(result.stdout)
-    Draft202012Validator(schema("rank")).validate(data)
+    validator("rank").validate(data)
     assert data["sigma"]["p_z"] > 0 and data["sigma"]["p_x"] is None
     assert data["sigma_units"]["roll"] == "rad" and data["sigma_units"]["b_gyro_x"] == "rad/s"
     human = run_cli("rank", str(LAYOUTS / "depth4.toml"), "--view", "local", "--sigma", env={"COLUMNS": "80"})
     assert "roll" in human.stdout and "deg" in human.stdout
     over = json.loads(run_cli("rank", str(LAYOUTS / "depth4.toml"), "--view", "dynamic", "--sigma", "--json").stdout)
-    Draft202012Validator(schema("rank")).validate(over)
+    validator("rank").validate(over)
     # after the window, from the prior: depth learnt, the unseen horizontal position still at its prior's scale
     assert over["sigma"]["p_z"] < 0.01 and over["sigma"]["p_x"] > 1.0

@@ -153,13 +153,12 @@ def test_fewer_candidates_than_sensors_asked_is_said_with_the_real_count():
 def test_a_part_without_a_position_has_none_in_json_and_the_answer_meets_the_schema():
     import json
 
-    from jsonschema import Draft202012Validator
-
-    from observa.report import schema, suggest_json
+    from helpers import validator
+    from observa.report import suggest_json
 
     data = suggest_json(suggest(lay(IMU, BOX), VIEWS["local"], add="gyroscope"))
     assert [a["position"] for a in data["added"]] == [None] and data["reason"] is None
-    Draft202012Validator(schema("suggest")).validate(json.loads(json.dumps(data)))
+    validator("suggest").validate(json.loads(json.dumps(data)))
 
 
 def test_the_candidate_limit_counts_points_times_directions():

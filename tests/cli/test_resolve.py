@@ -7,11 +7,8 @@ import json
 from pathlib import Path
 
 import pytest
-from jsonschema import Draft202012Validator
-
-from helpers import run_cli
+from helpers import run_cli, validator
 from observa.layout import load_layout
-from observa.report import schema
 
 ROOT = Path(__file__).parents[2]
 EXAMPLE = ROOT / "layouts" / "urdf" / "imu_dvl.toml"
@@ -70,7 +67,7 @@ def test_the_printed_layout_gives_the_same_answers(view, tmp_path):
 
 def test_json_gives_each_sensor_its_pose_and_follows_the_schema():
     data = json.loads(resolve(EXAMPLE, "--json"))
-    assert not list(Draft202012Validator(schema("resolve")).iter_errors(data))
+    assert not list(validator("resolve").iter_errors(data))
     assert (data["urdf"], data["base_link"], data["frame"]) == ("robot.urdf", "base_link", "FLU")
     by_name = {s["name"]: s for s in data["sensors"]}
     assert by_name["imu_acc"] == {"name": "imu_acc", "type": "accelerometer", "link": "imu_link",

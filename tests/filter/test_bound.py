@@ -7,12 +7,9 @@ from pathlib import Path
 
 import numpy as np
 import pytest
-from jsonschema import Draft202012Validator
-
-from helpers import layout, run_cli
+from helpers import layout, run_cli, validator
 from observa.filter.bound import bound_over_time
 from observa.layout import load_layout
-from observa.report import schema
 
 LAYOUTS = Path(__file__).parents[2] / "layouts"
 
@@ -48,7 +45,7 @@ def test_sigma_json_follows_its_schema_and_names_units():
                      "--target", "yaw=1", "--json")  # fmt: skip
     assert result.returncode == 0, result.stderr
     data = json.loads(result.stdout)
-    Draft202012Validator(schema("sigma")).validate(data)
+    validator("sigma").validate(data)
     assert data["units"]["roll"] == "rad" and data["units"]["b_gyro_x"] == "rad/s"
     assert len(data["times"]) == len(data["sigma"]["p_z"]) == 101
     assert data["targets"][0]["sigma"] == pytest.approx(np.radians(1.0))

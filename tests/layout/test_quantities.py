@@ -71,17 +71,14 @@ def test_noise_from_a_kalibr_file(tmp_path):
 def test_sensors_explain_shows_what_each_key_became():
     import json
 
-    from observa.report import schema
-    from jsonschema import Draft202012Validator
-
-    from helpers import run_cli
+    from helpers import run_cli, validator
 
     ROOT = Path(__file__).resolve().parents[2]
 
     r = run_cli("sensors", "--explain", str(ROOT / "examples/units/imu.toml"), "--json")
     assert r.returncode == 0
     data = json.loads(r.stdout)
-    Draft202012Validator(schema("sensors")).validate(data)
+    validator("sensors").validate(data)
     acc, gyro, mag, depth = data["layout"]["sensors"]
     # Kalibr's density 1.86e-3 m/s²/√Hz at its 200 Hz: σ = 1.86e-3 · √200 a reading
     assert acc["noise"]["value"] == pytest.approx(1.86e-3 * math.sqrt(200)) and not acc["noise"]["default"]

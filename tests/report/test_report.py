@@ -18,6 +18,8 @@ from observa.cli import main
 from observa.cli.commands import SPECS, schema_names
 from observa.report import schema
 
+from helpers import validator
+
 ROOT = Path(__file__).parents[2]
 LAYOUTS = sorted(p.stem for p in (ROOT / "layouts").glob("*.toml"))
 TYPES = ("accelerometer", "gyroscope", "magnetometer", "depth", "zero_rate")
@@ -45,11 +47,6 @@ def output(*args: str) -> dict:
     code, out, err = run(*args, "--json")
     assert code in (0, 1), err
     return json.loads(out)
-
-
-@lru_cache(maxsize=None)
-def validator(command: str) -> Draft202012Validator:
-    return Draft202012Validator(schema(command))
 
 
 def assert_valid(command: str, data: dict) -> None:

@@ -10,10 +10,7 @@ from pathlib import Path
 
 import numpy as np
 import pytest
-from jsonschema import Draft202012Validator
-
-from helpers import layout, run_cli
-from observa.report import schema
+from helpers import layout, run_cli, validator
 
 #: The tests of the review fixture run with the browser tests on one worker: it is made once.
 #: The others run on any worker (a group is one worker's serial floor of the suite's time).
@@ -24,7 +21,7 @@ DEPTH3_BOX = str(ROOT / "layouts" / "depth3_box.toml")
 
 
 def valid(command: str, data: dict) -> None:
-    errors = [f"{list(e.absolute_path)}: {e.message[:160]}" for e in Draft202012Validator(schema(command)).iter_errors(data)]
+    errors = [f"{list(e.absolute_path)}: {e.message[:160]}" for e in validator(command).iter_errors(data)]
     assert not errors, errors[:5]
 
 

@@ -13,7 +13,7 @@ import pytest
 from observa.analysis.ros import analyze_ros
 from observa.layout.ros import read_ros
 
-from helpers import run_cli
+from helpers import run_cli, validator
 
 CONFIGS = Path(__file__).parent / "configs"
 #: Short runs where σ is looked at; the verdicts are read off the observability matrices alone.
@@ -124,15 +124,11 @@ def test_the_cougars_auv_throws_away_what_two_d_mode_overwrites():
 
 
 def test_the_command_runs_one_node_and_its_json_follows_the_schema():
-    from jsonschema import Draft202012Validator
-
-    from observa.report import schema
-
     path = str(CONFIGS / "rl_dual_ekf_navsat_example.yaml")
     r = run_cli("ros", path, "--node", "ekf_filter_node_map", "--duration", "2", "--json")
     assert r.returncode == 0, r.stderr
     data = json.loads(r.stdout)
-    Draft202012Validator(schema("ros")).validate(data)
+    validator("ros").validate(data)
     (node,) = data["nodes"]
     assert node["variables"]["yaw"]["verdict"] == "with_motion" and node["world_frame"] == "map"
     assert {i["name"]: i["fuses"] for i in node["inputs"]}["odom1"] == ["x", "y"]

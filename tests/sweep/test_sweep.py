@@ -12,7 +12,7 @@ import stat
 
 import pytest
 from sweep_specs import SPEC, write_spec
-from helpers import run_cli
+from helpers import run_cli, validator
 
 from observa.analysis.sweep import SpecError, StoreError, open_store, read_spec, run_sweep
 from observa.analysis.sweep.designs import rows
@@ -283,12 +283,8 @@ def test_the_front_is_drawn(spec_path, tmp_path):
 
 
 def test_the_json_summary_follows_its_schema(spec_path):
-    from jsonschema import Draft202012Validator
-
-    from observa.report import schema
-
     r = run_cli("sweep", str(spec_path), "--json")
     data = json.loads(r.stdout)
-    Draft202012Validator(schema("sweep")).validate(data)
+    validator("sweep").validate(data)
     assert data["output"] is None and data["designs"] == 6 and [f["design"] for f in data["front"]] == [1, 3, 5]
     assert data["meeting"] is None  # no requirement
