@@ -166,6 +166,13 @@ class PhysicalModel:
         return motion_step(x, dt)
 
 
+#: The kinematic states a reading of each :attr:`~observa.sensors.kind.SensorKind.motion`
+#: reads (where its point is, which way it looks: position and attitude); the
+#: complex steps skip the others (the conformance suite's finite differences
+#: hold every kind to its declaration).
+_READ_BY = {m: tuple(KINEMATIC.index(s) for s in ("p_x", "p_y", "p_z", "roll", "pitch", "yaw")) for m in ("point", "pose")}
+
+
 def reading_and_jacobian(sensor, layout: Layout, x: np.ndarray, step: float = 1e-30):
     """A non-linear kind's reading ``h`` and ``dh/dx`` over the 18 kinematic
     states: the kind's own Jacobian, or else complex steps,
@@ -177,8 +184,8 @@ def reading_and_jacobian(sensor, layout: Layout, x: np.ndarray, step: float = 1e
     h = np.asarray(kind.reading(sensor, layout, x), float)
     if kind.jacobian is not None:
         return h, np.asarray(kind.jacobian(sensor, layout, x), float)
-    J = np.empty((len(h), 18))
-    for j in range(18):
+    J = np.zeros((len(h), 18))
+    for j in _READ_BY.get(kind.motion, range(18)):  # a column it does not read is exactly zero
         xc = x.astype(complex)
         xc[j] += 1j * step
         J[:, j] = np.imag(kind.reading(sensor, layout, xc)) / step
