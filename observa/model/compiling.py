@@ -30,18 +30,23 @@ def compile_ahead(todo, what: str, lock_at) -> None:
     """Compile (or load from numba's cache) each ``(dispatcher, types,
     seconds)`` of ``todo``, and when any is not in the cache, say on stderr
     that this installation compiles ``what`` once (about the sum of their
-    ``seconds``), before it does.  Under :func:`compile_lock` on
-    ``lock_at``'s cache directory.  Nothing happens under
-    ``NUMBA_DISABLE_JIT`` (no dispatchers)."""
+    ``seconds``), before it does.  Each under :func:`compile_lock` on
+    ``lock_at``'s cache directory, taken for one at a time: a process that
+    waits for another's long compile (the filter's) gets the lock between
+    two, to load what it needs once that is in the cache.  Nothing happens
+    under ``NUMBA_DISABLE_JIT`` (no dispatchers)."""
     todo = [(d, tuple(_numba_type(t) for t in types), seconds) for d, types, seconds in todo]
     if not all(hasattr(d, "overloads") for d, _, _ in todo):
         return
-    with compile_lock(lock_at):
-        cold = [seconds for d, sig, seconds in todo if sig not in d.overloads and not cached(d, sig)]
-        if cold:
-            print(f"observa: compiling {what} once for this installation (about {max(1, round(sum(cold)))} s)...",
-                  file=sys.stderr, flush=True)  # fmt: skip
-        for d, sig, _ in todo:
+    todo = [(d, sig, seconds) for d, sig, seconds in todo if sig not in d.overloads]
+    said = False
+    for i, (d, sig, _) in enumerate(todo):
+        with compile_lock(lock_at):
+            if not said and not cached(d, sig):  # the rest's figure, once, as the first is compiled
+                cold = sum(s for other, types, s in todo[i:] if not cached(other, types))
+                print(f"observa: compiling {what} once for this installation (about {max(1, round(cold))} s)...",
+                      file=sys.stderr, flush=True)  # fmt: skip
+                said = True
             d.compile(sig)
 
 
