@@ -29,9 +29,9 @@ def timed_condition(path: Path, seconds: float):
 
 def test_the_limit_holds_and_leaves_no_timer_handler_or_process():
     handler = signal.getsignal(signal.SIGALRM)
-    condition, elapsed = timed_condition(SLOW, 1.0)
-    assert condition.status == "gave up" and condition.note == "no exact condition within 1 s"
-    assert 1.0 <= elapsed < 1.0 + MARGIN
+    condition, elapsed = timed_condition(SLOW, 0.3)
+    assert condition.status == "gave up" and condition.note == "no exact condition within 0.3 s"
+    assert 0.3 <= elapsed < 0.3 + MARGIN
     assert signal.getitimer(signal.ITIMER_REAL) == (0.0, 0.0)
     assert signal.getsignal(signal.SIGALRM) is handler
     assert multiprocessing.active_children() == []
@@ -41,14 +41,14 @@ def test_the_limit_holds_from_a_thread_that_is_not_main():
     out = {}
 
     def run():
-        out["slow"] = timed_condition(SLOW, 0.5)
+        out["slow"] = timed_condition(SLOW, 0.2)
         out["found"] = exact_condition(load_layout(LAYOUTS / "depth4_coplanar.toml"), seconds=30)
 
     worker = threading.Thread(target=run)
     worker.start()
     worker.join(60)
     condition, elapsed = out["slow"]
-    assert condition.status == "gave up" and 0.5 <= elapsed < 0.5 + MARGIN
+    assert condition.status == "gave up" and 0.2 <= elapsed < 0.2 + MARGIN
     assert out["found"].status == "found"
     assert out["found"].vanishing == ("det[p_i 1] of depth1, depth2, depth3, depth4: zero when they are coplanar",)
 
