@@ -7,6 +7,7 @@ started side by side."""
 
 from __future__ import annotations
 
+import importlib.util
 import os
 import signal
 import subprocess
@@ -25,8 +26,9 @@ from observa.analysis.sweep import open_store, read_spec, run_sweep
 from observa.cluster import Where, runner
 from observa.model import kernels
 
-pytest.importorskip("distributed")
-pytestmark = pytest.mark.xdist_group("cluster")  # one xdist worker runs the module: its clusters start once
+# one xdist worker runs the module (its clusters start once); dask is imported there only
+pytestmark = [pytest.mark.xdist_group("cluster"),
+              pytest.mark.skipif(importlib.util.find_spec("distributed") is None, reason="no dask.distributed")]
 
 #: 10 depth grades × 2 gyroscope grades × 2 positions: 40 designs, a few ms each
 WIDE = SPEC.replace("values = [0.001, 0.005, 0.02]\ncost = [400, 160, 40]",
