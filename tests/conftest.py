@@ -14,6 +14,14 @@ for _name in ("OPENBLAS_NUM_THREADS", "OMP_NUM_THREADS", "MKL_NUM_THREADS"):
 
 sys.path.insert(0, str(Path(__file__).parent))  # tests/helpers.py from every folder
 
+# Bytecode for the repository's modules even where PYTHONDONTWRITEBYTECODE is set (as on the
+# project's machine): the suite starts some twenty interpreters (the subprocess tests, dask's
+# scheduler and workers), each of which would compile observa from source again, and a second
+# run would rewrite every test module's asserts again (3 s a worker).  numba's cache writes
+# __pycache__ folders there in any case; they are ignored by git.
+sys.dont_write_bytecode = False
+os.environ.pop("PYTHONDONTWRITEBYTECODE", None)
+
 from hypothesis import settings  # noqa: E402
 
 # Derandomized: the same examples every run (a failure reproduces); no
