@@ -303,12 +303,6 @@ def reset_jacobian(d0, d1, d2):
 
 
 @_jit
-def features(x, phi, jac):
-    """The generated feature map into ``phi`` and its Jacobian into ``jac`` (zeroed)."""
-    features_into(x, phi, jac)
-
-
-@_jit
 def motion_step(x, dt, euler):
     """The discrete motion model and its exact Jacobian: see
     :func:`observa.model.physical.motion_step`."""

@@ -44,12 +44,13 @@ FEATURES = (GROUPS["a"] + GROUPS["alpha"] + GROUPS["products"] + GROUPS["R"] + G
 
 def phi_and_jacobian(x: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
     """The emission features of the 18 kinematic states and their Jacobian
-    (the generated, compiled :mod:`observa.model._features`)."""
+    (the generated, compiled :mod:`observa.model._features`), through the
+    measurement kernel every command loads already, with identity rows."""
     from observa.model import kernels
 
-    out, jac = np.empty(len(FEATURES)), np.zeros((len(FEATURES), 18))
-    kernels.features(np.ascontiguousarray(x[:18], float), out, jac)
-    return out, jac
+    kernels.ready("measure")
+    n = len(FEATURES)
+    return kernels.h_and_jacobian(np.ascontiguousarray(x[:18], float), np.eye(n), np.zeros((n, 0)))
 
 
 @dataclass(frozen=True)
