@@ -25,7 +25,7 @@ class UsageError(ObservaError, ValueError):
 #: :class:`~observa.errors.InputError`'s ``about`` (the analyses never speak
 #: in flags; the command line alone knows which option it was).
 FLAG_OF = {"targets": "--target", "kind": "--add", "options": "--with", "step": "--step", "duration": "--duration",
-           "motion": "--motion", "remove": "--remove", "view": "--view", "ref": "--diff"}  # fmt: skip
+           "motion": "--motion", "remove": "--remove", "view": "--view", "ref": "--diff", "plot": "--plot"}  # fmt: skip
 
 
 def flagged(exc, value: str | None = None):
@@ -311,4 +311,5 @@ def write_atomically(path: str, flag: str, write) -> None:
         if temporary is not None and os.path.exists(temporary):
             os.unlink(temporary)
         reason = exc.strerror if isinstance(exc, OSError) and exc.strerror else str(exc).removeprefix(f"{temporary}: ")
-        raise UsageError(f"{flag} {path}: cannot write it ({reason})") from None
+        said = reason.startswith("cannot write it")  # a renderer's own (a figure's format)
+        raise UsageError(f"{flag} {path}: {reason if said else f'cannot write it ({reason})'}") from None

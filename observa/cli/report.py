@@ -81,7 +81,7 @@ def report(layout: str, output: str | None, png: str | None, duration: float, mo
         try:
             pyplot()
         except InputError as exc:
-            raise UsageError(f"--png {str(exc).removeprefix('--plot ')}") from None
+            raise UsageError(f"--png {png}: {exc}") from None
         writable(png, "--png")
     lay = load_checked(layout)
     from observa.analysis.review import ReviewInputError, default_motion, review

@@ -70,7 +70,7 @@ def sigma(layout: str, motion: str, duration: float, rate: float, seed: int, tar
         try:
             plot_sigma(report, plot_path)
         except InputError as exc:
-            raise UsageError(f"--plot {exc}") from None
+            raise flagged(exc, plot_path) from None
         import sys
 
         sys.stderr.write(f"observa: plot written to {plot_path}\n")  # stderr: --json stdout stays JSON

@@ -107,7 +107,7 @@ def suggest(layout: str, add: str | None, with_: tuple, targets: tuple, view: st
         try:
             check_plot(plot_path)
         except InputError as exc:
-            raise UsageError(str(exc)) from None
+            raise flagged(exc, plot_path) from None
     if write_path:
         from observa.layout.editing import edited_text
 
@@ -139,7 +139,7 @@ def suggest(layout: str, add: str | None, with_: tuple, targets: tuple, view: st
         try:
             plot_suggest(result, plot_path)
         except InputError as exc:
-            raise UsageError(str(exc) if str(exc).startswith("--plot") else f"--plot {exc}") from None
+            raise flagged(exc, plot_path) from None
         sys.stderr.write(f"observa: plot written to {plot_path}\n")
     return emit(result, as_json, "suggest", render_suggest, quiet=quiet)
 

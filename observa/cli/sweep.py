@@ -5,7 +5,7 @@ from __future__ import annotations
 import click
 
 from observa.cli.commands import Command
-from observa.cli.options import UsageError, emit, json_option, quiet_option, where_from, where_option
+from observa.cli.options import UsageError, emit, flagged, json_option, quiet_option, where_from, where_option
 from observa.report.sweep import sweep_json
 
 
@@ -38,6 +38,7 @@ def sweep(spec: str, output: str | None, resume: bool, force: bool, workers: int
     import tempfile
 
     from observa.analysis.sweep import open_store, read_spec, run_sweep
+    from observa.errors import InputError
     from observa.render.sweep import SweepBar, plot_front, render_sweep
 
     if resume and not output:
@@ -45,13 +46,12 @@ def sweep(spec: str, output: str | None, resume: bool, force: bool, workers: int
     where = where_from(workers, scheduler, dashboard)
     spec_ = read_spec(spec, force=force)
     if plot_path:
-        from observa.errors import InputError
         from observa.render.suggest import check_plot
 
         try:
             check_plot(plot_path)
         except InputError as exc:
-            raise UsageError(str(exc)) from None
+            raise flagged(exc, plot_path) from None
     scratch = None
     if output is None:  # nothing kept: the rows stream through a folder of our own, removed after
         scratch = tempfile.TemporaryDirectory(prefix="observa-sweep-")
@@ -82,7 +82,10 @@ def sweep(spec: str, output: str | None, resume: bool, force: bool, workers: int
         for note in report.notes:
             show(note)
         if plot_path:
-            plot_front(report, path, plot_path)
+            try:
+                plot_front(report, path, plot_path)
+            except InputError as exc:
+                raise flagged(exc, plot_path) from None
             show(f"plot written to {plot_path}")
     finally:
         if scratch is not None:

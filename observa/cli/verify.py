@@ -12,6 +12,7 @@ from observa.cli.options import (
     UsageError,
     centripetal_option,
     emit,
+    flagged,
     full_physics,
     json_option,
     layout_argument,
@@ -92,7 +93,7 @@ def verify(layout: str, view: str, centripetal: str | None, as_json: bool, quiet
         try:
             plot(report, report.checks, plot_path, units)
         except InputError as exc:
-            raise UsageError(f"--plot {exc}") from None
+            raise flagged(exc, plot_path) from None
         import sys
 
         sys.stderr.write(f"observa: plot written to {plot_path}\n")  # stderr: --json stdout stays JSON
@@ -108,7 +109,7 @@ def _check_plot(path: str) -> None:
     if importlib.util.find_spec("matplotlib") is None:
         from observa.render.terminal import PLOT_HINT
 
-        raise UsageError(f"--plot {PLOT_HINT}")
+        raise UsageError(f"--plot {path}: {PLOT_HINT}")
     folder = Path(path).resolve().parent
     if not folder.is_dir():
         raise UsageError(f"--plot {path}: no folder {folder}")

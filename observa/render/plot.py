@@ -17,7 +17,7 @@ def pyplot():
     except ImportError:
         from observa.render.terminal import PLOT_HINT
 
-        raise InputError(f"--plot {PLOT_HINT}") from None
+        raise InputError(PLOT_HINT, about="plot") from None
     return plt
 
 
@@ -31,7 +31,7 @@ def save(fig, path: str, rect: tuple = (0, 0, 1, 1)) -> None:
     try:
         fig.savefig(path, dpi=90)
     except (OSError, ValueError) as exc:
-        raise InputError(f"{path}: cannot write it ({exc})") from None
+        raise InputError(f"cannot write it ({exc})", about="plot") from None
     finally:
         plt.close(fig)
 

@@ -286,7 +286,7 @@ def check_plot(path: str) -> None:
     plt.close("all")
     suffix = Path(path).suffix.lstrip(".").lower()
     if suffix not in formats:
-        raise InputError(f"--plot {path}: an image format matplotlib writes: {', '.join(sorted(formats))}")
+        raise InputError(f"an image format matplotlib writes: {', '.join(sorted(formats))}", about="plot")
 
 
 def plot_suggest(s, path: str) -> None:

@@ -87,7 +87,7 @@ def test_plot_hint_names_an_install_that_works(monkeypatch):
     monkeypatch.setattr(importlib.util, "find_spec", lambda name, *a: None if name == "matplotlib" else real(name, *a))
     result = run_cli("verify", ROBOSUB, "--plot", "run.png")
     assert (result.returncode, result.stderr) == (2, (
-        "observa: error: --plot needs matplotlib: pip install matplotlib (or, in a clone of observa, "
+        "observa: error: --plot run.png: needs matplotlib: pip install matplotlib (or, in a clone of observa, "
         "pip install '.[plot]')\n"))  # fmt: skip
 
 

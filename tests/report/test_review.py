@@ -152,7 +152,7 @@ def test_a_missing_extra_is_named(tmp_path, monkeypatch):
     assert result.stderr.startswith("observa: error: --format html needs jinja2") and "[report]" in result.stderr
     monkeypatch.setitem(sys.modules, "matplotlib", None)
     result = run_cli("report", DEPTH3_BOX, "--png", str(tmp_path / "p.png"))
-    assert result.returncode == 2 and "--png needs matplotlib" in result.stderr
+    assert result.returncode == 2 and f"--png {tmp_path / 'p.png'}: needs matplotlib" in result.stderr
 
 
 def test_the_picture_and_open(tmp_path, monkeypatch):
