@@ -22,19 +22,15 @@ from __future__ import annotations
 
 from observa.model.symbols import AXES, Sym, group_states
 from observa.sensors.base import add, make_template, matvec
-from observa.sensors.keys import AXES as AXES_KEY, POSITION, Key
+from observa.sensors.keys import AXES as AXES_KEY, POSITION, Key, non_negative
 from observa.sensors.kind import RosInput, SensorKind
 
 
 
-def _non_negative(value) -> str | None:
-    return f"must be at least 0, got {value:g}" if value < 0 else None
-
-
 NOISE_HORIZONTAL = Key("noise_horizontal", "number", "σ of the x and y readings, metres (default: noise, else 1.5)",
-                       check=_non_negative, unit="m")  # fmt: skip
+                       check=non_negative, unit="m")  # fmt: skip
 NOISE_VERTICAL = Key("noise_vertical", "number", "σ of the z reading, metres (default: noise, else 3)",
-                     check=_non_negative, unit="m")  # fmt: skip
+                     check=non_negative, unit="m")  # fmt: skip
 #: A standalone receiver's σ (metres): horizontal, vertical.
 DEFAULT_NOISE = (1.5, 3.0)
 

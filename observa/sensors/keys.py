@@ -87,15 +87,16 @@ AXES = Key("axes", "axes", "the measured axes, a subset of x, y, z")
 BIAS = Key("bias", "boolean", "estimate a constant bias per measured axis")
 
 
-def _non_negative(value) -> str | None:
+def non_negative(value) -> str | None:
+    """A :class:`Key` check: a σ or a drift may be zero, never below."""
     return f"must be at least 0, got {value:g}" if value < 0 else None
 
 
 BIAS_SIGMA = Key("bias_sigma", "number", "turn-on uncertainty of the bias (σ, the reading's unit; with bias = true)",
-                 check=_non_negative, unit="reading")  # fmt: skip
+                 check=non_negative, unit="reading")  # fmt: skip
 BIAS_RANDOM_WALK = Key("bias_random_walk", "number",
                        "drift of the bias, the reading's unit per √s (Kalibr's *_random_walk; with bias = true)",
-                       check=_non_negative, unit="reading", meaning="walk")  # fmt: skip
+                       check=non_negative, unit="reading", meaning="walk")  # fmt: skip
 
 
 

@@ -27,21 +27,17 @@ from functools import lru_cache
 import numpy as np
 
 from observa.model.kinematics import rotation_zyx, rotation_zyx_array, rotation_zyx_rad
-from observa.sensors.keys import ROTATION, Key
+from observa.sensors.keys import ROTATION, Key, non_negative
 from observa.sensors.kind import RosInput, SensorKind
 
 ROWS = ("roll", "pitch", "yaw")
 AXES = Key("axes", "axes", "the angles read, a subset of roll pitch yaw (radians, Z-Y-X, sensor frame in the world)")
 
 
-def _non_negative(value) -> str | None:
-    return f"must be at least 0, got {value:g}" if value < 0 else None
-
-
 RELATIVE = Key("relative", "boolean", "an unknown constant offset on each reading (one state each): changes only",
                stores="bias")  # fmt: skip
 OFFSET_SIGMA = Key("offset_sigma", "number", "σ of that offset at the start, the reading's unit (with relative)",
-                   check=_non_negative, stores="bias_sigma", unit="reading")  # fmt: skip
+                   check=non_negative, stores="bias_sigma", unit="reading")  # fmt: skip
 
 
 def atan2(y, x):

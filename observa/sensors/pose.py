@@ -21,7 +21,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from observa.sensors.keys import POSITION, ROTATION, Key
+from observa.sensors.keys import POSITION, ROTATION, Key, non_negative
 from observa.sensors.kind import RosInput, SensorKind
 from observa.sensors.orientation import OFFSET_SIGMA, RELATIVE, angles, attitude, mount
 
@@ -29,14 +29,10 @@ ROWS = ("x", "y", "z", "roll", "pitch", "yaw")
 AXES = Key("axes", "axes", "the readings kept, a subset of x y z (m, world) roll pitch yaw (rad)")
 
 
-def _non_negative(value) -> str | None:
-    return f"must be at least 0, got {value:g}" if value < 0 else None
-
-
-NOISE_POSITION = Key("noise_position", "number", "σ of x y z, metres (default: noise, else 0.1)", check=_non_negative,
+NOISE_POSITION = Key("noise_position", "number", "σ of x y z, metres (default: noise, else 0.1)", check=non_negative,
                      unit="m")  # fmt: skip
 NOISE_ATTITUDE = Key("noise_attitude", "number", "σ of roll pitch yaw, radians (default: noise, else 0.02)",
-                     check=_non_negative, unit="rad")  # fmt: skip
+                     check=non_negative, unit="rad")  # fmt: skip
 #: A SLAM pose's σ: position (m), attitude (rad).
 DEFAULT_NOISE = (0.1, 0.02)
 

@@ -19,21 +19,17 @@ from __future__ import annotations
 
 from observa.model.symbols import Sym, group_states
 from observa.sensors.base import add, cross, make_template, matvec, transpose
-from observa.sensors.keys import POSITION, ROTATION, Key
+from observa.sensors.keys import POSITION, ROTATION, Key, non_negative
 from observa.sensors.kind import RosInput, SensorKind
 
 ROWS = ("vx", "vy", "vz", "wx", "wy", "wz")
 AXES = Key("axes", "axes", "the readings kept, a subset of vx vy vz (m/s) wx wy wz (rad/s), sensor frame")
 
 
-def _non_negative(value) -> str | None:
-    return f"must be at least 0, got {value:g}" if value < 0 else None
-
-
-NOISE_LINEAR = Key("noise_linear", "number", "σ of vx vy vz, m/s (default: noise, else 0.05)", check=_non_negative,
+NOISE_LINEAR = Key("noise_linear", "number", "σ of vx vy vz, m/s (default: noise, else 0.05)", check=non_negative,
                    unit="m/s")  # fmt: skip
 NOISE_ANGULAR = Key("noise_angular", "number", "σ of wx wy wz, rad/s (default: noise, else 0.02)",
-                    check=_non_negative, unit="rad/s")  # fmt: skip
+                    check=non_negative, unit="rad/s")  # fmt: skip
 #: A wheel odometry's σ: linear (m/s), angular (rad/s).
 DEFAULT_NOISE = (0.05, 0.02)
 
