@@ -33,6 +33,7 @@ from observa.analysis.views.base import View
 from observa.errors import InputError
 from observa.layout import Layout
 from observa.model.physical import ANGLES, PhysicalModel, random_state
+from observa.sensors import REGISTRY
 from observa.vocabulary import CONDITION_SECONDS
 
 #: Operating points tested for a rank drop: name -> states set to zero.
@@ -166,6 +167,11 @@ def view_structure(view, layout: Layout, at: dict | None = None, seed: int = 0,
     """``(report, structure)`` of a physical ``view``: the report and the
     factorization it was read from; ``compare`` adds the emission view's
     verdicts of the states both views have."""
+    key = (view.name, repr(layout), tuple(id(REGISTRY[s.type]) for s in layout.sensors),  # a kind defined anew
+           repr(sorted((at or {}).items())), seed, None if x is None else np.asarray(x, float).tobytes(),
+           ambiguities, compare)  # fmt: skip
+    if key in _SEEN:
+        return _SEEN[key]
     model = PhysicalModel.of(layout)
     at = check_point(at, model.states)
     explicit = x is not None or bool(at)
@@ -173,7 +179,21 @@ def view_structure(view, layout: Layout, at: dict | None = None, seed: int = 0,
         x = random_state(model, seed, at)
     st = structure(view.matrix_at(model, x))
     generic = structure(view.matrix_at(model, random_state(model, seed))).rank if explicit else st.rank
-    return _report(view, layout, model, x, st, generic, seed, ambiguities, compare), st
+    found = _report(view, layout, model, x, st, generic, seed, ambiguities, compare), st
+    for value in (*vars(st).values(), *vars(found[0]).values()):  # shared from now on: never changed in place
+        if isinstance(value, np.ndarray):
+            value.flags.writeable = False
+    if len(_SEEN) >= SEEN_KEPT:
+        del _SEEN[next(iter(_SEEN))]
+    _SEEN[key] = found
+    return found
+
+
+#: The reports made in this process, by everything they are made of (the layout whole, the
+#: point, the seed, the options), at most SEEN_KEPT, oldest dropped first: a review, a check
+#: of many views, or a test suite asks for one layout's view several times.
+_SEEN: dict = {}
+SEEN_KEPT = 64
 
 
 def _report(view, layout, model, x, st, generic: int, seed: int, ambiguities: bool, compare: bool) -> ViewReport:
