@@ -72,7 +72,7 @@ def load() -> str:
 def bench_designs(folder: Path) -> None:
     from observa.analysis.sweep import open_store, read_spec, run_sweep
     from observa.analysis.sweep.designs import design_layout
-    from observa.analysis.views import VIEWS
+    from observa.analysis.views import VIEWS, physical
     from observa.cluster import Where, runner
     from observa.model import kernels
 
@@ -83,6 +83,7 @@ def bench_designs(folder: Path) -> None:
     layouts = [design_layout(spec, d) for d in range(spec.designs)]
     VIEWS["local"].analyze(layouts[0], sigma=True, condition_seconds=0, compare=False)  # warm
     print(f"512 designs ({load()})")
+    physical.forget()
     start = time.perf_counter()
     for lay in layouts:
         VIEWS["local"].analyze(lay, sigma=True, condition_seconds=0, compare=False)
@@ -92,6 +93,7 @@ def bench_designs(folder: Path) -> None:
     def sweep(where, name):
         out = folder / f"{name}.csv"
         out.unlink(missing_ok=True)
+        physical.forget()  # the bare loop's reports kept would make this process's sweep look cheaper
         t = time.perf_counter()
         run_sweep(spec, open_store(str(out), spec, resume=False), where)
         return time.perf_counter() - t

@@ -45,8 +45,11 @@ def baseline_view():
 
 
 def best(fn, repeats: int) -> float:
+    from observa.analysis.views import physical
+
     times = []
     for _ in range(repeats):
+        physical.forget()  # each repeat as a new process makes it: no report kept from the last
         t = time.perf_counter()
         fn()
         times.append(time.perf_counter() - t)

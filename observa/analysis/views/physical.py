@@ -196,6 +196,12 @@ _SEEN: dict = {}
 SEEN_KEPT = 64
 
 
+def forget() -> None:
+    """Drop the reports kept: what follows is made afresh, as in a new process
+    (a benchmark's repeats)."""
+    _SEEN.clear()
+
+
 def _report(view, layout, model, x, st, generic: int, seed: int, ambiguities: bool, compare: bool) -> ViewReport:
     states = model.states
     observable, unseen, groups, directions = verdicts(states, st)
