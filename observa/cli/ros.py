@@ -53,13 +53,21 @@ def ros() -> None:
     """
 
 
+_urdf_option = click.option("--urdf", "urdf", default=None, metavar="F", help="The robot's URDF or xacro: each "
+                            "topic's frame from it (the noise file's link, or a link named after the topic).")
+
+
+def _noise_option(without: str):
+    """``--noise``, saying what becomes of a topic it does not give (``without``)."""
+    return click.option("--noise", "noise_path", default=None, metavar="F", help="A TOML of topic -> σ (and link) for "
+                        f"what the messages carry; without it {without}.")  # fmt: skip
+
+
 @ros.command(DEFAULT, cls=_Analysis, hidden=True)
 @click.argument("file", type=click.Path(dir_okay=True, path_type=str))
 @click.option("--node", default=None, help="The one filter node to analyse (by default every one in FILE).")
-@click.option("--urdf", "urdf", default=None, metavar="F", help="The robot's URDF or xacro: each topic's frame from "
-              "it (the noise file's link, or a link named after the topic).")
-@click.option("--noise", "noise_path", default=None, metavar="F", help="A TOML of topic -> σ (and link) for what "
-              "the messages carry; without it each kind's default is assumed, and said.")
+@_urdf_option
+@_noise_option("each kind's default is assumed, and said")
 @click.option("--duration", type=click.FloatRange(min=0, min_open=True), default=60.0, show_default=True,
               help="Seconds of simulated motion the σ are taken after.")
 @click.option("--seed", type=int, default=0, show_default=True, help="Seed of the motion and operating point.")
@@ -86,10 +94,8 @@ def analyze(file: str, node: str | None, urdf: str | None, noise_path: str | Non
 @ros.command("import")
 @click.argument("file", type=click.Path(dir_okay=True, path_type=str))
 @click.option("--node", default=None, help="The filter node to write (needed when FILE has several).")
-@click.option("--urdf", "urdf", default=None, metavar="F", help="The robot's URDF or xacro: each topic's frame from "
-              "it (the noise file's link, or a link named after the topic).")
-@click.option("--noise", "noise_path", default=None, metavar="F", help="A TOML of topic -> σ (and link) for what "
-              "the messages carry; without it each kind's default, said in a comment.")
+@_urdf_option
+@_noise_option("each kind's default, said in a comment")
 @click.option("-o", "--output", default=None, metavar="LAYOUT.toml", help="Write the layout there (default: stdout).")
 def import_(file: str, node: str | None, urdf: str | None, noise_path: str | None, output: str | None) -> int:
     """Write a filter node of FILE as an observa layout, each table with a

@@ -167,7 +167,7 @@ def view_structure(view, layout: Layout, at: dict | None = None, seed: int = 0,
     """``(report, structure)`` of a physical ``view``: the report and the
     factorization it was read from; ``compare`` adds the emission view's
     verdicts of the states both views have."""
-    key = (view.name, repr(layout), tuple(id(REGISTRY[s.type]) for s in layout.sensors),  # a kind defined anew
+    key = (view.name, repr(layout), tuple(id(REGISTRY.get(s.type)) for s in layout.sensors),  # a kind defined anew
            repr(sorted((at or {}).items())), seed, None if x is None else np.asarray(x, float).tobytes(),
            ambiguities, compare)  # fmt: skip
     if key in _SEEN:
@@ -184,7 +184,7 @@ def view_structure(view, layout: Layout, at: dict | None = None, seed: int = 0,
         if isinstance(value, np.ndarray):
             value.flags.writeable = False
     if len(_SEEN) >= SEEN_KEPT:
-        del _SEEN[next(iter(_SEEN))]
+        _SEEN.pop(next(iter(_SEEN), None), None)  # two threads may drop the same one
     _SEEN[key] = found
     return found
 
