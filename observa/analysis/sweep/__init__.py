@@ -144,9 +144,12 @@ def run_sweep(spec: SweepSpec, store: Store, where, progress=None, show=None) ->
         store.start()
         if progress:
             progress(store.count, spec.designs)
-        # the first designs in this process: the kernels load, and the second one's time sizes the chunks
-        each = 0.0
-        for _ in range(min(2, todo)):
+        # Where the workers are asked for, the chunks are sized by table and every design goes to
+        # them.  Left to choose, the first designs run in this process: the kernels load, and the
+        # second one's time sizes the chunks (computing them here would hold the workers up by this
+        # process's own kernel load, 0.6 s, a third of a 512-design sweep on two workers).
+        each = estimate(spec)
+        for _ in range(min(2, todo) if run is None else 0):
             first = runs[0][0]
             t = time.perf_counter()
             done_here += store.append(first, _compute(spec, (first, first + 1)))
