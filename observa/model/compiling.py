@@ -30,21 +30,19 @@ def compile_ahead(todo, what: str, lock_at) -> None:
     """Compile (or load from numba's cache) each ``(dispatcher, types,
     seconds)`` of ``todo``, and when any is not in the cache, say on stderr
     that this installation compiles ``what`` once (about the sum of their
-    ``seconds``), before it does.  Each compile under :func:`compile_lock`
-    on ``lock_at``'s cache directory, taken for one at a time; what the
-    cache holds already is loaded without it (a load reads only its own
-    entry), so a process that needs the physical model's kernel does not
-    wait out another's compile of the filter.  Nothing happens under
-    ``NUMBA_DISABLE_JIT`` (no dispatchers)."""
+    ``seconds``), before it does.  Each under :func:`compile_lock` on
+    ``lock_at``'s cache directory, taken for one kernel at a time: a process
+    that waits for another's long compile (the filter's) gets the lock
+    between two, to load what it needs once that is in the cache.  (Loads
+    stay under the lock: a load that misses, the entry dropped meanwhile,
+    compiles and saves, which is what the lock is for.)  Nothing happens
+    under ``NUMBA_DISABLE_JIT`` (no dispatchers)."""
     todo = [(d, tuple(_numba_type(t) for t in types), seconds) for d, types, seconds in todo]
     if not all(hasattr(d, "overloads") for d, _, _ in todo):
         return
     todo = [(d, sig, seconds) for d, sig, seconds in todo if sig not in d.overloads]
     said = False
     for i, (d, sig, _) in enumerate(todo):
-        if cached(d, sig, unknown=False):  # a load reads only its own entry: no wait for another's compile
-            d.compile(sig)
-            continue
         with compile_lock(lock_at):
             if not said and not cached(d, sig):  # the rest's figure, once, as the first is compiled
                 cold = sum(s for other, types, s in todo[i:] if not cached(other, types))
@@ -89,15 +87,15 @@ def _numba_type(name: str):
     return getattr(types, name)
 
 
-def cached(dispatcher, sig, unknown: bool = True) -> bool:
+def cached(dispatcher, sig) -> bool:
     """Whether numba's cache holds ``dispatcher`` compiled for ``sig`` (its
-    index file lists the signature for this source and machine); ``unknown``
-    when it cannot tell (True: then nothing is said)."""
+    index file lists the signature for this source and machine).  True when
+    it cannot tell: then nothing is said."""
     try:
         cache = dispatcher._cache
         return cache._index_key(sig, dispatcher.targetctx.codegen()) in cache._cache_file._load_index()
     except Exception:  # noqa: BLE001 - numba's private cache API changed, or no cache
-        return unknown
+        return True
 
 
 def forget_stale(dispatcher, module: str, sources) -> None:

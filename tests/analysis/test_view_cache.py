@@ -1,10 +1,11 @@
 """A physical view's report is made once per process for what it is made
-of: asked again it is the same object; any difference (the layout, a kind
-defined anew, the point, the seed) makes it again; what is kept cannot be
-changed in place."""
+of: asked again it is not made again; any difference (the layout, a kind
+defined anew, the point, the seed) makes it again; each caller is handed
+its own copy, so what one changes the next is not given."""
 
 from __future__ import annotations
 
+import gc
 from dataclasses import replace
 from pathlib import Path
 
@@ -21,7 +22,7 @@ LAYOUTS = Path(__file__).parents[2] / "layouts"
 
 @pytest.fixture
 def made(monkeypatch):
-    """The reports this test makes (a fresh store), counted by the structures built."""
+    """The matrices factorized while the test runs (a fresh store of reports)."""
     monkeypatch.setattr(physical, "_SEEN", {})
     built = []
     real = physical.structure
@@ -33,26 +34,34 @@ def test_the_same_question_is_answered_once(made):
     lay, local = load_layout(LAYOUTS / "depth4.toml"), VIEWS["local"]
     first, _ = local.analyze(lay)
     once = len(made)
-    assert once > 0 and local.analyze(lay)[0] is first and len(made) == once
-    assert local.analyze(load_layout(LAYOUTS / "depth4.toml"))[0] is first  # read again: the same layout
+    again, _ = local.analyze(load_layout(LAYOUTS / "depth4.toml"))  # read again: the same layout
+    assert once > 0 and len(made) == once
+    assert (again.rank, again.observable, again.tier, again.operating_point) == \
+           (first.rank, first.observable, first.tier, first.operating_point)  # fmt: skip
     moved = replace(lay, sensors=(replace(lay.sensors[0], position=(0.3, 0.0, 0.0)), *lay.sensors[1:]))
     for other in (dict(layout=moved), dict(layout=lay, seed=1), dict(layout=lay, at={"roll": 10.0})):
+        before = len(made)
         report, _ = local.analyze(other.pop("layout"), **other)
-        assert report is not first and report.states == first.states
-    assert VIEWS["dynamic"].analyze(lay)[0].view == "dynamic"
+        assert len(made) > before and report.states == first.states
+
+
+def test_each_caller_gets_its_own_copy(made):
+    lay, dynamic = load_layout(LAYOUTS / "depth4_coplanar.toml"), VIEWS["dynamic"]
+    first, st = dynamic.analyze(lay)
+    first.tier[first.states[0]] = "changed"
+    first.operating_point.clear()
+    st.directions[...] = 0.0
+    again, st_again = dynamic.analyze(lay)
+    assert again.tier[again.states[0]] != "changed" and again.operating_point
+    assert st_again.directions.size and np.abs(st_again.directions).max() > 0
 
 
 def test_a_kind_defined_anew_is_asked_again(made, monkeypatch):
     lay, local = load_layout(LAYOUTS / "depth4.toml"), VIEWS["local"]
-    first, _ = local.analyze(lay)
-    monkeypatch.setitem(REGISTRY, "depth", replace(REGISTRY["depth"]))
-    assert local.analyze(lay)[0] is not first
-
-
-def test_what_is_kept_is_read_only(made):
-    report, st = VIEWS["local"].analyze(load_layout(LAYOUTS / "depth4_coplanar.toml"))
-    arrays = [v for v in (*vars(st).values(), *vars(report).values()) if isinstance(v, np.ndarray) and v.size]
-    assert arrays and st.directions.size
-    for a in arrays:
-        with pytest.raises(ValueError, match="read-only"):
-            a.flat[0] = 1.0
+    local.analyze(lay)
+    before = len(made)
+    for _ in range(20):  # each new kind freed after use: its id may be a freed one's, the entry keeps the old
+        monkeypatch.setitem(REGISTRY, "depth", replace(REGISTRY["depth"]))
+        local.analyze(lay)
+        gc.collect()
+    assert len(made) >= before + 20

@@ -20,6 +20,7 @@ operating points at which the rank drops.
 
 from __future__ import annotations
 
+import copy
 from dataclasses import dataclass, field
 
 import numpy as np
@@ -167,11 +168,12 @@ def view_structure(view, layout: Layout, at: dict | None = None, seed: int = 0,
     """``(report, structure)`` of a physical ``view``: the report and the
     factorization it was read from; ``compare`` adds the emission view's
     verdicts of the states both views have."""
-    key = (view.name, repr(layout), tuple(id(REGISTRY.get(s.type)) for s in layout.sensors),  # a kind defined anew
-           repr(sorted((at or {}).items())), seed, None if x is None else np.asarray(x, float).tobytes(),
-           ambiguities, compare)  # fmt: skip
-    if key in _SEEN:
-        return _SEEN[key]
+    kinds = tuple(REGISTRY.get(s.type) for s in layout.sensors)  # kept with the entry: their ids stay theirs
+    key = (view.name, repr(layout), tuple(map(id, kinds)), repr(sorted((at or {}).items())), seed,
+           None if x is None else np.asarray(x, float).tobytes(), ambiguities, compare)  # fmt: skip
+    kept = _SEEN.get(key)
+    if kept is not None:
+        return copy.deepcopy(kept[1])  # each caller its own: what one changes, the next is not given
     model = PhysicalModel.of(layout)
     at = check_point(at, model.states)
     explicit = x is not None or bool(at)
@@ -180,18 +182,19 @@ def view_structure(view, layout: Layout, at: dict | None = None, seed: int = 0,
     st = structure(view.matrix_at(model, x))
     generic = structure(view.matrix_at(model, random_state(model, seed))).rank if explicit else st.rank
     found = _report(view, layout, model, x, st, generic, seed, ambiguities, compare), st
-    for value in (*vars(st).values(), *vars(found[0]).values()):  # shared from now on: never changed in place
-        if isinstance(value, np.ndarray):
-            value.flags.writeable = False
-    if len(_SEEN) >= SEEN_KEPT:
-        _SEEN.pop(next(iter(_SEEN), None), None)  # two threads may drop the same one
-    _SEEN[key] = found
+    while len(_SEEN) >= SEEN_KEPT:
+        try:
+            _SEEN.pop(next(iter(_SEEN)), None)
+        except (StopIteration, RuntimeError):  # another thread emptied or changed it meanwhile
+            break
+    _SEEN[key] = (kinds, copy.deepcopy(found))
     return found
 
 
-#: The reports made in this process, by everything they are made of (the layout whole, the
-#: point, the seed, the options), at most SEEN_KEPT, oldest dropped first: a review, a check
-#: of many views, or a test suite asks for one layout's view several times.
+#: The reports made in this process, by everything they are made of (the layout whole, its
+#: kinds, the point, the seed, the options), at most SEEN_KEPT, oldest dropped first: a review,
+#: a check of many views, or a test suite asks for one layout's view several times.  Each is
+#: handed out as a copy (0.15 ms), never itself.
 _SEEN: dict = {}
 SEEN_KEPT = 64
 
