@@ -213,12 +213,12 @@ def run_filter(times, readings, r, truth, x0, P0, He, Hb, q, q_bias, gm, frame, 
 #: 2-core machine after the entries before it (callees compile with their
 #: first caller): the compiled loop, and the steps of a filter stepped from
 #: Python (a kind that gives h(x) itself; the invariant EKF).
-_ROOTS = ((predict_root, (A2, A2, "float64", A1, A1, A2, A1), 2.0), (update_root, (A1, A2, A1, A1, A2), 0.6),
-          (turn_root, (A2, A1), 0.5), (upper_root, (A2,), 0.5),
-          (kernels.error_motion_step, (A1, A1, "float64"), 1.0))  # fmt: skip
+_ROOTS = ((predict_root, (A2, A2, "float64", A1, A1, A2, A1), 1.5), (update_root, (A1, A2, A1, A1, A2), 0.5),
+          (turn_root, (A2, A1), 0.4), (upper_root, (A2,), 0.4),
+          (kernels.error_motion_step, (A1, A1, "float64"), 0.8))  # fmt: skip
 _GROUPS = {
-    "filter": ((run_filter, (A1, A2, A1, A2, A1, A2, A2, A2, A1, A1, A2, "boolean", "boolean", "boolean"), 11.0),),
-    "stepped": _ROOTS + ((kernels.error_ideal_transition, (A1, A1, "float64"), 0.6),),
+    "filter": ((run_filter, (A1, A2, A1, A2, A1, A2, A2, A2, A1, A1, A2, "boolean", "boolean", "boolean"), 7.5),),
+    "stepped": _ROOTS + ((kernels.error_ideal_transition, (A1, A1, "float64"), 0.5),),
     "invariant": _ROOTS,
 }  # fmt: skip
 #: The physical model's groups (:data:`observa.model.kernels.GROUPS`) a filter calls from Python too.

@@ -368,8 +368,8 @@ def error_h_and_jacobian(x, R9, He, Hb):
 #: motion, the filter's compiled loop calls neither (its steps in
 #: :mod:`observa.filter.loop`).
 GROUPS = {
-    "measure": ((h_and_jacobian, (A1, A2, A2), 2.7),),
-    "motion": ((motion_step, (A1, "float64", "boolean"), 2.0),),
+    "measure": ((h_and_jacobian, (A1, A2, A2), 2.0),),
+    "motion": ((motion_step, (A1, "float64", "boolean"), 1.3),),
 }
 _ready: set = set()
 

@@ -436,7 +436,7 @@ def test_a_cold_cache_says_once_that_it_compiles(tmp_path):
     cold = observa(*args)
     assert cold.returncode == 0, cold.stderr
     notices = [line for line in cold.stderr.splitlines() if "compiling" in line]
-    assert notices == ["observa: compiling the physical model once for this installation (about 3 s)..."], cold.stderr
+    assert notices == ["observa: compiling the physical model once for this installation (about 2 s)..."], cold.stderr
     assert json.loads(cold.stdout)["view"] == "dynamic"
     warm = observa(*args)
     assert warm.returncode == 0 and "compiling" not in warm.stderr and json.loads(warm.stdout) == json.loads(cold.stdout)
