@@ -277,6 +277,21 @@ def command_text(ctx: click.Context) -> str:
     return shlex.join([*ctx.command_path.split(), *words])
 
 
+def plot_checked(path: str | None) -> None:
+    """``--plot PATH`` before any work: matplotlib, a format it writes, a
+    folder to put it in (:func:`observa.render.plot.check_plot`), said with
+    the option and the path as typed."""
+    if not path:
+        return
+    from observa.errors import InputError
+    from observa.render.plot import check_plot
+
+    try:
+        check_plot(path)
+    except InputError as exc:
+        raise flagged(exc, path) from None
+
+
 def writable(path: str, flag: str) -> None:
     """Before any analysis: ``path`` is a file that can be made (its folder
     exists, it is not a folder itself)."""

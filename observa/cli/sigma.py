@@ -7,7 +7,8 @@ import click
 from observa.cli.commands import Command
 from observa.report import sigma_json
 
-from observa.cli.options import MOTIONS, UsageError, emit, flagged, json_option, layout_argument, load_checked
+from observa.cli.options import (MOTIONS, UsageError, emit, flagged, json_option, layout_argument, load_checked,
+                                 plot_checked)
 
 
 def parse_targets(pairs: tuple) -> dict:
@@ -58,6 +59,7 @@ def sigma(layout: str, motion: str, duration: float, rate: float, seed: int, tar
     from observa.render.sigma import render_sigma
 
     lay = load_checked(layout)
+    plot_checked(plot_path)  # before the run
     rate = rate or lay.rate
     try:
         report = bound_over_time(lay, motion, duration, rate, seed, parse_targets(targets))

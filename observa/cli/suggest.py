@@ -17,6 +17,7 @@ from observa.cli.options import (
     layout_argument,
     load_checked,
     parse_with,
+    plot_checked,
     quiet_option,
 )
 
@@ -101,13 +102,7 @@ def suggest(layout: str, add: str | None, with_: tuple, targets: tuple, view: st
     lay = load_checked(layout, view or "local", VIEWS)
     if view is None:  # [requirements] whole: its view, as observa check judges the layout
         view = lay.requirements.view if lay.requirements is not None else "local"
-    if plot_path:  # before the search: a missing matplotlib or format is said at once
-        from observa.render.suggest import check_plot
-
-        try:
-            check_plot(plot_path)
-        except InputError as exc:
-            raise flagged(exc, plot_path) from None
+    plot_checked(plot_path)  # before the search: a missing matplotlib, format or folder is said at once
     if write_path:
         from observa.layout.editing import edited_text
 

@@ -5,7 +5,7 @@ from __future__ import annotations
 import click
 
 from observa.cli.commands import Command
-from observa.cli.options import UsageError, emit, flagged, json_option, quiet_option, where_from, where_option
+from observa.cli.options import UsageError, emit, flagged, json_option, plot_checked, quiet_option, where_from, where_option
 from observa.report.sweep import sweep_json
 
 
@@ -45,13 +45,7 @@ def sweep(spec: str, output: str | None, resume: bool, force: bool, workers: int
         raise UsageError("--resume: give the -o of the interrupted sweep")
     where = where_from(workers, scheduler, dashboard)
     spec_ = read_spec(spec, force=force)
-    if plot_path:
-        from observa.render.suggest import check_plot
-
-        try:
-            check_plot(plot_path)
-        except InputError as exc:
-            raise flagged(exc, plot_path) from None
+    plot_checked(plot_path)
     scratch = None
     if output is None:  # nothing kept: the rows stream through a folder of our own, removed after
         scratch = tempfile.TemporaryDirectory(prefix="observa-sweep-")

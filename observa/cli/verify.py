@@ -17,6 +17,7 @@ from observa.cli.options import (
     json_option,
     layout_argument,
     load_checked,
+    plot_checked,
     quiet_option,
     view_named,
     where_from,
@@ -69,8 +70,7 @@ def verify(layout: str, view: str, centripetal: str | None, as_json: bool, quiet
     if runs is not None:
         return _monte_carlo(lay, motion, duration, rate or lay.rate, seed, runs, where_from(workers, scheduler, dashboard),
                             plot_path, as_json, quiet)  # fmt: skip
-    if plot_path:
-        _check_plot(plot_path)
+    plot_checked(plot_path)
     import math
 
     from observa.errors import ResourceError
@@ -99,20 +99,6 @@ def verify(layout: str, view: str, centripetal: str | None, as_json: bool, quiet
         sys.stderr.write(f"observa: plot written to {plot_path}\n")  # stderr: --json stdout stays JSON
     emit(report, as_json, "verify", render_verify, context={"units": units}, quiet=quiet, verbose=verbose)
     return 0 if report.passed else 1
-
-
-def _check_plot(path: str) -> None:
-    """Before a minute of simulation: can ``--plot`` draw, and is there a folder to put it in?"""
-    import importlib.util
-    from pathlib import Path
-
-    if importlib.util.find_spec("matplotlib") is None:
-        from observa.render.terminal import PLOT_HINT
-
-        raise UsageError(f"--plot {path}: {PLOT_HINT}")
-    folder = Path(path).resolve().parent
-    if not folder.is_dir():
-        raise UsageError(f"--plot {path}: no folder {folder}")
 
 
 def _monte_carlo(lay, motion, duration, rate, seed, runs, where, plot_path, as_json, quiet) -> int:

@@ -21,6 +21,22 @@ def pyplot():
     return plt
 
 
+def check_plot(path: str) -> None:
+    """Before any work: matplotlib is there, writes ``path``'s format, and
+    ``path``'s folder exists (an input error about ``plot`` otherwise)."""
+    from pathlib import Path
+
+    plt = pyplot()
+    formats = plt.figure().canvas.get_supported_filetypes()
+    plt.close("all")
+    suffix = Path(path).suffix.lstrip(".").lower()
+    if suffix not in formats:
+        raise InputError(f"an image format matplotlib writes: {', '.join(sorted(formats))}", about="plot")
+    folder = Path(path).resolve().parent
+    if not folder.is_dir():
+        raise InputError(f"no folder {folder}", about="plot")
+
+
 def save(fig, path: str, rect: tuple = (0, 0, 1, 1)) -> None:
     """Write ``fig`` to ``path`` and close it; an unwritable path or an
     unknown image format is an input error naming the file.  ``rect``: the

@@ -273,20 +273,6 @@ def progress_for(stream, after: float | None = None):
     return SearchBar(Console(file=stream, highlight=False), after)
 
 
-def check_plot(path: str) -> None:
-    """Before a search: matplotlib is there and writes ``path``'s format (an
-    input error otherwise)."""
-    from pathlib import Path
-
-    from observa.errors import InputError
-    from observa.render.plot import pyplot
-
-    plt = pyplot()
-    formats = plt.figure().canvas.get_supported_filetypes()
-    plt.close("all")
-    suffix = Path(path).suffix.lstrip(".").lower()
-    if suffix not in formats:
-        raise InputError(f"an image format matplotlib writes: {', '.join(sorted(formats))}", about="plot")
 
 
 def plot_suggest(s, path: str) -> None:

@@ -81,10 +81,9 @@ def test_symbolic_matrix_too_large(tmp_path):
 
 
 def test_plot_hint_names_an_install_that_works(monkeypatch):
-    import importlib.util
+    import sys
 
-    real = importlib.util.find_spec
-    monkeypatch.setattr(importlib.util, "find_spec", lambda name, *a: None if name == "matplotlib" else real(name, *a))
+    monkeypatch.setitem(sys.modules, "matplotlib", None)  # import matplotlib fails, as without the extra
     result = run_cli("verify", ROBOSUB, "--plot", "run.png")
     assert (result.returncode, result.stderr) == (2, (
         "observa: error: --plot run.png: needs matplotlib: pip install matplotlib (or, in a clone of observa, "
@@ -132,3 +131,20 @@ def test_bundled_layouts_do_not_warn(name):
     from observa.layout import load_layout
 
     assert load_layout(ROOT / "layouts" / name).warnings == ()
+
+
+@pytest.mark.parametrize("command", [("sigma", ROBOSUB, "--duration", "600"), ("verify", ROBOSUB),
+                                     ("suggest", ROBOSUB, "--add", "depth")])  # fmt: skip
+def test_a_plot_that_cannot_be_written_is_refused_before_any_work(command, monkeypatch, tmp_path):
+    import observa.analysis.placement.suggesting as suggesting
+    import observa.filter.bound as bound
+    import observa.filter.verify as verify
+
+    def never(*a, **k):
+        raise AssertionError("the work started")
+
+    for module, name in ((bound, "bound_over_time"), (verify, "verify"), (suggesting, "suggest")):
+        monkeypatch.setattr(module, name, never)
+    missing = tmp_path / "no" / "such.png"
+    result = run_cli(*command, "--plot", str(missing))
+    assert result.returncode == 2 and result.stderr == f"observa: error: --plot {missing}: no folder {missing.parent}\n"
