@@ -80,9 +80,10 @@ def test_symbolic_matrix_too_large(tmp_path):
         "prints at most 250,000 (observa rank handles the layout)\n"))  # fmt: skip
 
 
-def test_plot_hint_names_an_install_that_works(monkeypatch):
+def test_plot_hint_names_an_install_that_works(monkeypatch, tmp_path):
     import sys
 
+    monkeypatch.chdir(tmp_path)  # were the check to miss, the figure would land here, not in the clone
     monkeypatch.setitem(sys.modules, "matplotlib", None)  # import matplotlib fails, as without the extra
     result = run_cli("verify", ROBOSUB, "--plot", "run.png")
     assert (result.returncode, result.stderr) == (2, (
