@@ -31,6 +31,7 @@ import numpy as np
 from observa.model.emission import EmissionModel, build_emission, exact_rational
 from observa.model.kinematics import rotation_zyx
 from observa.layout import Layout, symbol_value
+from observa.analysis.kept import Kept
 from observa.analysis.linalg import pivot_columns_mod_p, rank_mod_p, structure
 from observa.seeds import SEED
 from observa.sensors import REGISTRY
@@ -180,8 +181,6 @@ def exact_condition(layout: Layout, centripetal: str | None = None, seconds: flo
         found = _within(seconds, _search, layout, centripetal)
         if found is None:
             return Condition("gave up", seconds=seconds, note=f"no exact condition within {seconds:g} s")
-        if len(_FOUND) >= FOUND_KEPT:  # a long-lived process (a sweep's worker) keeps the newest
-            del _FOUND[next(iter(_FOUND))]
         _FOUND[key] = found
     # a condition found before is returned whatever ``seconds`` now (it needs no search);
     # ``seconds`` is then this call's own time
@@ -189,9 +188,8 @@ def exact_condition(layout: Layout, centripetal: str | None = None, seconds: flo
 
 
 #: Conditions found in this process, by what enters the search (not timed-out ones: a
-#: longer limit may find them), at most FOUND_KEPT, oldest dropped first.
-_FOUND: dict = {}
-FOUND_KEPT = 256
+#: longer limit may find them), the newest 256.
+_FOUND = Kept(256)
 
 
 def _prepare(layout: Layout, centripetal: str | None):

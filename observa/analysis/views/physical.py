@@ -27,6 +27,7 @@ import numpy as np
 
 from observa.analysis.jets import ORDER, frequency, generic_inputs, hidden, jet_matrix, modulo_inputs, projector
 from observa.analysis.jets import tier_matrices
+from observa.analysis.kept import Kept
 from observa.analysis.linalg import RTOL, structure
 from observa.analysis.symmetries import hidings
 from observa.analysis.verdicts import GroupedVerdicts, levels, verdict_map, verdicts
@@ -182,21 +183,15 @@ def view_structure(view, layout: Layout, at: dict | None = None, seed: int = 0,
     st = structure(view.matrix_at(model, x))
     generic = structure(view.matrix_at(model, random_state(model, seed))).rank if explicit else st.rank
     found = _report(view, layout, model, x, st, generic, seed, ambiguities, compare), st
-    while len(_SEEN) >= SEEN_KEPT:
-        try:
-            _SEEN.pop(next(iter(_SEEN)), None)
-        except (StopIteration, RuntimeError):  # another thread emptied or changed it meanwhile
-            break
     _SEEN[key] = (kinds, copy.deepcopy(found))
     return found
 
 
 #: The reports made in this process, by everything they are made of (the layout whole, its
-#: kinds, the point, the seed, the options), at most SEEN_KEPT, oldest dropped first: a review,
-#: a check of many views, or a test suite asks for one layout's view several times.  Each is
-#: handed out as a copy (0.15 ms), never itself.
-_SEEN: dict = {}
-SEEN_KEPT = 64
+#: kinds, the point, the seed, the options), the newest 64: a review, a check of many views,
+#: or a test suite asks for one layout's view several times.  Each is handed out as a copy
+#: (0.15 ms), never itself.
+_SEEN = Kept(64)
 
 
 def forget() -> None:
