@@ -25,7 +25,8 @@ class UsageError(ObservaError, ValueError):
 #: :class:`~observa.errors.InputError`'s ``about`` (the analyses never speak
 #: in flags; the command line alone knows which option it was).
 FLAG_OF = {"targets": "--target", "kind": "--add", "options": "--with", "step": "--step", "duration": "--duration",
-           "motion": "--motion", "remove": "--remove", "view": "--view", "ref": "--diff", "plot": "--plot"}  # fmt: skip
+           "motion": "--motion", "remove": "--remove", "view": "--view", "ref": "--diff", "plot": "--plot",
+           "node": "--node"}  # fmt: skip
 
 
 def flagged(exc, value: str | None = None):

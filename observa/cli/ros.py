@@ -7,7 +7,7 @@ from __future__ import annotations
 import click
 
 from observa.cli.commands import Command
-from observa.cli.options import UsageError, emit, json_option
+from observa.cli.options import UsageError, emit, flagged, json_option
 from observa.report.ros import ros_json
 
 DEFAULT = "analyze"
@@ -83,11 +83,11 @@ def analyze(file: str, node: str | None, urdf: str | None, noise_path: str | Non
     try:
         report = analyze_ros(config, node, duration, noise, links, seed)
     except InputError as exc:
-        # only --node and --duration carry an input here; a run too large (about="run") is
-        # the node's frequency times --duration: named by the option the user can change
-        flag = {"node": f"--node {node}", "duration": f"--duration {duration:g}",
-                "run": f"--duration {duration:g} at the node's frequency"}.get(exc.about)  # fmt: skip
-        raise UsageError(f"{flag}: {exc}" if flag else str(exc)) from None
+        if exc.about == "run":  # the node's frequency times --duration: named by the option the user can change
+            raise UsageError(f"--duration {duration:g} at the node's frequency: {exc}") from None
+        if exc.about in ("node", "duration"):  # the only inputs that are this command's options
+            raise flagged(exc, node if exc.about == "node" else f"{duration:g}") from None
+        raise UsageError(str(exc)) from None
     return emit(report, as_json, "ros", render_ros)
 
 
