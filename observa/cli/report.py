@@ -75,11 +75,11 @@ def report(layout: str, output: str | None, png: str | None, duration: float, mo
         except InputError as exc:
             raise UsageError(f"observa report -o {exc}") from None
         writable(output, "-o")
-    if png:
-        from observa.render.plot import pyplot
+    if png:  # what --plot is checked for (matplotlib, a format it writes, a folder), and no folder for a file
+        from observa.render.plot import check_plot
 
         try:
-            pyplot()
+            check_plot(png)
         except InputError as exc:
             raise UsageError(f"--png {png}: {exc}") from None
         writable(png, "--png")
