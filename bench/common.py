@@ -54,9 +54,8 @@ def wall_and_cpu(cmd: list, cwd, env, ok: tuple | None = (0,)) -> tuple[float, f
 
 
 def timed(cmd: list[str], cwd, env) -> float:
-    start = time.perf_counter()
-    subprocess.run(cmd, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL, check=True, cwd=cwd, env=env)
-    return time.perf_counter() - start
+    """Wall seconds of one child process that must succeed."""
+    return wall_and_cpu(cmd, cwd, env)[0]
 
 
 def interleaved(a: list[str], b: list[str], n: int, cwd, env) -> tuple[float, float]:

@@ -41,7 +41,6 @@ from __future__ import annotations
 import argparse
 import json
 import os
-import resource
 import statistics
 import subprocess
 import sys
@@ -155,17 +154,11 @@ def run_child(group: str, tree: Path, cap: float) -> dict:
     return json.loads(out.stdout.strip().splitlines()[-1])
 
 
-def cpu_children() -> float:
-    r = resource.getrusage(resource.RUSAGE_CHILDREN)
-    return r.ru_utime + r.ru_stime
-
-
 def timed(cmd, cwd, env) -> dict:
     """Wall seconds (the figure) and the child's CPU seconds (user + system:
     less at the mercy of a loaded machine's scheduler, to tell noise from cause)."""
-    cpu, start = cpu_children(), time.perf_counter()
-    subprocess.run(cmd, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL, check=True, cwd=cwd, env=env)
-    return {"wall": time.perf_counter() - start, "cpu": cpu_children() - cpu}
+    wall, cpu = common.wall_and_cpu(cmd, cwd, env)
+    return {"wall": wall, "cpu": cpu}
 
 
 def rounds(jobs: dict, n: int, warm: bool = True) -> dict:
@@ -319,13 +312,8 @@ def main() -> int:
                 def verify(t, k):
                     cache = Path(tempfile.mkdtemp(dir=tmp)) if cold else caches[k]
                     cmd = [sys.executable, "-m", "observa", "verify", "layouts/robosub.toml", "--quiet"]
-                    cpu, start = cpu_children(), time.perf_counter()
-                    out = subprocess.run(cmd, cwd=t, env=tree_env(t, NUMBA_CACHE_DIR=str(cache)),
-                                         capture_output=True, text=True)  # fmt: skip
-                    took = {"wall": time.perf_counter() - start, "cpu": cpu_children() - cpu}
-                    if out.returncode not in (0, 1):
-                        raise RuntimeError(f"verify in {t}: exit {out.returncode}\n{out.stderr[-2000:]}")
-                    return took
+                    wall, cpu = common.wall_and_cpu(cmd, t, tree_env(t, NUMBA_CACHE_DIR=str(cache)), ok=(0, 1))
+                    return {"wall": wall, "cpu": cpu}
 
                 s = rounds({k: (lambda t=t, k=k: verify(t, k)) for k, t in trees.items()}, n, warm=not cold)
             record[f"verify:{'cold' if cold else 'warm'}"] = s
