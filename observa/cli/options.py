@@ -279,9 +279,9 @@ def command_text(ctx: click.Context) -> str:
 
 
 def plot_checked(path: str | None) -> None:
-    """``--plot PATH`` before any work: matplotlib, a format it writes, a
-    folder to put it in (:func:`observa.render.plot.check_plot`), said with
-    the option and the path as typed."""
+    """``--plot PATH`` before any work: matplotlib and a format it writes
+    (:func:`observa.render.plot.check_plot`), said with the option and the
+    path as typed, and a file that can be made there (:func:`writable`)."""
     if not path:
         return
     from observa.errors import InputError
@@ -291,6 +291,7 @@ def plot_checked(path: str | None) -> None:
         check_plot(path)
     except InputError as exc:
         raise flagged(exc, path) from None
+    writable(path, "--plot")
 
 
 def writable(path: str, flag: str) -> None:

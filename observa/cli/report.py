@@ -75,7 +75,7 @@ def report(layout: str, output: str | None, png: str | None, duration: float, mo
         except InputError as exc:
             raise UsageError(f"observa report -o {exc}") from None
         writable(output, "-o")
-    if png:  # what --plot is checked for (matplotlib, a format it writes, a folder), and no folder for a file
+    if png:  # what --plot is checked for: matplotlib, a format it writes, a file that can be made
         from observa.render.plot import check_plot
 
         try:

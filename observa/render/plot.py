@@ -22,8 +22,8 @@ def pyplot():
 
 
 def check_plot(path: str) -> None:
-    """Before any work: matplotlib is there, writes ``path``'s format, and
-    ``path``'s folder exists (an input error about ``plot`` otherwise)."""
+    """Before any work: matplotlib is there and writes ``path``'s format (an
+    input error about ``plot`` otherwise)."""
     from pathlib import Path
 
     plt = pyplot()
@@ -32,14 +32,12 @@ def check_plot(path: str) -> None:
     suffix = Path(path).suffix.lstrip(".").lower()
     if suffix not in formats:
         raise InputError(f"an image format matplotlib writes: {', '.join(sorted(formats))}", about="plot")
-    folder = Path(path).resolve().parent
-    if not folder.is_dir():
-        raise InputError(f"no folder {folder}", about="plot")
 
 
 def save(fig, path: str, rect: tuple = (0, 0, 1, 1)) -> None:
     """Write ``fig`` to ``path`` and close it; an unwritable path or an
-    unknown image format is an input error naming the file.  ``rect``: the
+    unknown image format is an input error about ``plot`` (the command names
+    the file).  ``rect``: the
     part of the figure the panels fill (a legend below takes the rest)."""
     import matplotlib.pyplot as plt
 
