@@ -22,7 +22,7 @@ import numpy as np
 
 from observa.filter.stochastic import PROCESS, bias_intensities, correlated_errors, prior_sigma, process_model
 from observa.model.kinematics import rotation_zyx_array, rotation_zyx_rad, zyx_angles
-from observa.model.physical import ANGLES, KINEMATIC, PhysicalModel, euler_to_body
+from observa.model.physical import ANGLES, KINEMATIC, PhysicalModel, euler_to_body, wrapped
 
 #: The default intensity of a bias's random walk where only the states are known.
 _BIAS = 2e-8
@@ -137,7 +137,7 @@ def ekf_update(x: np.ndarray, P: np.ndarray, z: np.ndarray, Rn: np.ndarray, mode
     E = _to_error(x)
     Hd = H.copy()
     Hd[:, 9:12] = H[:, 9:12] @ np.linalg.inv(E)
-    dx, Pd, y = _update(np.zeros_like(x), _turn(P, E), z - hx, Rn, Hd)
+    dx, Pd, y = _update(np.zeros_like(x), _turn(P, E), wrapped(z - hx, model.angle_rows), Rn, Hd)
     new = x + dx
     new[9:12] = zyx_angles(_exp(dx[9:12]) @ rotation_zyx_rad(*x[9:12]))
     Pd = _turn(Pd, _left_jacobian(dx[9:12]))  # the reset: dtheta' = Log(Exp(dtheta) Exp(-dx))
@@ -387,6 +387,7 @@ def _run_stepped(model, times, readings, r, truth, x0, P0, q, q_bias, gm, ideal,
             H[rows, nm + np.arange(len(gm))] = 1.0
             y = readings[k] - hx
             y[rows] -= at[g]
+            y = wrapped(y, model.angle_rows)
             y = np.where(np.isfinite(H).all(axis=1), y, np.nan)  # a reading with no Jacobian is none
             H = np.ascontiguousarray(np.nan_to_num(H))
             if ideal:

@@ -107,6 +107,16 @@ class PhysicalModel:
         extra = [sd for s in self.nonlinear for sd in REGISTRY[s.type].noise_of(s)]
         return np.concatenate([self.emission.noise, np.array(extra, dtype=float)])
 
+    @cached_property
+    def angle_rows(self) -> np.ndarray:
+        """1.0 for each reading that is an angle (its kind's ``angles``), else
+        0.0, in :attr:`measurements` order: the rows whose innovations a
+        filter wraps (:func:`wrapped`).  Only a kind that gives ``h(x)``
+        itself reads an angle (no polynomial does), so the compiled loop,
+        which runs layouts without one, has none to wrap."""
+        extra = [float(a in REGISTRY[s.type].angles) for s in self.nonlinear for a in s.axes]
+        return np.ascontiguousarray(np.concatenate([np.zeros(len(self.emission.measurements)), extra]))
+
     @property
     def compiled(self) -> bool:
         """Every reading goes through the compiled feature map (no non-linear kind)."""
@@ -165,6 +175,18 @@ class PhysicalModel:
         See :func:`motion_step`; the biases stay constant.
         """
         return motion_step(x, dt)
+
+
+def wrapped(difference: np.ndarray, angle_rows: np.ndarray) -> np.ndarray:
+    """``difference`` (readings minus predictions) with the angle rows taken
+    into [-pi, pi): yaw read as 179 degrees and predicted as -179 is 2
+    degrees off, not 358.
+
+    >>> wrapped(np.array([0.5, 2 * np.pi - 0.1]), np.array([1.0, 1.0])).round(3).tolist()
+    [0.5, -0.1]
+    """
+    turned = (difference + np.pi) % (2 * np.pi) - np.pi
+    return np.where(angle_rows != 0.0, turned, difference)
 
 
 #: The kinematic states a reading of each :attr:`~observa.sensors.kind.SensorKind.motion`

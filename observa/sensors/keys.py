@@ -100,19 +100,20 @@ BIAS_RANDOM_WALK = Key("bias_random_walk", "number",
 
 
 
-def _positive(value) -> str | None:
+def positive(value) -> str | None:
+    """A :class:`Key` check: a rate, a time or a reach is above zero."""
     return f"must be positive, got {value:g}" if not value > 0 else None
 
 
 #: When a sensor reads, and how its error is correlated: keys every kind
 #: takes (with ``noise`` and ``noise_density``), read before its noise.
 RATE = Key("rate", "number", "how often it reads, Hz (default [model] rate); noise_density is converted at it",
-           limit=(1e4, "Hz"), check=_positive)  # fmt: skip
+           limit=(1e4, "Hz"), check=positive)  # fmt: skip
 AVAILABLE = Key("available", "windows",
                 "when it reads: [[t0, t1], ...] seconds from the start (GNSS while surfaced); default always")
 CORRELATION_TIME = Key("correlation_time", "number",
                        "its error a first-order Gauss-Markov process of this time constant, s (default white)",
-                       check=_positive)  # fmt: skip
+                       check=positive)  # fmt: skip
 TIMING = (RATE, AVAILABLE, CORRELATION_TIME)
 
 #: Sensor attributes with a field of their own on :class:`observa.layout.Sensor`;

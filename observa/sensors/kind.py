@@ -146,6 +146,11 @@ class SensorKind:
         ray meets the floor, a camera's landmarks are in front of it), for
         a kind whose ``h`` is defined beyond them; the ambiguity search
         keeps only states where every reading exists.
+    angles : tuple of str
+        The row labels whose readings are angles in radians (a pose's roll,
+        pitch, yaw): a reading and its prediction on either side of the
+        half turn differ by a small angle, not by 2 pi, so every filter
+        takes their difference wrapped into [-pi, pi).
     noun : tuple of str
         How a sentence names one and several (``("DVL", "DVLs")``); by
         default the name and the name with an ``s``.
@@ -184,6 +189,7 @@ class SensorKind:
     count_note: Callable | None = None
     expand: Callable | None = None
     valid: Callable | None = None
+    angles: tuple = ()
     noun: tuple = ()
     example: dict | None = field(default=None, compare=False, hash=False)
     motion: str = "point"

@@ -14,13 +14,17 @@ in the camera frame, and the camera reads ``u = c_y / c_x``,
 order of the list (the tangents of the bearing, dimensionless; at a focal
 length of f pixels, one pixel is 1/f).
 
-A landmark behind the camera (``c_x < 0``) or beside it (``c_x = 0``) is
-not seen by a real camera; the layout may still place one there at the
-default state (the operating point moves the body anyway), and the model
-then reads the point reflected through the camera centre, ``-c``, which
-has the same ratios, while ``valid`` says there is no reading and the
-simulator gives none (NaN).  Use layouts and motions that keep the landmarks in
-front.  Not polynomial in the emission view's feature states (quotients):
+A camera sees a landmark only inside its field of view, a cone of full
+angle ``field_of_view`` (degrees, default 120: a wide lens) about its +x
+axis; one outside it, behind the camera above all, is not seen.  The
+layout may still place one there at the default state (the operating point
+moves the body anyway), and the model then reads it all the same (behind
+the camera, the point reflected through the camera centre, ``-c``, which
+has the same ratios), while ``valid`` says there is no reading and the
+simulator gives none (NaN): a filter takes the landmark when it comes into
+view.  Without the cone a random mounting turned landmarks 90 degrees off
+axis into tangents of 10^3, readings no lens gives, on which a standard
+EKF ran away.  Not polynomial in the emission view's feature states (quotients):
 the kind gives ``h`` itself and the emission view leaves it out.
 
 Three known points fix the camera's position and attitude locally, but not
@@ -38,6 +42,16 @@ from observa.sensors.kind import SensorKind
 
 LANDMARKS = Key("landmarks", "points", "the known world points it sees, [[x, y, z], ...], metres",
                 required=True, limit=POSITION_LIMIT)  # fmt: skip
+#: A wide lens's: 60 degrees either side of the camera's axis.
+FIELD_OF_VIEW = 120.0
+
+
+def _field(value) -> str | None:
+    return None if 0 < value < 180 else f"must be above 0 and below 180 degrees, got {value:g}"
+
+
+FOV = Key("field_of_view", "number", "the cone it sees, full angle about its +x axis, degrees (default 120)",
+          default=FIELD_OF_VIEW, check=_field)  # fmt: skip
 
 
 def rows_for(options: dict) -> tuple:
@@ -54,24 +68,31 @@ def reading(sensor, layout, x):
     return (c[:, 1:3] / c[:, 0:1]).ravel()
 
 
+def in_view(sensor, c) -> np.ndarray:
+    """Which camera-frame offsets ``c`` (rows) lie inside the field of view."""
+    half = np.radians(sensor.option("field_of_view", FIELD_OF_VIEW)) / 2
+    return c[..., 0] > np.cos(half) * np.linalg.norm(c, axis=-1)
+
+
 def valid(sensor, layout, x) -> bool:
-    """Every landmark is in front of the camera (``c_x > 0``)."""
+    """Every landmark is inside the field of view."""
+    x = np.real(x)
     R = rotation_zyx_array(x[9], x[10], x[11])
     camera = x[0:3] + R @ np.array(sensor.numeric_position(), float)
     c = (np.array(sensor.option("landmarks"), float) - camera) @ R @ rotation_zyx(*sensor.rotation)
-    return bool(np.all(c[:, 0] > 0))
+    return bool(np.all(in_view(sensor, c)))
 
 
 def simulate(sensor, traj):
     """Each landmark's offset from the simulated camera point, into the
     camera frame, divided by its depth along the camera's axis; NaN (no
-    reading, which the filter skips) for a landmark behind the camera or
-    beside it, as a real camera sees none there."""
+    reading, which the filter skips) for a landmark outside the field of
+    view, as a real camera sees none there."""
     camera = traj.point_position(traj.body_point(sensor))
     out = []
     for landmark in sensor.option("landmarks"):
         c = traj.to_sensor(sensor, np.asarray(landmark, float) - camera)
-        depth = np.where(c[:, 0] > 0, c[:, 0], np.nan)
+        depth = np.where(in_view(sensor, c), c[:, 0], np.nan)
         out += [c[:, 1] / depth, c[:, 2] / depth]
     return np.stack(out, axis=1)
 
@@ -87,7 +108,7 @@ KIND = SensorKind(
     anchors=anchors,
     unit="1",
     measures="camera bearings to known world points (normalised image coordinates)",
-    keys=(POSITION, ROTATION, LANDMARKS),
+    keys=(POSITION, ROTATION, LANDMARKS, FOV),
     reading=reading,
     rows=("u", "v"),
     rows_for=rows_for,

@@ -134,6 +134,7 @@ KIND = SensorKind(
     reading=reading,
     jacobian=jacobian,
     rows=ROWS,
+    angles=("roll", "pitch", "yaw"),
     simulate=simulate,
     noise=0.01,
     bias_spread=0.3,

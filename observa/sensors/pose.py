@@ -85,6 +85,7 @@ KIND = SensorKind(
     reading=reading,
     jacobian=jacobian,
     rows=ROWS,
+    angles=("roll", "pitch", "yaw"),
     simulate=simulate,
     noise=DEFAULT_NOISE[0],
     row_noise=row_noise,

@@ -12,10 +12,13 @@ so it meets the floor after
 
     d = -z / c.
 
-A ray that never meets the floor (pointing level or away from it) has no
-reading: there ``h`` still gives ``-z / c`` (negative, or infinite when
-level), which no real sensor reports, and the simulator gives NaN: no
-reading, which the filter skips.  Looking straight down is
+A ray that never meets the floor (pointing level or away from it), or
+meets it beyond ``max_range`` (metres, default 50: an altimeter's reach),
+has no reading: there ``h`` still gives ``-z / c`` (negative, or infinite
+when level), which no real sensor reports, and the simulator gives NaN: no
+reading, which the filter skips.  Without the reach a ray turned near level
+read thousands of metres, changing by thousands a radian, on which a
+standard EKF ran away.  Looking straight down is
 ``rotation = [0, 90, 0]`` in FLU and ``[0, -90, 0]`` in FRD; the default
 (no rotation) looks forward.
 
@@ -29,11 +32,17 @@ from __future__ import annotations
 import numpy as np
 
 from observa.model.kinematics import GRAVITY_SIGN, rotation_zyx, rotation_zyx_array
-from observa.sensors.keys import POSITION, POSITION_LIMIT, ROTATION, Key
+from observa.sensors.keys import POSITION, POSITION_LIMIT, ROTATION, Key, positive
 from observa.sensors.kind import SensorKind
 
 FLOOR = Key("floor", "number", "height of the flat floor in the world, metres (up; default 0)",
             default=0.0, limit=POSITION_LIMIT)  # fmt: skip
+#: An altimeter's reach: the common sonar and laser parts read to 40-50 m.
+MAX_RANGE = 50.0
+
+
+REACH = Key("max_range", "number", "the farthest it reads, metres (default 50)", default=MAX_RANGE,
+            limit=POSITION_LIMIT, check=positive, unit="m")  # fmt: skip
 
 
 def reading(sensor, layout, x):
@@ -47,19 +56,21 @@ def reading(sensor, layout, x):
 
 
 def valid(sensor, layout, x) -> bool:
-    """The ray meets the floor (``d > 0``)."""
-    return bool(np.real(reading(sensor, layout, x))[0] > 0)
+    """The ray meets the floor within its reach (``0 < d <= max_range``)."""
+    d = float(np.real(reading(sensor, layout, x))[0])
+    return 0 < d <= sensor.option("max_range", MAX_RANGE)
 
 
 def simulate(sensor, traj):
     """Height of the simulated point over the floor, over the ray's climb
-    (world up seen in the sensor frame); NaN where the ray misses the floor."""
+    (world up seen in the sensor frame); NaN where the ray misses the floor
+    or meets it beyond its reach."""
     up = GRAVITY_SIGN[traj.frame]
     height = up * traj.point_position(traj.body_point(sensor))[:, 2] - sensor.option("floor", 0.0)
     climb = traj.to_sensor(sensor, np.broadcast_to([0.0, 0.0, float(up)], traj.rate.shape))[:, 0]
     with np.errstate(divide="ignore", invalid="ignore"):
         d = -height / climb
-    return np.where(d > 0, d, np.nan)[:, None]
+    return np.where((d > 0) & (d <= sensor.option("max_range", MAX_RANGE)), d, np.nan)[:, None]
 
 
 KIND = SensorKind(
@@ -67,7 +78,7 @@ KIND = SensorKind(
     motion="pose",
     unit="m",
     measures="distance along its x axis to a flat floor at a known height",
-    keys=(POSITION, ROTATION, FLOOR),
+    keys=(POSITION, ROTATION, FLOOR, REACH),
     reading=reading,
     rows=("",),
     simulate=simulate,

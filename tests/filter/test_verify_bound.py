@@ -103,10 +103,13 @@ def test_a_restart_keeps_what_the_drawn_start_showed():
 
 
 def test_a_standard_ekf_that_runs_away_while_finite_is_diverged():
-    """random:59 trial 7 (a pose source and a landmark camera under excite): the standard
-    EKF's estimate runs to 10^4 of what a filter reading nothing could be off by, its numbers
-    finite; verify calls that diverged, says why, and checks nothing (exit 1), instead of
-    judging states on it."""
+    """random:59 trial 7 (a pose source and a landmark camera under excite), its camera
+    seeing a cone of 179 degrees (it once saw everything in front: tangents of 10^3 as the
+    random mounting turned its landmarks 90 degrees off axis): the standard EKF's estimate
+    runs to hundreds of what a filter reading nothing could be off by, its numbers finite;
+    verify calls that diverged, says why, and checks nothing (exit 1), instead of judging
+    states on it.  With the camera's own 120 degrees, the same run passes."""
+    import dataclasses
     import sys
     from pathlib import Path
 
@@ -116,6 +119,10 @@ def test_a_standard_ekf_that_runs_away_while_finite_is_diverged():
     from verify_sweep import random_layouts
 
     lay, motion, seed = list(random_layouts(59, 8))[7]
-    r = verify(lay, motion, duration=2.0, rate=50.0, seed=seed)
+    assert verify(lay, motion, duration=2.0, rate=50.0, seed=seed).passed
+    wide = tuple(dataclasses.replace(s, options=(*(o for o in s.options if o[0] != "field_of_view"),
+                                                 ("field_of_view", 179.0))) if s.type == "landmark" else s
+                 for s in lay.sensors)  # fmt: skip
+    r = verify(dataclasses.replace(lay, sensors=wide), motion, duration=2.0, rate=50.0, seed=seed)
     assert "standard EKF" in r.diverged and "ran away" in r.reasons["standard EKF"]
     assert not r.passed and r.agreement == 0

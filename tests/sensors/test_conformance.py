@@ -72,7 +72,7 @@ def test_a_reading_where_valid_says_none_fails_the_suite(monkeypatch):
         return np.stack(out, axis=1)
 
     kind = REGISTRY["landmark"]
-    behind = {"sensors": [{"type": "landmark", "name": "cam", "position": [0.2, 0.1, -0.1],
+    behind = {"sensors": [{"type": "landmark", "name": "cam", "position": [0.2, 0.1, -0.1], "field_of_view": 170,
                            "landmarks": [[8.0, 1.0, 0.0], [9.0, -2.0, 1.0], [-7.0, 0.5, -2.0]]}]}  # fmt: skip
     monkeypatch.setitem(REGISTRY, "landmark", dataclasses.replace(kind, example=behind, simulate=reflected))
     conformance._run.cache_clear()

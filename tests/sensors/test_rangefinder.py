@@ -52,9 +52,10 @@ def test_bad_keys_are_layout_errors():
 
 @pytest.mark.parametrize("frame", ["FLU", "FRD"])
 def test_a_ray_that_misses_the_floor_has_no_reading(frame):
-    """Tumbling turns the ray up at times: the simulator has no reading there,
-    the model's formula gives a negative distance, ``valid`` says so; where
-    the ray meets the floor the two agree."""
+    """Tumbling turns the ray up at times, and near level: the simulator has
+    no reading there, the model's formula gives a negative distance or one
+    beyond the 50 m reach, ``valid`` says so; where the ray meets the floor
+    within reach the two agree."""
     lay = layout({"type": "rangefinder", "position": [0.3, -0.2, 0.1], "rotation": [5, DOWN[frame][1], 20],
                   "floor": -10.0, "noise": 0.0}, frame=frame)  # fmt: skip
     rec = record(lay, Motion.named("tumble", 2), 3.0, 20.0, seed=2)
@@ -62,7 +63,8 @@ def test_a_ray_that_misses_the_floor_has_no_reading(frame):
     predicted = np.array([model.h(x) for x in rec.truth])[:, 0]
     missed = np.isnan(rec.readings[:, 0])
     assert 0 < missed.sum() < len(missed)
-    assert (predicted[missed] < 0).all()
+    assert ((predicted[missed] < 0) | (predicted[missed] > 50.0)).all()
+    assert (predicted[missed] > 50.0).any()  # a ray near level: thousands of metres, which no altimeter reads
     assert [REGISTRY["rangefinder"].valid(lay.sensors[0], lay, x) for x in rec.truth] == list(~missed)
     np.testing.assert_allclose(predicted[~missed], rec.readings[~missed, 0], atol=1e-6)
 
