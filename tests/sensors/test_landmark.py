@@ -112,3 +112,25 @@ def test_ambiguities_of_a_camera_in_the_cli(tmp_path):
     out = run_cli("rank", str(path), "--view", "local", "--ambiguities")
     assert out.returncode == 0, out.stderr
     assert "global ambiguity: the same readings with a different p_x, p_y, p_z, attitude" in out.stdout
+
+
+def test_the_camera_sees_only_its_field_of_view():
+    """A landmark 70 degrees off the axis is outside the default 120-degree
+    cone and inside a 150-degree one: no reading and ``valid`` false in the
+    first, a reading in the second; 0 or 180 degrees is refused, naming the key."""
+    from observa.filter.simulate import Path, record
+
+    off = [[1.0, np.tan(np.radians(70.0)), 0.0], [4.0, 0.0, 0.0]]
+    still = Path(lambda t: np.zeros((len(t), 6)))
+    for fov, seen in ((None, False), (150.0, True)):
+        lay = layout({"type": "landmark", "name": "cam", "position": [0, 0, 0], "landmarks": off,
+                      **({"field_of_view": fov} if fov else {})})  # fmt: skip
+        rec = record(lay, still, 0.5, 20.0, seed=1, noisy=False)
+        assert np.isfinite(rec.readings[:, 0:2]).all() == seen and np.isfinite(rec.readings[:, 2:4]).all()
+        assert REGISTRY["landmark"].valid(lay.sensors[0], lay, rec.truth[0][:18]) == seen
+    with pytest.raises(LayoutError) as info:
+        layout({"type": "landmark", "position": [0, 0, 0], "landmarks": POINTS, "field_of_view": 0},
+               {"type": "landmark", "position": [0, 0, 0], "landmarks": POINTS, "field_of_view": 180})  # fmt: skip
+    assert [p.split(": ", 1)[1] for p in info.value.problems] == [
+        "sensors[0].field_of_view: must be above 0 and below 180 degrees, got 0",
+        "sensors[1].field_of_view: must be above 0 and below 180 degrees, got 180"]

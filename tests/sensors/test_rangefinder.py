@@ -78,3 +78,21 @@ def test_three_rays_from_one_point_give_height_and_tilt_not_heading_or_horizonta
     assert {"p_x", "p_y", "yaw"} <= set(r.unseen)  # a flat floor has no features
     one = analyze(layout({"type": "rangefinder", "position": [0, 0, 0], "rotation": [0, 90, 0], "floor": -20}), "local")
     assert one.rank == 1 and one.observable == ()
+
+
+def test_a_floor_beyond_the_reach_has_no_reading():
+    """Looking down from 60 m over the floor: past the default 50 m reach,
+    no reading; with ``max_range = 80``, 60 m.  A reach of 0 is refused."""
+    from observa.filter.simulate import Path, record
+
+    still = Path(lambda t: np.zeros((len(t), 6)))
+    for reach, reads in ((None, False), (80.0, True)):
+        lay = layout({"type": "rangefinder", "position": [0, 0, 0], "rotation": [0, 90, 0], "floor": -60.0,
+                      **({"max_range": reach} if reach else {})})  # fmt: skip
+        rec = record(lay, still, 0.5, 20.0, seed=1, noisy=False)
+        assert np.isfinite(rec.readings).all() == reads
+        assert REGISTRY["rangefinder"].valid(lay.sensors[0], lay, rec.truth[0][:18]) == reads
+        assert PhysicalModel.of(lay).h(rec.truth[0][:18]) == pytest.approx([60.0])  # the formula reads on
+    with pytest.raises(LayoutError) as info:
+        layout({"type": "rangefinder", "position": [0, 0, 0], "max_range": 0})
+    assert info.value.problems == ["test.toml: sensors[0].max_range: must be positive, got 0"]
