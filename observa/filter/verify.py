@@ -69,6 +69,8 @@ RESTART = 10.0
 #: that reads nothing (prior and process noise alone, which bounds any sane error) has
 #: run away: diverged, though its numbers stay finite.
 RUNAWAY = 100.0
+#: The runs whose σ are the prediction: one of them diverged leaves nothing to check.
+BOUND_RUNS = ("bound", "bound, wide prior")
 
 
 def lost_lock(c) -> bool:
@@ -183,6 +185,13 @@ class VerifyReport:
         return bool(self.lost_lock)
 
     @property
+    def checked(self) -> bool:
+        """The bound's runs went through: the prediction stands and each state
+        was judged (a standard EKF that diverged or ran away is evidence of
+        nothing learnt, not the end of the check)."""
+        return not any(name in BOUND_RUNS for name in self.diverged)
+
+    @property
     def agreement(self) -> float:
         return sum(c.agrees for c in self.checks) / len(self.checks)
 
@@ -255,9 +264,13 @@ def verify(layout: Layout, motion: str = "excite", duration: float = 60.0, rate:
                 diverged[name] = float(runs[name].times[-1])
                 reasons[name] = (f"its estimate ran away: {model.states[int(off.argmax())]} {off.max():.2g}x the σ "
                                  "of a filter that reads nothing")  # fmt: skip
-        # a wide prior may throw the standard EKF off its linear regime (its judgement then
-        # reads no learning); any other run that diverged leaves nothing to check
-        fatal = any(name != "standard EKF, wide prior" for name in diverged)
+        # The bound's runs are the prediction: one that diverged leaves nothing to check.  A
+        # standard EKF that diverged or ran away learnt nothing it can show: its σ are no
+        # evidence (a diverged run's are infinite already), so a state the bound learns
+        # disagrees and one it does not agrees.  (A wide prior may throw it off its linear
+        # regime: that run's judgement reads no learning, as before.)
+        fatal = any(name in BOUND_RUNS for name in diverged)
+        void = "standard EKF" in diverged
         checks = []
         for j, s in enumerate(model.states):
             verdict = predicted.verdict(s)
@@ -280,10 +293,10 @@ def verify(layout: Layout, motion: str = "excite", duration: float = 60.0, rate:
             # the standard EKF, linearised at its own estimates, learning it and staying consistent
             # with the bound.  A never state the bound learns is learnt from the motion model (the
             # random walks' intensities make the other motion's inputs unlikely), not from the readings.
-            converged = std.learnt and std.sigma >= judged.sigma / BAND
+            converged = std.learnt and std.sigma >= judged.sigma / BAND and not void
             line = SHRINK * min(judged.prior, judged.uninformed)
             borderline = line / NEAR <= judged.sigma <= line * NEAR  # the bound sits at the line: either is fair
-            attains = judged.sigma / BAND <= std.sigma <= judged.sigma * BAND  # the EKF sits in the bound's band
+            attains = judged.sigma / BAND <= std.sigma <= judged.sigma * BAND and not void  # in the bound's band
             agrees = (converged == judged.learnt or borderline or attains) and not fatal
             checks.append(StateCheck(s, verdict, em, converged, agrees,
                                      float(narrow.errors[0, j]), float(narrow.errors[-1, j]),

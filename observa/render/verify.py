@@ -33,8 +33,8 @@ def render_verify(v, quiet: bool = False, verbose: bool = False, units: dict | N
 
     con = out()
     summary = f"{sum(c.agrees for c in v.checks)} of {len(v.checks)} states: the filter learns what the bound predicts"
-    if v.diverged and not v.agreement:
-        summary = f"0 of {len(v.checks)} states checked: the filter diverged at {min(v.diverged.values()):.2f} s"
+    if not v.checked:
+        summary = f"0 of {len(v.checks)} states checked: the bound diverged at {min(v.diverged.values()):.2f} s"
     if quiet:
         con.print(f"{escape(v.layout)}: {summary}", soft_wrap=True)  # --quiet: one line, for scripts
         return
@@ -48,8 +48,10 @@ def render_verify(v, quiet: bool = False, verbose: bool = False, units: dict | N
     con.print(f"[bold]{summary}[/bold] ({v.agreement:.0%})")
     if v.diverged:
         runs = ", ".join(f"{name} at {t:.2f} s ({v.reasons.get(name, 'not finite')})" for name, t in v.diverged.items())
-        fatal = any(name != "standard EKF, wide prior" for name in v.diverged)
-        con.print(f"{'nothing checked: ' if fatal else ''}a filter run could not go on: {escape(runs)}")
+        con.print(f"{'' if v.checked else 'nothing checked: '}a filter run could not go on: {escape(runs)}")
+        if v.checked and "standard EKF" in v.diverged:
+            con.print("the standard EKF's σ are no evidence after that: a state the bound learns disagrees, one it "
+                      "does not agrees")  # fmt: skip
     if v.restarted:
         again = f"; from there too in {', '.join(v.lost_lock_again)}" if v.lost_lock_again else ""
         con.print(escape(f"the standard EKF lost lock from the drawn start in {', '.join(v.lost_lock)} (far off, sure "

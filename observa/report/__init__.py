@@ -213,6 +213,7 @@ def verify_json(v, units: dict | None = None) -> dict:
         "false_confidence": list(v.false_confidence),
         "diverged": dict(v.diverged),
         "diverged_reasons": dict(v.reasons),
+        "checked": v.checked,
         "restarted": v.restarted,
         "lost_lock": list(v.lost_lock),
         "lost_lock_again": list(v.lost_lock_again),

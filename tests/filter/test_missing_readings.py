@@ -74,3 +74,29 @@ def test_only_the_wide_prior_standard_run_diverging_still_checks(monkeypatch):
     monkeypatch.setattr(verify_module, "run_filter", fourth_breaks)
     v = verify(LAYOUT, motion="excite", duration=8.0, rate=50.0)
     assert list(v.diverged) == ["standard EKF, wide prior"] and v.agreement > 0
+
+
+def test_a_standard_ekf_that_diverged_is_evidence_of_nothing_learnt(monkeypatch):
+    """The bound's runs stand, so every state is judged; the standard EKF's
+    σ, infinite from where it stopped, show nothing learnt: a state the bound
+    learns disagrees, one it does not learn agrees."""
+    real = verify_module.run_filter
+    calls = []
+
+    def third_breaks(*args, **kwargs):
+        run = real(*args, **kwargs)
+        calls.append(run)
+        if len(calls) == 3:  # narrow, wide, standard: the standard EKF from the default prior
+            half = len(run.times) // 2
+            est, sig = run.estimates.copy(), run.sigmas.copy()
+            est[half:], sig[half:] = np.nan, np.inf
+            return replace(run, estimates=est, sigmas=sig, diverged_at=float(run.times[half]),
+                           covariance=np.full_like(run.covariance, np.inf))  # fmt: skip
+        return run
+
+    monkeypatch.setattr(verify_module, "run_filter", third_breaks)
+    v = verify(LAYOUT, motion="excite", duration=8.0, rate=50.0)
+    assert list(v.diverged) == ["standard EKF"] and v.checked and not v.passed
+    learns = {c.state for c in v.checks if c.expected}
+    assert "p_z" in learns and "p_x" not in learns
+    assert {c.state for c in v.checks if not c.agrees} == learns

@@ -107,8 +107,9 @@ def test_a_standard_ekf_that_runs_away_while_finite_is_diverged():
     seeing a cone of 179 degrees (it once saw everything in front: tangents of 10^3 as the
     random mounting turned its landmarks 90 degrees off axis): the standard EKF's estimate
     runs to hundreds of what a filter reading nothing could be off by, its numbers finite;
-    verify calls that diverged, says why, and checks nothing (exit 1), instead of judging
-    states on it.  With the camera's own 120 degrees, the same run passes."""
+    verify calls that diverged, says why, and reads it as learning nothing: every state the
+    bound learns disagrees (exit 1), every other agrees.  With the camera's own 120 degrees,
+    the same run passes."""
     import dataclasses
     import sys
     from pathlib import Path
@@ -125,4 +126,8 @@ def test_a_standard_ekf_that_runs_away_while_finite_is_diverged():
                  for s in lay.sensors)  # fmt: skip
     r = verify(dataclasses.replace(lay, sensors=wide), motion, duration=2.0, rate=50.0, seed=seed)
     assert "standard EKF" in r.diverged and "ran away" in r.reasons["standard EKF"]
-    assert not r.passed and r.agreement == 0
+    # its σ are no evidence: what the bound learns is not attained, what it does not learn was not learnt
+    assert r.checked and not r.passed and not any(c.converged for c in r.checks)
+    learns = {c.state for c in r.checks if c.expected}
+    wrong = {c.state for c in r.checks if not c.agrees}
+    assert wrong and wrong <= learns  # (a state whose bound sits at the learnt line may go either way)
