@@ -32,7 +32,10 @@ linearisation keeps the symmetries of the nonlinear system: see
 :func:`observa.filter.ekf.ideal_transition`);
 a standard EKF, linearised at its own estimates, runs too, and the states it
 grows confident about without being observable are reported as its false
-confidence (the classic EKF inconsistency), not counted as disagreement.
+confidence (the classic EKF inconsistency), not counted as disagreement;
+in a state the bound learns, a standard EKF more confident than the bound
+allows has still learnt it when its estimate is within 3 of the bound's σ
+of the truth (reported as overconfident), and has not when it is farther.
 """
 
 from __future__ import annotations
@@ -61,7 +64,7 @@ BAND = 3.0
 #: may fall on either side of the line without disagreeing.
 NEAR = 1.5
 #: A standard EKF whose final error in a state the bound learns is beyond this
-#: many of its own σ, while it claims more than the bound allows, has lost lock.
+#: many of its own σ has lost lock.
 LOST = 10.0
 #: ... and is run again from a start this many times nearer the truth.
 RESTART = 10.0
@@ -74,9 +77,10 @@ BOUND_RUNS = ("bound", "bound, wide prior")
 
 
 def lost_lock(c) -> bool:
-    """The standard EKF, far more confident than the bound in a state the bound
-    learns, and far off it: it left the start's basin (not an observability fact)."""
-    return bool(c.expected and not c.consistent and abs(c.standard_error) > LOST * c.standard_sigma)
+    """The standard EKF, in a state the bound learns, ends more than ten of its
+    own σ off: sure of an estimate far from the truth, it left the start's
+    basin (not an observability fact)."""
+    return bool(c.expected and abs(c.standard_error) > LOST * c.standard_sigma)
 
 @dataclass(frozen=True)
 class Judged:
@@ -152,6 +156,13 @@ class StateCheck:
     def within_3_sigma(self) -> bool:
         return abs(self.final_error) <= 3 * self.sigma
 
+    @property
+    def overconfident(self) -> bool:
+        """The bound learns it and the standard EKF claims more than the bound
+        allows (σ more than 3× below it) while its estimate is where the bound
+        says one can be: learnt, with a σ that is too small."""
+        return self.expected and self.converged and not self.consistent
+
 
 @dataclass(frozen=True)
 class VerifyReport:
@@ -198,6 +209,12 @@ class VerifyReport:
     @property
     def passed(self) -> bool:
         return all(c.agrees for c in self.checks)
+
+    @property
+    def overconfident(self) -> tuple:
+        """States the bound learns, which the standard EKF learnt too, but with a
+        σ more than 3× below the bound (:attr:`StateCheck.overconfident`)."""
+        return tuple(c.state for c in self.checks if c.overconfident)
 
     @property
     def false_confidence(self) -> tuple:
@@ -293,7 +310,11 @@ def verify(layout: Layout, motion: str = "excite", duration: float = 60.0, rate:
             # the standard EKF, linearised at its own estimates, learning it and staying consistent
             # with the bound.  A never state the bound learns is learnt from the motion model (the
             # random walks' intensities make the other motion's inputs unlikely), not from the readings.
-            converged = std.learnt and std.sigma >= judged.sigma / BAND and not void
+            # More confident than the bound allows, it has still learnt the state when its estimate
+            # is where the bound says one can be (within 3 of the bound's σ of the truth): its σ is
+            # then wrong (reported: `overconfident`), not the verdict.  Far off, it has not.
+            on_target = judged.learnt and abs(standard.errors[-1, j]) <= 3 * narrow.sigmas[-1, j]
+            converged = std.learnt and (std.sigma >= judged.sigma / BAND or on_target) and not void
             line = SHRINK * min(judged.prior, judged.uninformed)
             borderline = line / NEAR <= judged.sigma <= line * NEAR  # the bound sits at the line: either is fair
             attains = judged.sigma / BAND <= std.sigma <= judged.sigma * BAND and not void  # in the bound's band

@@ -92,6 +92,11 @@ def render_verify(v, quiet: bool = False, verbose: bool = False, units: dict | N
             f"[yellow]a standard EKF (linearised at its own estimates) grows confident about "
             f"{escape(' '.join(v.false_confidence))}, which the bound says no estimator learns in this run[/yellow]"
         )
+    if v.overconfident:
+        con.print(
+            f"[yellow]the standard EKF learnt {escape(' '.join(v.overconfident))} as the bound says, but claims a σ "
+            "more than 3× below the bound (its error is within 3 of the bound's σ): its σ there is too small[/yellow]"
+        )
     con.print("The bound assumes the filter's motion model (random-walk a and alpha) along this trajectory; "
               "the tiers: revealed even by constant a and alpha (any), by a generic smooth motion (smooth), "
               "by none (never).")

@@ -211,6 +211,7 @@ def verify_json(v, units: dict | None = None) -> dict:
         "agreement": v.agreement,
         "passed": v.passed,
         "false_confidence": list(v.false_confidence),
+        "overconfident": list(v.overconfident),
         "diverged": dict(v.diverged),
         "diverged_reasons": dict(v.reasons),
         "checked": v.checked,

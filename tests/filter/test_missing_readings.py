@@ -67,7 +67,7 @@ def test_only_the_wide_prior_standard_run_diverging_still_checks(monkeypatch):
     def fourth_breaks(*args, **kwargs):
         run = real(*args, **kwargs)
         calls.append(run)
-        if len(calls) == 4:  # narrow, wide, standard, standard wide: the last one
+        if len(calls) in (4, 6):  # narrow, wide, standard, standard wide (and a restart's pair): the wide ones
             return replace(run, diverged_at=float(run.times[-1]))
         return run
 

@@ -57,8 +57,10 @@ def test_a_standard_ekf_far_off_and_sure_of_a_learnt_state_has_lost_lock():
     from observa.filter.verify import Judged, lost_lock
 
     assert lost_lock(_check())  # 450 of its σ off, its σ 10x below the bound's
-    # far off but within the bound's band: an unlucky run, not a lost lock
-    assert not lost_lock(_check(standard=Judged(0.02, 0.02, 1.0, 1e3), standard_sigma=0.02, standard_error=0.3))
+    # as sure as the bound and 15 of that σ off: lost too (random:61:21's v_x ended 57 of its σ off)
+    assert lost_lock(_check(standard=Judged(0.02, 0.02, 1.0, 1e3), standard_sigma=0.02, standard_error=0.3))
+    # 4 of its σ off: an unlucky run, not a lost lock
+    assert not lost_lock(_check(standard=Judged(0.02, 0.02, 1.0, 1e3), standard_sigma=0.02, standard_error=0.08))
     # sure of itself but near the truth: inconsistent, not lost
     assert not lost_lock(_check(standard_error=0.01))
     # a state the bound does not learn is false confidence, never a restart
