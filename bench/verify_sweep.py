@@ -60,6 +60,17 @@ def closeness(c) -> float:
     return max(learnt / SHRINK, prior / np.sqrt(WIDEN))
 
 
+def why(r) -> str:
+    """What the standard EKF did on a run with a disagreement: ran away,
+    lost lock (from the drawn start, and again from the nearer one)."""
+    said = [f"{name}: {reason}" for name, reason in r.reasons.items() if name == "standard EKF"]
+    if r.lost_lock_again:
+        said.append(f"lost lock again in {' '.join(r.lost_lock_again)}")
+    elif r.restarted:
+        said.append(f"restarted ({' '.join(r.lost_lock)})")
+    return f"  [{'; '.join(said)}]" if said else ""
+
+
 def runs(configs):
     """``(label, layout, motion, seed)``: ``motion:seed`` over the bundled
     layouts, or ``random:seed:count``."""
@@ -91,7 +102,7 @@ def main(configs) -> int:
         total += 1
         print(f"{config:10s} {r.layout[:34]:34s} {'agree' if not wrong else 'DISAGREE'}  "
               f"observable, nearest the line: {show(worst):16s} others, nearest: {show(nearest):16s} "
-              f"{' '.join(wrong)}", flush=True)  # fmt: skip
+              f"{' '.join(wrong)}{why(r) if wrong else ''}", flush=True)  # fmt: skip
     print(f"{failures} of {total} run(s) with a disagreement")
     return 1 if failures else 0
 
