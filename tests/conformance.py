@@ -79,9 +79,9 @@ def check_simulator(kind: str, frame: str) -> None:
     for s in (s for s in model.emission.layout.sensors if not REGISTRY[s.type].linear):
         rows = model.measurements.index(f"{s.name}.{s.axes[0]}" if s.axes[0] else s.name)
         valid = REGISTRY[s.type].valid
-        if valid is not None:  # where the simulator has no reading, valid() says so
-            said = np.array([bool(valid(s, lay, x[:18])) for x in rec.truth])
-            missing = ~read[:, rows : rows + len(s.axes)].all(axis=1)
+        if valid is not None:  # where the simulator has no reading, valid() says so, row by row
+            said = np.array([np.asarray(valid(s, lay, x[:18]), bool)[REGISTRY[s.type].columns(s)] for x in rec.truth])
+            missing = ~read[:, rows : rows + len(s.axes)]
             assert not (said & missing).any(), f"{s.name}: valid() where the simulator has no reading"
             assert not (~said & ~missing).any(), f"{s.name}: the simulator reads where valid() says there is none"
 

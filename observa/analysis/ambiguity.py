@@ -64,7 +64,8 @@ def _readable(layout: Layout, x: np.ndarray) -> bool:
     """Every sensor has a reading at ``x`` (a camera's landmarks in front of
     it, a rangefinder's ray on the floor): a state where one has none is no
     ambiguity, even if the formula agrees."""
-    return all(REGISTRY[s.type].valid is None or REGISTRY[s.type].valid(s, layout, x[:18]) for s in layout.sensors)
+    return all(REGISTRY[s.type].valid is None or bool(np.all(REGISTRY[s.type].valid(s, layout, x[:18])))
+               for s in layout.sensors)  # fmt: skip
 
 
 def _solve(model, x, free, z, weights) -> tuple[np.ndarray, float]:

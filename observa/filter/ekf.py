@@ -389,6 +389,8 @@ def _run_stepped(model, times, readings, r, truth, x0, P0, q, q_bias, gm, ideal,
             y[rows] -= at[g]
             y = wrapped(y, model.angle_rows)
             y = np.where(np.isfinite(H).all(axis=1), y, np.nan)  # a reading with no Jacobian is none
+            if not ideal:  # nor one its own estimate says the sensor does not give (h there is a formula's)
+                y = np.where(model.readable(at[:nm]), y, np.nan)
             H = np.ascontiguousarray(np.nan_to_num(H))
             if ideal:
                 e, S, ok = loop.update_root(e, S, y, r, H)

@@ -117,6 +117,18 @@ class PhysicalModel:
         extra = [float(a in REGISTRY[s.type].angles) for s in self.nonlinear for a in s.axes]
         return np.ascontiguousarray(np.concatenate([np.zeros(len(self.emission.measurements)), extra]))
 
+    def readable(self, x: np.ndarray) -> np.ndarray:
+        """Which readings exist at the physical state ``x`` (its kinds' ``valid``,
+        for the rows of a kind whose formula reads beyond its sensor: a ray
+        past the floor, a landmark out of view), in :attr:`measurements` order."""
+        parts = [np.ones(len(self.emission.measurements), bool)]
+        for s in self.nonlinear:
+            kind = REGISTRY[s.type]
+            rows = kind.columns(s)
+            parts.append(np.ones(len(rows), bool) if kind.valid is None
+                         else np.asarray(kind.valid(s, self.layout, np.asarray(x, float)[:18]), bool)[rows])  # fmt: skip
+        return np.concatenate(parts)
+
     @property
     def compiled(self) -> bool:
         """Every reading goes through the compiled feature map (no non-linear kind)."""

@@ -141,11 +141,14 @@ class SensorKind:
         The world points its reading is tied to, ``[(words, (x, y, z))]``
         (a range's beacon, a camera's landmarks): the pivots of the turns
         that keep its readings.
-    valid : Callable[[Sensor, Layout, ndarray], bool] or None
-        Whether a reading exists at the kinematic states (a rangefinder's
-        ray meets the floor, a camera's landmarks are in front of it), for
-        a kind whose ``h`` is defined beyond them; the ambiguity search
-        keeps only states where every reading exists.
+    valid : Callable[[Sensor, Layout, ndarray], ndarray] or None
+        Which of its readings exist at the kinematic states, one boolean
+        per row of ``reading`` (a rangefinder's ray meets the floor within
+        its reach, a landmark is inside the camera's view), for a kind
+        whose ``h`` is defined beyond them: the ambiguity search keeps only
+        states where every reading exists, and a standard EKF takes no
+        reading its own estimate says does not exist (its ``h`` there is a
+        formula's, not the sensor's).
     angles : tuple of str
         The row labels whose readings are angles in radians (a pose's roll,
         pitch, yaw): a reading and its prediction on either side of the

@@ -74,13 +74,13 @@ def in_view(sensor, c) -> np.ndarray:
     return c[..., 0] > np.cos(half) * np.linalg.norm(c, axis=-1)
 
 
-def valid(sensor, layout, x) -> bool:
-    """Every landmark is inside the field of view."""
+def valid(sensor, layout, x) -> np.ndarray:
+    """Each landmark's two readings exist where it is inside the field of view."""
     x = np.real(x)
     R = rotation_zyx_array(x[9], x[10], x[11])
     camera = x[0:3] + R @ np.array(sensor.numeric_position(), float)
     c = (np.array(sensor.option("landmarks"), float) - camera) @ R @ rotation_zyx(*sensor.rotation)
-    return bool(np.all(in_view(sensor, c)))
+    return np.repeat(in_view(sensor, c), 2)
 
 
 def simulate(sensor, traj):

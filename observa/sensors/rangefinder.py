@@ -55,10 +55,10 @@ def reading(sensor, layout, x):
     return np.array([-height / (up * ray[2])])
 
 
-def valid(sensor, layout, x) -> bool:
+def valid(sensor, layout, x) -> np.ndarray:
     """The ray meets the floor within its reach (``0 < d <= max_range``)."""
     d = float(np.real(reading(sensor, layout, x))[0])
-    return 0 < d <= sensor.option("max_range", MAX_RANGE)
+    return np.array([0 < d <= sensor.option("max_range", MAX_RANGE)])
 
 
 def simulate(sensor, traj):

@@ -104,32 +104,40 @@ def test_a_restart_keeps_what_the_drawn_start_showed():
                         np.zeros((1, 2))).restarted is False  # fmt: skip
 
 
-def test_a_standard_ekf_that_runs_away_while_finite_is_diverged():
-    """random:59 trial 7 (a pose source and a landmark camera under excite), its camera
-    seeing a cone of 179 degrees (it once saw everything in front: tangents of 10^3 as the
-    random mounting turned its landmarks 90 degrees off axis): the standard EKF's estimate
-    runs to hundreds of what a filter reading nothing could be off by, its numbers finite;
-    verify calls that diverged, says why, and reads it as learning nothing: every state the
-    bound learns disagrees (exit 1), every other agrees.  With the camera's own 120 degrees,
-    the same run passes."""
-    import dataclasses
-    import sys
-    from pathlib import Path
+def test_a_standard_ekf_that_runs_away_while_finite_is_diverged(monkeypatch):
+    """A standard EKF whose final error runs to a million of what a filter reading nothing
+    could be off by, its numbers finite (random:59:7, a camera seeing everything in front,
+    did: tangents of 10^3 as its landmarks passed 90 degrees off axis; with a field of view,
+    and no reading its own estimate puts out of view, it no longer does): verify calls that
+    diverged, says why, and reads it as learning nothing: states the bound learns disagree
+    (exit 1), the others agree."""
+    import observa.filter.verify as verify_module
+    from dataclasses import replace
 
-    from observa.filter.verify import verify
+    real = verify_module.run_filter
+    calls = []
 
-    sys.path.insert(0, str(Path(__file__).parents[2] / "bench"))
-    from verify_sweep import random_layouts
+    def third_runs_away(*args, **kwargs):
+        run = real(*args, **kwargs)
+        calls.append(run)
+        if len(calls) in (3, 5):  # narrow, wide, standard (and the restart's): the default prior's
+            errors = run.errors.copy()
+            errors[-1] *= 1e6
+            return replace(run, errors=errors)
+        return run
 
-    lay, motion, seed = list(random_layouts(59, 8))[7]
-    assert verify(lay, motion, duration=2.0, rate=50.0, seed=seed).passed
-    wide = tuple(dataclasses.replace(s, options=(*(o for o in s.options if o[0] != "field_of_view"),
-                                                 ("field_of_view", 179.0))) if s.type == "landmark" else s
-                 for s in lay.sensors)  # fmt: skip
-    r = verify(dataclasses.replace(lay, sensors=wide), motion, duration=2.0, rate=50.0, seed=seed)
+    monkeypatch.setattr(verify_module, "run_filter", third_runs_away)
+    lay = layout({"type": "accelerometer", "position": [0, 0, 0]}, {"type": "gyroscope"},
+                 {"type": "depth", "position": [0, 0, 0]})  # fmt: skip
+    r = verify_module.verify(lay, "excite", duration=4.0, rate=50.0)
     assert "standard EKF" in r.diverged and "ran away" in r.reasons["standard EKF"]
     # its σ are no evidence: what the bound learns is not attained, what it does not learn was not learnt
     assert r.checked and not r.passed and not any(c.converged for c in r.checks)
     learns = {c.state for c in r.checks if c.expected}
     wrong = {c.state for c in r.checks if not c.agrees}
     assert wrong and wrong <= learns  # (a state whose bound sits at the learnt line may go either way)
+    assert "p_x" not in learns and checks_of(r)["p_x"].agrees
+
+
+def checks_of(r) -> dict:
+    return {c.state: c for c in r.checks}

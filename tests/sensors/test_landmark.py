@@ -58,8 +58,8 @@ def test_a_landmark_behind_the_camera_is_allowed_and_read_as_its_reflection():
     x = state()
     assert PhysicalModel.of(lay).h(x) == pytest.approx([-0.25, 0.2])
     assert PhysicalModel.of(reflected).h(x) == pytest.approx([-0.25, 0.2])
-    assert not REGISTRY["landmark"].valid(lay.sensors[0], lay, x)
-    assert REGISTRY["landmark"].valid(lay.sensors[0], lay, state(yaw=180))
+    assert not REGISTRY["landmark"].valid(lay.sensors[0], lay, x).any()
+    assert REGISTRY["landmark"].valid(lay.sensors[0], lay, state(yaw=180)).all()
 
 
 def test_the_simulator_reads_no_landmark_behind_the_camera():
@@ -73,7 +73,7 @@ def test_the_simulator_reads_no_landmark_behind_the_camera():
     rec = record(lay, Path(lambda t: np.zeros((len(t), 6))), 1.0, 20.0, seed=1, noisy=False)
     assert np.isnan(rec.readings[:, 2:4]).all()
     assert rec.readings[:, 0:2] == pytest.approx(np.tile([0.125, -0.1], (len(rec.readings), 1)), abs=1e-9)
-    assert not REGISTRY["landmark"].valid(lay.sensors[0], lay, rec.truth[0][:18])
+    assert REGISTRY["landmark"].valid(lay.sensors[0], lay, rec.truth[0][:18]).tolist() == [True, True, False, False]
 
 
 def camera(*points):
@@ -101,7 +101,7 @@ def test_three_known_points_leave_other_poses_with_the_same_readings():
         x[0:3] = [a.state[s] for s in ("p_x", "p_y", "p_z")]
         x[9:12] = np.radians([a.state[s] for s in ("roll", "pitch", "yaw")])
         np.testing.assert_allclose(model.h(x), model.h(truth), atol=1e-9)
-        assert REGISTRY["landmark"].valid(lay.sensors[0], lay, x)  # in front: not the reflection
+        assert REGISTRY["landmark"].valid(lay.sensors[0], lay, x).all()  # in view: not the reflection
         assert np.linalg.norm(x[0:3] - truth[0:3]) > 1.0
 
 
@@ -127,7 +127,7 @@ def test_the_camera_sees_only_its_field_of_view():
                       **({"field_of_view": fov} if fov else {})})  # fmt: skip
         rec = record(lay, still, 0.5, 20.0, seed=1, noisy=False)
         assert np.isfinite(rec.readings[:, 0:2]).all() == seen and np.isfinite(rec.readings[:, 2:4]).all()
-        assert REGISTRY["landmark"].valid(lay.sensors[0], lay, rec.truth[0][:18]) == seen
+        assert REGISTRY["landmark"].valid(lay.sensors[0], lay, rec.truth[0][:18]).tolist() == [seen, seen, True, True]
     with pytest.raises(LayoutError) as info:
         layout({"type": "landmark", "position": [0, 0, 0], "landmarks": POINTS, "field_of_view": 0},
                {"type": "landmark", "position": [0, 0, 0], "landmarks": POINTS, "field_of_view": 180})  # fmt: skip

@@ -65,7 +65,7 @@ def test_a_ray_that_misses_the_floor_has_no_reading(frame):
     assert 0 < missed.sum() < len(missed)
     assert ((predicted[missed] < 0) | (predicted[missed] > 50.0)).all()
     assert (predicted[missed] > 50.0).any()  # a ray near level: thousands of metres, which no altimeter reads
-    assert [REGISTRY["rangefinder"].valid(lay.sensors[0], lay, x) for x in rec.truth] == list(~missed)
+    assert [bool(REGISTRY["rangefinder"].valid(lay.sensors[0], lay, x)[0]) for x in rec.truth] == list(~missed)
     np.testing.assert_allclose(predicted[~missed], rec.readings[~missed, 0], atol=1e-6)
 
 
@@ -91,7 +91,7 @@ def test_a_floor_beyond_the_reach_has_no_reading():
                       **({"max_range": reach} if reach else {})})  # fmt: skip
         rec = record(lay, still, 0.5, 20.0, seed=1, noisy=False)
         assert np.isfinite(rec.readings).all() == reads
-        assert REGISTRY["rangefinder"].valid(lay.sensors[0], lay, rec.truth[0][:18]) == reads
+        assert REGISTRY["rangefinder"].valid(lay.sensors[0], lay, rec.truth[0][:18]).tolist() == [reads]
         assert PhysicalModel.of(lay).h(rec.truth[0][:18]) == pytest.approx([60.0])  # the formula reads on
     with pytest.raises(LayoutError) as info:
         layout({"type": "rangefinder", "position": [0, 0, 0], "max_range": 0})
