@@ -137,7 +137,10 @@ def ekf_update(x: np.ndarray, P: np.ndarray, z: np.ndarray, Rn: np.ndarray, mode
     E = _to_error(x)
     Hd = H.copy()
     Hd[:, 9:12] = H[:, 9:12] @ np.linalg.inv(E)
-    dx, Pd, y = _update(np.zeros_like(x), _turn(P, E), wrapped(z - hx, model.angle_rows), Rn, Hd)
+    y = wrapped(z - hx, model.angle_rows)
+    keep = model.readable(x)  # no reading the estimate says the sensor does not give
+    dx, Pd, _ = _update(np.zeros_like(x), _turn(P, E), y[keep], Rn[np.ix_(keep, keep)], Hd[keep])
+    y = np.where(keep, y, np.nan)
     new = x + dx
     new[9:12] = zyx_angles(_exp(dx[9:12]) @ rotation_zyx_rad(*x[9:12]))
     Pd = _turn(Pd, _left_jacobian(dx[9:12]))  # the reset: dtheta' = Log(Exp(dtheta) Exp(-dx))

@@ -35,7 +35,8 @@ grows confident about without being observable are reported as its false
 confidence (the classic EKF inconsistency), not counted as disagreement;
 in a state the bound learns, a standard EKF more confident than the bound
 allows has still learnt it when its estimate is within 3 of the bound's σ
-of the truth (reported as overconfident), and has not when it is farther.
+of the truth (reported as overconfident), and has not when it is farther
+(ten σ off, its own or the bound's, it lost lock).
 """
 
 from __future__ import annotations
@@ -72,15 +73,27 @@ RESTART = 10.0
 #: that reads nothing (prior and process noise alone, which bounds any sane error) has
 #: run away: diverged, though its numbers stay finite.
 RUNAWAY = 100.0
-#: The runs whose σ are the prediction: one of them diverged leaves nothing to check.
-BOUND_RUNS = ("bound", "bound, wide prior")
+#: The runs whose stopping leaves nothing to check: the bound's (the prediction) and the
+#: standard EKF's from the default prior (the evidence; its 10x wider prior may throw it off
+#: its linear regime, and that run's judgement then reads no learning).
+NEEDED_RUNS = ("bound", "bound, wide prior", "standard EKF")
+#: A standard EKF more than 3x below the bound is credited with a state it ends on target in
+#: only while its σ is within this factor of the bound's: far below, one run cannot tell an
+#: overconfident filter from a bound that is too large.
+CREDIT = 10.0
+
+
+def far_off(error: float, own_sigma: float, bound_sigma: float) -> bool:
+    """An estimate more than ten σ off the truth, the larger of the filter's
+    own and the bound's: no filter that learnt the state ends there."""
+    return bool(abs(error) > LOST * max(own_sigma, bound_sigma))
 
 
 def lost_lock(c) -> bool:
-    """The standard EKF, in a state the bound learns, ends more than ten of its
-    own σ off: sure of an estimate far from the truth, it left the start's
-    basin (not an observability fact)."""
-    return bool(c.expected and abs(c.standard_error) > LOST * c.standard_sigma)
+    """The standard EKF, in a state the bound learns, ends :func:`far_off`:
+    sure of an estimate far from the truth, it left the start's basin (not an
+    observability fact)."""
+    return bool(c.expected and far_off(c.standard_error, c.standard_sigma, c.sigma))
 
 @dataclass(frozen=True)
 class Judged:
@@ -157,10 +170,10 @@ class StateCheck:
         return abs(self.final_error) <= 3 * self.sigma
 
     @property
-    def overconfident(self) -> bool:
+    def overconfident_learnt(self) -> bool:
         """The bound learns it and the standard EKF claims more than the bound
-        allows (σ more than 3× below it) while its estimate is where the bound
-        says one can be: learnt, with a σ that is too small."""
+        allows (σ 3-10× below it) while its estimate is where the bound says one
+        can be: learnt, with a σ that is too small."""
         return self.expected and self.converged and not self.consistent
 
 
@@ -177,10 +190,14 @@ class VerifyReport:
     sigmas: np.ndarray
     view: str = "dynamic"
     #: ``{run: time (s)}`` of every filter run that could not go on (a
-    #: numerical reason: ``reasons``); unless only the standard EKF's
-    #: wide-prior run did, nothing was checked and no state agrees.
+    #: numerical reason: ``reasons``) or whose estimate ran away (``ran_away``);
+    #: when one of :data:`NEEDED_RUNS` stopped, nothing was checked
+    #: (:attr:`checked`) and no state agrees.
     diverged: dict = field(default_factory=dict)
     reasons: dict = field(default_factory=dict)  # {run: why it ended, in words}
+    #: The standard EKF's runs (of ``diverged``) that went on to the end, finite, while their
+    #: estimate ran away: judged on like any, a state the bound learns then far off.
+    ran_away: tuple = ()
     #: The states in which the standard EKF lost lock from the drawn start
     #: (:func:`lost_lock`); when any did, its runs are those from a start ten
     #: times nearer the truth (``restarted``), and ``lost_lock_again`` names
@@ -197,10 +214,16 @@ class VerifyReport:
 
     @property
     def checked(self) -> bool:
-        """The bound's runs went through: the prediction stands and each state
-        was judged (a standard EKF that diverged or ran away is evidence of
-        nothing learnt, not the end of the check)."""
-        return not any(name in BOUND_RUNS for name in self.diverged)
+        """The bound's runs and the standard EKF's from the default prior went
+        to the end, so each state was judged (an estimate that ran away, its
+        numbers finite, is judged on: far off what the bound learns)."""
+        return not any(name in NEEDED_RUNS and name not in self.ran_away for name in self.diverged)
+
+    @property
+    def stopped_at(self) -> float | None:
+        """When the first of the runs the check needs stopped (None: none did)."""
+        times = [t for name, t in self.diverged.items() if name in NEEDED_RUNS and name not in self.ran_away]
+        return min(times) if times else None
 
     @property
     def agreement(self) -> float:
@@ -211,10 +234,10 @@ class VerifyReport:
         return all(c.agrees for c in self.checks)
 
     @property
-    def overconfident(self) -> tuple:
+    def overconfident_learnt(self) -> tuple:
         """States the bound learns, which the standard EKF learnt too, but with a
-        σ more than 3× below the bound (:attr:`StateCheck.overconfident`)."""
-        return tuple(c.state for c in self.checks if c.overconfident)
+        σ 3-10× below the bound (:attr:`StateCheck.overconfident_learnt`)."""
+        return tuple(c.state for c in self.checks if c.overconfident_learnt)
 
     @property
     def false_confidence(self) -> tuple:
@@ -281,13 +304,12 @@ def verify(layout: Layout, motion: str = "excite", duration: float = 60.0, rate:
                 diverged[name] = float(runs[name].times[-1])
                 reasons[name] = (f"its estimate ran away: {model.states[int(off.argmax())]} {off.max():.2g}x the σ "
                                  "of a filter that reads nothing")  # fmt: skip
-        # The bound's runs are the prediction: one that diverged leaves nothing to check.  A
-        # standard EKF that diverged or ran away learnt nothing it can show: its σ are no
-        # evidence (a diverged run's are infinite already), so a state the bound learns
-        # disagrees and one it does not agrees.  (A wide prior may throw it off its linear
-        # regime: that run's judgement reads no learning, as before.)
-        fatal = any(name in BOUND_RUNS for name in diverged)
-        void = "standard EKF" in diverged
+        # The bound's runs are the prediction, the standard EKF's the evidence: one that stopped
+        # leaves nothing to check (but the wide prior's, which may throw the EKF off its linear
+        # regime: its judgement reads no learning).  A run that ran away went on to the end,
+        # finite: judged on, its estimate far off what the bound learns.
+        ran_away = tuple(name for name in runs if name in diverged and runs[name].diverged_at is None)
+        fatal = any(name in NEEDED_RUNS and name not in ran_away for name in diverged)
         checks = []
         for j, s in enumerate(model.states):
             verdict = predicted.verdict(s)
@@ -310,23 +332,28 @@ def verify(layout: Layout, motion: str = "excite", duration: float = 60.0, rate:
             # the standard EKF, linearised at its own estimates, learning it and staying consistent
             # with the bound.  A never state the bound learns is learnt from the motion model (the
             # random walks' intensities make the other motion's inputs unlikely), not from the readings.
-            # More confident than the bound allows, it has still learnt the state when its estimate
-            # is where the bound says one can be (within 3 of the bound's σ of the truth): its σ is
-            # then wrong (reported: `overconfident`), not the verdict.  Far off, it has not.
-            on_target = judged.learnt and abs(standard.errors[-1, j]) <= 3 * narrow.sigmas[-1, j]
-            converged = std.learnt and (std.sigma >= judged.sigma / BAND or on_target) and not void
+            # Ending far off a state the bound learns, it has not learnt it, whatever its σ (a lock
+            # lost, from the nearer start too, or an estimate that ran away).  More confident than
+            # the bound allows (but within CREDIT of it), it has still learnt the state when its
+            # estimate is where the bound says one can be (within 3 of the bound's σ of the truth):
+            # its σ is then wrong (reported: `overconfident_learnt`), not the verdict.
+            error, bound_sigma = float(standard.errors[-1, j]), float(narrow.sigmas[-1, j])
+            off = judged.learnt and far_off(error, float(standard.sigmas[-1, j]), bound_sigma)
+            on_target = (judged.learnt and abs(error) <= 3 * bound_sigma
+                         and std.sigma >= judged.sigma / CREDIT)  # fmt: skip
+            converged = std.learnt and (std.sigma >= judged.sigma / BAND or on_target) and not off
             line = SHRINK * min(judged.prior, judged.uninformed)
             borderline = line / NEAR <= judged.sigma <= line * NEAR  # the bound sits at the line: either is fair
-            attains = judged.sigma / BAND <= std.sigma <= judged.sigma * BAND and not void  # in the bound's band
+            attains = judged.sigma / BAND <= std.sigma <= judged.sigma * BAND and not off  # in the bound's band
             agrees = (converged == judged.learnt or borderline or attains) and not fatal
             checks.append(StateCheck(s, verdict, em, converged, agrees,
                                      float(narrow.errors[0, j]), float(narrow.errors[-1, j]),
                                      float(narrow.sigmas[-1, j]), float(wide.sigmas[-1, j]), float(sigma0[j]),
                                      float(np.sqrt(free[j, j])), std.learnt, judged, direction, tier, std,
                                      float(standard.errors[-1, j]), float(standard.sigmas[-1, j])))  # fmt: skip
-        return checks, diverged, reasons
+        return checks, diverged, reasons, ran_away
 
-    checks, diverged, reasons = judge(run(1.0, False), run(WIDEN, False))
+    checks, diverged, reasons, ran_away = judge(run(1.0, False), run(WIDEN, False))
     lost = tuple(c.state for c in checks if lost_lock(c))
     again, drawn = (), ()
     if lost:
@@ -342,8 +369,9 @@ def verify(layout: Layout, motion: str = "excite", duration: float = 60.0, rate:
             return run_filter(model, rec.times, rec.readings, rec.noise, rec.truth, near, P0 * scale**2, process,
                               ideal=False)  # fmt: skip
 
-        checks, diverged, reasons = judge(run_near(1.0), run_near(WIDEN))
+        checks, diverged, reasons, ran_away = judge(run_near(1.0), run_near(WIDEN))
         again = tuple(c.state for c in checks if lost_lock(c))
     return VerifyReport(layout.name or layout.source, motion, duration, rate, seed, tuple(checks),
                         narrow.times, narrow.errors, narrow.sigmas, diverged=diverged, reasons=reasons,
+                        ran_away=ran_away,
                         lost_lock=lost, lost_lock_again=again, drawn_false_confidence=drawn)  # fmt: skip

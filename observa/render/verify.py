@@ -34,7 +34,7 @@ def render_verify(v, quiet: bool = False, verbose: bool = False, units: dict | N
     con = out()
     summary = f"{sum(c.agrees for c in v.checks)} of {len(v.checks)} states: the filter learns what the bound predicts"
     if not v.checked:
-        summary = f"0 of {len(v.checks)} states checked: the bound diverged at {min(v.diverged.values()):.2f} s"
+        summary = f"0 of {len(v.checks)} states checked: a filter run stopped at {v.stopped_at:.2f} s"
     if quiet:
         con.print(f"{escape(v.layout)}: {summary}", soft_wrap=True)  # --quiet: one line, for scripts
         return
@@ -48,10 +48,7 @@ def render_verify(v, quiet: bool = False, verbose: bool = False, units: dict | N
     con.print(f"[bold]{summary}[/bold] ({v.agreement:.0%})")
     if v.diverged:
         runs = ", ".join(f"{name} at {t:.2f} s ({v.reasons.get(name, 'not finite')})" for name, t in v.diverged.items())
-        con.print(f"{'' if v.checked else 'nothing checked: '}a filter run could not go on: {escape(runs)}")
-        if v.checked and "standard EKF" in v.diverged:
-            con.print("the standard EKF's σ are no evidence after that: a state the bound learns disagrees, one it "
-                      "does not agrees")  # fmt: skip
+        con.print(f"{'' if v.checked else 'nothing checked: '}a filter run could not go on or ran away: {escape(runs)}")
     if v.restarted:
         again = f"; from there too in {', '.join(v.lost_lock_again)}" if v.lost_lock_again else ""
         con.print(escape(f"the standard EKF lost lock from the drawn start in {', '.join(v.lost_lock)} (far off, sure "
@@ -92,10 +89,10 @@ def render_verify(v, quiet: bool = False, verbose: bool = False, units: dict | N
             f"[yellow]a standard EKF (linearised at its own estimates) grows confident about "
             f"{escape(' '.join(v.false_confidence))}, which the bound says no estimator learns in this run[/yellow]"
         )
-    if v.overconfident:
+    if v.overconfident_learnt:
         con.print(
-            f"[yellow]the standard EKF learnt {escape(' '.join(v.overconfident))} as the bound says, but claims a σ "
-            "more than 3× below the bound (its error is within 3 of the bound's σ): its σ there is too small[/yellow]"
+            f"[yellow]the standard EKF learnt {escape(' '.join(v.overconfident_learnt))} as the bound says, but claims a σ "
+            "3-10× below the bound (its error is within 3 of the bound's σ): its σ there is too small[/yellow]"
         )
     con.print("The bound assumes the filter's motion model (random-walk a and alpha) along this trajectory; "
               "the tiers: revealed even by constant a and alpha (any), by a generic smooth motion (smooth), "

@@ -204,6 +204,9 @@ class SensorKind:
         if self.reading is not None and any(k.name == "bias" for k in self.keys):
             raise ValueError(f"sensor kind {self.name!r}: biases enter through an emission block (derive); a kind "
                              "with h(x) takes an offset per reading as a key stored as the bias")
+        if self.derive is not None and (self.angles or self.valid is not None):
+            raise ValueError(f"sensor kind {self.name!r}: angles and valid are for a kind that gives h(x) itself "
+                             "(a polynomial reading is an angle nowhere and exists everywhere)")
         if self.motion not in MOTIONS:
             raise ValueError(f"sensor kind {self.name!r}: motion is one of {', '.join(MOTIONS)}")
         if not all(isinstance(k, Key) for k in self.keys):

@@ -77,3 +77,14 @@ def test_the_cli_answers_and_refuses():
     assert observable.returncode == 1 and "observable whatever the motion (any_motion)" in observable.stdout
     bad = run_cli("witness", str(ROOT / "layouts/robosub.toml"), "--state", "yawn")
     assert bad.returncode == 2 and "--state 'yawn': not a state of this layout; did you mean 'yaw'?" in bad.stderr
+
+
+@pytest.mark.parametrize("yaw", [0.0, 167.0])
+def test_an_angle_reading_across_the_half_turn_still_agrees(yaw):
+    """An AHRS whose yaw is relative (an unknown offset) beside a gyroscope: yaw is never
+    seen.  Mounted at 167 degrees its reading crosses +-180 along the motions; the
+    witness compares the readings as angles (the small difference), so it finds the
+    two motions alike there as at 0 degrees (unwrapped: 375 σ apart, no witness)."""
+    lay = layout({"type": "orientation", "rotation": [0, 0, yaw], "relative": True}, {"type": "gyroscope"})
+    w = witness(lay, "yaw", seed=0)
+    assert w.tier == "never" and w.max_reading_difference < AGREE

@@ -45,16 +45,21 @@ def test_the_update_across_the_half_turn_moves_yaw_by_the_small_angle():
     assert abs(np.degrees(new[11])) > 178.0  # turned the short way, towards 179, not back through 0
 
 
-def test_a_standard_ekf_tracks_a_spin_through_the_half_turn():
+@pytest.mark.parametrize("filtered", ["standard", "invariant"])
+def test_an_ekf_tracks_a_spin_through_the_half_turn(filtered):
     """Read 0.1 rad apart from its prediction across the half turn, yaw's
-    innovation was 2 pi off and the filter's yaw 50 of its σ off (taken
-    unwrapped, on this seed); wrapped, within 3."""
+    innovation was 2 pi off and the filter's attitude 50-77 of its σ off
+    (taken unwrapped, on this seed); wrapped, within 3: the standard EKF
+    and the invariant one."""
+    from observa.filter.invariant import run_invariant
+
+    run_with = run_filter if filtered == "standard" else run_invariant
     model = PhysicalModel.of(LAYOUT)
     rec = record(LAYOUT, Path(spin), 30.0, 20.0, seed=3)
     assert np.ptp(np.unwrap(rec.truth[:, 11])) > 50.0  # some ten half turns
     sigma0 = prior_sigma(model)
-    run = run_filter(model, rec.times, rec.readings, rec.noise, rec.truth, rec.truth[0] + 0.5 * sigma0,
-                     np.diag(sigma0**2), process_model(LAYOUT))  # fmt: skip
+    run = run_with(model, rec.times, rec.readings, rec.noise, rec.truth, rec.truth[0] + 0.5 * sigma0,
+                   np.diag(sigma0**2), process_model(LAYOUT))  # fmt: skip
     assert run.diverged_at is None
     half = len(rec.times) // 2
     assert (np.abs(run.errors[half:, 9:12]) < 3 * run.sigmas[half:, 9:12]).all()

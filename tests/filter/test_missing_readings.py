@@ -1,5 +1,6 @@
 """A reading that is not there (a rangefinder whose ray misses the floor
-reads NaN) is no reading, and a run whose filter diverged checks nothing."""
+reads NaN) is no reading, and a run whose bound, or whose standard EKF
+from the default prior, stopped checks nothing."""
 
 from __future__ import annotations
 
@@ -28,9 +29,11 @@ def test_readings_a_ray_misses_are_skipped_not_trusted(slanted):
     rec = record(LAYOUT, Motion.named("excite", 0), 8.0, 50.0, 0)
     assert np.isnan(rec.readings[:, -1]).sum() > 20  # the motion does make it miss
     v = slanted
-    assert not v.diverged and v.passed
+    assert not v.diverged and v.checked
     p_z = next(c for c in v.checks if c.state == "p_z")
-    assert p_z.predicted == "observable" and np.isfinite(p_z.sigma) and p_z.sigma < 0.05
+    assert p_z.predicted == "observable" and np.isfinite(p_z.sigma) and p_z.sigma < 0.05 and p_z.agrees
+    # (in 8 s the standard EKF grows sure of yaw, 10° off, and ends 15 of its σ off in roll: no agreement
+    # there, which the rule that counts a lock lost again as one hid; over 60 s it agrees on every state)
 
 
 def test_a_diverged_run_agrees_on_nothing(monkeypatch):
@@ -76,10 +79,10 @@ def test_only_the_wide_prior_standard_run_diverging_still_checks(monkeypatch):
     assert list(v.diverged) == ["standard EKF, wide prior"] and v.agreement > 0
 
 
-def test_a_standard_ekf_that_diverged_is_evidence_of_nothing_learnt(monkeypatch):
-    """The bound's runs stand, so every state is judged; the standard EKF's
-    σ, infinite from where it stopped, show nothing learnt: a state the bound
-    learns disagrees, one it does not learn agrees."""
+def test_a_standard_ekf_that_stopped_checks_nothing(monkeypatch):
+    """The standard EKF from the default prior is the evidence: when it stops
+    (its estimate no longer a number), no state is checked, whatever the bound
+    learns, and the summary names when it stopped, not a later run's end."""
     real = verify_module.run_filter
     calls = []
 
@@ -96,7 +99,30 @@ def test_a_standard_ekf_that_diverged_is_evidence_of_nothing_learnt(monkeypatch)
 
     monkeypatch.setattr(verify_module, "run_filter", third_breaks)
     v = verify(LAYOUT, motion="excite", duration=8.0, rate=50.0)
-    assert list(v.diverged) == ["standard EKF"] and v.checked and not v.passed
-    learns = {c.state for c in v.checks if c.expected}
-    assert "p_z" in learns and "p_x" not in learns
-    assert {c.state for c in v.checks if not c.agrees} == learns
+    assert list(v.diverged) == ["standard EKF"] and not v.checked and v.agreement == 0.0
+    assert v.stopped_at == pytest.approx(4.0, abs=0.05)
+
+
+@pytest.mark.parametrize("start_yaw, takes", [(5.0, True), (-10.0, False)])
+def test_a_standard_ekf_takes_no_reading_its_estimate_puts_out_of_view(start_yaw, takes):
+    """A landmark 55° off the camera's axis is in its 120° view, and read; a
+    standard EKF that starts turned -10° in yaw puts it at 65°, out of view,
+    where its h is a formula's and not the sensor's: it does not take the
+    reading (its estimate stays where it started); turned +5°, it does."""
+    from observa.filter.ekf import run_filter
+    from observa.filter.simulate import Path
+    from observa.filter.stochastic import prior_sigma, process_model
+    from observa.model.physical import PhysicalModel
+
+    bearing = np.radians(55.0)
+    lay = layout_from_dict({"name": "camera", "sensors": [
+        {"type": "landmark", "position": [0, 0, 0], "landmarks": [[4 * np.cos(bearing), 4 * np.sin(bearing), 0.0]]}]})
+    model = PhysicalModel.of(lay)
+    rec = record(lay, Path(lambda t: np.zeros((len(t), 6))), 0.02, 50.0, seed=1)
+    assert np.isfinite(rec.readings[0]).all()  # the camera sees it
+    x0 = rec.truth[0].copy()
+    x0[11] = np.radians(start_yaw)
+    sigma0 = prior_sigma(model)
+    run = run_filter(model, rec.times, rec.readings, rec.noise, rec.truth, x0, np.diag(sigma0**2), process_model(lay))
+    moved = abs(run.estimates[0, 11] - x0[11]) > 1e-6
+    assert moved == takes

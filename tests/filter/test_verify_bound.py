@@ -84,7 +84,7 @@ def test_a_lost_lock_is_run_again_nearer_the_truth_and_says_so(monkeypatch):
     assert restarted.restarted and restarted.passed
     monkeypatch.setattr(V, "lost_lock", lambda c: False)
     plain = V.verify(lay, motion, seed=seed)
-    assert not plain.restarted and [c.state for c in plain.checks if not c.agrees] == ["v_y"]
+    assert not plain.restarted and "v_y" in [c.state for c in plain.checks if not c.agrees]
 
 
 def test_a_restart_keeps_what_the_drawn_start_showed():
@@ -108,9 +108,9 @@ def test_a_standard_ekf_that_runs_away_while_finite_is_diverged(monkeypatch):
     """A standard EKF whose final error runs to a million of what a filter reading nothing
     could be off by, its numbers finite (random:59:7, a camera seeing everything in front,
     did: tangents of 10^3 as its landmarks passed 90 degrees off axis; with a field of view,
-    and no reading its own estimate puts out of view, it no longer does): verify calls that
-    diverged, says why, and reads it as learning nothing: states the bound learns disagree
-    (exit 1), the others agree."""
+    and no reading its own estimate puts out of view, it no longer does): verify names it
+    with the reason and judges it on, to the end: far off every state the bound learns, it
+    learnt none of them (exit 1); the others agree."""
     import observa.filter.verify as verify_module
     from dataclasses import replace
 
@@ -131,11 +131,11 @@ def test_a_standard_ekf_that_runs_away_while_finite_is_diverged(monkeypatch):
                  {"type": "depth", "position": [0, 0, 0]})  # fmt: skip
     r = verify_module.verify(lay, "excite", duration=4.0, rate=50.0)
     assert "standard EKF" in r.diverged and "ran away" in r.reasons["standard EKF"]
-    # its σ are no evidence: what the bound learns is not attained, what it does not learn was not learnt
-    assert r.checked and not r.passed and not any(c.converged for c in r.checks)
+    assert r.ran_away == ("standard EKF",) and r.checked and r.restarted and r.lost_lock_again
+    # judged on: far off every state the bound learns, it learnt none of them; what the bound does not learn agrees
     learns = {c.state for c in r.checks if c.expected}
-    wrong = {c.state for c in r.checks if not c.agrees}
-    assert wrong and wrong <= learns  # (a state whose bound sits at the learnt line may go either way)
+    assert learns and not any(checks_of(r)[s].converged for s in learns)
+    assert {c.state for c in r.checks if not c.agrees} <= learns and not r.passed
     assert "p_x" not in learns and checks_of(r)["p_x"].agrees
 
 

@@ -134,3 +134,11 @@ def test_the_camera_sees_only_its_field_of_view():
     assert [p.split(": ", 1)[1] for p in info.value.problems] == [
         "sensors[0].field_of_view: must be above 0 and below 180 degrees, got 0",
         "sensors[1].field_of_view: must be above 0 and below 180 degrees, got 180"]
+
+
+def test_a_field_of_view_in_radians_is_warned():
+    lay = layout({"type": "landmark", "position": [0, 0, 0], "landmarks": POINTS, "field_of_view": 2.0944})
+    assert [w.split(": ", 1)[1] for w in lay.warnings] == [
+        "sensors[0].field_of_view: 2.0944 looks like radians; field_of_view is in degrees: 120 "
+        "(units_checked = true at the top of the file silences this)"]
+    assert not layout({"type": "landmark", "position": [0, 0, 0], "landmarks": POINTS, "field_of_view": 90}).warnings
