@@ -98,9 +98,9 @@ def test_a_standard_ekf_that_stopped_checks_nothing(monkeypatch):
         return run
 
     monkeypatch.setattr(verify_module, "run_filter", third_breaks)
-    v = verify(LAYOUT, motion="excite", duration=8.0, rate=50.0)
+    v = verify(LAYOUT, motion="excite", duration=4.0, rate=50.0)
     assert list(v.diverged) == ["standard EKF"] and not v.checked and v.agreement == 0.0
-    assert v.stopped_at == pytest.approx(4.0, abs=0.05)
+    assert v.stopped_at == pytest.approx(2.0, abs=0.05)
 
 
 @pytest.mark.parametrize("start_yaw, takes", [(5.0, True), (-10.0, False)])
