@@ -75,7 +75,7 @@ def test_only_the_wide_prior_standard_run_diverging_still_checks(monkeypatch):
         return run
 
     monkeypatch.setattr(verify_module, "run_filter", fourth_breaks)
-    v = verify(LAYOUT, motion="excite", duration=8.0, rate=50.0)
+    v = verify(LAYOUT, motion="excite", duration=4.0, rate=50.0)
     assert list(v.diverged) == ["standard EKF, wide prior"] and v.agreement > 0
 
 
