@@ -28,7 +28,7 @@ from numpy.polynomial import chebyshev as cheb
 
 from observa.errors import InputError
 from observa.layout import Layout
-from observa.model.physical import PhysicalModel, euler_to_body, wrapped
+from observa.model.physical import PhysicalModel, euler_to_body
 
 #: The window (s), the simulator's sample rate (Hz) and the polynomials' degree.
 DURATION = 1.5
@@ -225,7 +225,7 @@ class _Case:
         def residual_of(theta):
             X = solve.states(theta).real
             got, H = _readings(model, X)
-            gap = wrapped(got - self.want, model.angle_rows)  # an angle across the half turn: the small difference
+            gap = model.angle_difference(got - self.want, self.want)  # angles: the small difference
             return np.concatenate([(gap / model.noise).ravel(), [weight * (X[0, j] - start)]]), H
 
         def solver(A, pin):  # the minimum-norm step's operator (columns equilibrated), kept while A is
@@ -368,7 +368,7 @@ def _guess(solve: _Solve, model, x0: np.ndarray, dx: np.ndarray) -> np.ndarray:
 def _difference(model, rec_a, rec_b) -> tuple:
     """The largest reading difference over its σ, and which reading."""
     with np.errstate(invalid="ignore"):
-        gap = wrapped(rec_b.readings - rec_a.readings, model.angle_rows)  # angles: the small difference
+        gap = model.angle_difference(rec_b.readings - rec_a.readings, rec_a.readings)  # angles: the small difference
         gap = np.abs(gap) / np.where(model.noise > 0, model.noise, 1.0)
     both = np.isnan(rec_a.readings) & np.isnan(rec_b.readings)
     gap = np.where(both, 0.0, gap)

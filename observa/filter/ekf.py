@@ -22,7 +22,7 @@ import numpy as np
 
 from observa.filter.stochastic import PROCESS, bias_intensities, correlated_errors, prior_sigma, process_model
 from observa.model.kinematics import rotation_zyx_array, rotation_zyx_rad, zyx_angles
-from observa.model.physical import ANGLES, KINEMATIC, PhysicalModel, euler_to_body, wrapped
+from observa.model.physical import ANGLES, KINEMATIC, PhysicalModel, euler_to_body
 
 #: The default intensity of a bias's random walk where only the states are known.
 _BIAS = 2e-8
@@ -137,7 +137,7 @@ def ekf_update(x: np.ndarray, P: np.ndarray, z: np.ndarray, Rn: np.ndarray, mode
     E = _to_error(x)
     Hd = H.copy()
     Hd[:, 9:12] = H[:, 9:12] @ np.linalg.inv(E)
-    y = wrapped(z - hx, model.angle_rows)
+    y = model.angle_difference(z - hx, hx)
     keep = model.readable(x)  # no reading the estimate says the sensor does not give
     dx, Pd, _ = _update(np.zeros_like(x), _turn(P, E), y[keep], Rn[np.ix_(keep, keep)], Hd[keep])
     y = np.where(keep, y, np.nan)
@@ -390,7 +390,7 @@ def _run_stepped(model, times, readings, r, truth, x0, P0, q, q_bias, gm, ideal,
             H[rows, nm + np.arange(len(gm))] = 1.0
             y = readings[k] - hx
             y[rows] -= at[g]
-            y = wrapped(y, model.angle_rows)
+            y = model.angle_difference(y, hx)
             y = np.where(np.isfinite(H).all(axis=1), y, np.nan)  # a reading with no Jacobian is none
             if not ideal:  # nor one its own estimate says the sensor does not give (h there is a formula's)
                 y = np.where(model.readable(at[:nm]), y, np.nan)

@@ -56,7 +56,7 @@ import numpy as np
 
 from observa.filter.ekf import PROCESS, FilterRun, principal_chart, wrap_errors
 from observa.model.kinematics import rotation_zyx_rad, zyx_angles
-from observa.model.physical import PhysicalModel, euler_to_body, wrapped
+from observa.model.physical import PhysicalModel, euler_to_body
 
 #: What the standard EKF is called beside it, and this one.
 NAME = "invariant EKF"
@@ -149,7 +149,7 @@ def run_invariant(model: PhysicalModel, times, readings, noise, truth, x0, P0, p
             H[rows, nm + np.arange(len(gm))] = 1.0
             y = readings[k] - hx
             y[rows] -= x[nm:]
-            y = np.where(model.readable(x[:nm]), wrapped(y, model.angle_rows), np.nan)  # as the standard EKF
+            y = np.where(model.readable(x[:nm]), model.angle_difference(y, hx), np.nan)  # as the standard EKF
             y = np.where(np.isfinite(H).all(axis=1), y, np.nan)  # a reading with no Jacobian is none
             d, S, ok = loop.update_root(np.zeros(n), S, y, r, np.ascontiguousarray(np.nan_to_num(H)))
             if not ok:

@@ -117,6 +117,43 @@ class PhysicalModel:
         extra = [float(a in REGISTRY[s.type].angles) for s in self.nonlinear for a in s.axes]
         return np.ascontiguousarray(np.concatenate([np.zeros(len(self.emission.measurements)), extra]))
 
+    @cached_property
+    def attitude_rows(self) -> tuple:
+        """``(roll, pitch, yaw)`` row indices of each sensor that reads all three
+        of its kind's angles (Z-Y-X): an attitude with two names past pitch
+        90 degrees (:meth:`angle_difference`)."""
+        out, start = [], len(self.emission.measurements)
+        for s in self.nonlinear:
+            names = REGISTRY[s.type].angles
+            if len(names) == 3 and all(a in s.axes for a in names):
+                out.append(tuple(start + s.axes.index(a) for a in names))
+            start += len(s.axes)
+        return tuple(out)
+
+    def angle_difference(self, difference: np.ndarray, predicted: np.ndarray) -> np.ndarray:
+        """``difference`` (readings minus ``predicted``, rows last) as angles
+        where the rows are angles: wrapped into [-pi, pi) (:func:`wrapped`),
+        and where a sensor reads a whole attitude as Z-Y-X angles, the
+        reading's other name for it, ``(roll + pi, pi - pitch, yaw + pi)``,
+        where that is nearer the prediction: across pitch 90 degrees the
+        reported angles jump (roll and yaw by a half turn, pitch turns
+        back) while the attitude moves a little.
+
+        >>> from observa.layout import layout_from_dict
+        >>> m = PhysicalModel.of(layout_from_dict({"sensors": [{"type": "orientation"}]}, "a.toml"))
+        >>> read, predicted = np.radians([[181.0, 89.0, 2.0]]), np.radians([[0.0, 89.5, -179.0]])
+        >>> np.degrees(m.angle_difference(read - predicted, predicted)).round(6).tolist()
+        [[1.0, 1.5, 1.0]]
+        """
+        out = wrapped(difference, self.angle_rows)
+        for r, p, y in self.attitude_rows:
+            other = np.stack([difference[..., r] + np.pi, np.pi - 2 * predicted[..., p] - difference[..., p],
+                              difference[..., y] + np.pi], axis=-1)  # fmt: skip
+            other = (other + np.pi) % (2 * np.pi) - np.pi
+            near = np.abs(other).sum(axis=-1) < np.abs(out[..., [r, p, y]]).sum(axis=-1)
+            out[..., [r, p, y]] = np.where(near[..., None], other, out[..., [r, p, y]])
+        return out
+
     def readable(self, x: np.ndarray) -> np.ndarray:
         """Which readings exist at the physical state ``x`` (its kinds' ``valid``,
         for the rows of a kind whose formula reads beyond its sensor: a ray

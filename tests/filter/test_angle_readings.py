@@ -63,3 +63,25 @@ def test_an_ekf_tracks_a_spin_through_the_half_turn(filtered):
     assert run.diverged_at is None
     half = len(rec.times) // 2
     assert (np.abs(run.errors[half:, 9:12]) < 3 * run.sigmas[half:, 9:12]).all()
+
+
+def test_an_attitude_read_through_pitch_90_is_differenced_by_its_nearer_name():
+    """An AHRS (all three angles) and a gyroscope under ``flip``: past pitch 90°
+    the reported angles jump (roll and yaw by a half turn, pitch turns back)
+    while the attitude moves a little; the filter takes the reading's other
+    name (roll + π, π − pitch, yaw + π) where it is nearer its prediction.  Its
+    attitude then stays within 0.12° of the truth (0.15° taking each angle
+    wrapped on its own, this seed), measured as a rotation, not as angles."""
+    from observa.filter.simulate import Motion
+    from observa.model.kinematics import rotation_zyx_rad
+
+    lay = layout_from_dict({"name": "an AHRS", "sensors": [{"type": "orientation"}, {"type": "gyroscope"}]})
+    model = PhysicalModel.of(lay)
+    assert model.attitude_rows == ((3, 4, 5),)
+    rec = record(lay, Motion.named("flip", 0), 20.0, 50.0, seed=0)
+    sigma0 = prior_sigma(model)
+    run = run_filter(model, rec.times, rec.readings, rec.noise, rec.truth, rec.truth[0] + 0.5 * sigma0,
+                     np.diag(sigma0**2), process_model(lay))  # fmt: skip
+    off = [np.degrees(np.arccos(np.clip((np.trace(rotation_zyx_rad(*e).T @ rotation_zyx_rad(*t)) - 1) / 2, -1, 1)))
+           for e, t in zip(run.estimates[250:, 9:12], rec.truth[250:, 9:12])]  # fmt: skip
+    assert max(off) < 0.12
