@@ -338,13 +338,13 @@ def verify(layout: Layout, motion: str = "excite", duration: float = 60.0, rate:
             # estimate is where the bound says one can be (within 3 of the bound's σ of the truth):
             # its σ is then wrong (reported: `overconfident_learnt`), not the verdict.
             error, bound_sigma = float(standard.errors[-1, j]), float(narrow.sigmas[-1, j])
-            off = judged.learnt and far_off(error, float(standard.sigmas[-1, j]), bound_sigma)
+            far = judged.learnt and far_off(error, float(standard.sigmas[-1, j]), bound_sigma)
             on_target = (judged.learnt and abs(error) <= 3 * bound_sigma
                          and std.sigma >= judged.sigma / CREDIT)  # fmt: skip
-            converged = std.learnt and (std.sigma >= judged.sigma / BAND or on_target) and not off
+            converged = std.learnt and (std.sigma >= judged.sigma / BAND or on_target) and not far
             line = SHRINK * min(judged.prior, judged.uninformed)
             borderline = line / NEAR <= judged.sigma <= line * NEAR  # the bound sits at the line: either is fair
-            attains = judged.sigma / BAND <= std.sigma <= judged.sigma * BAND and not off  # in the bound's band
+            attains = judged.sigma / BAND <= std.sigma <= judged.sigma * BAND and not far  # in the bound's band
             agrees = (converged == judged.learnt or borderline or attains) and not fatal
             checks.append(StateCheck(s, verdict, em, converged, agrees,
                                      float(narrow.errors[0, j]), float(narrow.errors[-1, j]),
