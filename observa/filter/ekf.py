@@ -22,7 +22,7 @@ import numpy as np
 
 from observa.filter.stochastic import PROCESS, bias_intensities, correlated_errors, prior_sigma, process_model
 from observa.model.kinematics import rotation_zyx_array, rotation_zyx_rad, zyx_angles
-from observa.model.physical import ANGLES, KINEMATIC, PhysicalModel, euler_to_body
+from observa.model.physical import ANGLES, KINEMATIC, PhysicalModel, euler_to_body, wrapped
 
 #: The default intensity of a bias's random walk where only the states are known.
 _BIAS = 2e-8
@@ -220,11 +220,7 @@ class FilterRun:
 
 
 def wrap_errors(states: tuple, errors: np.ndarray) -> np.ndarray:
-    out = errors.copy()
-    for j, s in enumerate(states):
-        if s in ANGLES:
-            out[..., j] = (out[..., j] + np.pi) % (2 * np.pi) - np.pi
-    return out
+    return wrapped(errors, np.array([s in ANGLES for s in states]))
 
 
 def run_filter(model: PhysicalModel, times, readings, noise, truth, x0, P0, process: dict = PROCESS,

@@ -83,6 +83,13 @@ NEEDED_RUNS = ("bound", "bound, wide prior", "standard EKF")
 CREDIT = 10.0
 
 
+def stopped(diverged: dict, ran_away) -> dict:
+    """``{run: time}`` of the runs the check needs (:data:`NEEDED_RUNS`) that
+    stopped: ``diverged`` but for those that went on while their estimate ran
+    away."""
+    return {name: t for name, t in diverged.items() if name in NEEDED_RUNS and name not in ran_away}
+
+
 def far_off(error: float, own_sigma: float, bound_sigma: float) -> bool:
     """An estimate more than ten σ off the truth, the larger of the filter's
     own and the bound's: no filter that learnt the state ends there."""
@@ -217,13 +224,12 @@ class VerifyReport:
         """The bound's runs and the standard EKF's from the default prior went
         to the end, so each state was judged (an estimate that ran away, its
         numbers finite, is judged on: far off what the bound learns)."""
-        return not any(name in NEEDED_RUNS and name not in self.ran_away for name in self.diverged)
+        return not stopped(self.diverged, self.ran_away)
 
     @property
     def stopped_at(self) -> float | None:
         """When the first of the runs the check needs stopped (None: none did)."""
-        times = [t for name, t in self.diverged.items() if name in NEEDED_RUNS and name not in self.ran_away]
-        return min(times) if times else None
+        return min(stopped(self.diverged, self.ran_away).values(), default=None)
 
     @property
     def agreement(self) -> float:
@@ -298,9 +304,11 @@ def verify(layout: Layout, motion: str = "excite", duration: float = 60.0, rate:
                 "standard EKF, wide prior": standard_wide}  # fmt: skip
         diverged = {name: r.diverged_at for name, r in runs.items() if r.diverged_at is not None}
         reasons = {name: r.reason for name, r in runs.items() if r.diverged_at is not None}
+        ran_away = []
         for name in ("standard EKF", "standard EKF, wide prior"):  # finite, but nowhere near the truth
             off = np.abs(runs[name].errors[-1]) / np.sqrt(np.diag(free))
             if name not in diverged and off.max(initial=0.0) > RUNAWAY:
+                ran_away.append(name)
                 diverged[name] = float(runs[name].times[-1])
                 reasons[name] = (f"its estimate ran away: {model.states[int(off.argmax())]} {off.max():.2g}x the σ "
                                  "of a filter that reads nothing")  # fmt: skip
@@ -308,8 +316,7 @@ def verify(layout: Layout, motion: str = "excite", duration: float = 60.0, rate:
         # leaves nothing to check (but the wide prior's, which may throw the EKF off its linear
         # regime: its judgement reads no learning).  A run that ran away went on to the end,
         # finite: judged on, its estimate far off what the bound learns.
-        ran_away = tuple(name for name in runs if name in diverged and runs[name].diverged_at is None)
-        fatal = any(name in NEEDED_RUNS and name not in ran_away for name in diverged)
+        fatal = bool(stopped(diverged, ran_away))
         checks = []
         for j, s in enumerate(model.states):
             verdict = predicted.verdict(s)
@@ -351,7 +358,7 @@ def verify(layout: Layout, motion: str = "excite", duration: float = 60.0, rate:
                                      float(narrow.sigmas[-1, j]), float(wide.sigmas[-1, j]), float(sigma0[j]),
                                      float(np.sqrt(free[j, j])), std.learnt, judged, direction, tier, std,
                                      float(standard.errors[-1, j]), float(standard.sigmas[-1, j])))  # fmt: skip
-        return checks, diverged, reasons, ran_away
+        return checks, diverged, reasons, tuple(ran_away)
 
     checks, diverged, reasons, ran_away = judge(run(1.0, False), run(WIDEN, False))
     lost = tuple(c.state for c in checks if lost_lock(c))

@@ -39,8 +39,8 @@ def unit_warnings(tables: list, sensors: tuple) -> list[str]:
             out += _field(f"sensors[{i}].field", s.field)
         if "rotation" in table:
             out += _rotation(f"sensors[{i}].rotation", s.rotation)
-        if isinstance(table.get("field_of_view"), (int, float)) and 0 < table["field_of_view"] <= math.pi:
-            v = table["field_of_view"]  # no lens sees a cone of 3 degrees: 2.09 is 120 degrees in radians
+        if "field_of_view" in table and s.option("field_of_view") <= math.pi:
+            v = s.option("field_of_view")  # no lens sees a cone of 3 degrees: 2.09 is 120 degrees in radians
             out.append(f"sensors[{i}].field_of_view: {v:g} looks like radians; field_of_view is in degrees: "
                        f"{math.degrees(v):.4g} {SILENCE}")  # fmt: skip
         if "position" in table and isinstance(table["position"], list):

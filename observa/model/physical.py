@@ -109,13 +109,13 @@ class PhysicalModel:
 
     @cached_property
     def angle_rows(self) -> np.ndarray:
-        """1.0 for each reading that is an angle (its kind's ``angles``), else
-        0.0, in :attr:`measurements` order: the rows whose innovations a
-        filter wraps (:func:`wrapped`).  Only a kind that gives ``h(x)``
-        itself reads an angle (no polynomial does), so the compiled loop,
-        which runs layouts without one, has none to wrap."""
-        extra = [float(a in REGISTRY[s.type].angles) for s in self.nonlinear for a in s.axes]
-        return np.ascontiguousarray(np.concatenate([np.zeros(len(self.emission.measurements)), extra]))
+        """Whether each reading is an angle (its kind's ``angles``), in
+        :attr:`measurements` order: the rows whose innovations a filter
+        wraps (:func:`wrapped`).  Only a kind that gives ``h(x)`` itself
+        reads an angle (no polynomial does), so the compiled loop, which
+        runs layouts without one, has none to wrap."""
+        extra = [a in REGISTRY[s.type].angles for s in self.nonlinear for a in s.axes]
+        return np.concatenate([np.zeros(len(self.emission.measurements), bool), np.array(extra, bool)])
 
     @cached_property
     def attitude_rows(self) -> tuple:
@@ -147,9 +147,8 @@ class PhysicalModel:
         """
         out = wrapped(difference, self.angle_rows)
         for r, p, y in self.attitude_rows:
-            other = np.stack([difference[..., r] + np.pi, np.pi - 2 * predicted[..., p] - difference[..., p],
-                              difference[..., y] + np.pi], axis=-1)  # fmt: skip
-            other = (other + np.pi) % (2 * np.pi) - np.pi
+            other = wrapped(np.stack([difference[..., r] + np.pi, np.pi - 2 * predicted[..., p] - difference[..., p],
+                                      difference[..., y] + np.pi], axis=-1), True)  # fmt: skip
             near = np.abs(other).sum(axis=-1) < np.abs(out[..., [r, p, y]]).sum(axis=-1)
             out[..., [r, p, y]] = np.where(near[..., None], other, out[..., [r, p, y]])
         return out
@@ -226,16 +225,16 @@ class PhysicalModel:
         return motion_step(x, dt)
 
 
-def wrapped(difference: np.ndarray, angle_rows: np.ndarray) -> np.ndarray:
-    """``difference`` (readings minus predictions) with the angle rows taken
-    into [-pi, pi): yaw read as 179 degrees and predicted as -179 is 2
-    degrees off, not 358.
+def wrapped(difference: np.ndarray, angle_rows) -> np.ndarray:
+    """``difference`` (readings minus predictions, an estimate minus the
+    truth) with the angles taken into [-pi, pi): yaw read as 179 degrees and
+    predicted as -179 is 2 degrees off, not 358.  ``angle_rows``: which of
+    the last axis are angles (a mask, or True for all).
 
-    >>> wrapped(np.array([0.5, 2 * np.pi - 0.1]), np.array([1.0, 1.0])).round(3).tolist()
+    >>> wrapped(np.array([0.5, 2 * np.pi - 0.1]), np.array([True, True])).round(3).tolist()
     [0.5, -0.1]
     """
-    turned = (difference + np.pi) % (2 * np.pi) - np.pi
-    return np.where(angle_rows != 0.0, turned, difference)
+    return np.where(angle_rows, (difference + np.pi) % (2 * np.pi) - np.pi, difference)
 
 
 #: The kinematic states a reading of each :attr:`~observa.sensors.kind.SensorKind.motion`

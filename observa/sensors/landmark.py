@@ -59,12 +59,18 @@ def rows_for(options: dict) -> tuple:
     return tuple(f"{c}{i}" for i in range(len(options.get("landmarks") or ())) for c in "uv")
 
 
+def in_camera(sensor, x) -> np.ndarray:
+    """Each landmark's offset ``c`` from the camera, in the camera frame (rows),
+    at the kinematic states ``x`` (numpy, complex-safe)."""
+    R = rotation_zyx_array(x[9], x[10], x[11])
+    camera = x[0:3] + R @ np.array(sensor.numeric_position(), float)
+    return (np.array(sensor.option("landmarks"), float) - camera) @ R @ rotation_zyx(*sensor.rotation)  # rows: c^T
+
+
 def reading(sensor, layout, x):
     """``(c_y / c_x, c_z / c_x)`` per landmark at the kinematic states ``x``
     (numpy, complex-safe)."""
-    R = rotation_zyx_array(x[9], x[10], x[11])
-    camera = x[0:3] + R @ np.array(sensor.numeric_position(), float)
-    c = (np.array(sensor.option("landmarks"), float) - camera) @ R @ rotation_zyx(*sensor.rotation)  # rows: c^T
+    c = in_camera(sensor, x)
     return (c[:, 1:3] / c[:, 0:1]).ravel()
 
 
@@ -76,11 +82,7 @@ def in_view(sensor, c) -> np.ndarray:
 
 def valid(sensor, layout, x) -> np.ndarray:
     """Each landmark's two readings exist where it is inside the field of view."""
-    x = np.real(x)
-    R = rotation_zyx_array(x[9], x[10], x[11])
-    camera = x[0:3] + R @ np.array(sensor.numeric_position(), float)
-    c = (np.array(sensor.option("landmarks"), float) - camera) @ R @ rotation_zyx(*sensor.rotation)
-    return np.repeat(in_view(sensor, c), 2)
+    return np.repeat(in_view(sensor, in_camera(sensor, np.real(x))), 2)
 
 
 def simulate(sensor, traj):

@@ -55,10 +55,15 @@ def reading(sensor, layout, x):
     return np.array([-height / (up * ray[2])])
 
 
+def in_reach(sensor, d: np.ndarray) -> np.ndarray:
+    """Which distances ``d`` along the ray are readings: the floor ahead of it
+    (``d > 0``) and within its reach (``d <= max_range``)."""
+    return (d > 0) & (d <= sensor.option("max_range", MAX_RANGE))
+
+
 def valid(sensor, layout, x) -> np.ndarray:
-    """The ray meets the floor within its reach (``0 < d <= max_range``)."""
-    d = float(np.real(reading(sensor, layout, x))[0])
-    return np.array([0 < d <= sensor.option("max_range", MAX_RANGE)])
+    """The ray meets the floor within its reach."""
+    return in_reach(sensor, np.real(reading(sensor, layout, x)))
 
 
 def simulate(sensor, traj):
@@ -70,7 +75,7 @@ def simulate(sensor, traj):
     climb = traj.to_sensor(sensor, np.broadcast_to([0.0, 0.0, float(up)], traj.rate.shape))[:, 0]
     with np.errstate(divide="ignore", invalid="ignore"):
         d = -height / climb
-    return np.where((d > 0) & (d <= sensor.option("max_range", MAX_RANGE)), d, np.nan)[:, None]
+    return np.where(in_reach(sensor, d), d, np.nan)[:, None]
 
 
 KIND = SensorKind(
